@@ -1,0 +1,123 @@
+//! The crate's one error type. Every variant carries the fields needed to diagnose it.
+
+use std::path::PathBuf;
+
+/// Everything that can go wrong, from a malformed file to an infeasible state.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// A file could not be read or written.
+    #[error("{path}: {source}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The operating system's reason.
+        source: std::io::Error,
+    },
+    /// A JSON document did not parse or did not match its schema.
+    #[error("{what}: {source}")]
+    Json {
+        /// What was being read (usually a file name).
+        what: String,
+        /// serde_json's reason, with line and column.
+        source: serde_json::Error,
+    },
+    /// MuJoCo refused the model file; `message` is MuJoCo's own text.
+    #[error("MuJoCo could not load {path}: {message}")]
+    ModelLoad {
+        /// The MJCF file.
+        path: PathBuf,
+        /// MuJoCo's error text.
+        message: String,
+    },
+    /// The model loaded but does not describe the arm this tool plans for.
+    #[error("model field {field}: {reason}")]
+    ModelField {
+        /// The MJCF/mjModel field, e.g. `jnt_axis[1]` or `numeric torque_limit`.
+        field: String,
+        /// What is wrong with it.
+        reason: String,
+    },
+    /// MuJoCo raised a warning during a step (e.g. a NaN in qpos, which silently resets the state).
+    #[error("MuJoCo warning {kind} at t = {time:.6} s (info {info})")]
+    SimWarning {
+        /// The warning's name, e.g. `BADQPOS`.
+        kind: &'static str,
+        /// Simulation time at which it was seen, s.
+        time: f64,
+        /// MuJoCo's `lastinfo` for the warning (usually the offending index).
+        info: i32,
+    },
+    /// A slice handed to MuJoCo has the wrong length.
+    #[error("{what}: expected {expected} values, got {got}")]
+    Length {
+        /// Which array.
+        what: &'static str,
+        /// Length the model needs.
+        expected: usize,
+        /// Length given.
+        got: usize,
+    },
+    /// One segment of a hand path is malformed.
+    #[error("path segment {index}: {reason}")]
+    PathSegment {
+        /// Zero-based index of the segment in `segments`.
+        index: usize,
+        /// What is wrong with it.
+        reason: String,
+    },
+    /// A hand path is malformed as a whole.
+    #[error("invalid path: {reason}")]
+    Path {
+        /// What is wrong with it.
+        reason: String,
+    },
+    /// A hand point lies outside the arm's workspace.
+    #[error("hand point ({x:.4}, {y:.4}) m at s = {s:.4} m is out of reach: {reason}")]
+    Unreachable {
+        /// Arc length along the path, m.
+        s: f64,
+        /// Hand x, m.
+        x: f64,
+        /// Hand y, m.
+        y: f64,
+        /// Why (distance from the base against the reachable annulus).
+        reason: String,
+    },
+    /// The Jacobian lost rank: the hand cannot move in some direction.
+    #[error(
+        "singular configuration q = {q:?} rad: smallest singular value of J is {sigma_min:.3e} m"
+    )]
+    Singular {
+        /// Joint angles, rad.
+        q: [f64; 3],
+        /// Smallest singular value of J (2x3), m.
+        sigma_min: f64,
+    },
+    /// [J; Sigma] is not regular at this configuration, so Rx does not parameterise self-motion.
+    #[error("[J; Sigma] is singular at q = {q:?} rad (Sigma·U = {sigma_u:.3e})")]
+    SigmaSingular {
+        /// Joint angles, rad.
+        q: [f64; 3],
+        /// Sigma·U, which must stay away from zero.
+        sigma_u: f64,
+    },
+    /// Closed-form inverse kinematics (4) needs Sigma = [1, 1, 1].
+    #[error(
+        "unsupported Sigma {sigma:?}: the closed-form inverse kinematics needs Sigma = [1, 1, 1]"
+    )]
+    UnsupportedSigma {
+        /// The Sigma given.
+        sigma: [f64; 3],
+    },
+    /// A number that must be finite is NaN or infinite.
+    #[error("{what} is not finite ({value})")]
+    NonFinite {
+        /// Which quantity.
+        what: String,
+        /// Its value.
+        value: f64,
+    },
+}
+
+/// Result with the crate's [`Error`].
+pub type Result<T> = std::result::Result<T, Error>;

@@ -1,0 +1,292 @@
+//! Hand paths f(s): sequences of lines and arcs parameterised by arc length s (m) from `start`,
+//! read from the JSON format of DESIGN.md, with f, f', f'' and the signed curvature.
+//!
+//! A positive arc angle turns left (counter-clockwise). Outside [0, L] the path continues along
+//! its end tangents as straight lines (the lead-in and lead-out of the ramps).
+
+use crate::arm::{Arm, Vec2};
+use crate::error::{Error, Result};
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// One segment as written in the path file.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum SegmentSpec {
+    /// A straight line of this length, m.
+    Line(f64),
+    /// A circular arc.
+    Arc(ArcSpec),
+}
+
+/// A circular arc in the path file.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ArcSpec {
+    /// Radius, m (> 0).
+    pub radius: f64,
+    /// Turning angle, degrees; positive turns left (counter-clockwise).
+    pub angle_deg: f64,
+}
+
+/// The hand-path file (`paths/*.json`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PathSpec {
+    /// Optional name.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
+    /// Optional description.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub description: Option<String>,
+    /// Start point f(0), m.
+    pub start: [f64; 2],
+    /// Initial heading, degrees from +x.
+    pub heading_deg: f64,
+    /// Lines and arcs, in order.
+    pub segments: Vec<SegmentSpec>,
+}
+
+/// A compiled segment: where it starts along s and in the plane, and its curvature.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Segment {
+    /// Arc length at the segment's start, m.
+    pub s0: f64,
+    /// Segment length, m.
+    pub length: f64,
+    /// Start point, m.
+    pub p0: Vec2,
+    /// Heading at the start, rad.
+    pub heading0: f64,
+    /// Signed curvature, 1/m (0 on lines, +1/r on left turns, -1/r on right turns).
+    pub curvature: f64,
+}
+
+/// Hand position and its arc-length derivatives at one s.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PathPoint {
+    /// Arc length, m.
+    pub s: f64,
+    /// f(s), m.
+    pub f: Vec2,
+    /// f'(s): the unit tangent.
+    pub f1: Vec2,
+    /// f''(s) = kappa n, 1/m.
+    pub f2: Vec2,
+    /// Signed curvature kappa, 1/m.
+    pub curvature: f64,
+    /// Index of the segment s lies on (0 before the start, the last one after the end).
+    pub segment: usize,
+}
+
+/// A validated hand path.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HandPath {
+    /// The file's content, kept for the plan file.
+    pub spec: PathSpec,
+    /// Compiled segments, in order.
+    pub segments: Vec<Segment>,
+    /// Total length L, m.
+    pub length: f64,
+}
+
+fn segment_error(index: usize, reason: impl Into<String>) -> Error {
+    Error::PathSegment {
+        index,
+        reason: reason.into(),
+    }
+}
+
+/// Length (m) and curvature (1/m) of a segment spec, validated.
+fn length_and_curvature(index: usize, seg: &SegmentSpec) -> Result<(f64, f64)> {
+    match *seg {
+        SegmentSpec::Line(l) => {
+            if !l.is_finite() || l <= 0.0 {
+                return Err(segment_error(
+                    index,
+                    format!("line length must be positive and finite, got {l}"),
+                ));
+            }
+            Ok((l, 0.0))
+        }
+        SegmentSpec::Arc(ArcSpec { radius, angle_deg }) => {
+            if !radius.is_finite() || radius <= 0.0 {
+                return Err(segment_error(
+                    index,
+                    format!("arc radius must be positive and finite, got {radius}"),
+                ));
+            }
+            if !angle_deg.is_finite() || angle_deg == 0.0 || angle_deg.abs() > 360.0 {
+                return Err(segment_error(
+                    index,
+                    format!("arc angle must be finite, non-zero and within ±360°, got {angle_deg}"),
+                ));
+            }
+            Ok((
+                radius * angle_deg.abs().to_radians(),
+                angle_deg.signum() / radius,
+            ))
+        }
+    }
+}
+
+/// Point of a segment at local arc length `u` (m); u may leave [0, length] on straight ends.
+fn segment_point(seg: &Segment, u: f64) -> (Vec2, Vec2, Vec2) {
+    let k = seg.curvature;
+    let th = seg.heading0 + k * u;
+    let t = Vec2::new(th.cos(), th.sin());
+    let n = Vec2::new(-th.sin(), th.cos());
+    let f = if k == 0.0 {
+        seg.p0 + u * t
+    } else {
+        // f = p0 + ((sin th - sin th0) / k, -(cos th - cos th0) / k)
+        let th0 = seg.heading0;
+        seg.p0 + Vec2::new((th.sin() - th0.sin()) / k, -(th.cos() - th0.cos()) / k)
+    };
+    // f' = t, f'' = k n
+    (f, t, k * n)
+}
+
+impl HandPath {
+    /// Reads and validates a path file.
+    pub fn from_file(path: &Path) -> Result<HandPath> {
+        let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        HandPath::from_json(&text, &path.display().to_string())
+    }
+
+    /// Parses and validates a path from JSON text; `what` names the source in errors.
+    pub fn from_json(text: &str, what: &str) -> Result<HandPath> {
+        let spec: PathSpec = serde_json::from_str(text).map_err(|source| Error::Json {
+            what: what.to_string(),
+            source,
+        })?;
+        HandPath::from_spec(spec)
+    }
+
+    /// Validates a spec and compiles its segments.
+    pub fn from_spec(spec: PathSpec) -> Result<HandPath> {
+        if !spec.start.iter().all(|v| v.is_finite()) {
+            return Err(Error::Path {
+                reason: format!("start must be finite, got {:?}", spec.start),
+            });
+        }
+        if !spec.heading_deg.is_finite() {
+            return Err(Error::Path {
+                reason: format!("heading_deg must be finite, got {}", spec.heading_deg),
+            });
+        }
+        if spec.segments.is_empty() {
+            return Err(Error::Path {
+                reason: "no segments".into(),
+            });
+        }
+        let mut segments = Vec::with_capacity(spec.segments.len());
+        let (mut s, mut p, mut heading) = (
+            0.0,
+            Vec2::new(spec.start[0], spec.start[1]),
+            spec.heading_deg.to_radians(),
+        );
+        for (i, seg) in spec.segments.iter().enumerate() {
+            let (length, curvature) = length_and_curvature(i, seg)?;
+            let compiled = Segment {
+                s0: s,
+                length,
+                p0: p,
+                heading0: heading,
+                curvature,
+            };
+            p = segment_point(&compiled, length).0;
+            heading += curvature * length;
+            s += length;
+            segments.push(compiled);
+        }
+        Ok(HandPath {
+            spec,
+            segments,
+            length: s,
+        })
+    }
+
+    /// Index of the segment that holds s: s0 <= s < s0 + length, the last one for s >= L.
+    pub fn segment_index(&self, s: f64) -> usize {
+        self.segments
+            .iter()
+            .rposition(|seg| s >= seg.s0)
+            .unwrap_or(0)
+    }
+
+    /// f, f', f'' and curvature at s (m). Before 0 and after L the path continues straight along
+    /// its end tangent (curvature 0 there).
+    pub fn point(&self, s: f64) -> PathPoint {
+        let last = self.segments.len() - 1;
+        let (index, seg) = if s < 0.0 {
+            (0, self.segments[0])
+        } else {
+            let i = self.segment_index(s);
+            (i, self.segments[i])
+        };
+        let u = s - seg.s0;
+        let (f, f1, f2, curvature) = if s < 0.0 || (index == last && u > seg.length) {
+            // straight extension along the end tangent
+            let (end_u, along) = if s < 0.0 {
+                (0.0, u)
+            } else {
+                (seg.length, u - seg.length)
+            };
+            let (pe, te, _) = segment_point(&seg, end_u);
+            (pe + along * te, te, Vec2::zeros(), 0.0)
+        } else {
+            let (f, f1, f2) = segment_point(&seg, u);
+            (f, f1, f2, seg.curvature)
+        };
+        PathPoint {
+            s,
+            f,
+            f1,
+            f2,
+            curvature,
+            segment: index,
+        }
+    }
+
+    /// Arc lengths (m) of the interior junctions where the curvature jumps.
+    pub fn junctions(&self) -> Vec<f64> {
+        self.segments
+            .windows(2)
+            .filter(|w| w[0].curvature != w[1].curvature)
+            .map(|w| w[1].s0)
+            .collect()
+    }
+
+    /// Checks that every point (sampled every `step` m and at every segment end) is inside the
+    /// arm's reachable annulus; the first point out of reach is reported with its s.
+    pub fn check_reach(&self, arm: &Arm, step: f64) -> Result<()> {
+        let (rmin, rmax) = arm.reach();
+        let n = (self.length / step).ceil().max(1.0) as usize;
+        let samples = (0..=n).map(|k| self.length * k as f64 / n as f64);
+        let ends = self.segments.iter().map(|seg| seg.s0);
+        for s in samples.chain(ends) {
+            let f = self.point(s).f;
+            let d = f.norm();
+            if d < rmin || d > rmax {
+                return Err(Error::Unreachable {
+                    s,
+                    x: f.x,
+                    y: f.y,
+                    reason: format!(
+                        "{d:.4} m from the base, the hand reaches {rmin:.4}..{rmax:.4} m"
+                    ),
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// Human-readable name: the spec's name, or "path".
+    pub fn name(&self) -> &str {
+        self.spec.name.as_deref().unwrap_or("path")
+    }
+}

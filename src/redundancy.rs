@@ -1,0 +1,338 @@
+//! The redundant degree of freedom: Sigma, the pseudo-inverse J+, the null vector U, the maps
+//! (4)-(7), (19), (20) between (Rx, Rv, Ra) and (q, qd, qdd), the state equation (10), the
+//! limit projections (13), (14) and the minimum-torque-norm redundant acceleration (18).
+//!
+//! Conventions (DESIGN.md): J+ = J^T (J J^T)^-1 (3x2); U (3) is the unit null vector of J with
+//! Sigma·U > 0, which keeps U continuous while [J; Sigma] stays regular. Rx = Sigma q (7),
+//! Rv = U^T qd (19), Ra = U^T qdd (20).
+
+use crate::arm::{Arm, Elbow, Mat23, Vec2, Vec3};
+use crate::error::{Error, Result};
+use nalgebra::{Matrix2, Matrix3x2};
+
+/// Pseudo-inverse shape: 3 x 2.
+pub type Mat32 = Matrix3x2<f64>;
+
+/// The default Sigma = [1, 1, 1]: Rx is the hand's orientation, rad.
+pub const SIGMA_HAND_ANGLE: [f64; 3] = [1.0, 1.0, 1.0];
+
+/// Below this smallest singular value of J (m) the configuration is treated as singular.
+pub const SINGULAR_TOL: f64 = 1e-9;
+
+/// Hand position, velocity and acceleration on the path at one instant (3): r = f,
+/// rd = f' sd, rdd = f'' sd^2 (m, m/s, m/s^2).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TaskPoint {
+    /// Hand position r (2), m.
+    pub r: Vec2,
+    /// Hand velocity rd (2), m/s.
+    pub rd: Vec2,
+    /// Hand acceleration rdd (2), m/s^2.
+    pub rdd: Vec2,
+}
+
+/// Pseudo-inverse J+ = J^T (J J^T)^-1 (3x2, rad/m); errors near a singularity.
+pub fn pseudo_inverse(j: &Mat23, q: &Vec3) -> Result<Mat32> {
+    let jjt: Matrix2<f64> = j * j.transpose();
+    // smallest singular value of J = sqrt(smallest eigenvalue of J J^T)
+    let (a, b, d) = (jjt[(0, 0)], jjt[(0, 1)], jjt[(1, 1)]);
+    let lambda_min = 0.5 * (a + d) - (0.25 * (a - d) * (a - d) + b * b).sqrt();
+    let sigma_min = lambda_min.max(0.0).sqrt();
+    let singular = || Error::Singular {
+        q: [q[0], q[1], q[2]],
+        sigma_min,
+    };
+    if !(sigma_min > SINGULAR_TOL) {
+        return Err(singular());
+    }
+    let inv = jjt.try_inverse().ok_or_else(singular)?;
+    Ok(j.transpose() * inv)
+}
+
+/// Unit null vector U (3) of J with Sigma·U > 0; errors when [J; Sigma] is not regular.
+/// U = s (J_1 x J_2) / |J_1 x J_2|, J_i the rows of J, s = sign(Sigma·(J_1 x J_2)).
+pub fn null_vector(j: &Mat23, sigma: &Vec3, q: &Vec3) -> Result<Vec3> {
+    let n = j.row(0).transpose().cross(&j.row(1).transpose());
+    let norm = n.norm();
+    let sigma_u = if norm > 0.0 {
+        sigma.dot(&n) / norm
+    } else {
+        0.0
+    };
+    if !(sigma_u.abs() > 1e-9) {
+        return Err(Error::SigmaSingular {
+            q: [q[0], q[1], q[2]],
+            sigma_u,
+        });
+    }
+    Ok(n * (sigma_u.signum() / norm))
+}
+
+/// Time derivative of U (3, 1/s) given J, Jdot and U:
+/// with n = s (J_1 x J_2), ndot = s (Jdot_1 x J_2 + J_1 x Jdot_2), Udot = (ndot - U (U·ndot)) / |n|.
+pub fn null_vector_dot(j: &Mat23, jdot: &Mat23, u: &Vec3) -> Vec3 {
+    let (j1, j2) = (j.row(0).transpose(), j.row(1).transpose());
+    let (d1, d2) = (jdot.row(0).transpose(), jdot.row(1).transpose());
+    let n = j1.cross(&j2);
+    let s = n.dot(u).signum();
+    let ndot = s * (d1.cross(&j2) + j1.cross(&d2));
+    (ndot - u * u.dot(&ndot)) / n.norm()
+}
+
+/// Joint motion (q, qd, qdd), each 3: rad, rad/s, rad/s^2.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JointMotion {
+    /// Joint angles, rad.
+    pub q: Vec3,
+    /// Joint velocities, rad/s.
+    pub qd: Vec3,
+    /// Joint accelerations, rad/s^2.
+    pub qdd: Vec3,
+}
+
+/// Redundant state (Rx rad, Rv rad/s, Ra rad/s^2) for Sigma = [1, 1, 1].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RedundantMotion {
+    /// Redundant pose Rx = Sigma q (7), rad.
+    pub rx: f64,
+    /// Redundant velocity Rv = U^T qd (19), rad/s.
+    pub rv: f64,
+    /// Redundant acceleration Ra = U^T qdd (20), rad/s^2.
+    pub ra: f64,
+}
+
+/// (7), (19), (20): the redundant state of a joint motion.
+pub fn redundant_from_joint(arm: &Arm, sigma: &Vec3, m: &JointMotion) -> Result<RedundantMotion> {
+    let u = null_vector(&arm.jacobian(&m.q), sigma, &m.q)?;
+    Ok(RedundantMotion {
+        rx: sigma.dot(&m.q),
+        rv: u.dot(&m.qd),
+        ra: u.dot(&m.qdd),
+    })
+}
+
+/// A bound on Ra (13) or Rv (14) with the joint and side that sets each end.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Bounds {
+    /// Lower bound F.
+    pub lo: f64,
+    /// Upper bound G.
+    pub hi: f64,
+    /// Joint (0-based) whose limit sets `lo`, or `None` when unbounded.
+    pub lo_joint: Option<usize>,
+    /// Joint (0-based) whose limit sets `hi`, or `None` when unbounded.
+    pub hi_joint: Option<usize>,
+}
+
+impl Bounds {
+    fn unbounded() -> Bounds {
+        Bounds {
+            lo: f64::NEG_INFINITY,
+            hi: f64::INFINITY,
+            lo_joint: None,
+            hi_joint: None,
+        }
+    }
+
+    /// Whether some value satisfies both ends (F <= G).
+    pub fn feasible(&self) -> bool {
+        self.lo <= self.hi
+    }
+
+    /// Intersects with -lim_i <= slope_i x + offset_i <= lim_i for joint i.
+    fn clip(&mut self, i: usize, slope: f64, offset: f64, lim: f64) {
+        if slope.abs() < 1e-300 {
+            if offset.abs() > lim {
+                // no x satisfies this joint: record it as an empty interval set by joint i
+                self.lo = f64::INFINITY;
+                self.hi = f64::NEG_INFINITY;
+                self.lo_joint = Some(i);
+                self.hi_joint = Some(i);
+            }
+            return;
+        }
+        let (a, b) = ((-lim - offset) / slope, (lim - offset) / slope);
+        let (lo, hi) = if a < b { (a, b) } else { (b, a) };
+        if lo > self.lo {
+            self.lo = lo;
+            self.lo_joint = Some(i);
+        }
+        if hi < self.hi {
+            self.hi = hi;
+            self.hi_joint = Some(i);
+        }
+    }
+}
+
+/// Configuration-level quantities at a path point for one Rx: q by (4), J, J+, U.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Configuration {
+    /// Joint angles q (3), rad, from (4).
+    pub q: Vec3,
+    /// Jacobian J (2x3), m/rad.
+    pub j: Mat23,
+    /// Pseudo-inverse J+ (3x2), rad/m.
+    pub jpinv: Mat32,
+    /// Unit null vector U (3), Sigma·U > 0.
+    pub u: Vec3,
+}
+
+impl Configuration {
+    /// (4): q = P^-1(r, Rx) on the given elbow branch, with J, J+ and U there.
+    pub fn new(arm: &Arm, sigma: &Vec3, r: &Vec2, rx: f64, elbow: Elbow) -> Result<Configuration> {
+        if *sigma != Vec3::from(SIGMA_HAND_ANGLE) {
+            return Err(Error::UnsupportedSigma {
+                sigma: [sigma[0], sigma[1], sigma[2]],
+            });
+        }
+        let q = arm.inverse_kinematics(r, rx, elbow)?;
+        Configuration::at(arm, sigma, q)
+    }
+
+    /// J, J+ and U at a known configuration q (3), rad.
+    pub fn at(arm: &Arm, sigma: &Vec3, q: Vec3) -> Result<Configuration> {
+        let j = arm.jacobian(&q);
+        Ok(Configuration {
+            q,
+            j,
+            jpinv: pseudo_inverse(&j, &q)?,
+            u: null_vector(&j, sigma, &q)?,
+        })
+    }
+
+    /// (5): qd = J+ rd + U Rv (3), rad/s.
+    pub fn joint_velocity(&self, rd: &Vec2, rv: f64) -> Vec3 {
+        self.jpinv * rd + self.u * rv
+    }
+
+    /// (14): the Rv interval [F_v, G_v] (rad/s) keeping |qd_i| <= qd_lim_i, with qd from (5).
+    pub fn velocity_bounds(&self, rd: &Vec2, qd_lim: &[f64; 3]) -> Bounds {
+        let base = self.jpinv * rd;
+        let mut b = Bounds::unbounded();
+        for i in 0..3 {
+            b.clip(i, self.u[i], base[i], qd_lim[i]);
+        }
+        b
+    }
+}
+
+/// Everything (6), (10), (13) and (18) need at one path point for one redundant state (Rx, Rv).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RedundantPoint {
+    /// Configuration quantities from (4).
+    pub config: Configuration,
+    /// Redundant velocity Rv, rad/s.
+    pub rv: f64,
+    /// Joint velocity qd (3) from (5), rad/s.
+    pub qd: Vec3,
+    /// Udot (3), 1/s.
+    pub udot: Vec3,
+    /// Joint acceleration at Ra = 0, J+ (rdd - Jdot qd) (3), rad/s^2.
+    pub qdd0: Vec3,
+    /// Torque per unit Ra, M U (3), N m s^2/rad; (16).
+    pub m_u: Vec3,
+    /// tau_J = M J+ (rdd - Jdot qd) + H (3), N m; (16).
+    pub tau_j: Vec3,
+    /// Friction d(qd) (3), N m.
+    pub friction: Vec3,
+    /// Sigma·U, the (1,2) entry of the matrix of (10).
+    pub sigma_u: f64,
+    /// Sigma J+ rd, first entry of H_R in (10), rad/s.
+    pub sigma_jpinv_rd: f64,
+    /// Udot^T U, the (2,2) entry of (10) (zero since |U| = 1, kept as the paper writes it).
+    pub udot_u: f64,
+    /// Udot^T J+ rd, second entry of H_R in (10), rad/s^2.
+    pub udot_jpinv_rd: f64,
+}
+
+impl RedundantPoint {
+    /// Builds the point for hand motion `task`, redundant pose `rx` (rad) and velocity `rv`
+    /// (rad/s) on branch `elbow`.
+    pub fn new(
+        arm: &Arm,
+        sigma: &Vec3,
+        task: &TaskPoint,
+        rx: f64,
+        rv: f64,
+        elbow: Elbow,
+    ) -> Result<RedundantPoint> {
+        let config = Configuration::new(arm, sigma, &task.r, rx, elbow)?;
+        Ok(RedundantPoint::from_config(arm, sigma, config, task, rv))
+    }
+
+    /// As [`RedundantPoint::new`] from an already solved configuration.
+    pub fn from_config(
+        arm: &Arm,
+        sigma: &Vec3,
+        config: Configuration,
+        task: &TaskPoint,
+        rv: f64,
+    ) -> RedundantPoint {
+        let q = config.q;
+        let qd = config.joint_velocity(&task.rd, rv);
+        let jdot = arm.jacobian_dot(&q, &qd);
+        let udot = null_vector_dot(&config.j, &jdot, &config.u);
+        // (6) at Ra = 0: qdd0 = J+ (rdd - Jdot qd)
+        let qdd0 = config.jpinv * (task.rdd - jdot * qd);
+        let m = arm.mass_matrix(&q);
+        let jpinv_rd = config.jpinv * task.rd;
+        RedundantPoint {
+            rv,
+            qd,
+            udot,
+            qdd0,
+            m_u: m * config.u,
+            // (16): tau_J = M J+ (rdd - Jdot qd) + H
+            tau_j: m * qdd0 + arm.coriolis(&q, &qd),
+            friction: arm.friction(&qd),
+            sigma_u: sigma.dot(&config.u),
+            sigma_jpinv_rd: sigma.dot(&jpinv_rd),
+            udot_u: udot.dot(&config.u),
+            udot_jpinv_rd: udot.dot(&jpinv_rd),
+            config,
+        }
+    }
+
+    /// (6): qdd = J+ (rdd - Jdot qd) + U Ra (3), rad/s^2.
+    pub fn joint_acceleration(&self, ra: f64) -> Vec3 {
+        self.qdd0 + self.config.u * ra
+    }
+
+    /// (1) with (16): tau = M U Ra + tau_J + d(qd) (3), N m.
+    pub fn torque(&self, ra: f64) -> Vec3 {
+        self.m_u * ra + self.tau_j + self.friction
+    }
+
+    /// (13): the Ra interval [F_tau, G_tau] (rad/s^2) keeping |tau_i| <= tau_lim_i.
+    pub fn torque_bounds(&self, tau_lim: &[f64; 3]) -> Bounds {
+        let offset = self.tau_j + self.friction;
+        let mut b = Bounds::unbounded();
+        for i in 0..3 {
+            b.clip(i, self.m_u[i], offset[i], tau_lim[i]);
+        }
+        b
+    }
+
+    /// (18): the Ra minimising |W tau| with W = diag(tau_lim)^-1 (rad/s^2),
+    /// Ra = -(U^T M W^2 M U)^-1 U^T M W^2 (tau_J + d). The paper writes W = diag(tau_lim); a
+    /// normalisation divides by the limit, and the friction d is part of the torque.
+    pub fn min_torque_norm_ra(&self, tau_lim: &[f64; 3]) -> f64 {
+        let offset = self.tau_j + self.friction;
+        let (mut num, mut den) = (0.0, 0.0);
+        for i in 0..3 {
+            let w2 = 1.0 / (tau_lim[i] * tau_lim[i]);
+            num += self.m_u[i] * w2 * offset[i];
+            den += self.m_u[i] * w2 * self.m_u[i];
+        }
+        -num / den
+    }
+
+    /// (10): d/dt [Rx, Rv] = [Sigma U Rv + Sigma J+ f' sd, Udot^T U Rv + Udot^T J+ f' sd + Ra]
+    /// at this state with input Ra; rad/s and rad/s^2. (9): Rvdot = Ra + Udot^T qd.
+    pub fn state_derivative(&self, ra: f64) -> [f64; 2] {
+        [
+            self.sigma_u * self.rv + self.sigma_jpinv_rd,
+            self.udot_u * self.rv + self.udot_jpinv_rd + ra,
+        ]
+    }
+}
