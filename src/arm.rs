@@ -370,13 +370,13 @@ impl Arm {
         let w = [qd[0], qd[0] + qd[1], qd[0] + qd[1] + qd[2]];
         let mut h = Vec3::zeros();
         let mut a_joint = Vec2::zeros();
-        for i in 0..3 {
+        for (i, wi) in w.iter().enumerate() {
             let c = self.com_world(&pose, i);
-            let a = a_joint - w[i] * w[i] * (c - pose.p[i]);
+            let a = a_joint - wi * wi * (c - pose.p[i]);
             for k in 0..=i {
                 h[k] += self.mass[i] * perp(c - pose.p[k]).dot(&a);
             }
-            a_joint -= self.length[i] * w[i] * w[i] * pose.e[i];
+            a_joint -= self.length[i] * wi * wi * pose.e[i];
         }
         h
     }

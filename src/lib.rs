@@ -10,5 +10,6 @@ pub mod error;
 pub mod mujoco;
 pub mod path;
 pub mod redundancy;
+pub mod report;
 
 pub use error::{Error, Result};

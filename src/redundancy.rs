@@ -42,7 +42,7 @@ pub fn pseudo_inverse(j: &Mat23, q: &Vec3) -> Result<Mat32> {
         q: [q[0], q[1], q[2]],
         sigma_min,
     };
-    if !(sigma_min > SINGULAR_TOL) {
+    if sigma_min.is_nan() || sigma_min <= SINGULAR_TOL {
         return Err(singular());
     }
     let inv = jjt.try_inverse().ok_or_else(singular)?;
@@ -59,7 +59,7 @@ pub fn null_vector(j: &Mat23, sigma: &Vec3, q: &Vec3) -> Result<Vec3> {
     } else {
         0.0
     };
-    if !(sigma_u.abs() > 1e-9) {
+    if sigma_u.is_nan() || sigma_u.abs() <= 1e-9 {
         return Err(Error::SigmaSingular {
             q: [q[0], q[1], q[2]],
             sigma_u,

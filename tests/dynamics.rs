@@ -20,7 +20,10 @@ fn mass_matrix_and_bias_match_mujoco() {
     let mut rng = Rng::new(10);
     let (mut worst_m, mut worst_h) = (0.0f64, 0.0f64);
     for _ in 0..200 {
-        let (q, qd) = (rng.vec3(-3.14, 3.14), rng.vec3(-14.0, 14.0));
+        let (q, qd) = (
+            rng.vec3(-std::f64::consts::PI, std::f64::consts::PI),
+            rng.vec3(-14.0, 14.0),
+        );
         set_state(&mut data, &q, &qd);
         data.forward().unwrap();
         let m_mj = data.full_mass_matrix();
@@ -68,7 +71,7 @@ fn inverse_dynamics_with_viscous_friction_matches_mj_inverse() {
     let mut worst = 0.0f64;
     for _ in 0..200 {
         let (q, qd, qdd) = (
-            rng.vec3(-3.14, 3.14),
+            rng.vec3(-std::f64::consts::PI, std::f64::consts::PI),
             rng.vec3(-10.0, 10.0),
             rng.vec3(-200.0, 200.0),
         );
