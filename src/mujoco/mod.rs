@@ -18,29 +18,22 @@ use std::sync::Once;
 
 static HANDLERS: Once = Once::new();
 
+/// Text of a message MuJoCo hands to a handler.
+fn message(msg: *const c_char) -> String {
+    if msg.is_null() {
+        return String::from("(no message)");
+    }
+    // SAFETY: MuJoCo passes a valid NUL-terminated message; null was checked above.
+    unsafe { CStr::from_ptr(msg) }.to_string_lossy().into_owned()
+}
+
 extern "C" fn on_error(msg: *const c_char) {
-    // SAFETY: MuJoCo passes a valid NUL-terminated message (or null, which we check).
-    let text = if msg.is_null() {
-        String::from("(no message)")
-    } else {
-        unsafe { CStr::from_ptr(msg) }
-            .to_string_lossy()
-            .into_owned()
-    };
-    eprintln!("error: MuJoCo internal error: {text}");
+    eprintln!("error: MuJoCo internal error: {}", message(msg));
     std::process::exit(3);
 }
 
 extern "C" fn on_warning(msg: *const c_char) {
-    // SAFETY: as in `on_error`.
-    let text = if msg.is_null() {
-        String::from("(no message)")
-    } else {
-        unsafe { CStr::from_ptr(msg) }
-            .to_string_lossy()
-            .into_owned()
-    };
-    eprintln!("warning: MuJoCo: {text}");
+    eprintln!("warning: MuJoCo: {}", message(msg));
 }
 
 /// Installs MuJoCo's error and warning handlers (once per process).
