@@ -239,11 +239,25 @@ fn actuator_peaks(model: &Model) -> Result<[f64; 3]> {
     Ok(peak)
 }
 
-/// Absolute link angles and unit vectors of a configuration.
-struct Pose {
-    e: [Vec2; 3],
+/// Link directions and joint positions of a configuration, computed once and shared by the
+/// kinematics and dynamics functions (`*_of`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Pose {
+    /// Unit vectors e_i = (cos theta_i, sin theta_i) of the links.
+    pub e: [Vec2; 3],
     /// Joint positions p_1..p_3 and the hand p_4, m.
-    p: [Vec2; 4],
+    pub p: [Vec2; 4],
+}
+
+impl Pose {
+    /// Relative joint angles (3), rad, for Sigma = [1, 1, 1] and redundant pose rx:
+    /// q1 = atan2(e1) in (-pi, pi], q2 = angle from e1 to e2 in (-pi, pi], q3 = rx - q1 - q2.
+    pub fn joint_angles(&self, rx: f64) -> Vec3 {
+        let [e1, e2, _] = self.e;
+        let q1 = e1.y.atan2(e1.x);
+        let q2 = (e1.x * e2.y - e1.y * e2.x).atan2(e1.dot(&e2));
+        Vec3::new(q1, q2, rx - q1 - q2)
+    }
 }
 
 /// z x v for a planar vector v: (-v_y, v_x).
@@ -252,7 +266,8 @@ fn perp(v: Vec2) -> Vec2 {
 }
 
 impl Arm {
-    fn pose(&self, q: &Vec3) -> Pose {
+    /// The pose of configuration q (3), rad.
+    pub fn pose(&self, q: &Vec3) -> Pose {
         let mut theta = 0.0;
         let mut e = [Vec2::zeros(); 3];
         let mut p = [Vec2::zeros(); 4];
@@ -282,14 +297,12 @@ impl Arm {
     }
 
     /// Hand Jacobian J = dr/dq^T (2): 2x3, m/rad. Column j is z x (p_hand - p_j).
-    pub fn jacobian(&self, q: &Vec3) -> Mat23 {
-        let pose = self.pose(q);
+    pub fn jacobian_of(&self, pose: &Pose) -> Mat23 {
         Mat23::from_columns(&[0, 1, 2].map(|j| perp(pose.p[3] - pose.p[j])))
     }
 
     /// Time derivative of the Jacobian, Jdot (2x3, m/(rad s)), along the joint velocity qd.
-    pub fn jacobian_dot(&self, q: &Vec3, qd: &Vec3) -> Mat23 {
-        let pose = self.pose(q);
+    pub fn jacobian_dot_of(&self, pose: &Pose, qd: &Vec3) -> Mat23 {
         let w = [qd[0], qd[0] + qd[1], qd[0] + qd[1] + qd[2]];
         // velocity of p_k: v_k = sum_{i<k} w_i l_i z x e_i
         let mut v = [Vec2::zeros(); 4];
@@ -301,8 +314,7 @@ impl Arm {
     }
 
     /// Jdot·qd (2), m/s^2: the hand acceleration at qdd = 0, -sum_i l_i w_i^2 e_i.
-    pub fn jacobian_dot_qd(&self, q: &Vec3, qd: &Vec3) -> Vec2 {
-        let pose = self.pose(q);
+    pub fn jacobian_dot_qd_of(&self, pose: &Pose, qd: &Vec3) -> Vec2 {
         let w = [qd[0], qd[0] + qd[1], qd[0] + qd[1] + qd[2]];
         (0..3).fold(Vec2::zeros(), |acc, i| {
             acc - self.length[i] * w[i] * w[i] * pose.e[i]
@@ -320,8 +332,16 @@ impl Arm {
     /// Returns q (3), rad, with q1 in (-pi, pi] and q3 = Rx - q1 - q2; errors when the wrist is
     /// out of the sub-chain's reach.
     pub fn inverse_kinematics(&self, r: &Vec2, rx: f64, elbow: Elbow) -> Result<Vec3> {
+        self.inverse_kinematics_pose(r, rx, elbow)
+            .map(|pose| pose.joint_angles(rx))
+    }
+
+    /// As [`Arm::inverse_kinematics`] but returns the pose of the solution, built from the same
+    /// intermediate values without further trigonometry ([`Pose::joint_angles`] gives q).
+    pub fn inverse_kinematics_pose(&self, r: &Vec2, rx: f64, elbow: Elbow) -> Result<Pose> {
         let [l1, l2, l3] = self.length;
-        let w = r - l3 * Vec2::new(rx.cos(), rx.sin());
+        let e3 = Vec2::new(rx.cos(), rx.sin());
+        let w = r - l3 * e3;
         // cos q2 = (|w|^2 - l1^2 - l2^2) / (2 l1 l2)
         let c2 = (w.norm_squared() - l1 * l1 - l2 * l2) / (2.0 * l1 * l2);
         if !(-1.0..=1.0).contains(&c2) || !c2.is_finite() {
@@ -338,19 +358,20 @@ impl Arm {
             });
         }
         let s2 = (1.0 - c2 * c2).sqrt() * if elbow == Elbow::Positive { 1.0 } else { -1.0 };
-        let q2 = s2.atan2(c2);
-        // q1 = atan2(w) - atan2(l2 sin q2, l1 + l2 cos q2)
-        let q1 = wrap_pi(w.y.atan2(w.x) - (l2 * s2).atan2(l1 + l2 * c2));
-        Ok(Vec3::new(q1, q2, rx - q1 - q2))
+        // e1 = R(-beta) w/|w| with tan beta = l2 sin q2 / (l1 + l2 cos q2); then e2 = (w - l1 e1)/l2
+        let (a, b) = (l1 + l2 * c2, l2 * s2);
+        let e1 = Vec2::new(a * w.x + b * w.y, a * w.y - b * w.x) / w.norm_squared();
+        let e2 = (w - l1 * e1) / l2;
+        let p = [Vec2::zeros(), l1 * e1, w, *r];
+        Ok(Pose { e: [e1, e2, e3], p })
     }
 
     /// Inertia matrix M(q) of (1): 3x3, kg m^2.
     /// M = sum_i m_i Jc_i^T Jc_i + I_i Jw_i^T Jw_i, with Jc_i[:, j] = z x (c_i - p_j) for j <= i.
-    pub fn mass_matrix(&self, q: &Vec3) -> Mat3 {
-        let pose = self.pose(q);
+    pub fn mass_matrix_of(&self, pose: &Pose) -> Mat3 {
         let mut m = Mat3::from_diagonal(&Vec3::from(self.armature));
         for i in 0..3 {
-            let c = self.com_world(&pose, i);
+            let c = self.com_world(pose, i);
             for j in 0..=i {
                 let dj = perp(c - pose.p[j]);
                 for k in 0..=i {
@@ -365,13 +386,12 @@ impl Arm {
     /// Coriolis and centrifugal torques H(q, qd) of (1) (3), N m:
     /// H_k = sum_i m_i (z x (c_i - p_k)) · a_i for k <= i, with a_i the acceleration of c_i at
     /// qdd = 0, a_i = -sum_{j<i} l_j w_j^2 e_j - w_i^2 R(theta_i) com_i.
-    pub fn coriolis(&self, q: &Vec3, qd: &Vec3) -> Vec3 {
-        let pose = self.pose(q);
+    pub fn coriolis_of(&self, pose: &Pose, qd: &Vec3) -> Vec3 {
         let w = [qd[0], qd[0] + qd[1], qd[0] + qd[1] + qd[2]];
         let mut h = Vec3::zeros();
         let mut a_joint = Vec2::zeros();
         for (i, wi) in w.iter().enumerate() {
-            let c = self.com_world(&pose, i);
+            let c = self.com_world(pose, i);
             let a = a_joint - wi * wi * (c - pose.p[i]);
             for k in 0..=i {
                 h[k] += self.mass[i] * perp(c - pose.p[k]).dot(&a);
@@ -379,6 +399,31 @@ impl Arm {
             a_joint -= self.length[i] * wi * wi * pose.e[i];
         }
         h
+    }
+
+    /// Hand Jacobian J (2x3, m/rad) at q (3), rad; see [`Arm::jacobian_of`].
+    pub fn jacobian(&self, q: &Vec3) -> Mat23 {
+        self.jacobian_of(&self.pose(q))
+    }
+
+    /// Jdot (2x3) at q along qd; see [`Arm::jacobian_dot_of`].
+    pub fn jacobian_dot(&self, q: &Vec3, qd: &Vec3) -> Mat23 {
+        self.jacobian_dot_of(&self.pose(q), qd)
+    }
+
+    /// Jdot·qd (2), m/s^2, at q; see [`Arm::jacobian_dot_qd_of`].
+    pub fn jacobian_dot_qd(&self, q: &Vec3, qd: &Vec3) -> Vec2 {
+        self.jacobian_dot_qd_of(&self.pose(q), qd)
+    }
+
+    /// M(q) (3x3), kg m^2; see [`Arm::mass_matrix_of`].
+    pub fn mass_matrix(&self, q: &Vec3) -> Mat3 {
+        self.mass_matrix_of(&self.pose(q))
+    }
+
+    /// H(q, qd) (3), N m; see [`Arm::coriolis_of`].
+    pub fn coriolis(&self, q: &Vec3, qd: &Vec3) -> Vec3 {
+        self.coriolis_of(&self.pose(q), qd)
     }
 
     /// Friction d(qd) = c ⊙ sign(qd) + b ⊙ qd (Table I), sign(0) = 0: 3, N m.

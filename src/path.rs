@@ -218,38 +218,75 @@ impl HandPath {
             .unwrap_or(0)
     }
 
-    /// f, f', f'' and curvature at s (m). Before 0 and after L the path continues straight along
-    /// its end tangent (curvature 0 there).
+    /// f, f', f'' and curvature at s (m), taking the piece that starts at s where the curvature
+    /// jumps (the right limit). Before 0 and from L on the path continues straight along its end
+    /// tangent (curvature 0 there).
     pub fn point(&self, s: f64) -> PathPoint {
-        let last = self.segments.len() - 1;
-        let (index, seg) = if s < 0.0 {
-            (0, self.segments[0])
-        } else {
-            let i = self.segment_index(s);
-            (i, self.segments[i])
-        };
-        let u = s - seg.s0;
-        let (f, f1, f2, curvature) = if s < 0.0 || (index == last && u > seg.length) {
-            // straight extension along the end tangent
-            let (end_u, along) = if s < 0.0 {
-                (0.0, u)
-            } else {
-                (seg.length, u - seg.length)
-            };
-            let (pe, te, _) = segment_point(&seg, end_u);
-            (pe + along * te, te, Vec2::zeros(), 0.0)
-        } else {
-            let (f, f1, f2) = segment_point(&seg, u);
-            (f, f1, f2, seg.curvature)
-        };
+        if s < 0.0 {
+            return self.extension(s, 0);
+        }
+        if s >= self.length {
+            return self.extension(s, self.segments.len() - 1);
+        }
+        self.on_segment(s, self.segment_index(s))
+    }
+
+    /// As [`HandPath::point`] but taking the piece that ends at s (the left limit).
+    pub fn point_left(&self, s: f64) -> PathPoint {
+        if s <= 0.0 {
+            return self.extension(s, 0);
+        }
+        if s > self.length {
+            return self.extension(s, self.segments.len() - 1);
+        }
+        let i = self
+            .segments
+            .iter()
+            .rposition(|seg| s > seg.s0)
+            .unwrap_or(0);
+        self.on_segment(s, i)
+    }
+
+    fn on_segment(&self, s: f64, i: usize) -> PathPoint {
+        let seg = &self.segments[i];
+        let (f, f1, f2) = segment_point(seg, s - seg.s0);
         PathPoint {
             s,
             f,
             f1,
             f2,
-            curvature,
-            segment: index,
+            curvature: seg.curvature,
+            segment: i,
         }
+    }
+
+    /// The straight extension beyond the start (segment 0, s < 0) or the end (last segment).
+    fn extension(&self, s: f64, i: usize) -> PathPoint {
+        let seg = &self.segments[i];
+        let end_u = if i == 0 && s <= 0.0 { 0.0 } else { seg.length };
+        let (pe, te, _) = segment_point(seg, end_u);
+        PathPoint {
+            s,
+            f: pe + (s - seg.s0 - end_u) * te,
+            f1: te,
+            f2: Vec2::zeros(),
+            curvature: 0.0,
+            segment: i,
+        }
+    }
+
+    /// Arc lengths (m) where the curvature jumps, including 0 and L when the path starts or ends
+    /// on an arc (its straight extensions have curvature 0).
+    pub fn curvature_jumps(&self) -> Vec<f64> {
+        let mut jumps = Vec::new();
+        if self.segments[0].curvature != 0.0 {
+            jumps.push(0.0);
+        }
+        jumps.extend(self.junctions());
+        if self.segments[self.segments.len() - 1].curvature != 0.0 {
+            jumps.push(self.length);
+        }
+        jumps
     }
 
     /// Arc lengths (m) of the interior junctions where the curvature jumps.

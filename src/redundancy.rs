@@ -6,7 +6,7 @@
 //! Sigma·U > 0, which keeps U continuous while [J; Sigma] stays regular. Rx = Sigma q (7),
 //! Rv = U^T qd (19), Ra = U^T qdd (20).
 
-use crate::arm::{Arm, Elbow, Mat23, Vec2, Vec3};
+use crate::arm::{Arm, Elbow, Mat23, Pose, Vec2, Vec3};
 use crate::error::{Error, Result};
 use nalgebra::{Matrix2, Matrix3x2};
 
@@ -33,25 +33,39 @@ pub struct TaskPoint {
 
 /// Pseudo-inverse J+ = J^T (J J^T)^-1 (3x2, rad/m); errors near a singularity.
 pub fn pseudo_inverse(j: &Mat23, q: &Vec3) -> Result<Mat32> {
+    pseudo_inverse_raw(j).map_err(|sigma_min| Error::Singular {
+        q: [q[0], q[1], q[2]],
+        sigma_min,
+    })
+}
+
+/// J+ or, near a singularity, the smallest singular value of J (m).
+fn pseudo_inverse_raw(j: &Mat23) -> std::result::Result<Mat32, f64> {
     let jjt: Matrix2<f64> = j * j.transpose();
     // smallest singular value of J = sqrt(smallest eigenvalue of J J^T)
     let (a, b, d) = (jjt[(0, 0)], jjt[(0, 1)], jjt[(1, 1)]);
-    let lambda_min = 0.5 * (a + d) - (0.25 * (a - d) * (a - d) + b * b).sqrt();
-    let sigma_min = lambda_min.max(0.0).sqrt();
-    let singular = || Error::Singular {
-        q: [q[0], q[1], q[2]],
-        sigma_min,
-    };
-    if sigma_min.is_nan() || sigma_min <= SINGULAR_TOL {
-        return Err(singular());
+    let det = a * d - b * b;
+    // lambda_min >= det / trace, so this cheap test is conservative; sigma_min only for errors
+    if det.is_nan() || det <= SINGULAR_TOL * SINGULAR_TOL * (a + d) {
+        let lambda_min = 0.5 * (a + d) - (0.25 * (a - d) * (a - d) + b * b).sqrt();
+        return Err(lambda_min.max(0.0).sqrt());
     }
-    let inv = jjt.try_inverse().ok_or_else(singular)?;
+    // (J J^T)^-1 of a symmetric 2x2
+    let inv = Matrix2::new(d, -b, -b, a) / det;
     Ok(j.transpose() * inv)
 }
 
 /// Unit null vector U (3) of J with Sigma·U > 0; errors when [J; Sigma] is not regular.
 /// U = s (J_1 x J_2) / |J_1 x J_2|, J_i the rows of J, s = sign(Sigma·(J_1 x J_2)).
 pub fn null_vector(j: &Mat23, sigma: &Vec3, q: &Vec3) -> Result<Vec3> {
+    null_vector_raw(j, sigma).map_err(|sigma_u| Error::SigmaSingular {
+        q: [q[0], q[1], q[2]],
+        sigma_u,
+    })
+}
+
+/// U or, when [J; Sigma] is not regular, Sigma·U.
+fn null_vector_raw(j: &Mat23, sigma: &Vec3) -> std::result::Result<Vec3, f64> {
     let n = j.row(0).transpose().cross(&j.row(1).transpose());
     let norm = n.norm();
     let sigma_u = if norm > 0.0 {
@@ -60,10 +74,7 @@ pub fn null_vector(j: &Mat23, sigma: &Vec3, q: &Vec3) -> Result<Vec3> {
         0.0
     };
     if sigma_u.is_nan() || sigma_u.abs() <= 1e-9 {
-        return Err(Error::SigmaSingular {
-            q: [q[0], q[1], q[2]],
-            sigma_u,
-        });
+        return Err(sigma_u);
     }
     Ok(n * (sigma_u.signum() / norm))
 }
@@ -125,7 +136,51 @@ pub struct Bounds {
 }
 
 impl Bounds {
-    fn unbounded() -> Bounds {
+    /// The interval [lo, hi] set by no joint in particular.
+    pub fn new(lo: f64, hi: f64) -> Bounds {
+        Bounds {
+            lo,
+            hi,
+            lo_joint: None,
+            hi_joint: None,
+        }
+    }
+
+    /// The intersection, keeping the joints that set the tighter ends.
+    pub fn intersect(&self, other: &Bounds) -> Bounds {
+        let (lo, lo_joint) = if other.lo > self.lo {
+            (other.lo, other.lo_joint)
+        } else {
+            (self.lo, self.lo_joint)
+        };
+        let (hi, hi_joint) = if other.hi < self.hi {
+            (other.hi, other.hi_joint)
+        } else {
+            (self.hi, self.hi_joint)
+        };
+        Bounds {
+            lo,
+            hi,
+            lo_joint,
+            hi_joint,
+        }
+    }
+
+    /// `x` clamped into [lo, hi] (the middle when empty).
+    pub fn clamp(&self, x: f64) -> f64 {
+        if !self.feasible() {
+            return 0.5 * (self.lo + self.hi);
+        }
+        x.max(self.lo).min(self.hi)
+    }
+
+    /// Width hi - lo.
+    pub fn width(&self) -> f64 {
+        self.hi - self.lo
+    }
+
+    /// (-inf, inf).
+    pub fn unbounded() -> Bounds {
         Bounds {
             lo: f64::NEG_INFINITY,
             hi: f64::INFINITY,
@@ -167,8 +222,10 @@ impl Bounds {
 /// Configuration-level quantities at a path point for one Rx: q by (4), J, J+, U.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Configuration {
-    /// Joint angles q (3), rad, from (4).
-    pub q: Vec3,
+    /// Redundant pose Rx = Sigma q, rad.
+    pub rx: f64,
+    /// Link directions and joint positions at q.
+    pub pose: Pose,
     /// Jacobian J (2x3), m/rad.
     pub j: Mat23,
     /// Pseudo-inverse J+ (3x2), rad/m.
@@ -185,19 +242,37 @@ impl Configuration {
                 sigma: [sigma[0], sigma[1], sigma[2]],
             });
         }
-        let q = arm.inverse_kinematics(r, rx, elbow)?;
-        Configuration::at(arm, sigma, q)
+        let pose = arm.inverse_kinematics_pose(r, rx, elbow)?;
+        Configuration::with_pose(arm, sigma, rx, pose)
     }
 
     /// J, J+ and U at a known configuration q (3), rad.
     pub fn at(arm: &Arm, sigma: &Vec3, q: Vec3) -> Result<Configuration> {
-        let j = arm.jacobian(&q);
+        Configuration::with_pose(arm, sigma, sigma.dot(&q), arm.pose(&q))
+    }
+
+    fn with_pose(arm: &Arm, sigma: &Vec3, rx: f64, pose: Pose) -> Result<Configuration> {
+        let j = arm.jacobian_of(&pose);
+        // q is only needed to describe a failure: computed lazily (it costs two atan2)
+        let (jpinv, u) = match (pseudo_inverse_raw(&j), null_vector_raw(&j, sigma)) {
+            (Ok(jpinv), Ok(u)) => (jpinv, u),
+            _ => {
+                let q = pose.joint_angles(rx);
+                (pseudo_inverse(&j, &q)?, null_vector(&j, sigma, &q)?)
+            }
+        };
         Ok(Configuration {
-            q,
+            rx,
+            pose,
             j,
-            jpinv: pseudo_inverse(&j, &q)?,
-            u: null_vector(&j, sigma, &q)?,
+            jpinv,
+            u,
         })
+    }
+
+    /// Joint angles q (3), rad, with q1 and q2 in (-pi, pi] and q3 = Rx - q1 - q2.
+    pub fn q(&self) -> Vec3 {
+        self.pose.joint_angles(self.rx)
     }
 
     /// (5): qd = J+ rd + U Rv (3), rad/s.
@@ -216,6 +291,26 @@ impl Configuration {
     }
 }
 
+/// (10) alone, without the dynamics: d/dt [Rx, Rv] (rad/s, rad/s^2) at configuration `config`
+/// with hand velocity `rd` (2, m/s), redundant velocity `rv` and input `ra`.
+pub fn state_rate(
+    arm: &Arm,
+    sigma: &Vec3,
+    config: &Configuration,
+    rd: &Vec2,
+    rv: f64,
+    ra: f64,
+) -> [f64; 2] {
+    let qd = config.joint_velocity(rd, rv);
+    let jdot = arm.jacobian_dot_of(&config.pose, &qd);
+    let udot = null_vector_dot(&config.j, &jdot, &config.u);
+    let jpinv_rd = config.jpinv * rd;
+    [
+        sigma.dot(&config.u) * rv + sigma.dot(&jpinv_rd),
+        udot.dot(&config.u) * rv + udot.dot(&jpinv_rd) + ra,
+    ]
+}
+
 /// Everything (6), (10), (13) and (18) need at one path point for one redundant state (Rx, Rv).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RedundantPoint {
@@ -227,6 +322,10 @@ pub struct RedundantPoint {
     pub qd: Vec3,
     /// Udot (3), 1/s.
     pub udot: Vec3,
+    /// Hand acceleration rdd (2) this point was built for, m/s^2.
+    pub rdd: Vec2,
+    /// M J+ (3x2), to move the point to another hand acceleration cheaply.
+    pub m_jpinv: Mat32,
     /// Joint acceleration at Ra = 0, J+ (rdd - Jdot qd) (3), rad/s^2.
     pub qdd0: Vec3,
     /// Torque per unit Ra, M U (3), N m s^2/rad; (16).
@@ -268,28 +367,42 @@ impl RedundantPoint {
         task: &TaskPoint,
         rv: f64,
     ) -> RedundantPoint {
-        let q = config.q;
+        let pose = config.pose;
         let qd = config.joint_velocity(&task.rd, rv);
-        let jdot = arm.jacobian_dot(&q, &qd);
+        let jdot = arm.jacobian_dot_of(&pose, &qd);
         let udot = null_vector_dot(&config.j, &jdot, &config.u);
         // (6) at Ra = 0: qdd0 = J+ (rdd - Jdot qd)
         let qdd0 = config.jpinv * (task.rdd - jdot * qd);
-        let m = arm.mass_matrix(&q);
+        let m = arm.mass_matrix_of(&pose);
         let jpinv_rd = config.jpinv * task.rd;
         RedundantPoint {
             rv,
             qd,
             udot,
+            rdd: task.rdd,
+            m_jpinv: m * config.jpinv,
             qdd0,
             m_u: m * config.u,
             // (16): tau_J = M J+ (rdd - Jdot qd) + H
-            tau_j: m * qdd0 + arm.coriolis(&q, &qd),
+            tau_j: m * qdd0 + arm.coriolis_of(&pose, &qd),
             friction: arm.friction(&qd),
             sigma_u: sigma.dot(&config.u),
             sigma_jpinv_rd: sigma.dot(&jpinv_rd),
             udot_u: udot.dot(&config.u),
             udot_jpinv_rd: udot.dot(&jpinv_rd),
             config,
+        }
+    }
+
+    /// The same state under another hand acceleration rdd (2, m/s^2), e.g. just after a
+    /// curvature jump: qdd0 and tau_J move by J+ drdd and M J+ drdd.
+    pub fn with_hand_acceleration(&self, rdd: Vec2) -> RedundantPoint {
+        let delta = rdd - self.rdd;
+        RedundantPoint {
+            rdd,
+            qdd0: self.qdd0 + self.config.jpinv * delta,
+            tau_j: self.tau_j + self.m_jpinv * delta,
+            ..*self
         }
     }
 

@@ -24,7 +24,9 @@ fn message(msg: *const c_char) -> String {
         return String::from("(no message)");
     }
     // SAFETY: MuJoCo passes a valid NUL-terminated message; null was checked above.
-    unsafe { CStr::from_ptr(msg) }.to_string_lossy().into_owned()
+    unsafe { CStr::from_ptr(msg) }
+        .to_string_lossy()
+        .into_owned()
 }
 
 extern "C" fn on_error(msg: *const c_char) {

@@ -1,0 +1,66 @@
+//! Path finding on a difficult section (Section IV-B-1): from an edge state, choose Ra at every
+//! sample among admissible values by the evaluation function (15); the path does not branch.
+
+use super::step::{Choice, Node, Step, Stepper};
+
+/// Candidates tried per sample: F + f (G - F) at the interval's start for f = 0, 1/(n-1), ..., 1,
+/// plus (18); each is clamped to the admissible interval over the whole interval.
+pub const CANDIDATES: usize = 5;
+
+/// The evaluation function (15) at a node: E = E_tau + E_v with
+/// E_tau = 1 - exp(-min(G_v - Rv, Rv - F_v)) and E_v = 1 - exp(-(G_tau - F_tau)).
+/// (The paper's labels are swapped: E_tau measures the velocity margin, E_v the torque room.)
+pub fn evaluation(stepper: &Stepper, node: &Node) -> f64 {
+    let rd = stepper.track.samples[node.k].task.rd;
+    let vb = node
+        .point
+        .config
+        .velocity_bounds(&rd, &stepper.limits.velocity);
+    let tb = node.point.torque_bounds(&stepper.limits.torque);
+    let e_tau = 1.0 - (-(vb.hi - node.x.rv).min(node.x.rv - vb.lo)).exp();
+    let e_v = 1.0 - (-tb.width()).exp();
+    e_tau + e_v
+}
+
+/// Why a path stopped early.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Dead {
+    /// The sample at which no admissible Ra remained.
+    pub k: usize,
+}
+
+/// Greedy path from `start` to sample `k_end` (inclusive): at each sample the candidate with the
+/// highest E at the next sample; ties (E saturates far from the limits) go to the candidate
+/// nearest the minimum-torque-norm Ra (18).
+pub fn find_path(stepper: &Stepper, start: Node, k_end: usize) -> Result<Vec<Step>, Dead> {
+    let mut steps = Vec::with_capacity(k_end.saturating_sub(start.k));
+    let mut node = start;
+    while node.k < k_end {
+        let b0 = node.point.torque_bounds(&stepper.limits.torque);
+        let ra_mt = b0.clamp(node.point.min_torque_norm_ra(&stepper.limits.torque));
+        // candidates spread over the start's [F, G] (fixed values: one stepping pass each)
+        let values =
+            (0..CANDIDATES).map(|i| b0.lo + b0.width() * i as f64 / (CANDIDATES - 1) as f64);
+        let mut best: Option<(f64, f64, Step)> = None;
+        for v in values.chain(std::iter::once(ra_mt)) {
+            let Some(step) = stepper.step(&node, Choice::Value(v)) else {
+                continue;
+            };
+            let e = evaluation(stepper, &step.next);
+            let d = (step.ra - ra_mt).abs();
+            let better = match &best {
+                None => true,
+                Some((be, bd, _)) => e > be + 1e-12 || ((e - be).abs() <= 1e-12 && d < *bd),
+            };
+            if better {
+                best = Some((e, d, step));
+            }
+        }
+        let Some((_, _, step)) = best else {
+            return Err(Dead { k: node.k });
+        };
+        node = step.next;
+        steps.push(step);
+    }
+    Ok(steps)
+}

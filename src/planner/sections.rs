@@ -1,0 +1,77 @@
+//! Partitioning the path into easy and difficult sections (Section IV-A): a difficult section
+//! covers each arc plus a lead before and after it; easy sections are the rest. No overlap, no
+//! gap; sections are ordered along s and cover [0, L].
+
+use crate::path::HandPath;
+use serde::{Deserialize, Serialize};
+
+/// Kind of a section.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum SectionKind {
+    /// Easy to move fast: connected by the switching-surface method (Fig. 3, Fig. 4).
+    Easy,
+    /// Difficult: searched from a grid of edge states with the evaluation function (15).
+    Difficult,
+}
+
+/// A section [s0, s1] of the path, m.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Section {
+    /// Easy or difficult.
+    pub kind: SectionKind,
+    /// Start arc length, m.
+    pub s0: f64,
+    /// End arc length, m.
+    pub s1: f64,
+}
+
+/// Difficult sections around every arc, widened by `lead` (m) on both sides and merged where
+/// they meet; easy sections fill the gaps.
+pub fn partition(path: &HandPath, lead: f64) -> Vec<Section> {
+    let mut hard: Vec<(f64, f64)> = Vec::new();
+    for seg in path.segments.iter().filter(|seg| seg.curvature != 0.0) {
+        let (a, b) = (
+            (seg.s0 - lead).max(0.0),
+            (seg.s0 + seg.length + lead).min(path.length),
+        );
+        match hard.last_mut() {
+            Some(last) if a <= last.1 => last.1 = last.1.max(b),
+            _ => hard.push((a, b)),
+        }
+    }
+    let mut out = Vec::new();
+    let mut s = 0.0;
+    for (a, b) in hard {
+        if a > s {
+            out.push(Section {
+                kind: SectionKind::Easy,
+                s0: s,
+                s1: a,
+            });
+        }
+        out.push(Section {
+            kind: SectionKind::Difficult,
+            s0: a,
+            s1: b,
+        });
+        s = b;
+    }
+    if s < path.length {
+        out.push(Section {
+            kind: SectionKind::Easy,
+            s0: s,
+            s1: path.length,
+        });
+    }
+    out
+}
+
+/// The whole path as one difficult section: the previous method [3].
+pub fn whole(path: &HandPath) -> Vec<Section> {
+    vec![Section {
+        kind: SectionKind::Difficult,
+        s0: 0.0,
+        s1: path.length,
+    }]
+}
