@@ -117,6 +117,27 @@ pub enum Error {
         /// Its value.
         value: f64,
     },
+    /// No motion at any speed down to `speed` keeps the limits; `s` is where the deepest attempt
+    /// stopped and `cause` what bound there.
+    #[error("no feasible motion at {speed:.4} m/s or faster: the best attempt stopped at s = {s:.4} m ({cause})")]
+    Infeasible {
+        /// The lowest speed tried, m/s.
+        speed: f64,
+        /// Arc length where the deepest attempt stopped, m.
+        s: f64,
+        /// What bound there (joint and limit).
+        cause: String,
+    },
+    /// A planner or plan setting is out of range.
+    #[error("invalid setting {name} = {value}: {reason}")]
+    Setting {
+        /// The option.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+        /// The accepted range.
+        reason: &'static str,
+    },
 }
 
 /// Result with the crate's [`Error`].

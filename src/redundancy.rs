@@ -426,11 +426,13 @@ impl RedundantPoint {
         b
     }
 
-    /// (18): the Ra minimising |W tau| with W = diag(tau_lim)^-1 (rad/s^2),
-    /// Ra = -(U^T M W^2 M U)^-1 U^T M W^2 (tau_J + d). The paper writes W = diag(tau_lim); a
-    /// normalisation divides by the limit, and the friction d is part of the torque.
+    /// (18): the Ra minimising the normalised torque |W (M U Ra + tau_J)| with
+    /// W = diag(tau_lim)^-1 (rad/s^2): Ra = -(U^T M W^2 M U)^-1 U^T M W^2 tau_J. As in the paper,
+    /// tau_J (16) leaves the friction d out: with it, the minimiser would spin the self-motion up
+    /// to cancel Coulomb friction with inertia. The paper writes W = diag(tau_lim); a
+    /// normalisation divides by the limit.
     pub fn min_torque_norm_ra(&self, tau_lim: &[f64; 3]) -> f64 {
-        let offset = self.tau_j + self.friction;
+        let offset = self.tau_j;
         let (mut num, mut den) = (0.0, 0.0);
         for i in 0..3 {
             let w2 = 1.0 / (tau_lim[i] * tau_lim[i]);

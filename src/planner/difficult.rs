@@ -23,10 +23,12 @@ pub fn evaluation(stepper: &Stepper, node: &Node) -> f64 {
 }
 
 /// Why a path stopped early.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Dead {
     /// The sample at which no admissible Ra remained.
     pub k: usize,
+    /// What bound there.
+    pub cause: String,
 }
 
 /// Greedy path from `start` to sample `k_end` (inclusive): at each sample the candidate with the
@@ -57,7 +59,10 @@ pub fn find_path(stepper: &Stepper, start: Node, k_end: usize) -> Result<Vec<Ste
             }
         }
         let Some((_, _, step)) = best else {
-            return Err(Dead { k: node.k });
+            return Err(Dead {
+                k: node.k,
+                cause: stepper.diagnose(&node),
+            });
         };
         node = step.next;
         steps.push(step);

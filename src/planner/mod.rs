@@ -2,6 +2,8 @@
 //! It never depends on the simulator.
 
 pub mod difficult;
+pub mod easy;
+pub mod search;
 pub mod sections;
 pub mod step;
 pub mod track;

@@ -57,6 +57,8 @@ pub enum Choice {
     Fraction(f64),
     /// The minimum-torque-norm Ra of (18), clamped.
     MinTorque,
+    /// Exactly this value, or no step when it is not admissible.
+    Exact(f64),
 }
 
 /// One interval taken.
@@ -144,59 +146,80 @@ impl<'a> Stepper<'a> {
         Some(b)
     }
 
-    /// Takes interval k from `from` with the Ra chosen by `choice` inside the admissible
-    /// interval; `None` when no Ra keeps the limits over the interval.
-    pub fn step(&self, from: &Node, choice: Choice) -> Option<Step> {
+    /// Everything about interval k from `from` with Ra held at `ra`: the admissible interval
+    /// over it (torque at start, end and jumps; velocity at the end, linearised in Ra), the end
+    /// state and point, and whether the end state keeps the velocity limits.
+    fn trial(&self, from: &Node, ra: f64, b0: &Bounds) -> Option<Trial> {
         let next_sample = self.track.samples.get(from.k + 1)?;
-        let lim = &self.limits;
-        let b0 = from.point.torque_bounds(&lim.torque);
-        let pick = |b: &Bounds| match choice {
-            Choice::Value(v) => b.clamp(v),
-            Choice::Fraction(f) => b.lo + f * b.width(),
-            Choice::MinTorque => b.clamp(from.point.min_torque_norm_ra(&lim.torque)),
-        };
-        let mut ra = pick(&b0);
         let end_task = TaskPoint {
             rdd: next_sample.rdd_left,
             ..next_sample.task
         };
-        for _ in 0..6 {
-            let x1 = self.integrate(from, ra, 1.0, &end_task)?;
-            let config = self.config(&end_task, x1.rx)?;
-            let end = RedundantPoint::from_config(self.arm, &self.sigma, config, &end_task, x1.rv);
-            // (14) at the end, linearised in Ra: Rv1 moves by dt per unit Ra
-            let vb = config.velocity_bounds(&end_task.rd, &lim.velocity);
-            let dt = self.track.dt;
-            let v_as_ra = Bounds::new(ra + (vb.lo - x1.rv) / dt, ra + (vb.hi - x1.rv) / dt);
-            let b = b0
-                .intersect(&end.torque_bounds(&lim.torque))
-                .intersect(&self.jump_bounds(from, ra)?)
-                .intersect(&v_as_ra);
-            if !b.feasible() {
+        let lim = &self.limits;
+        let x1 = self.integrate(from, ra, 1.0, &end_task)?;
+        let config = self.config(&end_task, x1.rx)?;
+        let end = RedundantPoint::from_config(self.arm, &self.sigma, config, &end_task, x1.rv);
+        // (14) at the end, linearised in Ra: Rv1 moves by dt per unit Ra
+        let vb = config.velocity_bounds(&end_task.rd, &lim.velocity);
+        let dt = self.track.dt;
+        let v_as_ra = Bounds::new(ra + (vb.lo - x1.rv) / dt, ra + (vb.hi - x1.rv) / dt);
+        let bounds = b0
+            .intersect(&end.torque_bounds(&lim.torque))
+            .intersect(&self.jump_bounds(from, ra)?)
+            .intersect(&v_as_ra);
+        Some(Trial {
+            bounds,
+            x1,
+            end,
+            v_ok: vb.lo <= x1.rv && x1.rv <= vb.hi,
+        })
+    }
+
+    /// Takes interval k from `from` with the Ra chosen by `choice` inside the admissible
+    /// interval; `None` when no Ra keeps the limits over the interval. The admissible interval
+    /// depends (weakly) on Ra through the end state, so Ra = pick(bounds(Ra)) is solved by the
+    /// secant method.
+    pub fn step(&self, from: &Node, choice: Choice) -> Option<Step> {
+        let lim = &self.limits;
+        let b0 = from.point.torque_bounds(&lim.torque);
+        if !b0.feasible() {
+            return None;
+        }
+        let pick = |b: &Bounds| match choice {
+            Choice::Value(v) => b.clamp(v),
+            Choice::Fraction(f) => b.lo + f * b.width(),
+            Choice::MinTorque => b.clamp(from.point.min_torque_norm_ra(&lim.torque)),
+            Choice::Exact(v) => v,
+        };
+        let (mut r0, mut g0) = (pick(&b0), f64::NAN);
+        let mut r1 = r0;
+        for _ in 0..10 {
+            let t = self.trial(from, r1, &b0)?;
+            if !t.bounds.feasible() || matches!(choice, Choice::Exact(v) if v < t.bounds.lo || v > t.bounds.hi) {
                 return None;
             }
-            let want = pick(&b);
-            let tol = 1e-9 * (1.0 + want.abs());
-            if (want - ra).abs() <= tol && vb.lo <= x1.rv && x1.rv <= vb.hi {
-                let point = end.with_hand_acceleration(next_sample.task.rdd);
-                let next = Node {
-                    k: from.k + 1,
-                    x: x1,
-                    point,
-                };
-                return Some(Step {
-                    ra,
-                    bounds: b,
-                    next,
-                });
+            let g1 = pick(&t.bounds) - r1;
+            if g1.abs() <= 1e-9 * (1.0 + r1.abs()) && t.v_ok {
+                let next_sample = &self.track.samples[from.k + 1];
+                let point = t.end.with_hand_acceleration(next_sample.task.rdd);
+                let next = Node { k: from.k + 1, x: t.x1, point };
+                return Some(Step { ra: r1, bounds: t.bounds, next });
             }
-            ra = want;
+            let slope = (g1 - g0) / (r1 - r0);
+            // secant on g(ra) = pick(bounds(ra)) - ra; plain iteration when no slope yet
+            let r2 = if g0.is_finite() && slope.is_finite() && (slope - 1.0).abs() > 1e-12 && slope != 0.0 {
+                r1 - g1 / slope
+            } else {
+                r1 + g1
+            };
+            (r0, g0, r1) = (r1, g1, r2);
         }
         None
     }
 
-    /// The node at sample k from which `policy` steps exactly to `to` (at k + 1): the backward
-    /// step used to grow paths towards s0 from a terminal edge state. Fixed-point iteration.
+    /// The node at sample k from which `choice` steps exactly to `to` (at k + 1): the backward
+    /// step used to grow paths towards s0 from a terminal edge state. Newton's method on the
+    /// one-step map with a finite-difference Jacobian.
     pub fn step_back(&self, to: &Node, choice: Choice) -> Option<(Node, Step)> {
         let k = to.k.checked_sub(1)?;
         let dt = self.track.dt;
@@ -205,18 +228,68 @@ impl<'a> Stepper<'a> {
             rx: to.x.rx - dt * r[0],
             rv: to.x.rv - dt * r[1],
         };
-        for _ in 0..8 {
+        let forward = |x: State| -> Option<(Node, Step)> {
             let node = self.node(k, x)?;
             let step = self.step(&node, choice)?;
-            let (ex, ev) = (to.x.rx - step.next.x.rx, to.x.rv - step.next.x.rv);
-            if ex.abs() < 1e-12 && ev.abs() < 1e-10 {
+            Some((node, step))
+        };
+        let mut jac_inv: Option<nalgebra::Matrix2<f64>> = None;
+        for _ in 0..10 {
+            let (node, step) = forward(x)?;
+            let res = nalgebra::Vector2::new(step.next.x.rx - to.x.rx, step.next.x.rv - to.x.rv);
+            if res[0].abs() < 1e-12 && res[1].abs() < 1e-10 {
                 return Some((node, step));
             }
+            if jac_inv.is_none() {
+                let (hx, hv) = (1e-7, 1e-6);
+                let (_, sx) = forward(State { rx: x.rx + hx, ..x })?;
+                let (_, sv) = forward(State { rv: x.rv + hv, ..x })?;
+                let jac = nalgebra::Matrix2::new(
+                    (sx.next.x.rx - step.next.x.rx) / hx,
+                    (sv.next.x.rx - step.next.x.rx) / hv,
+                    (sx.next.x.rv - step.next.x.rv) / hx,
+                    (sv.next.x.rv - step.next.x.rv) / hv,
+                );
+                jac_inv = jac.try_inverse();
+            }
+            let d = jac_inv? * res;
             x = State {
-                rx: x.rx + ex,
-                rv: x.rv + ev,
+                rx: x.rx - d[0],
+                rv: x.rv - d[1],
             };
         }
         None
+    }
+}
+
+/// One evaluation of an interval at a trial Ra.
+struct Trial {
+    bounds: Bounds,
+    x1: State,
+    end: RedundantPoint,
+    v_ok: bool,
+}
+
+impl Stepper<'_> {
+    /// Which limits bind at `node` when no step can be taken from it: the joints whose torque
+    /// limits set F_tau and G_tau over the interval, or the velocity limit.
+    pub fn diagnose(&self, node: &Node) -> String {
+        let b0 = node.point.torque_bounds(&self.limits.torque);
+        let joint = |j: Option<usize>| j.map_or("-".to_string(), |j| (j + 1).to_string());
+        let vb = node
+            .point
+            .config
+            .velocity_bounds(&self.track.samples[node.k].task.rd, &self.limits.velocity);
+        let v_margin = (vb.hi - node.x.rv).min(node.x.rv - vb.lo);
+        if v_margin < 0.05 * vb.width().max(1e-9) {
+            let j = if vb.hi - node.x.rv < node.x.rv - vb.lo { vb.hi_joint } else { vb.lo_joint };
+            return format!("joint {} velocity limit", joint(j));
+        }
+        format!(
+            "torque limits: joint {} sets F_tau, joint {} sets G_tau, width {:.1} rad/s^2",
+            joint(b0.lo_joint),
+            joint(b0.hi_joint),
+            b0.width()
+        )
     }
 }
