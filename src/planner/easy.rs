@@ -33,7 +33,8 @@ impl BackPath {
     }
     /// State at sample k, if the path reaches it.
     pub fn at(&self, k: usize) -> Option<State> {
-        k.checked_sub(self.k_lo).and_then(|i| self.states.get(i).copied())
+        k.checked_sub(self.k_lo)
+            .and_then(|i| self.states.get(i).copied())
     }
 }
 
@@ -43,7 +44,9 @@ pub fn grow_back(stepper: &Stepper, origin: &Node, k_stop: usize, choice: Choice
     let mut ras = Vec::new();
     let mut node = *origin;
     while node.k > k_stop {
-        let Some((prev, step)) = stepper.step_back(&node, choice) else { break };
+        let Some((prev, step)) = stepper.step_back(&node, choice) else {
+            break;
+        };
         states.push(prev.x);
         ras.push(step.ra);
         node = prev;
@@ -91,12 +94,19 @@ impl Surface {
         let a = grow_back(stepper, x1, k0, Choice::Fraction(1.0 - BANG_MARGIN));
         let b = grow_back(stepper, x1, k0, Choice::Fraction(BANG_MARGIN));
         let centre = grow_back(stepper, x1, k0, Choice::MinTorque);
-        let mut paths = vec![SurfacePath { head: b.clone(), tail: None }];
+        let mut paths = vec![SurfacePath {
+            head: b.clone(),
+            tail: None,
+        }];
         let grown = |side: &BackPath, tail: usize| -> Vec<SurfacePath> {
             let span = side.k_hi() - side.k_lo;
             let stride = (span / SURFACE_PATHS_PER_SIDE).max(1);
             (1..=SURFACE_PATHS_PER_SIDE)
-                .filter_map(|i| side.k_lo.checked_add(i * stride).filter(|&j| j < side.k_hi()))
+                .filter_map(|i| {
+                    side.k_lo
+                        .checked_add(i * stride)
+                        .filter(|&j| j < side.k_hi())
+                })
                 .filter_map(|j| stepper.node(j, side.at(j)?))
                 .map(|origin| SurfacePath {
                     head: grow_back(stepper, &origin, k0, Choice::MinTorque),
@@ -106,12 +116,18 @@ impl Surface {
         };
         // index 0 is b; the a path is appended last
         paths.extend(grown(&b, 0));
-        paths.push(SurfacePath { head: centre, tail: None });
+        paths.push(SurfacePath {
+            head: centre,
+            tail: None,
+        });
         let centre = paths.len() - 1;
         let mut from_a = grown(&a, usize::MAX);
         from_a.reverse();
         paths.extend(from_a);
-        paths.push(SurfacePath { head: a, tail: None });
+        paths.push(SurfacePath {
+            head: a,
+            tail: None,
+        });
         let a_index = paths.len() - 1;
         for p in paths.iter_mut().filter(|p| p.tail == Some(usize::MAX)) {
             p.tail = Some(a_index);
@@ -130,7 +146,10 @@ impl Surface {
         Surface {
             k0,
             k1: x1.k,
-            paths: vec![SurfacePath { head: centre, tail: None }],
+            paths: vec![SurfacePath {
+                head: centre,
+                tail: None,
+            }],
             centre: 0,
         }
     }
@@ -201,7 +220,13 @@ type Reference<'r> = &'r dyn Fn(usize) -> Option<(State, f64)>;
 /// Follows `reference` from `node` to x1 with min-energy guidance on the deviation from it
 /// (steering the deviation to x1 - reference(k1) by k1), then adjusts the last samples so the
 /// path ends exactly on x1.
-fn follow(stepper: &Stepper, reference: Reference, k1: usize, mut node: Node, x1: &State) -> Option<Vec<Step>> {
+fn follow(
+    stepper: &Stepper,
+    reference: Reference,
+    k1: usize,
+    mut node: Node,
+    x1: &State,
+) -> Option<Vec<Step>> {
     let dt = stepper.track.dt;
     let end = reference(k1).map_or(*x1, |r| r.0);
     let window = 12usize.min(k1 - node.k);
@@ -225,14 +250,26 @@ fn follow(stepper: &Stepper, reference: Reference, k1: usize, mut node: Node, x1
 
 /// The last samples to x1: the reference Ra plus alpha + beta (j / (n - 1)), with (alpha, beta)
 /// solved by Newton's method so the state at k1 is x1.
-fn finish(stepper: &Stepper, reference: Reference, k1: usize, start: &Node, x1: &State) -> Option<Vec<Step>> {
+fn finish(
+    stepper: &Stepper,
+    reference: Reference,
+    k1: usize,
+    start: &Node,
+    x1: &State,
+) -> Option<Vec<Step>> {
     let n = k1 - start.k;
-    let refs: Vec<f64> = (start.k..k1).map(|k| reference(k).map(|r| r.1)).collect::<Option<_>>()?;
+    let refs: Vec<f64> = (start.k..k1)
+        .map(|k| reference(k).map(|r| r.1))
+        .collect::<Option<_>>()?;
     let roll = |alpha: f64, beta: f64| -> Option<Vec<Step>> {
         let mut node = *start;
         let mut out = Vec::with_capacity(n);
         for (j, ra) in refs.iter().enumerate() {
-            let ramp = if n > 1 { j as f64 / (n - 1) as f64 } else { 0.0 };
+            let ramp = if n > 1 {
+                j as f64 / (n - 1) as f64
+            } else {
+                0.0
+            };
             let step = stepper.step(&node, Choice::Value(ra + alpha + beta * ramp))?;
             node = step.next;
             out.push(step);
@@ -267,7 +304,12 @@ fn finish(stepper: &Stepper, reference: Reference, k1: usize, start: &Node, x1: 
 }
 
 /// Fast path: follow the (18)-path of a centre-only surface from x0 (no phase 1).
-pub fn follow_centre(stepper: &Stepper, surface: &Surface, x0: &Node, x1: &State) -> Option<Vec<Step>> {
+pub fn follow_centre(
+    stepper: &Stepper,
+    surface: &Surface,
+    x0: &Node,
+    x1: &State,
+) -> Option<Vec<Step>> {
     let reference = |k: usize| surface.reference(surface.centre, k);
     follow(stepper, &reference, surface.k1, *x0, x1)
 }
@@ -285,10 +327,18 @@ pub fn forward_reference(stepper: &Stepper, x0: &Node, k1: usize) -> Option<Back
 }
 
 /// Fast path: from x0 follow its own forward (18)-path, steered onto x1 by the end.
-pub fn follow_path(stepper: &Stepper, reference: &BackPath, x0: &Node, x1: &State) -> Option<Vec<Step>> {
+pub fn follow_path(
+    stepper: &Stepper,
+    reference: &BackPath,
+    x0: &Node,
+    x1: &State,
+) -> Option<Vec<Step>> {
     let at = |k: usize| -> Option<(State, f64)> {
         let i = k.checked_sub(reference.k_lo)?;
-        Some((*reference.states.get(i)?, reference.ras.get(i).copied().unwrap_or(0.0)))
+        Some((
+            *reference.states.get(i)?,
+            reference.ras.get(i).copied().unwrap_or(0.0),
+        ))
     };
     follow(stepper, &at, reference.k_hi(), *x0, x1)
 }
@@ -361,8 +411,12 @@ pub fn run_out(stepper: &Stepper, x0: &Node, k_end: usize) -> Option<Vec<Step>> 
 /// Backward path from x1 to sample k0 for an easy section that starts the path (free start):
 /// (18) first, then the accelerative and decelerative paths. Returns the path forwards.
 pub fn run_in(stepper: &Stepper, x1: &Node, k0: usize) -> Option<BackPath> {
-    [Choice::MinTorque, Choice::Fraction(1.0 - BANG_MARGIN), Choice::Fraction(BANG_MARGIN)]
-        .into_iter()
-        .map(|c| grow_back(stepper, x1, k0, c))
-        .find(|p| p.k_lo == k0)
+    [
+        Choice::MinTorque,
+        Choice::Fraction(1.0 - BANG_MARGIN),
+        Choice::Fraction(BANG_MARGIN),
+    ]
+    .into_iter()
+    .map(|c| grow_back(stepper, x1, k0, c))
+    .find(|p| p.k_lo == k0)
 }

@@ -195,19 +195,33 @@ impl<'a> Stepper<'a> {
         let mut r1 = r0;
         for _ in 0..10 {
             let t = self.trial(from, r1, &b0)?;
-            if !t.bounds.feasible() || matches!(choice, Choice::Exact(v) if v < t.bounds.lo || v > t.bounds.hi) {
+            if !t.bounds.feasible()
+                || matches!(choice, Choice::Exact(v) if v < t.bounds.lo || v > t.bounds.hi)
+            {
                 return None;
             }
             let g1 = pick(&t.bounds) - r1;
             if g1.abs() <= 1e-9 * (1.0 + r1.abs()) && t.v_ok {
                 let next_sample = &self.track.samples[from.k + 1];
                 let point = t.end.with_hand_acceleration(next_sample.task.rdd);
-                let next = Node { k: from.k + 1, x: t.x1, point };
-                return Some(Step { ra: r1, bounds: t.bounds, next });
+                let next = Node {
+                    k: from.k + 1,
+                    x: t.x1,
+                    point,
+                };
+                return Some(Step {
+                    ra: r1,
+                    bounds: t.bounds,
+                    next,
+                });
             }
             let slope = (g1 - g0) / (r1 - r0);
             // secant on g(ra) = pick(bounds(ra)) - ra; plain iteration when no slope yet
-            let r2 = if g0.is_finite() && slope.is_finite() && (slope - 1.0).abs() > 1e-12 && slope != 0.0 {
+            let r2 = if g0.is_finite()
+                && slope.is_finite()
+                && (slope - 1.0).abs() > 1e-12
+                && slope != 0.0
+            {
                 r1 - g1 / slope
             } else {
                 r1 + g1
@@ -282,7 +296,11 @@ impl Stepper<'_> {
             .velocity_bounds(&self.track.samples[node.k].task.rd, &self.limits.velocity);
         let v_margin = (vb.hi - node.x.rv).min(node.x.rv - vb.lo);
         if v_margin < 0.05 * vb.width().max(1e-9) {
-            let j = if vb.hi - node.x.rv < node.x.rv - vb.lo { vb.hi_joint } else { vb.lo_joint };
+            let j = if vb.hi - node.x.rv < node.x.rv - vb.lo {
+                vb.hi_joint
+            } else {
+                vb.lo_joint
+            };
             return format!("joint {} velocity limit", joint(j));
         }
         format!(

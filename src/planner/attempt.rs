@@ -1,0 +1,418 @@
+//! One speed of Fig. 2: path finding on every difficult section from its edge states and the
+//! connections over the easy sections between them, chained from s0 to s1.
+//!
+//! Sections are taken in order. For each difficult section its edge states are tried nearest
+//! first (to where the motion so far can go: the (18)-paths of the pieces that reach the
+//! section), each with its difficult path (15) and its connection back (Fig. 3, Fig. 4), until
+//! `keep` of them join the motion: only those seed the next speed, so the rest need no search.
+
+use super::difficult::find_path;
+use super::easy::{
+    connect, follow_path, forward_reference, run_in, run_out, BackPath, Surface, Tried,
+};
+use super::search::{EdgeState, SearchConfig};
+use super::sections::{Section, SectionKind};
+use super::step::{Limits, Node, State, Step, Stepper};
+use super::track::Track;
+use crate::arm::{Arm, Elbow, Vec3};
+use crate::path::HandPath;
+use rayon::prelude::*;
+
+/// Counters over a whole search.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize)]
+pub struct Stats {
+    /// Speeds tried.
+    pub speeds: usize,
+    /// Edge states from which a difficult-section path was searched.
+    pub edge_states: usize,
+    /// Of those, paths that reached the section's end.
+    pub survivors: usize,
+    /// Easy-section connections attempted.
+    pub connections: usize,
+    /// Switching surfaces built.
+    pub surfaces: usize,
+}
+
+/// A complete motion at one speed: the state at s = 0 and the Ra held on every interval.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Chain {
+    /// Elbow branch.
+    pub elbow: Elbow,
+    /// Hand speed, m/s.
+    pub speed: f64,
+    /// State at sample 0.
+    pub start: State,
+    /// Ra per interval 0..n, rad/s^2.
+    pub ras: Vec<f64>,
+}
+
+/// Where the deepest failed attempt stopped.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Failure {
+    /// Arc length, m.
+    pub s: f64,
+    /// What bound.
+    pub cause: String,
+}
+
+/// The outcome at one speed.
+#[derive(Debug, Clone)]
+pub struct Attempt {
+    /// A complete motion, when one was found.
+    pub chain: Option<Chain>,
+    /// Per difficult section, the edge states whose path joined the motion from s0 (the
+    /// previous ones where the search did not get that far).
+    pub alive: Vec<Vec<EdgeState>>,
+    /// The deepest failure, for diagnostics.
+    pub failure: Option<Failure>,
+}
+
+/// A piece of motion from s0 to the end of a difficult section.
+#[derive(Debug, Clone)]
+struct Piece {
+    prev: Option<usize>,
+    start: Option<State>,
+    ras: Vec<f64>,
+    end: Node,
+    edge: EdgeState,
+}
+
+/// The sample index of arc length s at speed sd.
+pub fn sample_of(s: f64, sd: f64, dt: f64, n: usize) -> usize {
+    ((s / (sd * dt)).round() as usize).min(n)
+}
+
+/// How a difficult section is entered.
+enum Entry<'p> {
+    /// From rest-free s0 through an easy section (`true`) or directly at s0 (`false`).
+    Start { through_easy: bool },
+    /// From these pieces (arena indices) through the easy section before it.
+    From {
+        arena: &'p [Piece],
+        ids: &'p [usize],
+        refs: Vec<Option<BackPath>>,
+    },
+}
+
+struct Ctx<'a> {
+    arm: &'a Arm,
+    track: &'a Track,
+    limits: Limits,
+    sigma: Vec3,
+    config: &'a SearchConfig,
+}
+
+type Failed = (usize, String);
+
+impl Ctx<'_> {
+    fn stepper(&self, elbow: Elbow) -> Stepper<'_> {
+        Stepper {
+            arm: self.arm,
+            sigma: self.sigma,
+            limits: self.limits,
+            elbow,
+            track: self.track,
+        }
+    }
+
+    /// One edge state: its difficult path from k0 to k1, then its connection back to s0.
+    fn try_edge(
+        &self,
+        edge: &EdgeState,
+        k0: usize,
+        k1: usize,
+        entry: &Entry,
+        order: &[usize],
+        surface_ok: bool,
+    ) -> (Result<Piece, Failed>, bool, Tried) {
+        let mut tried = Tried::default();
+        let st = self.stepper(edge.elbow);
+        let Some(node) = st.node(k0, edge.x) else {
+            return (
+                Err((k0, "edge state outside the operational area".into())),
+                false,
+                tried,
+            );
+        };
+        let steps = match find_path(&st, node, k1) {
+            Ok(s) => s,
+            Err(d) => return (Err((d.k, d.cause)), false, tried),
+        };
+        let end = steps.last().map_or(node, |s| s.next);
+        let ras_d = steps.iter().map(|s| s.ra);
+        let piece = match entry {
+            Entry::Start {
+                through_easy: false,
+            } => Some(Piece {
+                prev: None,
+                start: Some(node.x),
+                ras: ras_d.collect(),
+                end,
+                edge: *edge,
+            }),
+            Entry::Start { through_easy: true } => run_in(&st, &node, 0).map(|bp| {
+                let mut ras = bp.ras;
+                ras.extend(ras_d);
+                Piece {
+                    prev: None,
+                    start: Some(bp.states[0]),
+                    ras,
+                    end,
+                    edge: *edge,
+                }
+            }),
+            Entry::From { arena, ids, refs } => {
+                let link = self.connect_back(
+                    arena, ids, refs, order, &node, edge.elbow, surface_ok, &mut tried,
+                );
+                link.map(|(j, conn)| {
+                    let ras = conn.iter().map(|s| s.ra).chain(ras_d).collect();
+                    Piece {
+                        prev: Some(ids[j]),
+                        start: None,
+                        ras,
+                        end,
+                        edge: *edge,
+                    }
+                })
+            }
+        };
+        match piece {
+            Some(p) => (Ok(p), true, tried),
+            None => (
+                Err((
+                    k0,
+                    "no connection over the easy section reaches this edge state".into(),
+                )),
+                true,
+                tried,
+            ),
+        }
+    }
+
+    /// Connects the nearest pieces to x1: first by following their own (18)-paths steered onto
+    /// x1, then (when allowed) through the switching surface of x1.
+    #[allow(clippy::too_many_arguments)]
+    fn connect_back(
+        &self,
+        arena: &[Piece],
+        ids: &[usize],
+        refs: &[Option<BackPath>],
+        order: &[usize],
+        x1: &Node,
+        elbow: Elbow,
+        surface_ok: bool,
+        tried: &mut Tried,
+    ) -> Option<(usize, Vec<Step>)> {
+        let st = self.stepper(elbow);
+        let order = &order[..order.len().min(self.config.tries_per_terminal)];
+        for &j in order {
+            tried.connections += 1;
+            let Some(reference) = &refs[j] else { continue };
+            if let Some(steps) = follow_path(&st, reference, &arena[ids[j]].end, &x1.x) {
+                return Some((j, steps));
+            }
+        }
+        if !surface_ok || order.is_empty() {
+            return None;
+        }
+        tried.surfaces += 1;
+        let surface = Surface::build(&st, arena[ids[order[0]]].end.k, x1);
+        for &j in order {
+            tried.connections += 1;
+            if let Some(steps) = connect(&st, &surface, &arena[ids[j]].end, &x1.x) {
+                return Some((j, steps));
+            }
+        }
+        None
+    }
+}
+
+/// Squared distance between states, Rv weighted by 0.1 s.
+fn dist(a: &State, b: &State) -> f64 {
+    (a.rx - b.rx).powi(2) + (0.1 * (a.rv - b.rv)).powi(2)
+}
+
+/// One speed: every section in order, chaining pieces from s0.
+pub fn attempt(
+    arm: &Arm,
+    path: &HandPath,
+    sections: &[Section],
+    edges: &[Vec<EdgeState>],
+    sd: f64,
+    config: &SearchConfig,
+    stats: &mut Stats,
+) -> Attempt {
+    let track = Track::constant_speed(path, sd, config.dt);
+    let n = track.intervals();
+    let ctx = Ctx {
+        arm,
+        track: &track,
+        limits: Limits::new(arm, config.margin),
+        sigma: Vec3::from(config.sigma),
+        config,
+    };
+    let mut arena: Vec<Piece> = Vec::new();
+    let mut layer: Vec<usize> = Vec::new();
+    let mut alive_out: Vec<Vec<EdgeState>> = Vec::new();
+    let mut failure: Option<Failed> = None;
+    let mut tried = Tried::default();
+    let difficult: Vec<usize> = (0..sections.len())
+        .filter(|&i| sections[i].kind == SectionKind::Difficult)
+        .collect();
+    for (d, &i) in difficult.iter().enumerate() {
+        let (k0, k1) = (
+            sample_of(sections[i].s0, sd, config.dt, n),
+            if i + 1 == sections.len() {
+                n
+            } else {
+                sample_of(sections[i].s1, sd, config.dt, n)
+            },
+        );
+        let edges_here = edges.get(d).map(Vec::as_slice).unwrap_or(&[]);
+        let entry = if d == 0 {
+            Entry::Start {
+                through_easy: i > 0,
+            }
+        } else {
+            let refs = layer
+                .par_iter()
+                .map(|&p| forward_reference(&ctx.stepper(arena[p].edge.elbow), &arena[p].end, k0))
+                .collect();
+            Entry::From {
+                arena: &arena,
+                ids: &layer,
+                refs,
+            }
+        };
+        let (pieces, f) = run_layer(&ctx, edges_here, k0, k1, &entry, stats, &mut tried);
+        if let Some(f) = f.filter(|f| failure.as_ref().is_none_or(|g| f.0 > g.0)) {
+            failure = Some(f);
+        }
+        alive_out.push(pieces.iter().map(|p| p.edge).collect());
+        layer = (arena.len()..arena.len() + pieces.len()).collect();
+        arena.extend(pieces);
+        if layer.is_empty() {
+            alive_out.pop();
+            alive_out.extend(edges.iter().skip(d).cloned());
+            break;
+        }
+    }
+    stats.connections += tried.connections;
+    stats.surfaces += tried.surfaces;
+    let last_easy = sections.last().is_some_and(|s| s.kind == SectionKind::Easy);
+    let chain = layer.iter().find_map(|&p| {
+        let tail = if last_easy {
+            let st = ctx.stepper(arena[p].edge.elbow);
+            run_out(&st, &arena[p].end, n)?
+                .iter()
+                .map(|s| s.ra)
+                .collect()
+        } else {
+            Vec::new()
+        };
+        Some(assemble(&arena, p, tail, sd))
+    });
+    if chain.is_none() && !layer.is_empty() {
+        failure = Some((n, "no free end from the last difficult section".into()));
+    }
+    Attempt {
+        chain,
+        alive: alive_out,
+        failure: failure.map(|(k, cause)| Failure {
+            s: track.samples[k.min(n)].s,
+            cause,
+        }),
+    }
+}
+
+/// Tries the edge states of one difficult section, nearest first, in parallel chunks, until
+/// `keep` of them join the motion. Returns the new pieces and the deepest failure.
+fn run_layer(
+    ctx: &Ctx,
+    edges: &[EdgeState],
+    k0: usize,
+    k1: usize,
+    entry: &Entry,
+    stats: &mut Stats,
+    tried: &mut Tried,
+) -> (Vec<Piece>, Option<Failed>) {
+    // for each edge state, the pieces nearest it (by the end of their (18)-path), and its rank
+    let nearest: Vec<Vec<usize>> = edges
+        .iter()
+        .map(|e| match entry {
+            Entry::From { arena, ids, refs } => {
+                let mut c: Vec<(f64, usize)> = (0..ids.len())
+                    .filter(|&j| arena[ids[j]].edge.elbow == e.elbow)
+                    .filter_map(|j| {
+                        refs[j]
+                            .as_ref()
+                            .and_then(|r| r.states.last())
+                            .map(|x| (dist(x, &e.x), j))
+                    })
+                    .collect();
+                c.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+                c.into_iter().map(|x| x.1).collect()
+            }
+            Entry::Start { .. } => Vec::new(),
+        })
+        .collect();
+    let rank = |i: usize| match entry {
+        Entry::From { refs, .. } => nearest[i]
+            .first()
+            .and_then(|&j| refs[j].as_ref())
+            .and_then(|r| r.states.last())
+            .map_or(f64::INFINITY, |x| dist(x, &edges[i].x)),
+        Entry::Start { .. } => 0.0,
+    };
+    let mut order: Vec<(f64, usize)> = (0..edges.len()).map(|i| (rank(i), i)).collect();
+    order.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    let mut pieces = Vec::new();
+    let mut failure: Option<Failed> = None;
+    let chunk = 2 * rayon::current_num_threads().max(1);
+    for group in order.chunks(chunk) {
+        if pieces.len() >= ctx.config.keep {
+            break;
+        }
+        let surface_ok = tried.surfaces < ctx.config.keep;
+        let results: Vec<_> = group
+            .par_iter()
+            .map(|&(_, i)| ctx.try_edge(&edges[i], k0, k1, entry, &nearest[i], surface_ok))
+            .collect();
+        for (r, survived, t) in results {
+            stats.edge_states += 1;
+            stats.survivors += survived as usize;
+            tried.connections += t.connections;
+            tried.surfaces += t.surfaces;
+            match r {
+                Ok(p) => pieces.push(p),
+                Err(f) if failure.as_ref().is_none_or(|g| f.0 > g.0) => failure = Some(f),
+                Err(_) => {}
+            }
+        }
+    }
+    (pieces, failure)
+}
+
+/// Follows the pieces back from `last` to s0 and joins their Ra.
+fn assemble(arena: &[Piece], last: usize, tail: Vec<f64>, speed: f64) -> Chain {
+    let mut order = vec![last];
+    let mut at = last;
+    while let Some(prev) = arena[at].prev {
+        order.push(prev);
+        at = prev;
+    }
+    order.reverse();
+    let first = &arena[order[0]];
+    let mut ras: Vec<f64> = order
+        .iter()
+        .flat_map(|&i| arena[i].ras.iter().copied())
+        .collect();
+    ras.extend(tail);
+    Chain {
+        elbow: first.edge.elbow,
+        speed,
+        start: first.start.unwrap_or(first.end.x),
+        ras,
+    }
+}
