@@ -128,6 +128,26 @@ pub enum Error {
         /// What bound there (joint and limit).
         cause: String,
     },
+    /// A plan file is malformed.
+    #[error("plan {what}: {reason}")]
+    Plan {
+        /// The field.
+        what: String,
+        /// What is wrong.
+        reason: String,
+    },
+    /// A plan fails the independent check.
+    #[error("plan check failed: {what} at sample {k} (t = {t:.3} s): {detail}")]
+    Check {
+        /// Which check.
+        what: &'static str,
+        /// Sample index.
+        k: usize,
+        /// Its time, s.
+        t: f64,
+        /// The numbers.
+        detail: String,
+    },
     /// A planner or plan setting is out of range.
     #[error("invalid setting {name} = {value}: {reason}")]
     Setting {

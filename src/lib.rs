@@ -9,6 +9,7 @@ pub mod arm;
 pub mod error;
 pub mod mujoco;
 pub mod path;
+pub mod plan;
 pub mod planner;
 pub mod redundancy;
 pub mod report;

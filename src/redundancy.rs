@@ -406,6 +406,15 @@ impl RedundantPoint {
         }
     }
 
+    /// The same state with joint i's Coulomb friction taken with sign `sign` (+1 or -1), for a
+    /// joint whose velocity is too close to zero for its sign to be trusted.
+    pub fn with_coulomb_sign(&self, arm: &Arm, i: usize, sign: f64) -> RedundantPoint {
+        let mut friction = self.friction;
+        // d_i = c_i sign + b_i qd_i
+        friction[i] = arm.coulomb[i] * sign + arm.viscous[i] * self.qd[i];
+        RedundantPoint { friction, ..*self }
+    }
+
     /// (6): qdd = J+ (rdd - Jdot qd) + U Ra (3), rad/s^2.
     pub fn joint_acceleration(&self, ra: f64) -> Vec3 {
         self.qdd0 + self.config.u * ra

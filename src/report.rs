@@ -76,3 +76,59 @@ pub fn path_summary(path: &HandPath, arm: &Arm) -> String {
     let _ = writeln!(out, "  {reach}");
     out
 }
+
+/// One row of Table II.
+#[derive(Debug, Clone)]
+pub struct Table2Row {
+    /// Method name.
+    pub method: &'static str,
+    /// Maximum constant hand speed, m/s.
+    pub speed: f64,
+    /// Calculation time, s.
+    pub seconds: f64,
+    /// Planner counters.
+    pub stats: serde_json::Value,
+}
+
+/// The paper's Table II: (method, speed m/s, time as printed).
+pub const PAPER_TABLE2: [(&str, f64, &str); 3] = [
+    ("proposed", 0.16, "18 h 17 min"),
+    ("previous", 0.16, "74 h 30 min"),
+    ("ra0", 0.01, "27 s"),
+];
+
+/// Writes `table2.md` and `table2.csv` into `dir`; returns their paths (md first).
+pub fn write_table2(
+    rows: &[Table2Row],
+    dir: &std::path::Path,
+) -> crate::Result<Vec<std::path::PathBuf>> {
+    let io = |path: &std::path::Path| {
+        let path = path.to_path_buf();
+        move |source| crate::Error::Io { path, source }
+    };
+    std::fs::create_dir_all(dir).map_err(io(dir))?;
+    let mut md = String::from("| method | max constant hand speed [m/s] | calculation time [s] | edge states | connections | paper: speed [m/s] | paper: time |\n|---|---|---|---|---|---|---|\n");
+    let mut csv = String::from(
+        "method,speed_m_per_s,time_s,edge_states,connections,paper_speed_m_per_s,paper_time\n",
+    );
+    for r in rows {
+        let (ps, pt) = PAPER_TABLE2
+            .iter()
+            .find(|p| p.0 == r.method)
+            .map_or((f64::NAN, "-"), |p| (p.1, p.2));
+        let _ = writeln!(
+            md,
+            "| {} | {:.4} | {:.2} | {} | {} | {:.2} | {} |",
+            r.method, r.speed, r.seconds, r.stats["edge_states"], r.stats["connections"], ps, pt
+        );
+        let _ = writeln!(
+            csv,
+            "{},{:.4},{:.3},{},{},{:.2},{}",
+            r.method, r.speed, r.seconds, r.stats["edge_states"], r.stats["connections"], ps, pt
+        );
+    }
+    let (pmd, pcsv) = (dir.join("table2.md"), dir.join("table2.csv"));
+    std::fs::write(&pmd, md).map_err(io(&pmd))?;
+    std::fs::write(&pcsv, csv).map_err(io(&pcsv))?;
+    Ok(vec![pmd, pcsv])
+}

@@ -3,43 +3,260 @@
 use clap::Parser;
 use redundant_plan::arm::Arm;
 use redundant_plan::path::HandPath;
-use redundant_plan::report;
+use redundant_plan::plan::{check::check, Plan};
+use redundant_plan::planner::motion::RampConfig;
+use redundant_plan::planner::search::{Failure, Progress, SearchConfig};
+use redundant_plan::planner::{self, Method, PlannerConfig};
+use redundant_plan::{report, Error};
+use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
+use std::time::Instant;
 
-/// Plans the fastest constant-hand-speed motion of the redundant 3-link arm along a hand path.
+/// Plans the fastest constant-hand-speed motion of the redundant 3-link arm along a hand path
+/// (Okabe & Aiyama), writes it as plan.json and checks it independently.
 #[derive(Parser, Debug)]
 #[command(version, about)]
 struct Cli {
     /// Hand path file (JSON, see DESIGN.md).
     #[arg(default_value = "paths/frame.json")]
     path: PathBuf,
+    /// Planner: proposed (partitioned, the paper's), previous (whole path difficult, [3]) or
+    /// ra0 (Ra = 0, minimum joint-acceleration norm).
+    #[arg(long, value_enum, default_value = "proposed")]
+    method: Method,
+    /// Fraction of the torque limits held back while planning (the paper's V-C safety margin).
+    #[arg(long, default_value_t = 0.1)]
+    margin: f64,
+    /// Output plan file.
+    #[arg(short, long, default_value = "results/plan.json")]
+    output: PathBuf,
     /// Arm model (MJCF); the single source of truth for the arm.
     #[arg(long, default_value = "models/arm3.xml")]
     model: PathBuf,
+    /// Lead before and after each arc in its difficult section, m.
+    #[arg(long, default_value_t = 0.01)]
+    lead: f64,
+    /// First constant hand speed tried, m/s (halved automatically while infeasible).
+    #[arg(long, default_value_t = 0.15)]
+    initial_speed: f64,
+    /// Speed step between attempts, m/s (then bisection to 0.001 m/s).
+    #[arg(long, default_value_t = 0.01)]
+    speed_step: f64,
+    /// Hand acceleration of the trapezoidal ramps in and out, m/s^2 (halved when needed).
+    #[arg(long, default_value_t = 2.0)]
+    ramp_acceleration: f64,
+    /// Check an existing plan file instead of planning (exit 1 when it fails).
+    #[arg(long, value_name = "PLAN.json")]
+    check: Option<PathBuf>,
+    /// Run the three methods on the path and write results/table2.md and .csv (Table II).
+    #[arg(long)]
+    table2: bool,
     /// Print a summary of the model and the path, and stop.
     #[arg(long)]
     info: bool,
+    /// No progress on stderr.
+    #[arg(long)]
+    quiet: bool,
+}
+
+/// Progress on stderr: one updating line on a terminal, a line per speed otherwise.
+struct Line {
+    start: Instant,
+    tty: bool,
+    quiet: bool,
+}
+
+impl Progress for Line {
+    fn speed(&self, sd: f64, edges: usize) {
+        if self.quiet {
+            return;
+        }
+        let msg = format!(
+            "[{:6.2} s] trying {sd:.4} m/s with {edges} edge states",
+            self.start.elapsed().as_secs_f64()
+        );
+        if self.tty {
+            eprint!("\r{msg:<70}");
+        } else {
+            eprintln!("{msg}");
+        }
+    }
+    fn outcome(&self, sd: f64, found: bool, failure: Option<&Failure>) {
+        if self.quiet || self.tty {
+            return;
+        }
+        match (found, failure) {
+            (true, _) => eprintln!("           {sd:.4} m/s: motion found"),
+            (false, Some(f)) => eprintln!(
+                "           {sd:.4} m/s: none (stopped at s = {:.4} m: {})",
+                f.s, f.cause
+            ),
+            (false, None) => eprintln!("           {sd:.4} m/s: none"),
+        }
+    }
+}
+
+fn config_of(cli: &Cli, method: Method) -> PlannerConfig {
+    PlannerConfig {
+        method,
+        search: SearchConfig {
+            margin: cli.margin,
+            initial_speed: cli.initial_speed,
+            speed_step: cli.speed_step,
+            ..SearchConfig::default()
+        },
+        lead: cli.lead,
+        ramp: RampConfig {
+            acceleration: cli.ramp_acceleration,
+            ..RampConfig::default()
+        },
+    }
+}
+
+/// Plans, checks and returns the plan with the planning time in seconds.
+fn plan_one(
+    cli: &Cli,
+    arm: &Arm,
+    path: &HandPath,
+    method: Method,
+) -> Result<(Plan, f64, redundant_plan::plan::check::CheckReport), Error> {
+    let progress = Line {
+        start: Instant::now(),
+        tty: std::io::stderr().is_terminal(),
+        quiet: cli.quiet,
+    };
+    let config = config_of(cli, method);
+    let t0 = Instant::now();
+    let planned = planner::plan(arm, path, &config, &progress)?;
+    let secs = t0.elapsed().as_secs_f64();
+    if progress.tty && !cli.quiet {
+        eprintln!();
+    }
+    let plan = Plan::from_planned(&planned, &config, &cli.model, path)?;
+    if std::env::var_os("PLAN_DEBUG_WRITE").is_some() {
+        let _ = plan.write(std::path::Path::new("/tmp/debug_plan.json"));
+    }
+    let report = check(&plan, arm, &cli.model)?;
+    Ok((plan, secs, report))
+}
+
+fn print_summary(
+    plan: &Plan,
+    secs: f64,
+    r: &redundant_plan::plan::check::CheckReport,
+    out: &std::path::Path,
+) {
+    let stats = &plan.stats;
+    println!(
+        "method {}: {:.4} m/s constant hand speed, planned in {:.2} s",
+        plan.method, plan.hand_speed, secs
+    );
+    println!(
+        "  sections {} ({} difficult); speeds tried {}, edge states {}, connections {}",
+        plan.sections.len(),
+        plan.sections
+            .iter()
+            .filter(|s| s.kind == planner::sections::SectionKind::Difficult)
+            .count(),
+        stats["speeds"],
+        stats["edge_states"],
+        stats["connections"]
+    );
+    let ratio = |v: [f64; 3]| format!("{:.3} / {:.3} / {:.3}", v[0], v[1], v[2]);
+    println!(
+        "  check passed: path deviation {:.2e} m, speed error {:.1e}, tau error {:.1e} N m",
+        r.path_deviation_m, r.speed_error, r.tau_error
+    );
+    println!(
+        "  peak |tau|/limit per joint: samples {}, intervals {}",
+        ratio(r.torque_ratio),
+        ratio(r.interval_torque_ratio)
+    );
+    println!("  peak |qd|/limit per joint: {}", ratio(r.velocity_ratio));
+    println!(
+        "  {} samples ({:.3} s with ramps) written to {}",
+        plan.len(),
+        plan.len() as f64 * plan.dt,
+        out.display()
+    );
+}
+
+fn run(cli: &Cli) -> Result<ExitCode, Error> {
+    let (_model, arm) = Arm::from_file(&cli.model)?;
+    if let Some(file) = &cli.check {
+        let plan = Plan::read(file)?;
+        return Ok(match check(&plan, &arm, &cli.model) {
+            Ok(r) => {
+                println!(
+                    "{}: check passed ({:.4} m/s, {} samples)",
+                    file.display(),
+                    plan.hand_speed,
+                    plan.len()
+                );
+                println!("{}", serde_json::to_string_pretty(&r).unwrap_or_default());
+                ExitCode::SUCCESS
+            }
+            Err(e @ Error::Check { .. }) => {
+                eprintln!("error: {}: {e}", file.display());
+                ExitCode::from(1)
+            }
+            Err(e) => return Err(e),
+        });
+    }
+    let path = HandPath::from_file(&cli.path)?;
+    if cli.info {
+        print!(
+            "{}",
+            report::arm_summary(&arm, &cli.model.display().to_string())
+        );
+        print!("{}", report::path_summary(&path, &arm));
+        return Ok(ExitCode::SUCCESS);
+    }
+    if cli.table2 {
+        let mut rows = Vec::new();
+        for method in [Method::Proposed, Method::Previous, Method::Ra0] {
+            let (plan, secs, _) = plan_one(cli, &arm, &path, method)?;
+            rows.push(report::Table2Row {
+                method: method.name(),
+                speed: plan.hand_speed,
+                seconds: secs,
+                stats: plan.stats.clone(),
+            });
+        }
+        let dir = cli
+            .output
+            .parent()
+            .map(PathBuf::from)
+            .unwrap_or_else(|| PathBuf::from("results"));
+        let written = report::write_table2(&rows, &dir)?;
+        print!(
+            "{}",
+            std::fs::read_to_string(&written[0]).unwrap_or_default()
+        );
+        println!(
+            "written: {}",
+            written
+                .iter()
+                .map(|p| p.display().to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+        return Ok(ExitCode::SUCCESS);
+    }
+    let (plan, secs, r) = plan_one(cli, &arm, &path, cli.method)?;
+    plan.write(&cli.output)?;
+    print_summary(&plan, secs, &r, &cli.output);
+    Ok(ExitCode::SUCCESS)
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    let loaded = Arm::from_file(&cli.model)
-        .and_then(|(m, arm)| Ok((m, arm, HandPath::from_file(&cli.path)?)));
-    let (_model, arm, path) = match loaded {
-        Ok(v) => v,
+    match run(&cli) {
+        Ok(code) => code,
         Err(e) => {
             eprintln!("error: {e}");
-            return ExitCode::from(2);
+            ExitCode::from(2)
         }
-    };
-    print!(
-        "{}",
-        report::arm_summary(&arm, &cli.model.display().to_string())
-    );
-    print!("{}", report::path_summary(&path, &arm));
-    if !cli.info {
-        eprintln!("note: the planner is not built yet; only --info is available");
     }
-    ExitCode::SUCCESS
 }

@@ -244,6 +244,14 @@ impl Model {
         self.raw().opt.disableflags & (ffi::mjDSBL_CONTACT as i32) != 0
     }
 
+    /// Turns the frictionloss (Coulomb) constraint rows off, so `inverse` gives
+    /// M qacc + C(q, qd) + b qd alone (the caller adds c sign(qd) as the planner's model does).
+    pub fn disable_frictionloss(&mut self) {
+        // SAFETY: `ptr` is valid and `&mut self` gives exclusive access; no Data borrows the
+        // model while it is mutably borrowed.
+        unsafe { (*self.ptr).opt.disableflags |= ffi::mjDSBL_FRICTIONLOSS as i32 }
+    }
+
     /// Id of a named object, or `None` when there is none of that kind and name.
     pub fn name2id(&self, kind: ObjType, name: &str) -> Option<usize> {
         let cname = CString::new(name).ok()?;

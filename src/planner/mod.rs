@@ -1,10 +1,175 @@
-//! The planner: the paper's partitioned state-space path finding (Fig. 2) and its baselines.
-//! It never depends on the simulator.
+//! The planner: the paper's partitioned state-space path finding (Fig. 2), its two baselines,
+//! and motion generation with ramps. It never depends on the simulator.
+//!
+//! Modules: `track` (the hand's motion sampled every dt), `step` (one interval of (10) with the
+//! limits (13), (14) kept over it), `sections` (easy/difficult partitioning), `difficult` (15),
+//! `easy` (Fig. 3, Fig. 4), `attempt` (one speed), `search` (Fig. 2), `baselines` (Ra = 0),
+//! `motion` (tracing the result, ramps).
 
 pub mod attempt;
+pub mod baselines;
 pub mod difficult;
 pub mod easy;
+pub mod motion;
 pub mod search;
 pub mod sections;
 pub mod step;
 pub mod track;
+
+use crate::arm::{Arm, Vec3};
+use crate::error::{Error, Result};
+use crate::path::HandPath;
+use motion::{Motion, RampConfig};
+use search::{Progress, SearchConfig, Stats};
+use sections::Section;
+use step::Limits;
+
+/// Which planner.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum Method {
+    /// The paper's method: partitioned into easy and difficult sections.
+    Proposed,
+    /// The method of [3]: the whole path one difficult section.
+    Previous,
+    /// The general method: Ra = 0 with the best initial Rx.
+    Ra0,
+}
+
+impl Method {
+    /// The name written in plans and tables.
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Proposed => "proposed",
+            Method::Previous => "previous",
+            Method::Ra0 => "ra0",
+        }
+    }
+}
+
+/// Everything a planning run needs besides the arm and the path.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlannerConfig {
+    /// The method.
+    pub method: Method,
+    /// Search settings (speed schedule, grid, margin, dt).
+    pub search: SearchConfig,
+    /// Lead before and after each arc in a difficult section, m.
+    pub lead: f64,
+    /// Ramps in and out.
+    pub ramp: RampConfig,
+}
+
+impl Default for PlannerConfig {
+    fn default() -> Self {
+        PlannerConfig {
+            method: Method::Proposed,
+            search: SearchConfig::default(),
+            lead: 0.01,
+            ramp: RampConfig::default(),
+        }
+    }
+}
+
+/// A planned motion and how it was found.
+#[derive(Debug, Clone)]
+pub struct Planned {
+    /// The motion, ramps included.
+    pub motion: Motion,
+    /// Constant hand speed reached, m/s.
+    pub speed: f64,
+    /// Elbow branch.
+    pub elbow: crate::arm::Elbow,
+    /// Sections used.
+    pub sections: Vec<Section>,
+    /// Search counters.
+    pub stats: Stats,
+}
+
+fn check_config(c: &PlannerConfig) -> Result<()> {
+    let s = &c.search;
+    let checks: [(&'static str, f64, bool, &'static str); 5] = [
+        (
+            "margin",
+            s.margin,
+            (0.0..1.0).contains(&s.margin),
+            "0 <= margin < 1",
+        ),
+        (
+            "initial speed",
+            s.initial_speed,
+            s.initial_speed > 0.0 && s.initial_speed.is_finite(),
+            "> 0 m/s",
+        ),
+        (
+            "speed step",
+            s.speed_step,
+            s.speed_step > 0.0 && s.speed_step.is_finite(),
+            "> 0 m/s",
+        ),
+        (
+            "lead",
+            c.lead,
+            c.lead >= 0.0 && c.lead.is_finite(),
+            ">= 0 m",
+        ),
+        (
+            "ramp acceleration",
+            c.ramp.acceleration,
+            c.ramp.acceleration > 0.0 && c.ramp.acceleration.is_finite(),
+            "> 0 m/s^2",
+        ),
+    ];
+    for (name, value, ok, reason) in checks {
+        if !ok {
+            return Err(Error::Setting {
+                name,
+                value,
+                reason,
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Plans the fastest constant-hand-speed motion along `path` with the chosen method.
+pub fn plan(
+    arm: &Arm,
+    path: &HandPath,
+    config: &PlannerConfig,
+    progress: &dyn Progress,
+) -> Result<Planned> {
+    check_config(config)?;
+    path.check_reach(arm, 1e-3)?;
+    let sections = match config.method {
+        Method::Proposed => sections::partition(path, config.lead),
+        Method::Previous | Method::Ra0 => sections::whole(path),
+    };
+    let (chain, stats) = match config.method {
+        Method::Ra0 => (
+            baselines::ra0(arm, path, &config.search, progress)?,
+            Stats::default(),
+        ),
+        _ => {
+            let r = search::search(arm, path, &sections, &config.search, progress)?;
+            (r.chain, r.stats)
+        }
+    };
+    let limits = Limits::new(arm, config.search.margin);
+    let motion = motion::generate(
+        arm,
+        path,
+        &chain,
+        Vec3::from(config.search.sigma),
+        limits,
+        config.search.dt,
+        &config.ramp,
+    )?;
+    Ok(Planned {
+        motion,
+        speed: chain.speed,
+        elbow: chain.elbow,
+        sections,
+        stats,
+    })
+}

@@ -9,6 +9,10 @@ use super::track::Track;
 use crate::arm::{Arm, Elbow, Vec3};
 use crate::redundancy::{state_rate, Bounds, Configuration, RedundantPoint, TaskPoint};
 
+/// Below this joint speed (rad/s) at an acceleration jump inside an interval, the joint may be
+/// reversing there: its Coulomb friction is taken with both signs.
+pub const AMBIGUOUS_SPEED: f64 = 0.02;
+
 /// Planning limits: Table I's tau_lim scaled by (1 - margin), and qd_lim.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Limits {
@@ -57,7 +61,8 @@ pub enum Choice {
     Fraction(f64),
     /// The minimum-torque-norm Ra of (18), clamped.
     MinTorque,
-    /// Exactly this value, or no step when it is not admissible.
+    /// This value (a replayed plan), or no step when it lies outside the admissible interval
+    /// by more than 1e-6 relative; within that it is clamped (replay drift).
     Exact(f64),
 }
 
@@ -129,6 +134,22 @@ impl<'a> Stepper<'a> {
         })
     }
 
+    /// Torque bounds (13) at a point inside an interval, where the state is interpolated: a
+    /// joint slower than [`AMBIGUOUS_SPEED`] may be on either side of a reversal, so its Coulomb
+    /// friction is taken with both signs.
+    fn robust_bounds(&self, p: &RedundantPoint) -> Bounds {
+        let mut b = p.torque_bounds(&self.limits.torque);
+        for i in (0..3).filter(|&i| p.qd[i].abs() < AMBIGUOUS_SPEED) {
+            for sign in [-1.0, 1.0] {
+                b = b.intersect(
+                    &p.with_coulomb_sign(self.arm, i, sign)
+                        .torque_bounds(&self.limits.torque),
+                );
+            }
+        }
+        b
+    }
+
     /// Ra bounds from the torque limits at a point inside the interval, both sides of a jump.
     fn jump_bounds(&self, from: &Node, ra: f64) -> Option<Bounds> {
         let sample = &self.track.samples[from.k];
@@ -140,8 +161,8 @@ impl<'a> Stepper<'a> {
                 RedundantPoint::from_config(self.arm, &self.sigma, config, &jump.task, x.rv);
             let before = after.with_hand_acceleration(jump.rdd_before);
             b = b
-                .intersect(&after.torque_bounds(&self.limits.torque))
-                .intersect(&before.torque_bounds(&self.limits.torque));
+                .intersect(&self.robust_bounds(&after))
+                .intersect(&self.robust_bounds(&before));
         }
         Some(b)
     }
@@ -189,14 +210,15 @@ impl<'a> Stepper<'a> {
             Choice::Value(v) => b.clamp(v),
             Choice::Fraction(f) => b.lo + f * b.width(),
             Choice::MinTorque => b.clamp(from.point.min_torque_norm_ra(&lim.torque)),
-            Choice::Exact(v) => v,
+            Choice::Exact(v) => b.clamp(v),
         };
+        let exact_tol = |v: f64| 1e-6 * (1.0 + v.abs());
         let (mut r0, mut g0) = (pick(&b0), f64::NAN);
         let mut r1 = r0;
         for _ in 0..10 {
             let t = self.trial(from, r1, &b0)?;
             if !t.bounds.feasible()
-                || matches!(choice, Choice::Exact(v) if v < t.bounds.lo || v > t.bounds.hi)
+                || matches!(choice, Choice::Exact(v) if v < t.bounds.lo - exact_tol(v) || v > t.bounds.hi + exact_tol(v))
             {
                 return None;
             }

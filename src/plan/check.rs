@@ -1,0 +1,343 @@
+//! The independent plan check (`plan --check`), run on every plan before it is written. It
+//! shares no code with the search beyond the model: the hand position comes from the arm's
+//! forward kinematics, the torques from MuJoCo's inverse dynamics (`mj_inverse`, with the
+//! Coulomb rows off) plus c sign(qd), and the redundant acceleration over an interval is
+//! re-solved here from [J; U^T] qdd = [rdd - Jdot qd; Ra].
+
+use super::Plan;
+use crate::arm::{Arm, Vec2, Vec3};
+use crate::error::{Error, Result};
+use crate::mujoco::{Data, Model};
+use crate::path::HandPath;
+use crate::planner::motion::Phase;
+use nalgebra::Matrix3;
+
+/// Tolerances of the check.
+pub mod tol {
+    /// Hand distance from the path, m.
+    pub const PATH: f64 = 1e-6;
+    /// Relative hand-speed error in the path phase.
+    pub const SPEED: f64 = 1e-6;
+    /// |(q_k+1 - q_k)/dt - (qd_k + qd_k+1)/2|, rad/s (trapezoid rule: O(dt^2 q'''), measured
+    /// below 1e-3 on the default plans).
+    pub const Q_FD: f64 = 5e-3;
+    /// As Q_FD on an interval with a curvature jump inside: qd has a kink there, so the
+    /// trapezoid rule is only first order (dt |jump of qdd| / 4 is about 1e-2 rad/s at 5 mm arcs).
+    pub const Q_FD_JUMP: f64 = 5e-2;
+    /// |(qd_k+1 - qd_k)/dt - (qdd_k + qdd_end)/2|, rad/s^2, relative to max |qdd| (qdd_end: the
+    /// acceleration at the end of the interval with Ra held).
+    pub const QD_FD: f64 = 2e-2;
+    /// As QD_FD on the ramps, against qdd_k alone (first order), relative to max |qdd|.
+    pub const RAMP_QD_FD: f64 = 0.1;
+    /// Plan tau against the recomputed torque, N m.
+    pub const TAU: f64 = 1e-8;
+    /// Torque above the planning limit allowed inside an interval (interpolated states), N m.
+    pub const INTERVAL: f64 = 1e-4;
+}
+
+/// What the check measured.
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize)]
+pub struct CheckReport {
+    /// Max hand distance from the path, m.
+    pub path_deviation_m: f64,
+    /// Max relative hand-speed error in the path phase.
+    pub speed_error: f64,
+    /// Max trapezoid residual of q, rad/s.
+    pub q_fd_error: f64,
+    /// The same over intervals with a curvature jump inside, rad/s.
+    pub q_fd_error_at_jumps: f64,
+    /// Max residual of qd against qdd, relative to max |qdd|.
+    pub qd_fd_error: f64,
+    /// As `qd_fd_error` on the ramps (first order).
+    pub ramp_qd_fd_error: f64,
+    /// Max |tau_plan - tau_recomputed|, N m.
+    pub tau_error: f64,
+    /// Peak |tau| / (tau_lim (1 - margin)) over the samples, per joint.
+    pub torque_ratio: [f64; 3],
+    /// Peak over the intervals (ends with Ra held and both sides of curvature jumps), per joint.
+    pub interval_torque_ratio: [f64; 3],
+    /// Peak |qd| / qd_lim, per joint.
+    pub velocity_ratio: [f64; 3],
+}
+
+fn fail(what: &'static str, plan: &Plan, k: usize, detail: String) -> Error {
+    Error::Check {
+        what,
+        k,
+        t: plan.t[k],
+        detail,
+    }
+}
+
+/// The check's own inverse dynamics: MuJoCo's M qdd + C + b qd, plus c sign(qd).
+struct Torque<'m> {
+    data: Data<'m>,
+    coulomb: [f64; 3],
+}
+
+impl Torque<'_> {
+    fn at(&mut self, q: &Vec3, qd: &Vec3, qdd: &Vec3) -> Result<Vec3> {
+        self.data.qpos_mut().copy_from_slice(q.as_slice());
+        self.data.qvel_mut().copy_from_slice(qd.as_slice());
+        self.data.qacc_mut().copy_from_slice(qdd.as_slice());
+        self.data.inverse()?;
+        let f = self.data.qfrc_inverse();
+        Ok(Vec3::from_fn(|i, _| {
+            f[i] + self.coulomb[i] * crate::arm::sign(qd[i])
+        }))
+    }
+}
+
+/// qdd solving J qdd = rdd - Jdot qd and U^T qdd = ra at (q, qd), U the unit null vector of J.
+fn redundant_qdd(arm: &Arm, q: &Vec3, qd: &Vec3, rdd: &Vec2, ra: f64) -> Option<Vec3> {
+    let j = arm.jacobian(q);
+    let u = j
+        .row(0)
+        .transpose()
+        .cross(&j.row(1).transpose())
+        .normalize();
+    let u = if u.sum() < 0.0 { -u } else { u };
+    let rhs = rdd - arm.jacobian_dot_qd(q, qd);
+    let a = Matrix3::from_rows(&[j.row(0).into_owned(), j.row(1).into_owned(), u.transpose()]);
+    a.try_inverse().map(|inv| inv * Vec3::new(rhs.x, rhs.y, ra))
+}
+
+fn v3(a: &[f64; 3]) -> Vec3 {
+    Vec3::new(a[0], a[1], a[2])
+}
+
+/// Checks `plan` against the arm, the model and its own path; the report of what was
+/// measured, or the first check that failed.
+pub fn check(plan: &Plan, arm: &Arm, model_file: &std::path::Path) -> Result<CheckReport> {
+    plan.validate_structure()?;
+    let sha = super::sha256_file(model_file)?;
+    if sha != plan.model.sha256 {
+        return Err(Error::Plan {
+            what: "model.sha256".into(),
+            reason: format!(
+                "the plan was made for another model ({} vs {} of {})",
+                plan.model.sha256,
+                sha,
+                model_file.display()
+            ),
+        });
+    }
+    let path = HandPath::from_spec(plan.path.clone())?;
+    let mut model = Model::from_xml(model_file)?;
+    model.disable_frictionloss();
+    let mut torque = Torque {
+        data: Data::new(&model),
+        coulomb: arm.coulomb,
+    };
+    let lim = arm.torque_limit.map(|t| t * (1.0 - plan.torque_margin));
+    let mut r = CheckReport::default();
+    let n = plan.len();
+    let qdd_max = plan
+        .qdd
+        .iter()
+        .flat_map(|v| v.iter())
+        .fold(1.0f64, |m, x| m.max(x.abs()));
+    for k in 0..n {
+        let (q, qd, qdd) = (v3(&plan.q[k]), v3(&plan.qd[k]), v3(&plan.qdd[k]));
+        // hand on the path (its straight extensions on the ramps)
+        let dev = (arm.forward_kinematics(&q) - path.point(plan.s[k]).f).norm();
+        r.path_deviation_m = r.path_deviation_m.max(dev);
+        if dev > tol::PATH {
+            return Err(fail(
+                "hand off the path",
+                plan,
+                k,
+                format!("{:.3e} m from f(s = {:.5} m)", dev, plan.s[k]),
+            ));
+        }
+        if plan.phase[k] == Phase::Path {
+            let speed = (arm.jacobian(&q) * qd).norm();
+            let e = (speed - plan.hand_speed).abs() / plan.hand_speed;
+            r.speed_error = r.speed_error.max(e);
+            if e > tol::SPEED {
+                return Err(fail(
+                    "hand speed not constant",
+                    plan,
+                    k,
+                    format!("{speed:.6} m/s vs {:.6} m/s", plan.hand_speed),
+                ));
+            }
+        }
+        let tau = torque.at(&q, &qd, &qdd)?;
+        for i in 0..3 {
+            let e = (tau[i] - plan.tau[k][i]).abs();
+            r.tau_error = r.tau_error.max(e);
+            if e > tol::TAU {
+                return Err(fail(
+                    "planned torque differs from inverse dynamics",
+                    plan,
+                    k,
+                    format!(
+                        "joint {}: plan {:.6} vs MuJoCo {:.6} N m",
+                        i + 1,
+                        plan.tau[k][i],
+                        tau[i]
+                    ),
+                ));
+            }
+            r.torque_ratio[i] = r.torque_ratio[i].max(tau[i].abs() / lim[i]);
+            r.velocity_ratio[i] = r.velocity_ratio[i].max(qd[i].abs() / arm.velocity_limit[i]);
+            if tau[i].abs() > lim[i] * (1.0 + 1e-9) {
+                return Err(fail(
+                    "torque limit",
+                    plan,
+                    k,
+                    format!(
+                        "joint {}: |tau| = {:.6} > {:.6} N m",
+                        i + 1,
+                        tau[i].abs(),
+                        lim[i]
+                    ),
+                ));
+            }
+            if qd[i].abs() > arm.velocity_limit[i] * (1.0 + 1e-9) {
+                return Err(fail(
+                    "velocity limit",
+                    plan,
+                    k,
+                    format!(
+                        "joint {}: |qd| = {:.4} > {:.4} rad/s",
+                        i + 1,
+                        qd[i].abs(),
+                        arm.velocity_limit[i]
+                    ),
+                ));
+            }
+        }
+        if k + 1 < n {
+            check_interval(plan, arm, &path, &mut torque, k, &lim, qdd_max, &mut r)?;
+        }
+    }
+    Ok(r)
+}
+
+/// One interval k -> k+1: finite differences, and in the path phase the torque at its end with
+/// Ra held and on both sides of every curvature jump inside it.
+#[allow(clippy::too_many_arguments)]
+fn check_interval(
+    plan: &Plan,
+    arm: &Arm,
+    path: &HandPath,
+    torque: &mut Torque,
+    k: usize,
+    lim: &[f64; 3],
+    qdd_max: f64,
+    r: &mut CheckReport,
+) -> Result<()> {
+    let dt = plan.dt;
+    let (q0, q1) = (v3(&plan.q[k]), v3(&plan.q[k + 1]));
+    let (qd0, qd1) = (v3(&plan.qd[k]), v3(&plan.qd[k + 1]));
+    let jumps: Vec<f64> = path
+        .curvature_jumps()
+        .into_iter()
+        .filter(|&sj| sj > plan.s[k] && sj < plan.s[k + 1])
+        .collect();
+    // trapezoid rule on q
+    let e_q = ((q1 - q0) / dt - 0.5 * (qd0 + qd1)).amax();
+    let limit = if jumps.is_empty() {
+        tol::Q_FD
+    } else {
+        tol::Q_FD_JUMP
+    };
+    if jumps.is_empty() {
+        r.q_fd_error = r.q_fd_error.max(e_q);
+    } else {
+        r.q_fd_error_at_jumps = r.q_fd_error_at_jumps.max(e_q);
+    }
+    if e_q > limit {
+        return Err(fail(
+            "qd inconsistent with q",
+            plan,
+            k,
+            format!("trapezoid residual {e_q:.3e} rad/s"),
+        ));
+    }
+    let both_path = plan.phase[k] == Phase::Path && plan.phase[k + 1] == Phase::Path;
+    if !both_path {
+        // ramps: no end-of-interval acceleration to average with; first order in dt
+        let e = ((qd1 - qd0) / dt - v3(&plan.qdd[k])).amax() / qdd_max;
+        r.ramp_qd_fd_error = r.ramp_qd_fd_error.max(e);
+        if e > tol::RAMP_QD_FD {
+            return Err(fail(
+                "qdd inconsistent with qd on a ramp",
+                plan,
+                k,
+                format!("relative residual {e:.3e}"),
+            ));
+        }
+        return Ok(());
+    }
+    let sd = plan.hand_speed;
+    let ra = plan.ra[k];
+    let end_rdd = path.point_left(plan.s[k + 1]).f2 * sd * sd;
+    let qdd_end = redundant_qdd(arm, &q1, &qd1, &end_rdd, ra)
+        .ok_or_else(|| fail("singular configuration", plan, k + 1, String::new()))?;
+    let mut points = vec![(q1, qd1, qdd_end, 1.0)];
+    // mean qdd over the interval, piecewise where the curvature jumps inside it
+    let (mut mean, mut phi0, mut qdd0) = (Vec3::zeros(), 0.0, v3(&plan.qdd[k]));
+    for sj in jumps {
+        let phi = (sj - plan.s[k]) / (plan.s[k + 1] - plan.s[k]);
+        // state at the jump by Taylor expansion from the interval's start (qdd_k holds there)
+        let h = phi * dt;
+        let q = q0 + h * qd0 + 0.5 * h * h * v3(&plan.qdd[k]);
+        let qd = qd0 + h * v3(&plan.qdd[k]);
+        let solve = |rdd: Vec2| {
+            redundant_qdd(arm, &q, &qd, &rdd, ra)
+                .ok_or_else(|| fail("singular configuration", plan, k, String::new()))
+        };
+        let before = solve(path.point_left(sj).f2 * sd * sd)?;
+        let after = solve(path.point(sj).f2 * sd * sd)?;
+        mean += (phi - phi0) * 0.5 * (qdd0 + before);
+        (phi0, qdd0) = (phi, after);
+        points.push((q, qd, before, phi));
+        points.push((q, qd, after, phi));
+    }
+    mean += (1.0 - phi0) * 0.5 * (qdd0 + qdd_end);
+    let e = ((qd1 - qd0) / dt - mean).amax() / qdd_max;
+    r.qd_fd_error = r.qd_fd_error.max(e);
+    if e > tol::QD_FD {
+        return Err(fail(
+            "qdd inconsistent with qd",
+            plan,
+            k,
+            format!("relative residual {e:.3e}"),
+        ));
+    }
+    for (q, qd, qdd, phi) in points {
+        let tau = torque.at(&q, &qd, &qdd)?;
+        // a joint this slow inside the interval may be reversing: both friction signs must fit
+        let slow =
+            |i: usize| phi < 1.0 && qd[i].abs() < 0.5 * crate::planner::step::AMBIGUOUS_SPEED;
+        for i in 0..3 {
+            // max over both signs of |x + c sign| = |x| + c, x the torque without Coulomb friction
+            let without = tau[i] - arm.coulomb[i] * crate::arm::sign(qd[i]);
+            let worst = if slow(i) {
+                without.abs() + arm.coulomb[i]
+            } else {
+                tau[i].abs()
+            };
+            let tau = Vec3::from_fn(|j, _| if j == i { worst } else { tau[j] });
+            r.interval_torque_ratio[i] = r.interval_torque_ratio[i].max(tau[i].abs() / lim[i]);
+            if tau[i].abs() > lim[i] + tol::INTERVAL {
+                return Err(fail(
+                    "torque limit inside the interval",
+                    plan,
+                    k,
+                    format!(
+                        "joint {} at {:.2} of the interval: |tau| = {:.6} > {:.6} N m",
+                        i + 1,
+                        phi,
+                        tau[i].abs(),
+                        lim[i]
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,250 @@
+//! The plan file (`plan.json`, format "redundant-plan/1" of DESIGN.md): what the planner
+//! writes and the simulator reads. Arrays are per sample, sample k at t = k dt.
+
+pub mod check;
+
+use crate::error::{Error, Result};
+use crate::path::PathSpec;
+use crate::planner::motion::Phase;
+use crate::planner::sections::Section;
+use serde::{Deserialize, Serialize};
+use sha2::{Digest, Sha256};
+use std::path::Path;
+
+/// The format tag.
+pub const FORMAT: &str = "redundant-plan/1";
+
+/// The model a plan was made for.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ModelRef {
+    /// MJCF file as given to the planner.
+    pub file: String,
+    /// SHA-256 of its bytes, hex.
+    pub sha256: String,
+}
+
+/// A plan: header, sections, and per-sample trajectories.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Plan {
+    /// Always [`FORMAT`].
+    pub format: String,
+    /// The model.
+    pub model: ModelRef,
+    /// What produced it: "proposed", "previous", "ra0".
+    pub method: String,
+    /// Constant hand speed of the path phase, m/s.
+    pub hand_speed: f64,
+    /// Fraction of tau_lim held back while planning.
+    pub torque_margin: f64,
+    /// Sigma (1x3).
+    pub sigma: [f64; 3],
+    /// Elbow branch of the whole motion.
+    pub elbow: crate::arm::Elbow,
+    /// Sample period, s.
+    pub dt: f64,
+    /// The hand path (the constant-speed part).
+    pub path: PathSpec,
+    /// Easy and difficult sections along s.
+    pub sections: Vec<Section>,
+    /// Ramp hand accelerations used (in, out), m/s^2.
+    pub ramp_acceleration: [f64; 2],
+    /// Planner statistics.
+    pub stats: serde_json::Value,
+    /// Time of each sample, s.
+    pub t: Vec<f64>,
+    /// Arc length of each sample, m.
+    pub s: Vec<f64>,
+    /// Phase of each sample.
+    pub phase: Vec<Phase>,
+    /// Joint angles, rad.
+    pub q: Vec<[f64; 3]>,
+    /// Joint velocities, rad/s.
+    pub qd: Vec<[f64; 3]>,
+    /// Joint accelerations, rad/s^2.
+    pub qdd: Vec<[f64; 3]>,
+    /// Planned joint torques of (1), N m.
+    pub tau: Vec<[f64; 3]>,
+    /// Redundant pose, rad.
+    pub rx: Vec<f64>,
+    /// Redundant velocity, rad/s.
+    pub rv: Vec<f64>,
+    /// Redundant acceleration held over each interval, rad/s^2.
+    pub ra: Vec<f64>,
+}
+
+/// SHA-256 of a file, hex.
+pub fn sha256_file(path: &Path) -> Result<String> {
+    let bytes = std::fs::read(path).map_err(|source| Error::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    Ok(Sha256::digest(&bytes)
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect())
+}
+
+fn bad(what: &str, reason: String) -> Error {
+    Error::Plan {
+        what: what.to_string(),
+        reason,
+    }
+}
+
+impl Plan {
+    /// Number of samples.
+    pub fn len(&self) -> usize {
+        self.t.len()
+    }
+
+    /// Whether the plan has no samples.
+    pub fn is_empty(&self) -> bool {
+        self.t.is_empty()
+    }
+
+    /// Reads a plan and checks its structure (format, lengths, finite numbers).
+    pub fn read(path: &Path) -> Result<Plan> {
+        let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        let plan: Plan = serde_json::from_str(&text).map_err(|source| Error::Json {
+            what: path.display().to_string(),
+            source,
+        })?;
+        plan.validate_structure()?;
+        Ok(plan)
+    }
+
+    /// Format tag, equal array lengths, finite values, dt > 0, t = k dt.
+    pub fn validate_structure(&self) -> Result<()> {
+        if self.format != FORMAT {
+            return Err(bad(
+                "format",
+                format!("expected {FORMAT:?}, got {:?}", self.format),
+            ));
+        }
+        if !(self.dt > 0.0 && self.dt.is_finite()) {
+            return Err(bad("dt", format!("must be positive, got {}", self.dt)));
+        }
+        let n = self.t.len();
+        let lens = [
+            ("s", self.s.len()),
+            ("phase", self.phase.len()),
+            ("q", self.q.len()),
+            ("qd", self.qd.len()),
+            ("qdd", self.qdd.len()),
+            ("tau", self.tau.len()),
+            ("rx", self.rx.len()),
+            ("rv", self.rv.len()),
+            ("ra", self.ra.len()),
+        ];
+        if n < 2 {
+            return Err(bad("t", format!("needs at least 2 samples, got {n}")));
+        }
+        for (name, len) in lens {
+            if len != n {
+                return Err(bad(name, format!("has {len} samples, t has {n}")));
+            }
+        }
+        let scalars = [
+            ("t", &self.t),
+            ("s", &self.s),
+            ("rx", &self.rx),
+            ("rv", &self.rv),
+            ("ra", &self.ra),
+        ];
+        for (name, v) in scalars {
+            if let Some(k) = v.iter().position(|x| !x.is_finite()) {
+                return Err(bad(name, format!("sample {k} is not finite ({})", v[k])));
+            }
+        }
+        let vectors = [
+            ("q", &self.q),
+            ("qd", &self.qd),
+            ("qdd", &self.qdd),
+            ("tau", &self.tau),
+        ];
+        for (name, v) in vectors {
+            if let Some(k) = v.iter().position(|x| x.iter().any(|c| !c.is_finite())) {
+                return Err(bad(name, format!("sample {k} is not finite ({:?})", v[k])));
+            }
+        }
+        if let Some(k) = (0..n).find(|&k| (self.t[k] - k as f64 * self.dt).abs() > 1e-9) {
+            return Err(bad(
+                "t",
+                format!(
+                    "sample {k} is at {} s, not k dt = {} s",
+                    self.t[k],
+                    k as f64 * self.dt
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// Writes the plan as JSON through a temporary file, so no half-written plan is left.
+    pub fn write(&self, path: &Path) -> Result<()> {
+        let io = |source| Error::Io {
+            path: path.to_path_buf(),
+            source,
+        };
+        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+            std::fs::create_dir_all(dir).map_err(io)?;
+        }
+        let text = serde_json::to_string(self).map_err(|source| Error::Json {
+            what: path.display().to_string(),
+            source,
+        })?;
+        let tmp = path.with_extension("json.partial");
+        std::fs::write(&tmp, text).map_err(|source| Error::Io {
+            path: tmp.clone(),
+            source,
+        })?;
+        std::fs::rename(&tmp, path).map_err(io)
+    }
+}
+
+impl Plan {
+    /// The plan file of a planned motion (samples every dt from t = 0).
+    pub fn from_planned(
+        planned: &crate::planner::Planned,
+        config: &crate::planner::PlannerConfig,
+        model_file: &Path,
+        path: &crate::path::HandPath,
+    ) -> Result<Plan> {
+        let samples = &planned.motion.samples;
+        let dt = config.search.dt;
+        let arr = |v: &crate::arm::Vec3| [v[0], v[1], v[2]];
+        Ok(Plan {
+            format: FORMAT.to_string(),
+            model: ModelRef {
+                file: model_file.display().to_string(),
+                sha256: sha256_file(model_file)?,
+            },
+            method: config.method.name().to_string(),
+            hand_speed: planned.speed,
+            torque_margin: config.search.margin,
+            sigma: config.search.sigma,
+            elbow: planned.elbow,
+            dt,
+            path: path.spec.clone(),
+            sections: planned.sections.clone(),
+            ramp_acceleration: [
+                planned.motion.ramp_in_acceleration,
+                planned.motion.ramp_out_acceleration,
+            ],
+            stats: serde_json::to_value(planned.stats).unwrap_or(serde_json::Value::Null),
+            t: (0..samples.len()).map(|k| k as f64 * dt).collect(),
+            s: samples.iter().map(|m| m.s).collect(),
+            phase: samples.iter().map(|m| m.phase).collect(),
+            q: samples.iter().map(|m| arr(&m.q)).collect(),
+            qd: samples.iter().map(|m| arr(&m.qd)).collect(),
+            qdd: samples.iter().map(|m| arr(&m.qdd)).collect(),
+            tau: samples.iter().map(|m| arr(&m.tau)).collect(),
+            rx: samples.iter().map(|m| m.rx).collect(),
+            rv: samples.iter().map(|m| m.rv).collect(),
+            ra: samples.iter().map(|m| m.ra).collect(),
+        })
+    }
+}

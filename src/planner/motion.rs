@@ -1,0 +1,328 @@
+//! Generating the motion (Fig. 2, last box): the chain found by the search replayed sample by
+//! sample, with straight ramps in and out (Fig. 9) whose trapezoidal hand speed starts and ends
+//! at rest and whose redundancy is steered to meet the planned (Rx, Rv) at s0 and leave from
+//! the final state at s1.
+
+use super::attempt::Chain;
+use super::easy::grow_back;
+use super::step::{Choice, Limits, Node, Stepper};
+use super::track::{Profile, Track};
+use crate::arm::{Arm, Vec3};
+use crate::error::{Error, Result};
+use crate::path::HandPath;
+
+/// Which part of the motion a sample belongs to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Phase {
+    /// At rest before the lead-in, or accelerating along it.
+    RampIn,
+    /// The constant-speed part on the path.
+    Path,
+    /// Decelerating along the lead-out, or at rest after it.
+    RampOut,
+}
+
+/// One sample of the planned motion (sample k at t = k dt).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MotionSample {
+    /// Phase.
+    pub phase: Phase,
+    /// Arc length (negative on the lead-in, beyond L on the lead-out), m.
+    pub s: f64,
+    /// Joint angles (q1 unwrapped along the motion), rad.
+    pub q: Vec3,
+    /// Joint velocities, rad/s.
+    pub qd: Vec3,
+    /// Joint accelerations with this sample's Ra, rad/s^2.
+    pub qdd: Vec3,
+    /// Joint torques of (1) with this sample's Ra, N m.
+    pub tau: Vec3,
+    /// Redundant pose, velocity and acceleration (held over the interval).
+    pub rx: f64,
+    /// Rv, rad/s.
+    pub rv: f64,
+    /// Ra, rad/s^2.
+    pub ra: f64,
+}
+
+/// Ramp settings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RampConfig {
+    /// Hand acceleration of the trapezoid, m/s^2 (lowered automatically when the limits need).
+    pub acceleration: f64,
+    /// Time at rest before and after, s.
+    pub hold: f64,
+}
+
+impl Default for RampConfig {
+    fn default() -> Self {
+        RampConfig {
+            acceleration: 2.0,
+            hold: 0.05,
+        }
+    }
+}
+
+/// Accelerating (in) or decelerating (out) at a along the straight extension.
+struct Ramp {
+    s0: f64,
+    sd0: f64,
+    a: f64,
+    t_end: f64,
+}
+
+impl Profile for Ramp {
+    fn at(&self, t: f64, left: bool) -> (f64, f64, f64) {
+        let t = t.clamp(0.0, self.t_end);
+        let sdd = if (t == 0.0 && left) || (t >= self.t_end && !left) {
+            0.0
+        } else {
+            self.a
+        };
+        (
+            self.s0 + self.sd0 * t + 0.5 * self.a * t * t,
+            self.sd0 + self.a * t,
+            sdd,
+        )
+    }
+    fn sdd_jumps(&self) -> Vec<f64> {
+        Vec::new()
+    }
+}
+
+/// Replays Ra on a track from `start`, every step keeping the limits.
+fn replay<'a>(stepper: &Stepper<'a>, start: Node, ras: &[f64]) -> Option<Vec<Node>> {
+    let mut nodes = vec![start];
+    for &ra in ras {
+        let last = nodes.last()?;
+        nodes.push(stepper.step(last, Choice::Exact(ra))?.next);
+    }
+    Some(nodes)
+}
+
+/// Solves for the constant Ra `c` over a ramp that brings Rv to `target` at its far end
+/// (secant method on `far_rv(c)`), returning the ramp's nodes and Ra.
+fn steer(
+    far: impl Fn(f64) -> Option<(f64, Vec<Node>, Vec<f64>)>,
+    guess: f64,
+) -> Option<(Vec<Node>, Vec<f64>)> {
+    let (mut c0, mut c1) = (guess, guess * 1.05 + 1.0);
+    let mut f0 = far(c0)?.0;
+    for _ in 0..30 {
+        let (f1, nodes, ras) = far(c1)?;
+        if f1.abs() < 1e-12 {
+            return Some((nodes, ras));
+        }
+        let c2 = c1 - f1 * (c1 - c0) / (f1 - f0);
+        (c0, f0, c1) = (c1, f1, c2);
+        if !c1.is_finite() {
+            return None;
+        }
+    }
+    None
+}
+
+/// The ramp-in: nodes from rest at the lead-in's start to `first` (the path's sample 0).
+fn ramp_in(
+    path: &HandPath,
+    stepper: &Stepper,
+    first: &Node,
+    sd: f64,
+    a: f64,
+) -> Option<(Vec<Node>, Vec<f64>, f64)> {
+    let dt = stepper.track.dt;
+    let n = (sd / (a * dt)).ceil().max(1.0) as usize;
+    let t_end = n as f64 * dt;
+    let a = sd / t_end;
+    let ramp = Ramp {
+        s0: -0.5 * sd * t_end,
+        sd0: 0.0,
+        a,
+        t_end,
+    };
+    let track = Track::new(path, &ramp, n, dt);
+    let st = Stepper {
+        track: &track,
+        ..*stepper
+    };
+    let end = st.node(n, first.x)?;
+    let far = |c: f64| {
+        let back = grow_back(&st, &end, 0, Choice::Value(c));
+        (back.k_lo == 0).then_some(())?;
+        let nodes = replay(&st, st.node(0, back.states[0])?, &back.ras)?;
+        Some((back.states[0].rv, nodes, back.ras))
+    };
+    let (nodes, ras) = steer(far, first.x.rv / t_end)?;
+    Some((nodes, ras, a))
+}
+
+/// The ramp-out: nodes from `last` (the path's final sample) to rest.
+fn ramp_out(
+    path: &HandPath,
+    stepper: &Stepper,
+    last: &Node,
+    s: f64,
+    sd: f64,
+    a: f64,
+) -> Option<(Vec<Node>, Vec<f64>, f64)> {
+    let dt = stepper.track.dt;
+    let n = (sd / (a * dt)).ceil().max(1.0) as usize;
+    let t_end = n as f64 * dt;
+    let a = sd / t_end;
+    let ramp = Ramp {
+        s0: s,
+        sd0: sd,
+        a: -a,
+        t_end,
+    };
+    let track = Track::new(path, &ramp, n, dt);
+    let st = Stepper {
+        track: &track,
+        ..*stepper
+    };
+    let start = st.node(0, last.x)?;
+    let far = |c: f64| {
+        let mut nodes = vec![start];
+        let mut taken = Vec::with_capacity(n);
+        for _ in 0..n {
+            let step = st.step(nodes.last()?, Choice::Value(c))?;
+            taken.push(step.ra);
+            nodes.push(step.next);
+        }
+        Some((nodes.last()?.x.rv, nodes, taken))
+    };
+    let (nodes, ras) = steer(far, -last.x.rv / t_end)?;
+    Some((nodes, ras, a))
+}
+
+/// A motion sample from a node with the Ra held on its interval.
+fn sample(phase: Phase, s: f64, node: &Node, ra: f64) -> MotionSample {
+    let p = &node.point;
+    MotionSample {
+        phase,
+        s,
+        q: p.config.q(),
+        qd: p.qd,
+        qdd: p.joint_acceleration(ra),
+        tau: p.torque(ra),
+        rx: node.x.rx,
+        rv: node.x.rv,
+        ra,
+    }
+}
+
+/// The generated motion with its ramps.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Motion {
+    /// Samples at t = k dt.
+    pub samples: Vec<MotionSample>,
+    /// Ramp-in hand acceleration actually used, m/s^2.
+    pub ramp_in_acceleration: f64,
+    /// Ramp-out hand deceleration actually used, m/s^2.
+    pub ramp_out_acceleration: f64,
+}
+
+/// Replays the chain on the path and adds the ramps; a ramp's acceleration is halved (up to
+/// five times) until its motion keeps the limits.
+pub fn generate(
+    arm: &Arm,
+    path: &HandPath,
+    chain: &Chain,
+    sigma: Vec3,
+    limits: Limits,
+    dt: f64,
+    ramp: &RampConfig,
+) -> Result<Motion> {
+    let track = Track::constant_speed(path, chain.speed, dt);
+    let st = Stepper {
+        arm,
+        sigma,
+        limits,
+        elbow: chain.elbow,
+        track: &track,
+    };
+    let fail = |s: f64, why: &str| Error::Infeasible {
+        speed: chain.speed,
+        s,
+        cause: why.to_string(),
+    };
+    let start = st.node(0, chain.start).ok_or_else(|| {
+        fail(
+            0.0,
+            "the planned start state is outside the operational area",
+        )
+    })?;
+    let nodes = replay(&st, start, &chain.ras)
+        .ok_or_else(|| fail(0.0, "the planned motion does not replay within the limits"))?;
+    let n = track.intervals();
+    let tries = |f: &dyn Fn(f64) -> Option<(Vec<Node>, Vec<f64>, f64)>| {
+        (0..6).find_map(|i| f(ramp.acceleration / 2f64.powi(i)))
+    };
+    let (in_nodes, in_ras, a_in) = tries(&|a| ramp_in(path, &st, &nodes[0], chain.speed, a))
+        .ok_or_else(|| {
+            fail(
+                0.0,
+                "no ramp-in from rest meets the planned start state within the limits",
+            )
+        })?;
+    let s_n = track.samples[n].s;
+    let (out_nodes, out_ras, a_out) =
+        tries(&|a| ramp_out(path, &st, &nodes[n], s_n, chain.speed, a)).ok_or_else(|| {
+            fail(
+                s_n,
+                "no ramp-out to rest from the planned final state within the limits",
+            )
+        })?;
+    let hold = (ramp.hold / dt).round() as usize;
+    let mut out = Vec::new();
+    let in_s0 = -0.5 * chain.speed * (in_ras.len() as f64 * dt);
+    let rest_in = sample(Phase::RampIn, in_s0, &in_nodes[0], 0.0);
+    out.extend(std::iter::repeat_n(rest_in, hold));
+    let in_track_s = |i: usize| in_s0 + 0.5 * a_in * (i as f64 * dt).powi(2);
+    for (i, ra) in in_ras.iter().enumerate() {
+        out.push(sample(Phase::RampIn, in_track_s(i), &in_nodes[i], *ra));
+    }
+    for k in 0..n {
+        out.push(sample(
+            Phase::Path,
+            track.samples[k].s,
+            &nodes[k],
+            chain.ras[k],
+        ));
+    }
+    for (i, ra) in out_ras.iter().enumerate() {
+        let t = i as f64 * dt;
+        let phase = if i == 0 { Phase::Path } else { Phase::RampOut };
+        out.push(sample(
+            phase,
+            s_n + chain.speed * t - 0.5 * a_out * t * t,
+            &out_nodes[i],
+            *ra,
+        ));
+    }
+    let t_out = out_ras.len() as f64 * dt;
+    let s_end = s_n + chain.speed * t_out - 0.5 * a_out * t_out * t_out;
+    let rest_out = sample(Phase::RampOut, s_end, &out_nodes[out_ras.len()], 0.0);
+    out.extend(std::iter::repeat_n(rest_out, hold + 1));
+    unwrap_q1(&mut out);
+    Ok(Motion {
+        samples: out,
+        ramp_in_acceleration: a_in,
+        ramp_out_acceleration: a_out,
+    })
+}
+
+/// Makes q1 continuous along the motion (q3 = Rx - q1 - q2 follows).
+fn unwrap_q1(samples: &mut [MotionSample]) {
+    let two_pi = 2.0 * std::f64::consts::PI;
+    let mut prev: Option<f64> = None;
+    for s in samples {
+        if let Some(p) = prev {
+            let turns = ((p - s.q[0]) / two_pi).round();
+            s.q[0] += turns * two_pi;
+            s.q[2] -= turns * two_pi;
+        }
+        prev = Some(s.q[0]);
+    }
+}
