@@ -104,13 +104,13 @@ fn config_of(cli: &Cli, method: Method) -> PlannerConfig {
             margin: cli.margin,
             initial_speed: cli.initial_speed,
             speed_step: cli.speed_step,
+            ramp: RampConfig {
+                acceleration: cli.ramp_acceleration,
+                ..RampConfig::default()
+            },
             ..SearchConfig::default()
         },
         lead: cli.lead,
-        ramp: RampConfig {
-            acceleration: cli.ramp_acceleration,
-            ..RampConfig::default()
-        },
     }
 }
 

@@ -26,13 +26,16 @@ pub mod tol {
     pub const Q_FD_JUMP: f64 = 5e-2;
     /// |(qd_k+1 - qd_k)/dt - (qdd_k + qdd_end)/2|, rad/s^2, relative to max |qdd| (qdd_end: the
     /// acceleration at the end of the interval with Ra held).
-    pub const QD_FD: f64 = 2e-2;
+    pub const QD_FD: f64 = 2e-3;
     /// As QD_FD on the ramps, against qdd_k alone (first order), relative to max |qdd|.
     pub const RAMP_QD_FD: f64 = 0.1;
     /// Plan tau against the recomputed torque, N m.
     pub const TAU: f64 = 1e-8;
-    /// Torque above the planning limit allowed inside an interval (interpolated states), N m.
-    pub const INTERVAL: f64 = 1e-4;
+    /// Torque above the planning limit allowed inside an interval, N m: the state at a jump is
+    /// estimated here by a Taylor expansion from the interval's start, which differs from the
+    /// planner's integration by about 1e-4 N m in torque (measured); 1e-3 N m is 0.4 % of the
+    /// smallest planning limit.
+    pub const INTERVAL: f64 = 1e-3;
 }
 
 /// What the check measured.

@@ -6,10 +6,11 @@
 //! section), each with its difficult path (15) and its connection back (Fig. 3, Fig. 4), until
 //! `keep` of them join the motion: only those seed the next speed, so the rest need no search.
 
-use super::difficult::find_path;
+use super::difficult::find_path_or_natural;
 use super::easy::{
     connect, follow_path, forward_reference, run_in, run_out, BackPath, Surface, Tried,
 };
+use super::motion::generate;
 use super::search::{EdgeState, SearchConfig};
 use super::sections::{Section, SectionKind};
 use super::step::{Limits, Node, State, Step, Stepper};
@@ -134,7 +135,7 @@ impl Ctx<'_> {
                 tried,
             );
         };
-        let steps = match find_path(&st, node, k1) {
+        let steps = match find_path_or_natural(&st, node, k1) {
             Ok(s) => s,
             Err(d) => return (Err((d.k, d.cause)), false, tried),
         };
@@ -285,7 +286,11 @@ pub fn attempt(
                 refs,
             }
         };
-        let (pieces, f) = run_layer(&ctx, edges_here, k0, k1, &entry, stats, &mut tried);
+        // edge states where the motion so far arrives on its own, beside the grid
+        let mut arrivals = natural_arrivals(&ctx, &entry, k0);
+        arrivals.extend_from_slice(edges_here);
+        let edges_here = arrivals;
+        let (pieces, f) = run_layer(&ctx, &edges_here, k0, k1, &entry, stats, &mut tried);
         if let Some(f) = f.filter(|f| failure.as_ref().is_none_or(|g| f.0 > g.0)) {
             failure = Some(f);
         }
@@ -301,20 +306,42 @@ pub fn attempt(
     stats.connections += tried.connections;
     stats.surfaces += tried.surfaces;
     let last_easy = sections.last().is_some_and(|s| s.kind == SectionKind::Easy);
-    let chain = layer.iter().find_map(|&p| {
-        let tail = if last_easy {
-            let st = ctx.stepper(arena[p].edge.elbow);
-            run_out(&st, &arena[p].end, n)?
-                .iter()
-                .map(|s| s.ra)
-                .collect()
-        } else {
-            Vec::new()
-        };
-        Some(assemble(&arena, p, tail, sd))
-    });
+    let complete: Vec<Chain> = layer
+        .iter()
+        .filter_map(|&p| {
+            let tail = if last_easy {
+                let st = ctx.stepper(arena[p].edge.elbow);
+                run_out(&st, &arena[p].end, n)?
+                    .iter()
+                    .map(|s| s.ra)
+                    .collect()
+            } else {
+                Vec::new()
+            };
+            Some(assemble(&arena, p, tail, sd))
+        })
+        .collect();
+    // a motion counts only when its ramps from and to rest keep the limits too
+    let limits = ctx.limits;
+    let with_ramps: Vec<bool> = complete
+        .par_iter()
+        .take(RAMP_TRIES)
+        .map(|c| generate(arm, path, c, ctx.sigma, limits, config.dt, &config.ramp).is_ok())
+        .collect();
+    let chain = complete
+        .iter()
+        .zip(with_ramps)
+        .find(|(_, ok)| *ok)
+        .map(|(c, _)| c.clone());
     if chain.is_none() && !layer.is_empty() {
-        failure = Some((n, "no free end from the last difficult section".into()));
+        failure = Some(if complete.is_empty() {
+            (n, "no free end from the last difficult section".into())
+        } else {
+            (
+                0,
+                "no ramp from or to rest meets the motion within the limits".into(),
+            )
+        });
     }
     Attempt {
         chain,
@@ -323,6 +350,56 @@ pub fn attempt(
             s: track.samples[k.min(n)].s,
             cause,
         }),
+    }
+}
+
+/// Complete motions whose ramps are tried per speed.
+pub const RAMP_TRIES: usize = 8;
+
+/// Initial Rx values per branch for the natural arrivals at the first difficult section.
+pub const ARRIVAL_GRID: usize = 72;
+
+/// States at sample k0 where natural paths (Ra = 0 where admissible) arrive: from the pieces
+/// that reach the easy section before k0 (their references), or, for the first difficult
+/// section after a free start, from a grid of Rx at s0 with Rv = 0.
+fn natural_arrivals(ctx: &Ctx, entry: &Entry, k0: usize) -> Vec<EdgeState> {
+    match entry {
+        Entry::From { arena, ids, refs } => (0..ids.len())
+            .filter_map(|j| {
+                refs[j]
+                    .as_ref()
+                    .and_then(|r| r.states.last())
+                    .map(|x| EdgeState {
+                        elbow: arena[ids[j]].edge.elbow,
+                        x: *x,
+                    })
+            })
+            .collect(),
+        Entry::Start {
+            through_easy: false,
+        } => Vec::new(),
+        Entry::Start { through_easy: true } => {
+            let pi = std::f64::consts::PI;
+            let starts: Vec<(Elbow, f64)> = Elbow::BOTH
+                .iter()
+                .flat_map(|&e| {
+                    (0..ARRIVAL_GRID)
+                        .map(move |i| (e, -pi + (i as f64 + 0.5) * 2.0 * pi / ARRIVAL_GRID as f64))
+                })
+                .collect();
+            starts
+                .par_iter()
+                .filter_map(|&(elbow, rx)| {
+                    let st = ctx.stepper(elbow);
+                    let node = st.node(0, State { rx, rv: 0.0 })?;
+                    let steps = run_out(&st, &node, k0)?;
+                    Some(EdgeState {
+                        elbow,
+                        x: steps.last().map_or(node.x, |s| s.next.x),
+                    })
+                })
+                .collect()
+        }
     }
 }
 

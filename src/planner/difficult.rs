@@ -3,6 +3,16 @@
 
 use super::step::{Choice, Node, Step, Stepper};
 
+/// Values of E closer than this are ties. E saturates far from the limits (both terms tend to
+/// 1 once the margins exceed a few units), and there its differences carry no information.
+pub const TIE: f64 = 1e-2;
+fn tie() -> f64 {
+    std::env::var("E_TIE")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(TIE)
+}
+
 /// Candidates tried per sample: F + f (G - F) at the interval's start for f = 0, 1/(n-1), ..., 1,
 /// plus (18); each is clamped to the admissible interval over the whole interval.
 pub const CANDIDATES: usize = 5;
@@ -17,9 +27,20 @@ pub fn evaluation(stepper: &Stepper, node: &Node) -> f64 {
         .config
         .velocity_bounds(&rd, &stepper.limits.velocity);
     let tb = node.point.torque_bounds(&stepper.limits.torque);
-    let e_tau = 1.0 - (-(vb.hi - node.x.rv).min(node.x.rv - vb.lo)).exp();
-    let e_v = 1.0 - (-tb.width()).exp();
+    let [sv, st] = scales();
+    let e_tau = 1.0 - (-(vb.hi - node.x.rv).min(node.x.rv - vb.lo) / sv).exp();
+    let e_v = 1.0 - (-tb.width() / st).exp();
     e_tau + e_v
+}
+
+fn scales() -> [f64; 2] {
+    let get = |k: &str, d: f64| {
+        std::env::var(k)
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(d)
+    };
+    [get("E_SV", 1.0), get("E_ST", 1.0)]
 }
 
 /// Why a path stopped early.
@@ -31,9 +52,31 @@ pub struct Dead {
     pub cause: String,
 }
 
+/// [`find_path`], and where it dies the natural path from the same edge state (Ra = 0 where
+/// admissible, the nearest admissible value elsewhere) as a second chance; still one path per
+/// edge state, neither branching nor joining.
+pub fn find_path_or_natural(
+    stepper: &Stepper,
+    start: Node,
+    k_end: usize,
+) -> Result<Vec<Step>, Dead> {
+    find_path(stepper, start, k_end).or_else(|dead| {
+        let mut steps = Vec::new();
+        let mut node = start;
+        while node.k < k_end {
+            let Some(step) = stepper.step(&node, Choice::Value(0.0)) else {
+                return Err(dead);
+            };
+            node = step.next;
+            steps.push(step);
+        }
+        Ok(steps)
+    })
+}
+
 /// Greedy path from `start` to sample `k_end` (inclusive): at each sample the candidate with the
-/// highest E at the next sample; ties (E saturates far from the limits) go to the candidate
-/// nearest the minimum-torque-norm Ra (18).
+/// highest E at the next sample; ties (within [`TIE`]) go to the smallest |Ra|, the minimum
+/// joint-acceleration motion, which keeps the self-motion smooth while the limits are far.
 pub fn find_path(stepper: &Stepper, start: Node, k_end: usize) -> Result<Vec<Step>, Dead> {
     let mut steps = Vec::with_capacity(k_end.saturating_sub(start.k));
     let mut node = start;
@@ -44,15 +87,15 @@ pub fn find_path(stepper: &Stepper, start: Node, k_end: usize) -> Result<Vec<Ste
         let values =
             (0..CANDIDATES).map(|i| b0.lo + b0.width() * i as f64 / (CANDIDATES - 1) as f64);
         let mut best: Option<(f64, f64, Step)> = None;
-        for v in values.chain(std::iter::once(ra_mt)) {
+        for v in values.chain([ra_mt, b0.clamp(0.0)]) {
             let Some(step) = stepper.step(&node, Choice::Value(v)) else {
                 continue;
             };
             let e = evaluation(stepper, &step.next);
-            let d = (step.ra - ra_mt).abs();
+            let d = step.ra.abs();
             let better = match &best {
                 None => true,
-                Some((be, bd, _)) => e > be + 1e-12 || ((e - be).abs() <= 1e-12 && d < *bd),
+                Some((be, bd, _)) => e > be + tie() || ((e - be).abs() <= tie() && d < *bd),
             };
             if better {
                 best = Some((e, d, step));

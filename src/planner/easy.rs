@@ -314,7 +314,7 @@ pub fn follow_centre(
     follow(stepper, &reference, surface.k1, *x0, x1)
 }
 
-/// The (18)-path forwards from x0 to sample k1: the reference of [`follow_path`].
+/// The natural path forwards from x0 to sample k1 ([`run_out`]): the reference of [`follow_path`].
 pub fn forward_reference(stepper: &Stepper, x0: &Node, k1: usize) -> Option<BackPath> {
     let steps = run_out(stepper, x0, k1)?;
     let mut states = vec![x0.x];
@@ -326,7 +326,7 @@ pub fn forward_reference(stepper: &Stepper, x0: &Node, k1: usize) -> Option<Back
     })
 }
 
-/// Fast path: from x0 follow its own forward (18)-path, steered onto x1 by the end.
+/// Fast path: from x0 follow its own natural path, steered onto x1 by the end.
 pub fn follow_path(
     stepper: &Stepper,
     reference: &BackPath,
@@ -396,12 +396,14 @@ fn land(stepper: &Stepper, surface: &Surface, node: &Node, bang: &Step) -> Optio
     Some(best)
 }
 
-/// Forward (18)-path from x0 to sample k_end: an easy section that ends the path (free end).
+/// The natural path forwards from x0 to sample k_end: Ra = 0 (minimum joint-acceleration norm)
+/// wherever that is admissible, the nearest admissible value elsewhere. Used for an easy section
+/// that ends the path (free end) and as the reference followed across easy sections.
 pub fn run_out(stepper: &Stepper, x0: &Node, k_end: usize) -> Option<Vec<Step>> {
     let mut node = *x0;
     let mut steps = Vec::new();
     while node.k < k_end {
-        let step = stepper.step(&node, Choice::MinTorque)?;
+        let step = stepper.step(&node, Choice::Value(0.0))?;
         node = step.next;
         steps.push(step);
     }
@@ -409,9 +411,11 @@ pub fn run_out(stepper: &Stepper, x0: &Node, k_end: usize) -> Option<Vec<Step>> 
 }
 
 /// Backward path from x1 to sample k0 for an easy section that starts the path (free start):
-/// (18) first, then the accelerative and decelerative paths. Returns the path forwards.
+/// the natural path (Ra = 0 where admissible), then (18), then the accelerative and
+/// decelerative paths. Returns the path forwards.
 pub fn run_in(stepper: &Stepper, x1: &Node, k0: usize) -> Option<BackPath> {
     [
+        Choice::Value(0.0),
         Choice::MinTorque,
         Choice::Fraction(1.0 - BANG_MARGIN),
         Choice::Fraction(BANG_MARGIN),

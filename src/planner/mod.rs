@@ -19,7 +19,7 @@ pub mod track;
 use crate::arm::{Arm, Vec3};
 use crate::error::{Error, Result};
 use crate::path::HandPath;
-use motion::{Motion, RampConfig};
+use motion::Motion;
 use search::{Progress, SearchConfig, Stats};
 use sections::Section;
 use step::Limits;
@@ -56,8 +56,6 @@ pub struct PlannerConfig {
     pub search: SearchConfig,
     /// Lead before and after each arc in a difficult section, m.
     pub lead: f64,
-    /// Ramps in and out.
-    pub ramp: RampConfig,
 }
 
 impl Default for PlannerConfig {
@@ -66,7 +64,6 @@ impl Default for PlannerConfig {
             method: Method::Proposed,
             search: SearchConfig::default(),
             lead: 0.01,
-            ramp: RampConfig::default(),
         }
     }
 }
@@ -115,8 +112,8 @@ fn check_config(c: &PlannerConfig) -> Result<()> {
         ),
         (
             "ramp acceleration",
-            c.ramp.acceleration,
-            c.ramp.acceleration > 0.0 && c.ramp.acceleration.is_finite(),
+            s.ramp.acceleration,
+            s.ramp.acceleration > 0.0 && s.ramp.acceleration.is_finite(),
             "> 0 m/s^2",
         ),
     ];
@@ -163,7 +160,7 @@ pub fn plan(
         Vec3::from(config.search.sigma),
         limits,
         config.search.dt,
-        &config.ramp,
+        &config.search.ramp,
     )?;
     Ok(Planned {
         motion,

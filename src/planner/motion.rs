@@ -212,6 +212,21 @@ fn sample(phase: Phase, s: f64, node: &Node, ra: f64) -> MotionSample {
     }
 }
 
+/// A sample at rest at `node`'s pose: qd = qdd = 0, tau = 0 (no motion, sign(0) = 0).
+fn rest(phase: Phase, s: f64, node: &Node) -> MotionSample {
+    MotionSample {
+        phase,
+        s,
+        q: node.point.config.q(),
+        qd: Vec3::zeros(),
+        qdd: Vec3::zeros(),
+        tau: Vec3::zeros(),
+        rx: node.x.rx,
+        rv: 0.0,
+        ra: 0.0,
+    }
+}
+
 /// The generated motion with its ramps.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Motion {
@@ -277,7 +292,7 @@ pub fn generate(
     let hold = (ramp.hold / dt).round() as usize;
     let mut out = Vec::new();
     let in_s0 = -0.5 * chain.speed * (in_ras.len() as f64 * dt);
-    let rest_in = sample(Phase::RampIn, in_s0, &in_nodes[0], 0.0);
+    let rest_in = rest(Phase::RampIn, in_s0, &in_nodes[0]);
     out.extend(std::iter::repeat_n(rest_in, hold));
     let in_track_s = |i: usize| in_s0 + 0.5 * a_in * (i as f64 * dt).powi(2);
     for (i, ra) in in_ras.iter().enumerate() {
@@ -303,7 +318,7 @@ pub fn generate(
     }
     let t_out = out_ras.len() as f64 * dt;
     let s_end = s_n + chain.speed * t_out - 0.5 * a_out * t_out * t_out;
-    let rest_out = sample(Phase::RampOut, s_end, &out_nodes[out_ras.len()], 0.0);
+    let rest_out = rest(Phase::RampOut, s_end, &out_nodes[out_ras.len()]);
     out.extend(std::iter::repeat_n(rest_out, hold + 1));
     unwrap_q1(&mut out);
     Ok(Motion {

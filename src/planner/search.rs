@@ -39,6 +39,8 @@ pub struct SearchConfig {
     pub tries_per_terminal: usize,
     /// Sigma (1x3).
     pub sigma: [f64; 3],
+    /// Ramps in and out (a motion counts only when its ramps keep the limits).
+    pub ramp: super::motion::RampConfig,
 }
 
 impl Default for SearchConfig {
@@ -54,6 +56,7 @@ impl Default for SearchConfig {
             keep: 24,
             tries_per_terminal: 6,
             sigma: crate::redundancy::SIGMA_HAND_ANGLE,
+            ramp: super::motion::RampConfig::default(),
         }
     }
 }
