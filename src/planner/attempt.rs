@@ -10,7 +10,7 @@ use super::difficult::find_path_or_natural;
 use super::easy::{
     connect, follow_path, forward_reference, run_in, run_out, BackPath, Surface, Tried,
 };
-use super::motion::generate;
+use super::motion::{generate, ramp_in_feasible};
 use super::search::{EdgeState, SearchConfig};
 use super::sections::{Section, SectionKind};
 use super::step::{Limits, Node, State, Step, Stepper};
@@ -97,6 +97,7 @@ enum Entry<'p> {
 
 struct Ctx<'a> {
     arm: &'a Arm,
+    path: &'a HandPath,
     track: &'a Track,
     limits: Limits,
     sigma: Vec3,
@@ -178,6 +179,19 @@ impl Ctx<'_> {
                 })
             }
         };
+        // a start the ramp from rest cannot reach is no start
+        let piece = piece.filter(|p| {
+            let Some(start) = p.start else { return true };
+            st.node(0, start).is_some_and(|n| {
+                ramp_in_feasible(
+                    self.path,
+                    &st,
+                    &n,
+                    self.track.samples[0].sd,
+                    &self.config.ramp,
+                )
+            })
+        });
         match piece {
             Some(p) => (Ok(p), true, tried),
             None => (
@@ -248,6 +262,7 @@ pub fn attempt(
     let n = track.intervals();
     let ctx = Ctx {
         arm,
+        path,
         track: &track,
         limits: Limits::new(arm, config.margin),
         sigma: Vec3::from(config.sigma),
@@ -361,7 +376,7 @@ pub const ARRIVAL_GRID: usize = 72;
 
 /// States at sample k0 where natural paths (Ra = 0 where admissible) arrive: from the pieces
 /// that reach the easy section before k0 (their references), or, for the first difficult
-/// section after a free start, from a grid of Rx at s0 with Rv = 0.
+/// section, from a grid of Rx at s0 with Rv = 0 (states a ramp from rest reaches easily).
 fn natural_arrivals(ctx: &Ctx, entry: &Entry, k0: usize) -> Vec<EdgeState> {
     match entry {
         Entry::From { arena, ids, refs } => (0..ids.len())

@@ -95,7 +95,7 @@ pub fn find_path(stepper: &Stepper, start: Node, k_end: usize) -> Result<Vec<Ste
             let d = step.ra.abs();
             let better = match &best {
                 None => true,
-                Some((be, bd, _)) => e > be + tie() || ((e - be).abs() <= tie() && d < *bd),
+                Some((be, bd, _)) => e > be + TIE || ((e - be).abs() <= TIE && d < *bd),
             };
             if better {
                 best = Some((e, d, step));

@@ -4,7 +4,6 @@
 //! the final state at s1.
 
 use super::attempt::Chain;
-use super::easy::grow_back;
 use super::step::{Choice, Limits, Node, Stepper};
 use super::track::{Profile, Track};
 use crate::arm::{Arm, Vec3};
@@ -101,29 +100,42 @@ fn replay<'a>(stepper: &Stepper<'a>, start: Node, ras: &[f64]) -> Option<Vec<Nod
     Some(nodes)
 }
 
-/// Solves for the constant Ra `c` over a ramp that brings Rv to `target` at its far end
-/// (secant method on `far_rv(c)`), returning the ramp's nodes and Ra.
-fn steer(
-    far: impl Fn(f64) -> Option<(f64, Vec<Node>, Vec<f64>)>,
-    guess: f64,
-) -> Option<(Vec<Node>, Vec<f64>)> {
-    let (mut c0, mut c1) = (guess, guess * 1.05 + 1.0);
-    let mut f0 = far(c0)?.0;
+/// Guidance over a ramp: the Ra that makes Rv fall linearly to 0 in the remaining time t (s):
+/// Rvdot = Ra + drift = -Rv / t, the drift Udot^T qd being (10) at Ra = 0.
+fn to_rest(node: &Node, t: f64) -> f64 {
+    -node.x.rv / t - node.point.state_derivative(0.0)[1]
+}
+
+/// Secant on the Ra of one last interval so that `rv_of(ra)` is 0.
+fn last_interval(rv_of: impl Fn(f64) -> Option<f64>, guess: f64) -> Option<f64> {
+    let (mut a, mut b) = (guess, guess + 1.0);
+    let mut fa = rv_of(a)?;
     for _ in 0..30 {
-        let (f1, nodes, ras) = far(c1)?;
-        if f1.abs() < 1e-12 {
-            return Some((nodes, ras));
+        let fb = rv_of(b)?;
+        if fb.abs() < 1e-12 {
+            return Some(b);
         }
-        let c2 = c1 - f1 * (c1 - c0) / (f1 - f0);
-        (c0, f0, c1) = (c1, f1, c2);
-        if !c1.is_finite() {
+        let c = b - fb * (b - a) / (fb - fa);
+        (a, fa, b) = (b, fb, c);
+        if !b.is_finite() {
             return None;
         }
     }
     None
 }
 
-/// The ramp-in: nodes from rest at the lead-in's start to `first` (the path's sample 0).
+fn ramp_track(path: &HandPath, s0: f64, sd0: f64, a: f64, n: usize, dt: f64) -> Track {
+    let ramp = Ramp {
+        s0,
+        sd0,
+        a,
+        t_end: n as f64 * dt,
+    };
+    Track::new(path, &ramp, n, dt)
+}
+
+/// The ramp-in: nodes from rest at the lead-in's start to `first` (the path's sample 0), grown
+/// backwards with Rv guided to 0 at the start; then replayed forwards.
 fn ramp_in(
     path: &HandPath,
     stepper: &Stepper,
@@ -132,32 +144,34 @@ fn ramp_in(
     a: f64,
 ) -> Option<(Vec<Node>, Vec<f64>, f64)> {
     let dt = stepper.track.dt;
-    let n = (sd / (a * dt)).ceil().max(1.0) as usize;
-    let t_end = n as f64 * dt;
-    let a = sd / t_end;
-    let ramp = Ramp {
-        s0: -0.5 * sd * t_end,
-        sd0: 0.0,
-        a,
-        t_end,
-    };
-    let track = Track::new(path, &ramp, n, dt);
+    let n = (sd / (a * dt)).ceil().max(2.0) as usize;
+    let a = sd / (n as f64 * dt);
+    let track = ramp_track(path, -0.5 * sd * n as f64 * dt, 0.0, a, n, dt);
     let st = Stepper {
         track: &track,
         ..*stepper
     };
-    let end = st.node(n, first.x)?;
-    let far = |c: f64| {
-        let back = grow_back(&st, &end, 0, Choice::Value(c));
-        (back.k_lo == 0).then_some(())?;
-        let nodes = replay(&st, st.node(0, back.states[0])?, &back.ras)?;
-        Some((back.states[0].rv, nodes, back.ras))
-    };
-    let (nodes, ras) = steer(far, first.x.rv / t_end)?;
+    let mut node = st.node(n, first.x)?;
+    let mut ras = Vec::with_capacity(n);
+    while node.k > 1 {
+        // backwards, Rv_k = Rv_k+1 - dt (Ra + drift): the same law with the time left to s0
+        let want = node.x.rv / (node.k as f64 * dt) - node.point.state_derivative(0.0)[1];
+        let (prev, step) = st.step_back(&node, Choice::Value(want))?;
+        ras.push(step.ra);
+        node = prev;
+    }
+    let ra = last_interval(
+        |c| st.step_back(&node, Choice::Value(c)).map(|(p, _)| p.x.rv),
+        node.x.rv / dt,
+    )?;
+    let (start, step) = st.step_back(&node, Choice::Value(ra))?;
+    ras.push(step.ra);
+    ras.reverse();
+    let nodes = replay(&st, st.node(0, start.x)?, &ras)?;
     Some((nodes, ras, a))
 }
 
-/// The ramp-out: nodes from `last` (the path's final sample) to rest.
+/// The ramp-out: nodes from `last` (the path's final sample) to rest, Rv guided to 0.
 fn ramp_out(
     path: &HandPath,
     stepper: &Stepper,
@@ -167,33 +181,42 @@ fn ramp_out(
     a: f64,
 ) -> Option<(Vec<Node>, Vec<f64>, f64)> {
     let dt = stepper.track.dt;
-    let n = (sd / (a * dt)).ceil().max(1.0) as usize;
-    let t_end = n as f64 * dt;
-    let a = sd / t_end;
-    let ramp = Ramp {
-        s0: s,
-        sd0: sd,
-        a: -a,
-        t_end,
-    };
-    let track = Track::new(path, &ramp, n, dt);
+    let n = (sd / (a * dt)).ceil().max(2.0) as usize;
+    let a = sd / (n as f64 * dt);
+    let track = ramp_track(path, s, sd, -a, n, dt);
     let st = Stepper {
         track: &track,
         ..*stepper
     };
-    let start = st.node(0, last.x)?;
-    let far = |c: f64| {
-        let mut nodes = vec![start];
-        let mut taken = Vec::with_capacity(n);
-        for _ in 0..n {
-            let step = st.step(nodes.last()?, Choice::Value(c))?;
-            taken.push(step.ra);
-            nodes.push(step.next);
-        }
-        Some((nodes.last()?.x.rv, nodes, taken))
-    };
-    let (nodes, ras) = steer(far, -last.x.rv / t_end)?;
+    let mut nodes = vec![st.node(0, last.x)?];
+    let mut ras = Vec::with_capacity(n);
+    for k in 0..n - 1 {
+        let node = nodes[k];
+        let step = st.step(&node, Choice::Value(to_rest(&node, (n - k) as f64 * dt)))?;
+        ras.push(step.ra);
+        nodes.push(step.next);
+    }
+    let node = nodes[n - 1];
+    let ra = last_interval(
+        |c| st.step(&node, Choice::Value(c)).map(|s| s.next.x.rv),
+        to_rest(&node, dt),
+    )?;
+    let step = st.step(&node, Choice::Value(ra))?;
+    ras.push(step.ra);
+    nodes.push(step.next);
     Some((nodes, ras, a))
+}
+
+/// Whether some ramp from rest (the configured acceleration, halved up to five times) reaches
+/// `first`, the state at the path's sample 0 on `stepper`'s track, within the limits.
+pub fn ramp_in_feasible(
+    path: &HandPath,
+    stepper: &Stepper,
+    first: &Node,
+    sd: f64,
+    ramp: &RampConfig,
+) -> bool {
+    (0..6).any(|i| ramp_in(path, stepper, first, sd, ramp.acceleration / 2f64.powi(i)).is_some())
 }
 
 /// A motion sample from a node with the Ra held on its interval.
