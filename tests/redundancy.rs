@@ -67,7 +67,7 @@ fn redundant_state_round_trip() {
             continue;
         };
         let motion = JointMotion {
-            q: p.config.q,
+            q: p.config.q(),
             qd: p.qd,
             qdd: p.joint_acceleration(ra),
         };
@@ -144,10 +144,12 @@ fn min_torque_norm_ra_18_minimises_the_normalised_torque() {
         let Ok(p) = RedundantPoint::new(&arm, &sigma(), &task, rx, rv, elbow) else {
             continue;
         };
+        // (16)-(18): the torque without friction, tau = M U Ra + tau_J
+        let dynamic = |ra: f64| p.m_u * ra + p.tau_j;
         let ra = p.min_torque_norm_ra(&lim);
-        let best = norm(p.torque(ra));
+        let best = norm(dynamic(ra));
         for d in [-1.0, -1e-2, 1e-2, 1.0] {
-            assert!(norm(p.torque(ra + d)) >= best - 1e-12);
+            assert!(norm(dynamic(ra + d)) >= best - 1e-12);
         }
     }
 }
@@ -205,7 +207,7 @@ fn state_equation_10_verified_numerically_as_in_section_v_a() {
             rdd: pt.f2 * sd * sd,
         };
         let p = RedundantPoint::new(&arm, &sigma(), &task, x[0], x[1], elbow).unwrap();
-        rec.push((s, x, p.config.q, p.qd, p.joint_acceleration(ra_of(s))));
+        rec.push((s, x, p.config.q(), p.qd, p.joint_acceleration(ra_of(s))));
         for _ in 0..steps_per_sample {
             let rate = |t: f64, x: [f64; 2]| {
                 state_rate(&arm, &path, sd, elbow, s + t * sd, x, ra_of(s + t * sd))

@@ -134,9 +134,6 @@ fn plan_one(
         eprintln!();
     }
     let plan = Plan::from_planned(&planned, &config, &cli.model, path)?;
-    if std::env::var_os("PLAN_DEBUG_WRITE").is_some() {
-        let _ = plan.write(std::path::Path::new("/tmp/debug_plan.json"));
-    }
     let report = check(&plan, arm, &cli.model)?;
     Ok((plan, secs, report))
 }

@@ -6,12 +6,6 @@ use super::step::{Choice, Node, Step, Stepper};
 /// Values of E closer than this are ties. E saturates far from the limits (both terms tend to
 /// 1 once the margins exceed a few units), and there its differences carry no information.
 pub const TIE: f64 = 1e-2;
-fn tie() -> f64 {
-    std::env::var("E_TIE")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(TIE)
-}
 
 /// Candidates tried per sample: F + f (G - F) at the interval's start for f = 0, 1/(n-1), ..., 1,
 /// plus (18); each is clamped to the admissible interval over the whole interval.
@@ -27,20 +21,11 @@ pub fn evaluation(stepper: &Stepper, node: &Node) -> f64 {
         .config
         .velocity_bounds(&rd, &stepper.limits.velocity);
     let tb = node.point.torque_bounds(&stepper.limits.torque);
-    let [sv, st] = scales();
-    let e_tau = 1.0 - (-(vb.hi - node.x.rv).min(node.x.rv - vb.lo) / sv).exp();
-    let e_v = 1.0 - (-tb.width() / st).exp();
+    // E_tau = 1 - exp(-min(G_v - Rv, Rv - F_v))
+    let e_tau = 1.0 - (-(vb.hi - node.x.rv).min(node.x.rv - vb.lo)).exp();
+    // E_v = 1 - exp(-(G_tau - F_tau))
+    let e_v = 1.0 - (-tb.width()).exp();
     e_tau + e_v
-}
-
-fn scales() -> [f64; 2] {
-    let get = |k: &str, d: f64| {
-        std::env::var(k)
-            .ok()
-            .and_then(|v| v.parse().ok())
-            .unwrap_or(d)
-    };
-    [get("E_SV", 1.0), get("E_ST", 1.0)]
 }
 
 /// Why a path stopped early.
