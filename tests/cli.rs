@@ -56,3 +56,98 @@ fn bad_input_exits_2_with_one_clear_line() {
         );
     }
 }
+
+fn temp(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("rp-cli-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+#[test]
+fn untrackable_paths_end_with_exit_2_naming_s_and_why() {
+    let dir = temp("untrackable");
+    let cases = [
+        // beyond the outer reach half-way along
+        (
+            r#"{"start": [0.35, 0.0], "heading_deg": 0, "segments": [{"line": 0.1}]}"#,
+            "at s = 0.05",
+        ),
+        // within reach but only fully stretched: no operational area anywhere
+        (
+            r#"{"start": [0.3985, -0.01], "heading_deg": 90, "segments": [{"line": 0.02}]}"#,
+            "stopped at s = 0.0000 m (no edge state in the operational area)",
+        ),
+    ];
+    for (i, (text, want)) in cases.iter().enumerate() {
+        let path = dir.join(format!("p{i}.json"));
+        std::fs::write(&path, text).unwrap();
+        let out_file = dir.join(format!("plan{i}.json"));
+        let out = plan(&[
+            path.to_str().unwrap(),
+            "-o",
+            out_file.to_str().unwrap(),
+            "--quiet",
+        ]);
+        assert_eq!(out.status.code(), Some(2), "{text}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(want), "{err}");
+        assert!(!out_file.exists(), "no plan is written on failure");
+    }
+}
+
+#[test]
+fn plan_then_check_from_the_command_line() {
+    let dir = temp("check");
+    let file = dir.join("plan.json");
+    let out = plan(&["--quiet", "-o", file.to_str().unwrap()]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains("method proposed:") && text.contains("check passed"),
+        "{text}"
+    );
+    let ok = plan(&["--check", file.to_str().unwrap()]);
+    assert!(ok.status.success());
+    // a plan whose q was moved fails the check with exit 1
+    let mut json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&file).unwrap()).unwrap();
+    json["q"][700][0] = serde_json::json!(json["q"][700][0].as_f64().unwrap() + 0.01);
+    let bad = dir.join("bad.json");
+    std::fs::write(&bad, json.to_string()).unwrap();
+    let out = plan(&["--check", bad.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("plan check failed"));
+    // not a plan at all: exit 2
+    std::fs::write(&bad, "{\"format\": 3}").unwrap();
+    assert_eq!(
+        plan(&["--check", bad.to_str().unwrap()]).status.code(),
+        Some(2)
+    );
+}
+
+#[test]
+fn table2_writes_markdown_and_csv_with_the_papers_figures() {
+    let dir = temp("table2");
+    let out = plan(&[
+        "--table2",
+        "--quiet",
+        "-o",
+        dir.join("plan.json").to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let md = std::fs::read_to_string(dir.join("table2.md")).unwrap();
+    let csv = std::fs::read_to_string(dir.join("table2.csv")).unwrap();
+    for m in ["proposed", "previous", "ra0"] {
+        assert!(md.contains(&format!("| {m} |")), "{md}");
+    }
+    assert!(md.contains("18 h 17 min") && md.contains("74 h 30 min") && md.contains("27 s"));
+    assert_eq!(csv.lines().count(), 4, "{csv}");
+}

@@ -100,6 +100,9 @@ fn replay<'a>(stepper: &Stepper<'a>, start: Node, ras: &[f64]) -> Option<Vec<Nod
     Some(nodes)
 }
 
+/// A ramp's nodes, its Ra per interval and the hand acceleration used (m/s^2).
+type RampMotion = (Vec<Node>, Vec<f64>, f64);
+
 /// Guidance over a ramp: the Ra that makes Rv fall linearly to 0 in the remaining time t (s):
 /// Rvdot = Ra + drift = -Rv / t, the drift Udot^T qd being (10) at Ra = 0.
 fn to_rest(node: &Node, t: f64) -> f64 {
@@ -142,7 +145,7 @@ fn ramp_in(
     first: &Node,
     sd: f64,
     a: f64,
-) -> Option<(Vec<Node>, Vec<f64>, f64)> {
+) -> Option<RampMotion> {
     let dt = stepper.track.dt;
     let n = (sd / (a * dt)).ceil().max(2.0) as usize;
     let a = sd / (n as f64 * dt);
@@ -179,7 +182,7 @@ fn ramp_out(
     s: f64,
     sd: f64,
     a: f64,
-) -> Option<(Vec<Node>, Vec<f64>, f64)> {
+) -> Option<RampMotion> {
     let dt = stepper.track.dt;
     let n = (sd / (a * dt)).ceil().max(2.0) as usize;
     let a = sd / (n as f64 * dt);
@@ -294,7 +297,7 @@ pub fn generate(
     let nodes = replay(&st, start, &chain.ras)
         .ok_or_else(|| fail(0.0, "the planned motion does not replay within the limits"))?;
     let n = track.intervals();
-    let tries = |f: &dyn Fn(f64) -> Option<(Vec<Node>, Vec<f64>, f64)>| {
+    let tries = |f: &dyn Fn(f64) -> Option<RampMotion>| {
         (0..6).find_map(|i| f(ramp.acceleration / 2f64.powi(i)))
     };
     let (in_nodes, in_ras, a_in) = tries(&|a| ramp_in(path, &st, &nodes[0], chain.speed, a))
@@ -321,13 +324,8 @@ pub fn generate(
     for (i, ra) in in_ras.iter().enumerate() {
         out.push(sample(Phase::RampIn, in_track_s(i), &in_nodes[i], *ra));
     }
-    for k in 0..n {
-        out.push(sample(
-            Phase::Path,
-            track.samples[k].s,
-            &nodes[k],
-            chain.ras[k],
-        ));
+    for ((node, sample_k), ra) in nodes.iter().zip(&track.samples).zip(&chain.ras) {
+        out.push(sample(Phase::Path, sample_k.s, node, *ra));
     }
     for (i, ra) in out_ras.iter().enumerate() {
         let t = i as f64 * dt;

@@ -1,0 +1,169 @@
+//! The planner on the default path: every method's plan passes the independent check, the check
+//! can fail, proposed beats ra0, the output is deterministic, and the partition is sound.
+
+mod common;
+
+use redundant_plan::arm::Arm;
+use redundant_plan::path::HandPath;
+use redundant_plan::plan::{check::check, Plan};
+use redundant_plan::planner::search::Quiet;
+use redundant_plan::planner::sections::{partition, SectionKind};
+use redundant_plan::planner::{plan, Method, PlannerConfig};
+use std::sync::OnceLock;
+
+fn setup() -> (Arm, HandPath) {
+    let (_, arm) = common::load();
+    let path = HandPath::from_file(&common::root().join("paths/frame.json")).unwrap();
+    (arm, path)
+}
+
+fn make(method: Method) -> Plan {
+    let (arm, path) = setup();
+    let config = PlannerConfig {
+        method,
+        ..PlannerConfig::default()
+    };
+    let planned = plan(&arm, &path, &config, &Quiet).unwrap();
+    Plan::from_planned(&planned, &config, &common::model_path(), &path).unwrap()
+}
+
+/// Each method planned once for the whole file.
+fn plans() -> &'static [(Method, Plan); 3] {
+    static PLANS: OnceLock<[(Method, Plan); 3]> = OnceLock::new();
+    PLANS.get_or_init(|| [Method::Proposed, Method::Previous, Method::Ra0].map(|m| (m, make(m))))
+}
+
+#[test]
+fn every_method_plans_a_motion_that_passes_the_check() {
+    let (arm, _) = setup();
+    for (method, p) in plans() {
+        let r = check(p, &arm, &common::model_path()).unwrap_or_else(|e| panic!("{method:?}: {e}"));
+        assert!(
+            p.hand_speed >= 0.15,
+            "{method:?} reached only {} m/s",
+            p.hand_speed
+        );
+        assert!(
+            r.path_deviation_m < 1e-9 && r.speed_error < 1e-9,
+            "{method:?}: {r:?}"
+        );
+        assert!(
+            r.torque_ratio.iter().all(|t| *t <= 1.0 + 1e-9),
+            "{method:?}: {r:?}"
+        );
+        // the plan starts and ends at rest, with the ramps on the path's straight extensions
+        let (first, last) = (0, p.len() - 1);
+        assert!(p.qd[first]
+            .iter()
+            .chain(p.qd[last].iter())
+            .all(|v| v.abs() < 1e-9));
+        assert!(
+            p.s[first] < 0.0 && p.s[last] > HandPath::from_spec(p.path.clone()).unwrap().length
+        );
+    }
+}
+
+#[test]
+fn proposed_is_faster_in_hand_speed_than_ra0() {
+    let speed = |m: Method| {
+        plans()
+            .iter()
+            .find(|(x, _)| *x == m)
+            .map(|(_, p)| p.hand_speed)
+            .unwrap()
+    };
+    assert!(
+        speed(Method::Proposed) > speed(Method::Ra0),
+        "proposed {} vs ra0 {}",
+        speed(Method::Proposed),
+        speed(Method::Ra0)
+    );
+}
+
+#[test]
+fn the_check_fails_on_perturbed_plans() {
+    let (arm, _) = setup();
+    let good = &plans()[0].1;
+    let k = good.len() / 2;
+    let mut bad_q = good.clone();
+    bad_q.q[k][1] += 1e-3;
+    let mut bad_qd = good.clone();
+    bad_qd.qd[k][2] += 0.5;
+    let mut bad_tau = good.clone();
+    bad_tau.tau[k][0] += 1e-3;
+    let mut over = good.clone();
+    over.torque_margin = 0.5; // the same torques against tighter limits
+                              // a perturbed q is caught by the finite differences of the interval before it, or as the
+                              // hand leaving the path
+    let cases = [
+        (bad_q, vec!["hand off the path", "qd inconsistent with q"]),
+        (bad_qd, vec!["qd inconsistent", "hand speed not constant"]),
+        (bad_tau, vec!["planned torque differs"]),
+        (over, vec!["torque limit"]),
+    ];
+    for (plan, want) in cases {
+        let err = check(&plan, &arm, &common::model_path())
+            .expect_err(want[0])
+            .to_string();
+        assert!(want.iter().any(|w| err.contains(w)), "{err}");
+    }
+    let mut nan = good.clone();
+    nan.rv[3] = f64::NAN;
+    assert!(check(&nan, &arm, &common::model_path())
+        .unwrap_err()
+        .to_string()
+        .contains("not finite"));
+    let mut short = good.clone();
+    short.tau.pop();
+    assert!(check(&short, &arm, &common::model_path())
+        .unwrap_err()
+        .to_string()
+        .contains("plan tau: has"));
+}
+
+#[test]
+fn the_same_input_gives_a_byte_identical_plan() {
+    let a = serde_json::to_string(&plans()[0].1).unwrap();
+    let b = serde_json::to_string(&make(Method::Proposed)).unwrap();
+    assert!(a == b, "two runs of the proposed planner differ");
+}
+
+#[test]
+fn plan_file_round_trip() {
+    let dir = std::env::temp_dir().join(format!("rp-plan-{}", std::process::id()));
+    let file = dir.join("plan.json");
+    plans()[0].1.write(&file).unwrap();
+    let back = Plan::read(&file).unwrap();
+    assert!(
+        back == plans()[0].1,
+        "the plan read back differs from the one written"
+    );
+    assert!(!dir.join("plan.json.partial").exists());
+}
+
+#[test]
+fn partition_has_no_gap_and_no_overlap() {
+    let (_, path) = setup();
+    for lead in [0.0, 0.005, 0.01, 0.03, 0.2] {
+        let sections = partition(&path, lead);
+        assert_eq!(sections[0].s0, 0.0);
+        assert_eq!(sections.last().unwrap().s1, path.length);
+        for w in sections.windows(2) {
+            assert_eq!(w[0].s1, w[1].s0, "lead {lead}");
+            assert_ne!(w[0].kind, w[1].kind, "neighbours alternate");
+        }
+        // every arc lies inside a difficult section
+        for seg in path.segments.iter().filter(|s| s.curvature != 0.0) {
+            assert!(sections.iter().any(|s| s.kind == SectionKind::Difficult
+                && s.s0 <= seg.s0
+                && seg.s0 + seg.length <= s.s1 + 1e-15));
+        }
+    }
+    let default = partition(&path, 0.01);
+    assert_eq!(
+        default.len(),
+        8,
+        "frame: easy first, difficult last, alternating"
+    );
+    assert_eq!(default[0].kind, SectionKind::Easy);
+}
