@@ -118,9 +118,11 @@ impl Ctx<'_> {
     }
 
     /// One edge state: its difficult path from k0 to k1, then its connection back to s0.
+    #[allow(clippy::too_many_arguments)]
     fn try_edge(
         &self,
         edge: &EdgeState,
+        arrival: Option<&Arrival>,
         k0: usize,
         k1: usize,
         entry: &Entry,
@@ -141,47 +143,44 @@ impl Ctx<'_> {
             Err(d) => return (Err((d.k, d.cause)), false, tried),
         };
         let end = steps.last().map_or(node, |s| s.next);
-        let ras_d = steps.iter().map(|s| s.ra);
-        let piece = match entry {
-            Entry::Start {
-                through_easy: false,
-            } => Some(Piece {
-                prev: None,
-                start: Some(node.x),
-                ras: ras_d.collect(),
+        // how the motion reaches this edge state: (previous piece, start state, Ra before k0)
+        let link: Option<(Option<usize>, Option<State>, Vec<f64>)> = match (entry, arrival) {
+            (Entry::Start { .. }, Some(Arrival::FromStart { start, ras })) => {
+                Some((None, Some(*start), ras.clone()))
+            }
+            (
+                Entry::Start {
+                    through_easy: false,
+                },
+                _,
+            ) => Some((None, Some(node.x), Vec::new())),
+            (Entry::Start { through_easy: true }, _) => {
+                run_in(&st, &node, 0).map(|bp| (None, Some(bp.states[0]), bp.ras))
+            }
+            (Entry::From { ids, refs, .. }, Some(Arrival::FromPiece(j))) => refs[*j]
+                .as_ref()
+                .map(|r| (Some(ids[*j]), None, r.ras.clone())),
+            (Entry::From { arena, ids, refs }, _) => self
+                .connect_back(
+                    arena, ids, refs, order, &node, edge.elbow, surface_ok, &mut tried,
+                )
+                .map(|(j, conn)| (Some(ids[j]), None, conn.iter().map(|s| s.ra).collect())),
+        };
+        let piece = link.map(|(prev, start, mut ras)| {
+            ras.extend(steps.iter().map(|s| s.ra));
+            Piece {
+                prev,
+                start,
+                ras,
                 end,
                 edge: *edge,
-            }),
-            Entry::Start { through_easy: true } => run_in(&st, &node, 0).map(|bp| {
-                let mut ras = bp.ras;
-                ras.extend(ras_d);
-                Piece {
-                    prev: None,
-                    start: Some(bp.states[0]),
-                    ras,
-                    end,
-                    edge: *edge,
-                }
-            }),
-            Entry::From { arena, ids, refs } => {
-                let link = self.connect_back(
-                    arena, ids, refs, order, &node, edge.elbow, surface_ok, &mut tried,
-                );
-                link.map(|(j, conn)| {
-                    let ras = conn.iter().map(|s| s.ra).chain(ras_d).collect();
-                    Piece {
-                        prev: Some(ids[j]),
-                        start: None,
-                        ras,
-                        end,
-                        edge: *edge,
-                    }
-                })
             }
-        };
-        // a start the ramp from rest cannot reach is no start
+        });
+        // a start the ramp from rest cannot reach is no start (one at rest, Rv = 0, always is)
         let piece = piece.filter(|p| {
-            let Some(start) = p.start else { return true };
+            let Some(start) = p.start.filter(|x| x.rv != 0.0) else {
+                return true;
+            };
             st.node(0, start).is_some_and(|n| {
                 ramp_in_feasible(
                     self.path,
@@ -302,10 +301,10 @@ pub fn attempt(
             }
         };
         // edge states where the motion so far arrives on its own, beside the grid
-        let mut arrivals = natural_arrivals(&ctx, &entry, k0);
-        arrivals.extend_from_slice(edges_here);
-        let edges_here = arrivals;
-        let (pieces, f) = run_layer(&ctx, &edges_here, k0, k1, &entry, stats, &mut tried);
+        let arrivals = natural_arrivals(&ctx, &entry, k0);
+        let (pieces, f) = run_layer(
+            &ctx, &arrivals, edges_here, k0, k1, &entry, stats, &mut tried,
+        );
         if let Some(f) = f.filter(|f| failure.as_ref().is_none_or(|g| f.0 > g.0)) {
             failure = Some(f);
         }
@@ -374,26 +373,33 @@ pub const RAMP_TRIES: usize = 8;
 /// Initial Rx values per branch for the natural arrivals at the first difficult section.
 pub const ARRIVAL_GRID: usize = 72;
 
+/// How a natural arrival was reached.
+#[derive(Debug, Clone)]
+enum Arrival {
+    /// Along the reference (natural path) of piece `ids[j]`.
+    FromPiece(usize),
+    /// From this state at s0 (at rest in Rv) with these Ra.
+    FromStart { start: State, ras: Vec<f64> },
+}
+
 /// States at sample k0 where natural paths (Ra = 0 where admissible) arrive: from the pieces
 /// that reach the easy section before k0 (their references), or, for the first difficult
 /// section, from a grid of Rx at s0 with Rv = 0 (states a ramp from rest reaches easily).
-fn natural_arrivals(ctx: &Ctx, entry: &Entry, k0: usize) -> Vec<EdgeState> {
+fn natural_arrivals(ctx: &Ctx, entry: &Entry, k0: usize) -> Vec<(EdgeState, Arrival)> {
     match entry {
         Entry::From { arena, ids, refs } => (0..ids.len())
             .filter_map(|j| {
-                refs[j]
-                    .as_ref()
-                    .and_then(|r| r.states.last())
-                    .map(|x| EdgeState {
+                let x = *refs[j].as_ref()?.states.last()?;
+                Some((
+                    EdgeState {
                         elbow: arena[ids[j]].edge.elbow,
-                        x: *x,
-                    })
+                        x,
+                    },
+                    Arrival::FromPiece(j),
+                ))
             })
             .collect(),
-        Entry::Start {
-            through_easy: false,
-        } => Vec::new(),
-        Entry::Start { through_easy: true } => {
+        Entry::Start { .. } => {
             let pi = std::f64::consts::PI;
             let starts: Vec<(Elbow, f64)> = Elbow::BOTH
                 .iter()
@@ -406,12 +412,17 @@ fn natural_arrivals(ctx: &Ctx, entry: &Entry, k0: usize) -> Vec<EdgeState> {
                 .par_iter()
                 .filter_map(|&(elbow, rx)| {
                     let st = ctx.stepper(elbow);
-                    let node = st.node(0, State { rx, rv: 0.0 })?;
+                    let start = State { rx, rv: 0.0 };
+                    let node = st.node(0, start)?;
                     let steps = run_out(&st, &node, k0)?;
-                    Some(EdgeState {
-                        elbow,
-                        x: steps.last().map_or(node.x, |s| s.next.x),
-                    })
+                    let x = steps.last().map_or(node.x, |s| s.next.x);
+                    Some((
+                        EdgeState { elbow, x },
+                        Arrival::FromStart {
+                            start,
+                            ras: steps.iter().map(|s| s.ra).collect(),
+                        },
+                    ))
                 })
                 .collect()
         }
@@ -420,16 +431,26 @@ fn natural_arrivals(ctx: &Ctx, entry: &Entry, k0: usize) -> Vec<EdgeState> {
 
 /// Tries the edge states of one difficult section, nearest first, in parallel chunks, until
 /// `keep` of them join the motion. Returns the new pieces and the deepest failure.
+#[allow(clippy::too_many_arguments)]
 fn run_layer(
     ctx: &Ctx,
-    edges: &[EdgeState],
+    arrivals: &[(EdgeState, Arrival)],
+    grid: &[EdgeState],
     k0: usize,
     k1: usize,
     entry: &Entry,
     stats: &mut Stats,
     tried: &mut Tried,
 ) -> (Vec<Piece>, Option<Failed>) {
-    // for each edge state, the pieces nearest it (by the end of their (18)-path), and its rank
+    // natural arrivals first, then the grid
+    let edges: Vec<EdgeState> = arrivals
+        .iter()
+        .map(|a| a.0)
+        .chain(grid.iter().copied())
+        .collect();
+    let edges = &edges[..];
+    let arrival_of = |i: usize| arrivals.get(i).map(|a| &a.1);
+    // for each edge state, the pieces nearest it (by the end of their natural path), and its rank
     let nearest: Vec<Vec<usize>> = edges
         .iter()
         .map(|e| match entry {
@@ -469,7 +490,17 @@ fn run_layer(
         let surface_ok = tried.surfaces < ctx.config.keep;
         let results: Vec<_> = group
             .par_iter()
-            .map(|&(_, i)| ctx.try_edge(&edges[i], k0, k1, entry, &nearest[i], surface_ok))
+            .map(|&(_, i)| {
+                ctx.try_edge(
+                    &edges[i],
+                    arrival_of(i),
+                    k0,
+                    k1,
+                    entry,
+                    &nearest[i],
+                    surface_ok,
+                )
+            })
             .collect();
         for (r, survived, t) in results {
             stats.edge_states += 1;

@@ -72,7 +72,18 @@ pub fn find_path(stepper: &Stepper, start: Node, k_end: usize) -> Result<Vec<Ste
         let values =
             (0..CANDIDATES).map(|i| b0.lo + b0.width() * i as f64 / (CANDIDATES - 1) as f64);
         let mut best: Option<(f64, f64, Step)> = None;
-        for v in values.chain([ra_mt, b0.clamp(0.0)]) {
+        // the natural candidate first: when its E is within TIE of the maximum 2 no other can
+        // beat it, and it has the smallest |Ra| of all admissible values
+        if let Some(step) = stepper.step(&node, Choice::Value(0.0)) {
+            let e = evaluation(stepper, &step.next);
+            if e >= 2.0 - TIE {
+                node = step.next;
+                steps.push(step);
+                continue;
+            }
+            best = Some((e, step.ra.abs(), step));
+        }
+        for v in values.chain([ra_mt]) {
             let Some(step) = stepper.step(&node, Choice::Value(v)) else {
                 continue;
             };
