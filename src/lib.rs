@@ -13,5 +13,6 @@ pub mod plan;
 pub mod planner;
 pub mod redundancy;
 pub mod report;
+pub mod sim;
 
 pub use error::{Error, Result};

@@ -132,3 +132,6 @@ pub fn write_table2(
     std::fs::write(&pcsv, csv).map_err(io(&pcsv))?;
     Ok(vec![pmd, pcsv])
 }
+
+pub mod plots;
+pub mod simfiles;

@@ -1,0 +1,119 @@
+//! `sim`: the simulation-in-the-loop harness's command-line front end.
+
+use clap::{Parser, ValueEnum};
+use redundant_plan::arm::Arm;
+use redundant_plan::path::HandPath;
+use redundant_plan::plan::{check::check, Plan};
+use redundant_plan::planner::search::Quiet;
+use redundant_plan::planner::{self, PlannerConfig};
+use redundant_plan::report::simfiles::{atomically, write_fig6, write_fig8};
+use redundant_plan::sim::config::HarnessConfig;
+use redundant_plan::sim::scenario::{check_plan_for_model, fig6, fig8, Fig6Config};
+use redundant_plan::Error;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum Scenario {
+    /// The whole plan with its ramps (the paper's Fig. 8 and Fig. 9).
+    Fig8,
+    /// The hand held still, bang-bang redundant acceleration (the paper's Fig. 6).
+    Fig6,
+}
+
+/// Runs a plan on the MuJoCo model of the arm through a 1 ms host controller and speed-mode
+/// servos; writes CSV, summary.json and SVG plots; exits 1 when a joint's torque leaves tau_lim.
+#[derive(Parser, Debug)]
+#[command(version, about)]
+struct Cli {
+    /// Plan file; without one, the default path is planned first (into results/plan.json).
+    plan: Option<PathBuf>,
+    /// Results folder (default results/<plan name>/, or results/fig6/).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Harness settings (TOML; keys of HarnessConfig, missing ones take the defaults).
+    #[arg(long)]
+    config: Option<PathBuf>,
+    /// Which experiment.
+    #[arg(long, value_enum, default_value = "fig8")]
+    scenario: Scenario,
+    /// Arm model (MJCF).
+    #[arg(long, default_value = "models/arm3.xml")]
+    model: PathBuf,
+}
+
+fn plan_default(model: &Path, arm: &Arm) -> Result<PathBuf, Error> {
+    let path_file = PathBuf::from("paths/frame.json");
+    let path = HandPath::from_file(&path_file)?;
+    eprintln!("no plan given: planning {} first", path_file.display());
+    let config = PlannerConfig::default();
+    let planned = planner::plan(arm, &path, &config, &Quiet)?;
+    let plan = Plan::from_planned(&planned, &config, model, &path)?;
+    check(&plan, arm, model)?;
+    let out = PathBuf::from("results/plan.json");
+    plan.write(&out)?;
+    eprintln!("planned {:.4} m/s, written to {}", plan.hand_speed, out.display());
+    Ok(out)
+}
+
+fn run(cli: &Cli) -> Result<ExitCode, Error> {
+    let (model, arm) = Arm::from_file(&cli.model)?;
+    let config = match &cli.config {
+        Some(f) => HarnessConfig::from_file(f)?,
+        None => HarnessConfig::default(),
+    };
+    if cli.scenario == Scenario::Fig6 {
+        let scenario = Fig6Config::default();
+        let (reference, out, est, summary) = fig6(&model, &arm, &scenario, &config)?;
+        let dir = cli.out.clone().unwrap_or_else(|| PathBuf::from("results/fig6"));
+        let dir = atomically(&dir, |tmp| write_fig6(tmp, &reference, &out, &est, &summary))?;
+        println!("fig6: RMS error / range: Rx {:.3}, Rv {:.3}, Ra {:.3}", summary.rx_rms_rel, summary.rv_rms_rel, summary.ra_rms_rel);
+        println!("files in {}", dir.display());
+        return Ok(ExitCode::SUCCESS);
+    }
+    let plan_file = match &cli.plan {
+        Some(p) => p.clone(),
+        None => plan_default(&cli.model, &arm)?,
+    };
+    let plan = Plan::read(&plan_file)?;
+    check_plan_for_model(&plan, &cli.model)?;
+    let (out, summary) = fig8(&model, &arm, &plan, &config)?;
+    let name = plan_file.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "plan".into());
+    let dir = cli.out.clone().unwrap_or_else(|| PathBuf::from("results").join(name));
+    let dir = atomically(&dir, |tmp| write_fig8(tmp, &arm, &plan, &out, &summary))?;
+    println!("{} plan at {:.4} m/s (margin {}), {} physics steps", plan.method, plan.hand_speed, plan.torque_margin, summary.steps);
+    for (j, s) in summary.joints.iter().enumerate() {
+        println!(
+            "  joint {}: peak |tau|/tau_lim {:.3} ({:+.1} % over the planned bound) at {:.3} s; tracking RMS {:.2e} max {:.2e} rad",
+            j + 1,
+            s.peak_torque_ratio,
+            100.0 * s.overshoot_above_planned,
+            s.peak_time_s,
+            s.rms_tracking_error_rad,
+            s.max_tracking_error_rad
+        );
+    }
+    println!("  hand: max deviation {:.3} mm, speed error RMS {:.2} % max {:.2} %", summary.max_hand_deviation_mm, summary.hand_speed_error_rms_pct, summary.hand_speed_error_max_pct);
+    println!("  files in {}", dir.display());
+    match summary.failure {
+        None => {
+            println!("PASS: every joint's torque stays within tau_lim");
+            Ok(ExitCode::SUCCESS)
+        }
+        Some((j, t, tau)) => {
+            eprintln!("FAIL: joint {j} torque {tau:.4} N m exceeds tau_lim {:.3} N m at t = {t:.3} s", arm.torque_limit[j - 1]);
+            Ok(ExitCode::from(1))
+        }
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match run(&cli) {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(2)
+        }
+    }
+}

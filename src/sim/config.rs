@@ -1,0 +1,96 @@
+//! Every parameter of the simulation-in-the-loop harness, with documented defaults; read from a
+//! TOML file (`sim --config servo.toml`, unknown keys refused) and echoed into the summary.
+
+use crate::error::{Error, Result};
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// The harness model of DESIGN.md: host controller, speed-mode servo, encoder, observer.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct HarnessConfig {
+    /// Host controller period (zero-order hold between), s. The paper's 1 ms.
+    pub host_period: f64,
+    /// Position correction of the speed command, 1/s: v_cmd = qd_ref + k (q_ref - q_meas).
+    pub position_gain: f64,
+    /// Send the plan's torque to the servo as feed-forward.
+    pub feed_forward: bool,
+    /// Velocity-loop proportional gain per joint, N m s/rad (joint 3 chatters above about
+    /// 2 M33 / dt = 0.6 at a 0.1 ms servo loop).
+    pub velocity_kp: [f64; 3],
+    /// Velocity-loop integral gain per joint, N m/rad.
+    pub velocity_ki: [f64; 3],
+    /// Bandwidth of the servo's own speed estimate (tracking loop on its encoder), rad/s.
+    pub servo_speed_bandwidth: f64,
+    /// Time constant of the current loop: torque follows the demand with this first-order lag,
+    /// s (0: no lag).
+    pub current_lag: f64,
+    /// Encoder counts per revolution (0: no quantisation). 2^17 by default.
+    pub encoder_counts: u64,
+    /// Bandwidth of the host's observer estimating qd and qdd from the angles, rad/s.
+    pub observer_bandwidth: f64,
+}
+
+impl Default for HarnessConfig {
+    fn default() -> Self {
+        HarnessConfig {
+            host_period: 1e-3,
+            position_gain: 30.0,
+            feed_forward: true,
+            velocity_kp: [1.0, 0.3, 0.03],
+            velocity_ki: [20.0, 6.0, 0.6],
+            servo_speed_bandwidth: 3000.0,
+            current_lag: 2e-4,
+            encoder_counts: 1 << 17,
+            observer_bandwidth: 300.0,
+        }
+    }
+}
+
+impl HarnessConfig {
+    /// The ideal servo: no current lag, no quantisation, feed-forward on.
+    pub fn ideal() -> Self {
+        HarnessConfig {
+            current_lag: 0.0,
+            encoder_counts: 0,
+            feed_forward: true,
+            ..HarnessConfig::default()
+        }
+    }
+
+    /// Reads a TOML file; missing keys take the defaults.
+    pub fn from_file(path: &Path) -> Result<Self> {
+        let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        let config: HarnessConfig = toml::from_str(&text).map_err(|e| Error::Plan {
+            what: format!("config {}", path.display()),
+            reason: e.to_string(),
+        })?;
+        config.validate()?;
+        Ok(config)
+    }
+
+    /// Positive periods, bandwidths and gains.
+    pub fn validate(&self) -> Result<()> {
+        let checks: [(&'static str, f64, bool); 5] = [
+            ("host_period", self.host_period, self.host_period > 0.0 && self.host_period.is_finite()),
+            ("position_gain", self.position_gain, self.position_gain >= 0.0 && self.position_gain.is_finite()),
+            ("servo_speed_bandwidth", self.servo_speed_bandwidth, self.servo_speed_bandwidth > 0.0),
+            ("current_lag", self.current_lag, self.current_lag >= 0.0 && self.current_lag.is_finite()),
+            ("observer_bandwidth", self.observer_bandwidth, self.observer_bandwidth > 0.0),
+        ];
+        for (name, value, ok) in checks {
+            if !ok {
+                return Err(Error::Setting { name, value, reason: "must be positive and finite" });
+            }
+        }
+        for (name, gains) in [("velocity_kp", self.velocity_kp), ("velocity_ki", self.velocity_ki)] {
+            if let Some(g) = gains.iter().find(|g| !(g.is_finite() && **g >= 0.0)) {
+                return Err(Error::Setting { name, value: *g, reason: "must be finite and >= 0" });
+            }
+        }
+        Ok(())
+    }
+}

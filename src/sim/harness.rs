@@ -1,0 +1,143 @@
+//! The simulation in the loop: MuJoCo physics at the model's timestep (0.1 ms), a host
+//! controller every `host_period` (zero-order hold between) sending each joint a "perfect
+//! following" speed command (and optionally the plan's torque as feed-forward), and a servo per
+//! joint in speed-input mode running at every physics step: velocity PI loop on its own speed
+//! estimate, torque following the current loop with a first-order lag, saturation at the
+//! motor's peak torque. The encoder quantises the angles; the host's observer estimates qd and
+//! qdd from them.
+
+use super::config::HarnessConfig;
+use super::observer::{quantise, Tracker2, Tracker3};
+use crate::arm::{Arm, Vec3};
+use crate::error::{Error, Result};
+use crate::mujoco::{Data, Model};
+
+/// What the host follows: samples every `dt` of q, qd, qdd and the planned torque.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Reference {
+    /// Sample period, s (equal to the host period).
+    pub dt: f64,
+    /// Joint angles, rad.
+    pub q: Vec<Vec3>,
+    /// Joint velocities, rad/s.
+    pub qd: Vec<Vec3>,
+    /// Joint accelerations, rad/s^2.
+    pub qdd: Vec<Vec3>,
+    /// Planned torques, N m.
+    pub tau: Vec<Vec3>,
+}
+
+impl Reference {
+    /// From a plan file's arrays.
+    pub fn from_plan(plan: &crate::plan::Plan) -> Reference {
+        let v = |a: &[[f64; 3]]| a.iter().map(|x| Vec3::new(x[0], x[1], x[2])).collect();
+        Reference { dt: plan.dt, q: v(&plan.q), qd: v(&plan.qd), qdd: v(&plan.qdd), tau: v(&plan.tau) }
+    }
+}
+
+/// Per host tick, what the controller saw and what the arm did.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Record {
+    /// Tick times, s.
+    pub t: Vec<f64>,
+    /// True joint angles, rad.
+    pub q: Vec<Vec3>,
+    /// True joint velocities, rad/s.
+    pub qd: Vec<Vec3>,
+    /// Observer's speed estimate from the quantised angles, rad/s.
+    pub qd_est: Vec<Vec3>,
+    /// Observer's acceleration estimate, rad/s^2.
+    pub qdd_est: Vec<Vec3>,
+    /// Mean motor torque over the tick that starts here (what the arm received while the
+    /// tick's command was held), N m.
+    pub tau: Vec<Vec3>,
+    /// Peak |motor torque| within the tick (over its physics steps), N m.
+    pub tau_peak: Vec<Vec3>,
+}
+
+/// The outcome of one run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Outcome {
+    /// The per-tick record.
+    pub record: Record,
+    /// Peak |motor torque| over the whole run per joint, N m.
+    pub peak_torque: [f64; 3],
+    /// Time of each peak, s.
+    pub peak_time: [f64; 3],
+    /// Physics steps taken.
+    pub steps: usize,
+}
+
+/// One joint's speed-mode servo.
+#[derive(Debug, Clone, Copy)]
+struct Servo {
+    speed: Tracker2,
+    integral: f64,
+    torque: f64,
+}
+
+/// Runs `reference` on the model with the harness `config`. The arm starts at rest at the
+/// reference's first pose.
+pub fn run(model: &Model, arm: &Arm, config: &HarnessConfig, reference: &Reference) -> Result<Outcome> {
+    config.validate()?;
+    let h = model.timestep();
+    let per_tick = (config.host_period / h).round() as usize;
+    if per_tick == 0 || ((per_tick as f64) * h - config.host_period).abs() > 1e-9 {
+        return Err(Error::Setting { name: "host_period", value: config.host_period, reason: "must be a whole number of physics steps" });
+    }
+    if (reference.dt - config.host_period).abs() > 1e-12 {
+        return Err(Error::Setting { name: "plan dt", value: reference.dt, reason: "must equal the host period" });
+    }
+    let n = reference.q.len();
+    let q0 = reference.q.first().copied().unwrap_or_else(Vec3::zeros);
+    let mut data = Data::new(model);
+    data.qpos_mut().copy_from_slice(q0.as_slice());
+    data.qvel_mut().fill(0.0);
+    data.forward()?;
+    let lag = if config.current_lag > 0.0 { 1.0 - (-h / config.current_lag).exp() } else { 1.0 };
+    let mut servos = [0, 1, 2].map(|j| Servo { speed: Tracker2::new(config.servo_speed_bandwidth, q0[j]), integral: 0.0, torque: 0.0 });
+    let mut observers = [0, 1, 2].map(|j| Tracker3::new(config.observer_bandwidth, q0[j]));
+    let mut rec = Record::default();
+    let (mut peak, mut peak_time) = ([0.0f64; 3], [0.0f64; 3]);
+    for k in 0..n {
+        let q_meas = Vec3::from_fn(|j, _| quantise(data.qpos()[j], config.encoder_counts));
+        if k > 0 {
+            for (j, o) in observers.iter_mut().enumerate() {
+                o.update(q_meas[j], config.host_period);
+            }
+        }
+        rec.t.push(k as f64 * config.host_period);
+        rec.q.push(Vec3::from_column_slice(data.qpos()));
+        rec.qd.push(Vec3::from_column_slice(data.qvel()));
+        rec.qd_est.push(Vec3::from_fn(|j, _| observers[j].v));
+        rec.qdd_est.push(Vec3::from_fn(|j, _| observers[j].a));
+        // host: "perfect following" speed command, held for the tick
+        let v_cmd = reference.qd[k] + config.position_gain * (reference.q[k] - q_meas);
+        let ff = if config.feed_forward { reference.tau[k] } else { Vec3::zeros() };
+        let (mut tick_peak, mut tick_sum) = (Vec3::zeros(), Vec3::zeros());
+        for _ in 0..per_tick {
+            for (j, s) in servos.iter_mut().enumerate() {
+                s.speed.update(quantise(data.qpos()[j], config.encoder_counts), h);
+                // velocity PI on the servo's own speed estimate
+                let e = v_cmd[j] - s.speed.v;
+                s.integral += config.velocity_ki[j] * e * h;
+                let demand = (ff[j] + config.velocity_kp[j] * e + s.integral).clamp(-arm.peak_torque[j], arm.peak_torque[j]);
+                // current loop: first-order lag towards the demand
+                s.torque += lag * (demand - s.torque);
+                data.ctrl_mut()[j] = s.torque;
+                tick_peak[j] = tick_peak[j].max(s.torque.abs());
+                tick_sum[j] += s.torque;
+            }
+            data.step()?;
+        }
+        for j in 0..3 {
+            if tick_peak[j] > peak[j] {
+                peak[j] = tick_peak[j];
+                peak_time[j] = k as f64 * config.host_period;
+            }
+        }
+        rec.tau_peak.push(tick_peak);
+        rec.tau.push(tick_sum / per_tick as f64);
+    }
+    Ok(Outcome { record: rec, peak_torque: peak, peak_time, steps: n * per_tick })
+}

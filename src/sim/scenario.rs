@@ -1,0 +1,248 @@
+//! The paper's experiments as scenarios: fig8 runs a whole plan (ramps included); fig6 holds the
+//! hand still while a bang-bang redundant acceleration drives pure self-motion (Section V-A),
+//! and compares Rx, Rv, Ra estimated by (7), (19), (20) with their references.
+
+use super::config::HarnessConfig;
+use super::harness::{run, Outcome, Reference};
+use crate::arm::{Arm, Elbow, Vec2, Vec3};
+use crate::error::{Error, Result};
+use crate::mujoco::Model;
+use crate::path::HandPath;
+use crate::plan::Plan;
+use crate::planner::motion::Phase;
+use crate::redundancy::{null_vector, RedundantPoint, TaskPoint, SIGMA_HAND_ANGLE};
+use serde::Serialize;
+
+/// Joint speeds below which MuJoCo's friction stays under c (DESIGN.md), rad/s.
+pub const CREEP_BAND: [f64; 3] = [2e-5, 2e-3, 7e-3];
+
+/// Per-joint figures of a fig8 run.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct JointSummary {
+    /// Peak |tau| / tau_lim over the run.
+    pub peak_torque_ratio: f64,
+    /// Peak |tau| / (tau_lim (1 - margin)) - 1: overshoot above the planned bound.
+    pub overshoot_above_planned: f64,
+    /// When the peak happened, s.
+    pub peak_time_s: f64,
+    /// RMS of q - q_ref, rad.
+    pub rms_tracking_error_rad: f64,
+    /// Max |q - q_ref|, rad.
+    pub max_tracking_error_rad: f64,
+    /// Time the plan moves the joint while the arm's joint creeps below the friction band, s.
+    pub time_in_creep_band_s: f64,
+}
+
+/// summary.json of a fig8 run.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct Fig8Summary {
+    /// Plan's method and constant hand speed, m/s.
+    pub method: String,
+    /// Constant hand speed, m/s.
+    pub hand_speed: f64,
+    /// Planning margin.
+    pub torque_margin: f64,
+    /// Per joint.
+    pub joints: Vec<JointSummary>,
+    /// Max hand distance from the path (ramps on its extensions), mm.
+    pub max_hand_deviation_mm: f64,
+    /// RMS and max hand speed error over the path phase, % of the planned speed.
+    pub hand_speed_error_rms_pct: f64,
+    /// Max of the same, %.
+    pub hand_speed_error_max_pct: f64,
+    /// Every joint's peak |tau| within tau_lim.
+    pub pass: bool,
+    /// The first joint over its limit: (joint 1-based, time s, |tau| N m).
+    pub failure: Option<(usize, f64, f64)>,
+    /// Physics steps simulated.
+    pub steps: usize,
+    /// The harness settings used.
+    pub config: HarnessConfig,
+}
+
+/// Checks that the plan was made for this model and is well formed.
+pub fn check_plan_for_model(plan: &Plan, model_file: &std::path::Path) -> Result<()> {
+    plan.validate_structure()?;
+    let sha = crate::plan::sha256_file(model_file)?;
+    if sha != plan.model.sha256 {
+        return Err(Error::Plan {
+            what: "model.sha256".into(),
+            reason: format!("the plan was made for another model ({}), not {} ({sha})", plan.model.sha256, model_file.display()),
+        });
+    }
+    Ok(())
+}
+
+/// Runs a plan and measures it against its reference and the limits.
+pub fn fig8(model: &Model, arm: &Arm, plan: &Plan, config: &HarnessConfig) -> Result<(Outcome, Fig8Summary)> {
+    let reference = Reference::from_plan(plan);
+    let out = run(model, arm, config, &reference)?;
+    let path = HandPath::from_spec(plan.path.clone())?;
+    let rec = &out.record;
+    let n = rec.t.len();
+    let mut joints = Vec::new();
+    for j in 0..3 {
+        let errs: Vec<f64> = (0..n).map(|k| (rec.q[k][j] - reference.q[k][j]).abs()).collect();
+        let creep = (0..n)
+            .filter(|&k| reference.qd[k][j].abs() > CREEP_BAND[j] && rec.qd[k][j].abs() < CREEP_BAND[j])
+            .count() as f64
+            * plan.dt;
+        joints.push(JointSummary {
+            peak_torque_ratio: out.peak_torque[j] / arm.torque_limit[j],
+            overshoot_above_planned: out.peak_torque[j] / (arm.torque_limit[j] * (1.0 - plan.torque_margin)) - 1.0,
+            peak_time_s: out.peak_time[j],
+            rms_tracking_error_rad: (errs.iter().map(|e| e * e).sum::<f64>() / n as f64).sqrt(),
+            max_tracking_error_rad: errs.iter().copied().fold(0.0, f64::max),
+            time_in_creep_band_s: creep,
+        });
+    }
+    let deviation = (0..n).map(|k| (arm.forward_kinematics(&rec.q[k]) - path.point(plan.s[k]).f).norm()).fold(0.0, f64::max);
+    let speed_err: Vec<f64> = (0..n)
+        .filter(|&k| plan.phase[k] == Phase::Path)
+        .map(|k| ((arm.jacobian(&rec.q[k]) * rec.qd[k]).norm() - plan.hand_speed).abs() / plan.hand_speed * 100.0)
+        .collect();
+    let failure = (0..3).find(|&j| out.peak_torque[j] > arm.torque_limit[j]).map(|j| (j + 1, out.peak_time[j], out.peak_torque[j]));
+    let summary = Fig8Summary {
+        method: plan.method.clone(),
+        hand_speed: plan.hand_speed,
+        torque_margin: plan.torque_margin,
+        joints,
+        max_hand_deviation_mm: deviation * 1e3,
+        hand_speed_error_rms_pct: (speed_err.iter().map(|e| e * e).sum::<f64>() / speed_err.len().max(1) as f64).sqrt(),
+        hand_speed_error_max_pct: speed_err.iter().copied().fold(0.0, f64::max),
+        pass: failure.is_none(),
+        failure,
+        steps: out.steps,
+        config: config.clone(),
+    };
+    Ok((out, summary))
+}
+
+/// Settings of the fig6 scenario.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Fig6Config {
+    /// Hand point held still, m.
+    pub point: [f64; 2],
+    /// Initial redundant pose, rad.
+    pub rx0: f64,
+    /// Elbow branch.
+    pub elbow: Elbow,
+    /// Bang-bang Ra amplitude, rad/s^2: +A for T/4, -A for T/2, +A for T/4.
+    pub amplitude: f64,
+    /// Duration T of the bang-bang profile, s.
+    pub duration: f64,
+    /// Rest before and after, s.
+    pub rest: f64,
+}
+
+impl Default for Fig6Config {
+    fn default() -> Self {
+        Fig6Config { point: [0.25, 0.0], rx0: 0.0, elbow: Elbow::Positive, amplitude: 20.0, duration: 0.4, rest: 0.1 }
+    }
+}
+
+/// The fig6 references: Rx, Rv by integrating (10) with the hand still, Ra, and q, qd, qdd by
+/// (4)-(6), sampled every dt.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Fig6Reference {
+    /// Rx_ref, rad.
+    pub rx: Vec<f64>,
+    /// Rv_ref, rad/s.
+    pub rv: Vec<f64>,
+    /// Ra_ref, rad/s^2.
+    pub ra: Vec<f64>,
+    /// The joint reference for the harness.
+    pub joints: Reference,
+}
+
+/// Ra_ref at time t (s) of the bang-bang profile.
+fn ra_ref(c: &Fig6Config, t: f64) -> f64 {
+    let u = (t - c.rest) / c.duration;
+    match u {
+        u if !(0.0..1.0).contains(&u) => 0.0,
+        u if !(0.25..0.75).contains(&u) => c.amplitude,
+        _ => -c.amplitude,
+    }
+}
+
+/// Builds the fig6 reference on the arm (RK4 of (10) with rd = rdd = 0, Ra held per sample).
+pub fn fig6_reference(arm: &Arm, c: &Fig6Config, dt: f64) -> Result<Fig6Reference> {
+    let sigma = Vec3::from(SIGMA_HAND_ANGLE);
+    let task = TaskPoint { r: Vec2::new(c.point[0], c.point[1]), rd: Vec2::zeros(), rdd: Vec2::zeros() };
+    let n = ((c.duration + 2.0 * c.rest) / dt).round() as usize;
+    let point = |rx: f64, rv: f64| RedundantPoint::new(arm, &sigma, &task, rx, rv, c.elbow);
+    let (mut rx, mut rv) = (c.rx0, 0.0);
+    let mut out = Fig6Reference { rx: vec![], rv: vec![], ra: vec![], joints: Reference { dt, q: vec![], qd: vec![], qdd: vec![], tau: vec![] } };
+    for k in 0..=n {
+        let ra = ra_ref(c, k as f64 * dt);
+        let p = point(rx, rv)?;
+        out.rx.push(rx);
+        out.rv.push(rv);
+        out.ra.push(ra);
+        out.joints.q.push(p.config.q());
+        out.joints.qd.push(p.qd);
+        out.joints.qdd.push(p.joint_acceleration(ra));
+        out.joints.tau.push(p.torque(ra));
+        // RK4 of (10) over one sample with Ra held
+        let f = |x: [f64; 2]| point(x[0], x[1]).map(|p| p.state_derivative(ra));
+        let k1 = f([rx, rv])?;
+        let k2 = f([rx + 0.5 * dt * k1[0], rv + 0.5 * dt * k1[1]])?;
+        let k3 = f([rx + 0.5 * dt * k2[0], rv + 0.5 * dt * k2[1]])?;
+        let k4 = f([rx + dt * k3[0], rv + dt * k3[1]])?;
+        rx += dt / 6.0 * (k1[0] + 2.0 * k2[0] + 2.0 * k3[0] + k4[0]);
+        rv += dt / 6.0 * (k1[1] + 2.0 * k2[1] + 2.0 * k3[1] + k4[1]);
+    }
+    Ok(out)
+}
+
+/// summary of fig6: RMS error of each estimate relative to the range of its reference.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct Fig6Summary {
+    /// RMS(Rx_est - Rx_ref) / range(Rx_ref).
+    pub rx_rms_rel: f64,
+    /// Same for Rv.
+    pub rv_rms_rel: f64,
+    /// Same for Ra (the estimate may vibrate, as the paper's did).
+    pub ra_rms_rel: f64,
+    /// Peak |tau| / tau_lim per joint.
+    pub peak_torque_ratio: [f64; 3],
+    /// Scenario settings.
+    pub scenario: Fig6Config,
+    /// Harness settings.
+    pub config: HarnessConfig,
+}
+
+/// Estimates (Rx, Rv, Ra) per tick by (7), (19), (20) from the measured angles and the
+/// observer's qd, qdd.
+pub fn fig6_estimates(arm: &Arm, out: &Outcome) -> Result<Vec<[f64; 3]>> {
+    let sigma = Vec3::from(SIGMA_HAND_ANGLE);
+    let rec = &out.record;
+    (0..rec.t.len())
+        .map(|k| {
+            let q = rec.q[k];
+            let u = null_vector(&arm.jacobian(&q), &sigma, &q)?;
+            Ok([sigma.dot(&q), u.dot(&rec.qd_est[k]), u.dot(&rec.qdd_est[k])])
+        })
+        .collect()
+}
+
+/// Runs fig6 and summarises it.
+pub fn fig6(model: &Model, arm: &Arm, scenario: &Fig6Config, config: &HarnessConfig) -> Result<(Fig6Reference, Outcome, Vec<[f64; 3]>, Fig6Summary)> {
+    let reference = fig6_reference(arm, scenario, config.host_period)?;
+    let out = run(model, arm, config, &reference.joints)?;
+    let est = fig6_estimates(arm, &out)?;
+    let rel = |i: usize, r: &[f64]| {
+        let range = r.iter().copied().fold(f64::NEG_INFINITY, f64::max) - r.iter().copied().fold(f64::INFINITY, f64::min);
+        let rms = (r.iter().zip(&est).map(|(a, e)| (e[i] - a).powi(2)).sum::<f64>() / r.len() as f64).sqrt();
+        rms / range.max(1e-12)
+    };
+    let summary = Fig6Summary {
+        rx_rms_rel: rel(0, &reference.rx),
+        rv_rms_rel: rel(1, &reference.rv),
+        ra_rms_rel: rel(2, &reference.ra),
+        peak_torque_ratio: [0, 1, 2].map(|j| out.peak_torque[j] / arm.torque_limit[j]),
+        scenario: *scenario,
+        config: config.clone(),
+    };
+    Ok((reference, out, est, summary))
+}
