@@ -52,7 +52,11 @@ fn plan_default(model: &Path, arm: &Arm) -> Result<PathBuf, Error> {
     check(&plan, arm, model)?;
     let out = PathBuf::from("results/plan.json");
     plan.write(&out)?;
-    eprintln!("planned {:.4} m/s, written to {}", plan.hand_speed, out.display());
+    eprintln!(
+        "planned {:.4} m/s, written to {}",
+        plan.hand_speed,
+        out.display()
+    );
     Ok(out)
 }
 
@@ -65,9 +69,17 @@ fn run(cli: &Cli) -> Result<ExitCode, Error> {
     if cli.scenario == Scenario::Fig6 {
         let scenario = Fig6Config::default();
         let (reference, out, est, summary) = fig6(&model, &arm, &scenario, &config)?;
-        let dir = cli.out.clone().unwrap_or_else(|| PathBuf::from("results/fig6"));
-        let dir = atomically(&dir, |tmp| write_fig6(tmp, &reference, &out, &est, &summary))?;
-        println!("fig6: RMS error / range: Rx {:.3}, Rv {:.3}, Ra {:.3}", summary.rx_rms_rel, summary.rv_rms_rel, summary.ra_rms_rel);
+        let dir = cli
+            .out
+            .clone()
+            .unwrap_or_else(|| PathBuf::from("results/fig6"));
+        let dir = atomically(&dir, |tmp| {
+            write_fig6(tmp, &reference, &out, &est, &summary)
+        })?;
+        println!(
+            "fig6: RMS error / range: Rx {:.3}, Rv {:.3}, Ra {:.3}",
+            summary.rx_rms_rel, summary.rv_rms_rel, summary.ra_rms_rel
+        );
         println!("files in {}", dir.display());
         return Ok(ExitCode::SUCCESS);
     }
@@ -78,10 +90,19 @@ fn run(cli: &Cli) -> Result<ExitCode, Error> {
     let plan = Plan::read(&plan_file)?;
     check_plan_for_model(&plan, &cli.model)?;
     let (out, summary) = fig8(&model, &arm, &plan, &config)?;
-    let name = plan_file.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "plan".into());
-    let dir = cli.out.clone().unwrap_or_else(|| PathBuf::from("results").join(name));
+    let name = plan_file
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "plan".into());
+    let dir = cli
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("results").join(name));
     let dir = atomically(&dir, |tmp| write_fig8(tmp, &arm, &plan, &out, &summary))?;
-    println!("{} plan at {:.4} m/s (margin {}), {} physics steps", plan.method, plan.hand_speed, plan.torque_margin, summary.steps);
+    println!(
+        "{} plan at {:.4} m/s (margin {}), {} physics steps",
+        plan.method, plan.hand_speed, plan.torque_margin, summary.steps
+    );
     for (j, s) in summary.joints.iter().enumerate() {
         println!(
             "  joint {}: peak |tau|/tau_lim {:.3} ({:+.1} % over the planned bound) at {:.3} s; tracking RMS {:.2e} max {:.2e} rad",
@@ -93,7 +114,12 @@ fn run(cli: &Cli) -> Result<ExitCode, Error> {
             s.max_tracking_error_rad
         );
     }
-    println!("  hand: max deviation {:.3} mm, speed error RMS {:.2} % max {:.2} %", summary.max_hand_deviation_mm, summary.hand_speed_error_rms_pct, summary.hand_speed_error_max_pct);
+    println!(
+        "  hand: max deviation {:.3} mm, speed error RMS {:.2} % max {:.2} %",
+        summary.max_hand_deviation_mm,
+        summary.hand_speed_error_rms_pct,
+        summary.hand_speed_error_max_pct
+    );
     println!("  files in {}", dir.display());
     match summary.failure {
         None => {
@@ -101,7 +127,10 @@ fn run(cli: &Cli) -> Result<ExitCode, Error> {
             Ok(ExitCode::SUCCESS)
         }
         Some((j, t, tau)) => {
-            eprintln!("FAIL: joint {j} torque {tau:.4} N m exceeds tau_lim {:.3} N m at t = {t:.3} s", arm.torque_limit[j - 1]);
+            eprintln!(
+                "FAIL: joint {j} torque {tau:.4} N m exceeds tau_lim {:.3} N m at t = {t:.3} s",
+                arm.torque_limit[j - 1]
+            );
             Ok(ExitCode::from(1))
         }
     }

@@ -26,23 +26,31 @@ pub struct Panel {
 }
 
 fn plot_error(path: &Path, e: impl std::fmt::Display) -> Error {
-    Error::Plan { what: format!("plot {}", path.display()), reason: e.to_string() }
+    Error::Plan {
+        what: format!("plot {}", path.display()),
+        reason: e.to_string(),
+    }
 }
 
 fn range(panel: &Panel) -> ((f64, f64), (f64, f64)) {
     let pts = panel.series.iter().flat_map(|s| s.points.iter());
-    let (mut x0, mut x1, mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
+    let (mut x0, mut x1, mut y0, mut y1) = (
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    );
     for &(x, y) in pts {
         (x0, x1, y0, y1) = (x0.min(x), x1.max(x), y0.min(y), y1.max(y));
     }
     for &l in &panel.limits {
         (y0, y1) = (y0.min(l), y1.max(l));
     }
-    if !(x0 < x1) {
+    if x0.partial_cmp(&x1) != Some(std::cmp::Ordering::Less) {
         (x0, x1) = (0.0, 1.0);
     }
     let pad = 0.05 * (y1 - y0).max(1e-9);
-    if !(y0 < y1) {
+    if y0.partial_cmp(&y1) != Some(std::cmp::Ordering::Less) {
         (y0, y1) = (-1.0, 1.0);
     }
     ((x0, x1), (y0 - pad, y1 + pad))
@@ -50,11 +58,20 @@ fn range(panel: &Panel) -> ((f64, f64), (f64, f64)) {
 
 /// Draws `panels` in a rows x cols grid into an SVG file; x is time in seconds unless `x_label`
 /// says otherwise.
-pub fn panels(path: &Path, title: &str, rows: usize, cols: usize, x_label: &str, panels: &[Panel]) -> Result<()> {
+pub fn panels(
+    path: &Path,
+    title: &str,
+    rows: usize,
+    cols: usize,
+    x_label: &str,
+    panels: &[Panel],
+) -> Result<()> {
     let size = (420 * cols as u32, 300 * rows as u32 + 40);
     let root = SVGBackend::new(path, size).into_drawing_area();
     root.fill(&WHITE).map_err(|e| plot_error(path, e))?;
-    let root = root.titled(title, ("sans-serif", 22)).map_err(|e| plot_error(path, e))?;
+    let root = root
+        .titled(title, ("sans-serif", 22))
+        .map_err(|e| plot_error(path, e))?;
     let areas = root.split_evenly((rows, cols));
     let colours = [BLUE, GREEN, MAGENTA, CYAN, BLACK];
     for (area, panel) in areas.iter().zip(panels) {
@@ -66,10 +83,24 @@ pub fn panels(path: &Path, title: &str, rows: usize, cols: usize, x_label: &str,
             .y_label_area_size(50)
             .build_cartesian_2d(x0..x1, y0..y1)
             .map_err(|e| plot_error(path, e))?;
-        chart.configure_mesh().x_desc(x_label).x_labels(6).y_labels(6).draw().map_err(|e| plot_error(path, e))?;
+        chart
+            .configure_mesh()
+            .x_desc(x_label)
+            .x_labels(6)
+            .y_labels(6)
+            .draw()
+            .map_err(|e| plot_error(path, e))?;
         for (i, s) in panel.series.iter().enumerate() {
-            let colour = if s.reference { RGBColor(120, 120, 120) } else { colours[i % colours.len()] };
-            let style = ShapeStyle { color: colour.to_rgba(), filled: false, stroke_width: if s.reference { 2 } else { 1 } };
+            let colour = if s.reference {
+                RGBColor(120, 120, 120)
+            } else {
+                colours[i % colours.len()]
+            };
+            let style = ShapeStyle {
+                color: colour.to_rgba(),
+                filled: false,
+                stroke_width: if s.reference { 2 } else { 1 },
+            };
             chart
                 .draw_series(LineSeries::new(s.points.iter().copied(), style))
                 .map_err(|e| plot_error(path, e))?
@@ -77,7 +108,9 @@ pub fn panels(path: &Path, title: &str, rows: usize, cols: usize, x_label: &str,
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], style));
         }
         for &l in &panel.limits {
-            chart.draw_series(LineSeries::new(vec![(x0, l), (x1, l)], RED.stroke_width(1))).map_err(|e| plot_error(path, e))?;
+            chart
+                .draw_series(LineSeries::new(vec![(x0, l), (x1, l)], RED.stroke_width(1)))
+                .map_err(|e| plot_error(path, e))?;
         }
         chart
             .configure_series_labels()

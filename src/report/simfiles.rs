@@ -11,13 +11,26 @@ use crate::sim::scenario::{Fig6Reference, Fig6Summary, Fig8Summary};
 use std::path::{Path, PathBuf};
 
 fn io(path: &Path) -> impl FnOnce(std::io::Error) -> Error + '_ {
-    move |source| Error::Io { path: path.to_path_buf(), source }
+    move |source| Error::Io {
+        path: path.to_path_buf(),
+        source,
+    }
 }
 
 /// Writes a CSV file from a header and rows of numbers (shortest round-trip formatting).
-fn write_csv(path: &Path, header: &[String], rows: impl Iterator<Item = Vec<String>>) -> Result<()> {
-    let mut w = csv::Writer::from_path(path).map_err(|e| Error::Plan { what: path.display().to_string(), reason: e.to_string() })?;
-    let fail = |e: csv::Error| Error::Plan { what: path.display().to_string(), reason: e.to_string() };
+fn write_csv(
+    path: &Path,
+    header: &[String],
+    rows: impl Iterator<Item = Vec<String>>,
+) -> Result<()> {
+    let mut w = csv::Writer::from_path(path).map_err(|e| Error::Plan {
+        what: path.display().to_string(),
+        reason: e.to_string(),
+    })?;
+    let fail = |e: csv::Error| Error::Plan {
+        what: path.display().to_string(),
+        reason: e.to_string(),
+    };
     w.write_record(header).map_err(fail)?;
     for r in rows {
         w.write_record(&r).map_err(fail)?;
@@ -26,7 +39,10 @@ fn write_csv(path: &Path, header: &[String], rows: impl Iterator<Item = Vec<Stri
 }
 
 fn json(path: &Path, value: &impl serde::Serialize) -> Result<()> {
-    let text = serde_json::to_string_pretty(value).map_err(|source| Error::Json { what: path.display().to_string(), source })?;
+    let text = serde_json::to_string_pretty(value).map_err(|source| Error::Json {
+        what: path.display().to_string(),
+        source,
+    })?;
     std::fs::write(path, text + "\n").map_err(io(path))
 }
 
@@ -53,32 +69,82 @@ fn f(x: f64) -> String {
 }
 
 /// fig8.csv, hand.csv, summary.json, fig8.svg and hand.svg of a plan run.
-pub fn write_fig8(dir: &Path, arm: &Arm, plan: &Plan, out: &Outcome, summary: &Fig8Summary) -> Result<()> {
+pub fn write_fig8(
+    dir: &Path,
+    arm: &Arm,
+    plan: &Plan,
+    out: &Outcome,
+    summary: &Fig8Summary,
+) -> Result<()> {
     let rec = &out.record;
     let n = rec.t.len();
     let mut header = vec!["t_s".to_string(), "phase".to_string()];
     for j in 1..=3 {
-        for c in ["q{j}_ref_rad", "q{j}_rad", "qd{j}_ref_rad_s", "qd{j}_est_rad_s", "tau{j}_plan_Nm", "tau{j}_Nm"] {
+        for c in [
+            "q{j}_ref_rad",
+            "q{j}_rad",
+            "qd{j}_ref_rad_s",
+            "qd{j}_est_rad_s",
+            "tau{j}_plan_Nm",
+            "tau{j}_Nm",
+        ] {
             header.push(c.replace("{j}", &j.to_string()));
         }
     }
-    let phase = |k: usize| serde_json::to_value(plan.phase[k]).ok().and_then(|v| v.as_str().map(String::from)).unwrap_or_default();
+    let phase = |k: usize| {
+        serde_json::to_value(plan.phase[k])
+            .ok()
+            .and_then(|v| v.as_str().map(String::from))
+            .unwrap_or_default()
+    };
     let rows = (0..n).map(|k| {
         let mut r = vec![f(rec.t[k]), phase(k)];
         for j in 0..3 {
-            r.extend([plan.q[k][j], rec.q[k][j], plan.qd[k][j], rec.qd_est[k][j], plan.tau[k][j], rec.tau[k][j]].map(f));
+            r.extend(
+                [
+                    plan.q[k][j],
+                    rec.q[k][j],
+                    plan.qd[k][j],
+                    rec.qd_est[k][j],
+                    plan.tau[k][j],
+                    rec.tau[k][j],
+                ]
+                .map(f),
+            );
         }
         r
     });
     write_csv(&dir.join("fig8.csv"), &header, rows)?;
     let q_ref = |k: usize| crate::arm::Vec3::from(plan.q[k]);
     let qd_ref = |k: usize| crate::arm::Vec3::from(plan.qd[k]);
-    let hand_header = ["t_s", "phase", "x_ref_m", "y_ref_m", "x_m", "y_m", "speed_ref_m_s", "speed_m_s"].map(String::from);
+    let hand_header = [
+        "t_s",
+        "phase",
+        "x_ref_m",
+        "y_ref_m",
+        "x_m",
+        "y_m",
+        "speed_ref_m_s",
+        "speed_m_s",
+    ]
+    .map(String::from);
     let hand_rows = (0..n).map(|k| {
-        let (r, p) = (arm.forward_kinematics(&q_ref(k)), arm.forward_kinematics(&rec.q[k]));
+        let (r, p) = (
+            arm.forward_kinematics(&q_ref(k)),
+            arm.forward_kinematics(&rec.q[k]),
+        );
         let v_ref = (arm.jacobian(&q_ref(k)) * qd_ref(k)).norm();
         let v = (arm.jacobian(&rec.q[k]) * rec.qd[k]).norm();
-        vec![f(rec.t[k]), phase(k), f(r.x), f(r.y), f(p.x), f(p.y), f(v_ref), f(v)]
+        vec![
+            f(rec.t[k]),
+            phase(k),
+            f(r.x),
+            f(r.y),
+            f(p.x),
+            f(p.y),
+            f(v_ref),
+            f(v),
+        ]
     });
     write_csv(&dir.join("hand.csv"), &hand_header, hand_rows)?;
     json(&dir.join("summary.json"), summary)?;
@@ -87,7 +153,11 @@ pub fn write_fig8(dir: &Path, arm: &Arm, plan: &Plan, out: &Outcome, summary: &F
 }
 
 fn line(name: &str, reference: bool, points: Vec<(f64, f64)>) -> Series {
-    Series { name: name.to_string(), points, reference }
+    Series {
+        name: name.to_string(),
+        points,
+        reference,
+    }
 }
 
 fn fig8_svg(dir: &Path, arm: &Arm, plan: &Plan, out: &Outcome) -> Result<()> {
@@ -96,58 +166,166 @@ fn fig8_svg(dir: &Path, arm: &Arm, plan: &Plan, out: &Outcome) -> Result<()> {
     let col = |v: &dyn Fn(usize) -> f64| (0..t.len()).map(|k| (t[k], v(k))).collect::<Vec<_>>();
     let mut ps = Vec::new();
     for j in 0..3 {
-        ps.push(Panel { title: format!("joint {} angle [rad]", j + 1), series: vec![line("reference", true, col(&|k| plan.q[k][j])), line("response", false, col(&|k| rec.q[k][j]))], limits: vec![] });
+        ps.push(Panel {
+            title: format!("joint {} angle [rad]", j + 1),
+            series: vec![
+                line("reference", true, col(&|k| plan.q[k][j])),
+                line("response", false, col(&|k| rec.q[k][j])),
+            ],
+            limits: vec![],
+        });
     }
     for j in 0..3 {
         let lim = arm.velocity_limit[j];
-        ps.push(Panel { title: format!("joint {} velocity [rad/s]", j + 1), series: vec![line("reference", true, col(&|k| plan.qd[k][j])), line("observer", false, col(&|k| rec.qd_est[k][j]))], limits: if plan.qd.iter().any(|v| v[j].abs() > 0.5 * lim) { vec![-lim, lim] } else { vec![] } });
+        ps.push(Panel {
+            title: format!("joint {} velocity [rad/s]", j + 1),
+            series: vec![
+                line("reference", true, col(&|k| plan.qd[k][j])),
+                line("observer", false, col(&|k| rec.qd_est[k][j])),
+            ],
+            limits: if plan.qd.iter().any(|v| v[j].abs() > 0.5 * lim) {
+                vec![-lim, lim]
+            } else {
+                vec![]
+            },
+        });
     }
     for j in 0..3 {
-        let (lim, planned) = (arm.torque_limit[j], arm.torque_limit[j] * (1.0 - plan.torque_margin));
+        let (lim, planned) = (
+            arm.torque_limit[j],
+            arm.torque_limit[j] * (1.0 - plan.torque_margin),
+        );
         ps.push(Panel {
             title: format!("joint {} torque [N m] (red: tau_lim)", j + 1),
-            series: vec![line("plan", true, col(&|k| plan.tau[k][j])), line("response", false, col(&|k| rec.tau[k][j])), line("planned bound", true, vec![(t[0], planned), (t[t.len() - 1], planned)])],
+            series: vec![
+                line("plan", true, col(&|k| plan.tau[k][j])),
+                line("response", false, col(&|k| rec.tau[k][j])),
+                line(
+                    "planned bound",
+                    true,
+                    vec![(t[0], planned), (t[t.len() - 1], planned)],
+                ),
+            ],
             limits: vec![-lim, lim],
         });
     }
-    let title = format!("Fig. 8: {} plan at {:.4} m/s, margin {}", plan.method, plan.hand_speed, plan.torque_margin);
+    let title = format!(
+        "Fig. 8: {} plan at {:.4} m/s, margin {}",
+        plan.method, plan.hand_speed, plan.torque_margin
+    );
     panels(&dir.join("fig8.svg"), &title, 3, 3, "t [s]", &ps)
 }
 
 fn hand_svg(dir: &Path, arm: &Arm, plan: &Plan, out: &Outcome) -> Result<()> {
     let rec = &out.record;
     let n = rec.t.len();
-    let xy = |q: &dyn Fn(usize) -> crate::arm::Vec3| (0..n).map(|k| { let p = arm.forward_kinematics(&q(k)); (p.x, p.y) }).collect::<Vec<_>>();
+    let xy = |q: &dyn Fn(usize) -> crate::arm::Vec3| {
+        (0..n)
+            .map(|k| {
+                let p = arm.forward_kinematics(&q(k));
+                (p.x, p.y)
+            })
+            .collect::<Vec<_>>()
+    };
     let path = Panel {
         title: "hand path [m] (y against x)".into(),
-        series: vec![line("reference", true, xy(&|k| crate::arm::Vec3::from(plan.q[k]))), line("response", false, xy(&|k| rec.q[k]))],
+        series: vec![
+            line(
+                "reference",
+                true,
+                xy(&|k| crate::arm::Vec3::from(plan.q[k])),
+            ),
+            line("response", false, xy(&|k| rec.q[k])),
+        ],
         limits: vec![],
     };
-    let speed = |q: &dyn Fn(usize) -> (crate::arm::Vec3, crate::arm::Vec3)| (0..n).map(|k| { let (q, qd) = q(k); (rec.t[k], (arm.jacobian(&q) * qd).norm()) }).collect::<Vec<_>>();
+    let speed = |q: &dyn Fn(usize) -> (crate::arm::Vec3, crate::arm::Vec3)| {
+        (0..n)
+            .map(|k| {
+                let (q, qd) = q(k);
+                (rec.t[k], (arm.jacobian(&q) * qd).norm())
+            })
+            .collect::<Vec<_>>()
+    };
     let sp = Panel {
         title: "hand speed [m/s] against t [s]".into(),
         series: vec![
-            line("reference", true, speed(&|k| (crate::arm::Vec3::from(plan.q[k]), crate::arm::Vec3::from(plan.qd[k])))),
+            line(
+                "reference",
+                true,
+                speed(&|k| {
+                    (
+                        crate::arm::Vec3::from(plan.q[k]),
+                        crate::arm::Vec3::from(plan.qd[k]),
+                    )
+                }),
+            ),
             line("response", false, speed(&|k| (rec.q[k], rec.qd[k]))),
         ],
         limits: vec![],
     };
     let title = format!("Fig. 9: hand trajectory at {:.4} m/s", plan.hand_speed);
-    panels(&dir.join("hand.svg"), &title, 1, 2, "x [m] | t [s]", &[path, sp])
+    panels(
+        &dir.join("hand.svg"),
+        &title,
+        1,
+        2,
+        "x [m] | t [s]",
+        &[path, sp],
+    )
 }
 
 /// fig6.csv, summary.json and fig6.svg of the self-motion verification.
-pub fn write_fig6(dir: &Path, reference: &Fig6Reference, out: &Outcome, est: &[[f64; 3]], summary: &Fig6Summary) -> Result<()> {
+pub fn write_fig6(
+    dir: &Path,
+    reference: &Fig6Reference,
+    out: &Outcome,
+    est: &[[f64; 3]],
+    summary: &Fig6Summary,
+) -> Result<()> {
     let t = &out.record.t;
-    let header = ["t_s", "rx_ref_rad", "rx_est_rad", "rv_ref_rad_s", "rv_est_rad_s", "ra_ref_rad_s2", "ra_est_rad_s2"].map(String::from);
-    let rows = (0..t.len()).map(|k| vec![f(t[k]), f(reference.rx[k]), f(est[k][0]), f(reference.rv[k]), f(est[k][1]), f(reference.ra[k]), f(est[k][2])]);
+    let header = [
+        "t_s",
+        "rx_ref_rad",
+        "rx_est_rad",
+        "rv_ref_rad_s",
+        "rv_est_rad_s",
+        "ra_ref_rad_s2",
+        "ra_est_rad_s2",
+    ]
+    .map(String::from);
+    let rows = (0..t.len()).map(|k| {
+        vec![
+            f(t[k]),
+            f(reference.rx[k]),
+            f(est[k][0]),
+            f(reference.rv[k]),
+            f(est[k][1]),
+            f(reference.ra[k]),
+            f(est[k][2]),
+        ]
+    });
     write_csv(&dir.join("fig6.csv"), &header, rows)?;
     json(&dir.join("summary.json"), summary)?;
     let col = |v: &dyn Fn(usize) -> f64| (0..t.len()).map(|k| (t[k], v(k))).collect::<Vec<_>>();
     let names = ["Rx [rad]", "Rv [rad/s]", "Ra [rad/s^2]"];
     let refs = [&reference.rx, &reference.rv, &reference.ra];
     let ps: Vec<Panel> = (0..3)
-        .map(|i| Panel { title: names[i].to_string(), series: vec![line("reference", true, col(&|k| refs[i][k])), line("estimate", false, col(&|k| est[k][i]))], limits: vec![] })
+        .map(|i| Panel {
+            title: names[i].to_string(),
+            series: vec![
+                line("reference", true, col(&|k| refs[i][k])),
+                line("estimate", false, col(&|k| est[k][i])),
+            ],
+            limits: vec![],
+        })
         .collect();
-    panels(&dir.join("fig6.svg"), "Fig. 6: redundant state, reference and estimate", 3, 1, "t [s]", &ps)
+    panels(
+        &dir.join("fig6.svg"),
+        "Fig. 6: redundant state, reference and estimate",
+        3,
+        1,
+        "t [s]",
+        &ps,
+    )
 }

@@ -75,20 +75,51 @@ impl HarnessConfig {
     /// Positive periods, bandwidths and gains.
     pub fn validate(&self) -> Result<()> {
         let checks: [(&'static str, f64, bool); 5] = [
-            ("host_period", self.host_period, self.host_period > 0.0 && self.host_period.is_finite()),
-            ("position_gain", self.position_gain, self.position_gain >= 0.0 && self.position_gain.is_finite()),
-            ("servo_speed_bandwidth", self.servo_speed_bandwidth, self.servo_speed_bandwidth > 0.0),
-            ("current_lag", self.current_lag, self.current_lag >= 0.0 && self.current_lag.is_finite()),
-            ("observer_bandwidth", self.observer_bandwidth, self.observer_bandwidth > 0.0),
+            (
+                "host_period",
+                self.host_period,
+                self.host_period > 0.0 && self.host_period.is_finite(),
+            ),
+            (
+                "position_gain",
+                self.position_gain,
+                self.position_gain >= 0.0 && self.position_gain.is_finite(),
+            ),
+            (
+                "servo_speed_bandwidth",
+                self.servo_speed_bandwidth,
+                self.servo_speed_bandwidth > 0.0,
+            ),
+            (
+                "current_lag",
+                self.current_lag,
+                self.current_lag >= 0.0 && self.current_lag.is_finite(),
+            ),
+            (
+                "observer_bandwidth",
+                self.observer_bandwidth,
+                self.observer_bandwidth > 0.0,
+            ),
         ];
         for (name, value, ok) in checks {
             if !ok {
-                return Err(Error::Setting { name, value, reason: "must be positive and finite" });
+                return Err(Error::Setting {
+                    name,
+                    value,
+                    reason: "must be positive and finite",
+                });
             }
         }
-        for (name, gains) in [("velocity_kp", self.velocity_kp), ("velocity_ki", self.velocity_ki)] {
+        for (name, gains) in [
+            ("velocity_kp", self.velocity_kp),
+            ("velocity_ki", self.velocity_ki),
+        ] {
             if let Some(g) = gains.iter().find(|g| !(g.is_finite() && **g >= 0.0)) {
-                return Err(Error::Setting { name, value: *g, reason: "must be finite and >= 0" });
+                return Err(Error::Setting {
+                    name,
+                    value: *g,
+                    reason: "must be finite and >= 0",
+                });
             }
         }
         Ok(())

@@ -31,7 +31,13 @@ impl Reference {
     /// From a plan file's arrays.
     pub fn from_plan(plan: &crate::plan::Plan) -> Reference {
         let v = |a: &[[f64; 3]]| a.iter().map(|x| Vec3::new(x[0], x[1], x[2])).collect();
-        Reference { dt: plan.dt, q: v(&plan.q), qd: v(&plan.qd), qdd: v(&plan.qdd), tau: v(&plan.tau) }
+        Reference {
+            dt: plan.dt,
+            q: v(&plan.q),
+            qd: v(&plan.qd),
+            qdd: v(&plan.qdd),
+            tau: v(&plan.tau),
+        }
     }
 }
 
@@ -78,15 +84,28 @@ struct Servo {
 
 /// Runs `reference` on the model with the harness `config`. The arm starts at rest at the
 /// reference's first pose.
-pub fn run(model: &Model, arm: &Arm, config: &HarnessConfig, reference: &Reference) -> Result<Outcome> {
+pub fn run(
+    model: &Model,
+    arm: &Arm,
+    config: &HarnessConfig,
+    reference: &Reference,
+) -> Result<Outcome> {
     config.validate()?;
     let h = model.timestep();
     let per_tick = (config.host_period / h).round() as usize;
     if per_tick == 0 || ((per_tick as f64) * h - config.host_period).abs() > 1e-9 {
-        return Err(Error::Setting { name: "host_period", value: config.host_period, reason: "must be a whole number of physics steps" });
+        return Err(Error::Setting {
+            name: "host_period",
+            value: config.host_period,
+            reason: "must be a whole number of physics steps",
+        });
     }
     if (reference.dt - config.host_period).abs() > 1e-12 {
-        return Err(Error::Setting { name: "plan dt", value: reference.dt, reason: "must equal the host period" });
+        return Err(Error::Setting {
+            name: "plan dt",
+            value: reference.dt,
+            reason: "must equal the host period",
+        });
     }
     let n = reference.q.len();
     let q0 = reference.q.first().copied().unwrap_or_else(Vec3::zeros);
@@ -94,8 +113,16 @@ pub fn run(model: &Model, arm: &Arm, config: &HarnessConfig, reference: &Referen
     data.qpos_mut().copy_from_slice(q0.as_slice());
     data.qvel_mut().fill(0.0);
     data.forward()?;
-    let lag = if config.current_lag > 0.0 { 1.0 - (-h / config.current_lag).exp() } else { 1.0 };
-    let mut servos = [0, 1, 2].map(|j| Servo { speed: Tracker2::new(config.servo_speed_bandwidth, q0[j]), integral: 0.0, torque: 0.0 });
+    let lag = if config.current_lag > 0.0 {
+        1.0 - (-h / config.current_lag).exp()
+    } else {
+        1.0
+    };
+    let mut servos = [0, 1, 2].map(|j| Servo {
+        speed: Tracker2::new(config.servo_speed_bandwidth, q0[j]),
+        integral: 0.0,
+        torque: 0.0,
+    });
     let mut observers = [0, 1, 2].map(|j| Tracker3::new(config.observer_bandwidth, q0[j]));
     let mut rec = Record::default();
     let (mut peak, mut peak_time) = ([0.0f64; 3], [0.0f64; 3]);
@@ -113,15 +140,21 @@ pub fn run(model: &Model, arm: &Arm, config: &HarnessConfig, reference: &Referen
         rec.qdd_est.push(Vec3::from_fn(|j, _| observers[j].a));
         // host: "perfect following" speed command, held for the tick
         let v_cmd = reference.qd[k] + config.position_gain * (reference.q[k] - q_meas);
-        let ff = if config.feed_forward { reference.tau[k] } else { Vec3::zeros() };
+        let ff = if config.feed_forward {
+            reference.tau[k]
+        } else {
+            Vec3::zeros()
+        };
         let (mut tick_peak, mut tick_sum) = (Vec3::zeros(), Vec3::zeros());
         for _ in 0..per_tick {
             for (j, s) in servos.iter_mut().enumerate() {
-                s.speed.update(quantise(data.qpos()[j], config.encoder_counts), h);
+                s.speed
+                    .update(quantise(data.qpos()[j], config.encoder_counts), h);
                 // velocity PI on the servo's own speed estimate
                 let e = v_cmd[j] - s.speed.v;
                 s.integral += config.velocity_ki[j] * e * h;
-                let demand = (ff[j] + config.velocity_kp[j] * e + s.integral).clamp(-arm.peak_torque[j], arm.peak_torque[j]);
+                let demand = (ff[j] + config.velocity_kp[j] * e + s.integral)
+                    .clamp(-arm.peak_torque[j], arm.peak_torque[j]);
                 // current loop: first-order lag towards the demand
                 s.torque += lag * (demand - s.torque);
                 data.ctrl_mut()[j] = s.torque;
@@ -139,5 +172,10 @@ pub fn run(model: &Model, arm: &Arm, config: &HarnessConfig, reference: &Referen
         rec.tau_peak.push(tick_peak);
         rec.tau.push(tick_sum / per_tick as f64);
     }
-    Ok(Outcome { record: rec, peak_torque: peak, peak_time, steps: n * per_tick })
+    Ok(Outcome {
+        record: rec,
+        peak_torque: peak,
+        peak_time,
+        steps: n * per_tick,
+    })
 }

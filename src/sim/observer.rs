@@ -2,8 +2,11 @@
 //! controller does: a third-order tracking observer per joint (position, speed, acceleration),
 //! and the same idea in second order for the servo's own speed estimate.
 //!
-//! Tracking observer (bandwidth w, all three poles at -w), per step h with error e = q_meas - q^:
-//! q^ += h (v^ + 3 w e), v^ += h (a^ + 3 w^2 e), a^ += h w^3 e.
+//! Both are critically damped fading-memory (alpha-beta-gamma) filters: predict over the step h,
+//! then correct with the innovation e = q_meas - q_pred. With theta = exp(-w h) (w the
+//! bandwidth), third order: alpha = 1 - theta^3, beta = 1.5 (1 - theta)^2 (1 + theta),
+//! gamma = 0.5 (1 - theta)^3; second order: alpha = 1 - theta^2, beta = (1 - theta)^2. They track a
+//! polynomial of their order without lag.
 
 /// Encoder: the angle rounded to whole counts (counts per revolution; 0 = exact).
 pub fn quantise(q: f64, counts: u64) -> f64 {
@@ -30,17 +33,30 @@ pub struct Tracker3 {
 impl Tracker3 {
     /// At rest at angle q0.
     pub fn new(w: f64, q0: f64) -> Self {
-        Tracker3 { w, q: q0, v: 0.0, a: 0.0 }
+        Tracker3 {
+            w,
+            q: q0,
+            v: 0.0,
+            a: 0.0,
+        }
     }
 
     /// One step of length h (s) with the measured angle.
     pub fn update(&mut self, q_meas: f64, h: f64) {
-        let e = q_meas - self.q;
-        let w = self.w;
-        // semi-implicit: the highest derivative first keeps the loop stable up to w h ~ 1
-        self.a += h * w * w * w * e;
-        self.v += h * (self.a + 3.0 * w * w * e);
-        self.q += h * (self.v + 3.0 * w * e);
+        let th = (-self.w * h).exp();
+        let (alpha, beta, gamma) = (
+            1.0 - th.powi(3),
+            1.5 * (1.0 - th).powi(2) * (1.0 + th),
+            0.5 * (1.0 - th).powi(3),
+        );
+        // predict: q + h v + h^2 a / 2, v + h a
+        let q_pred = self.q + h * self.v + 0.5 * h * h * self.a;
+        let v_pred = self.v + h * self.a;
+        let e = q_meas - q_pred;
+        // correct
+        self.q = q_pred + alpha * e;
+        self.v = v_pred + beta / h * e;
+        self.a += 2.0 * gamma / (h * h) * e;
     }
 }
 
@@ -61,10 +77,13 @@ impl Tracker2 {
         Tracker2 { w, q: q0, v: 0.0 }
     }
 
-    /// One step of length h (s): v^ += h w^2 e, q^ += h (v^ + 2 w e).
+    /// One step of length h (s) with the measured angle.
     pub fn update(&mut self, q_meas: f64, h: f64) {
-        let e = q_meas - self.q;
-        self.v += h * self.w * self.w * e;
-        self.q += h * (self.v + 2.0 * self.w * e);
+        let th = (-self.w * h).exp();
+        let (alpha, beta) = (1.0 - th * th, (1.0 - th).powi(2));
+        let q_pred = self.q + h * self.v;
+        let e = q_meas - q_pred;
+        self.q = q_pred + alpha * e;
+        self.v += beta / h * e;
     }
 }

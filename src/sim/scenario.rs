@@ -67,48 +67,72 @@ pub fn check_plan_for_model(plan: &Plan, model_file: &std::path::Path) -> Result
     if sha != plan.model.sha256 {
         return Err(Error::Plan {
             what: "model.sha256".into(),
-            reason: format!("the plan was made for another model ({}), not {} ({sha})", plan.model.sha256, model_file.display()),
+            reason: format!(
+                "the plan was made for another model ({}), not {} ({sha})",
+                plan.model.sha256,
+                model_file.display()
+            ),
         });
     }
     Ok(())
 }
 
 /// Runs a plan and measures it against its reference and the limits.
-pub fn fig8(model: &Model, arm: &Arm, plan: &Plan, config: &HarnessConfig) -> Result<(Outcome, Fig8Summary)> {
+pub fn fig8(
+    model: &Model,
+    arm: &Arm,
+    plan: &Plan,
+    config: &HarnessConfig,
+) -> Result<(Outcome, Fig8Summary)> {
     let reference = Reference::from_plan(plan);
     let out = run(model, arm, config, &reference)?;
     let path = HandPath::from_spec(plan.path.clone())?;
     let rec = &out.record;
     let n = rec.t.len();
     let mut joints = Vec::new();
-    for j in 0..3 {
-        let errs: Vec<f64> = (0..n).map(|k| (rec.q[k][j] - reference.q[k][j]).abs()).collect();
+    for (j, band) in CREEP_BAND.iter().enumerate() {
+        let errs: Vec<f64> = (0..n)
+            .map(|k| (rec.q[k][j] - reference.q[k][j]).abs())
+            .collect();
         let creep = (0..n)
-            .filter(|&k| reference.qd[k][j].abs() > CREEP_BAND[j] && rec.qd[k][j].abs() < CREEP_BAND[j])
+            .filter(|&k| {
+                reference.qd[k][j].abs() > CREEP_BAND[j] && rec.qd[k][j].abs() < CREEP_BAND[j]
+            })
             .count() as f64
             * plan.dt;
         joints.push(JointSummary {
             peak_torque_ratio: out.peak_torque[j] / arm.torque_limit[j],
-            overshoot_above_planned: out.peak_torque[j] / (arm.torque_limit[j] * (1.0 - plan.torque_margin)) - 1.0,
+            overshoot_above_planned: out.peak_torque[j]
+                / (arm.torque_limit[j] * (1.0 - plan.torque_margin))
+                - 1.0,
             peak_time_s: out.peak_time[j],
             rms_tracking_error_rad: (errs.iter().map(|e| e * e).sum::<f64>() / n as f64).sqrt(),
             max_tracking_error_rad: errs.iter().copied().fold(0.0, f64::max),
             time_in_creep_band_s: creep,
         });
     }
-    let deviation = (0..n).map(|k| (arm.forward_kinematics(&rec.q[k]) - path.point(plan.s[k]).f).norm()).fold(0.0, f64::max);
+    let deviation = (0..n)
+        .map(|k| (arm.forward_kinematics(&rec.q[k]) - path.point(plan.s[k]).f).norm())
+        .fold(0.0, f64::max);
     let speed_err: Vec<f64> = (0..n)
         .filter(|&k| plan.phase[k] == Phase::Path)
-        .map(|k| ((arm.jacobian(&rec.q[k]) * rec.qd[k]).norm() - plan.hand_speed).abs() / plan.hand_speed * 100.0)
+        .map(|k| {
+            ((arm.jacobian(&rec.q[k]) * rec.qd[k]).norm() - plan.hand_speed).abs() / plan.hand_speed
+                * 100.0
+        })
         .collect();
-    let failure = (0..3).find(|&j| out.peak_torque[j] > arm.torque_limit[j]).map(|j| (j + 1, out.peak_time[j], out.peak_torque[j]));
+    let failure = (0..3)
+        .find(|&j| out.peak_torque[j] > arm.torque_limit[j])
+        .map(|j| (j + 1, out.peak_time[j], out.peak_torque[j]));
     let summary = Fig8Summary {
         method: plan.method.clone(),
         hand_speed: plan.hand_speed,
         torque_margin: plan.torque_margin,
         joints,
         max_hand_deviation_mm: deviation * 1e3,
-        hand_speed_error_rms_pct: (speed_err.iter().map(|e| e * e).sum::<f64>() / speed_err.len().max(1) as f64).sqrt(),
+        hand_speed_error_rms_pct: (speed_err.iter().map(|e| e * e).sum::<f64>()
+            / speed_err.len().max(1) as f64)
+            .sqrt(),
         hand_speed_error_max_pct: speed_err.iter().copied().fold(0.0, f64::max),
         pass: failure.is_none(),
         failure,
@@ -137,7 +161,14 @@ pub struct Fig6Config {
 
 impl Default for Fig6Config {
     fn default() -> Self {
-        Fig6Config { point: [0.25, 0.0], rx0: 0.0, elbow: Elbow::Positive, amplitude: 20.0, duration: 0.4, rest: 0.1 }
+        Fig6Config {
+            point: [0.25, 0.0],
+            rx0: 0.0,
+            elbow: Elbow::Positive,
+            amplitude: 20.0,
+            duration: 0.4,
+            rest: 0.1,
+        }
     }
 }
 
@@ -168,11 +199,26 @@ fn ra_ref(c: &Fig6Config, t: f64) -> f64 {
 /// Builds the fig6 reference on the arm (RK4 of (10) with rd = rdd = 0, Ra held per sample).
 pub fn fig6_reference(arm: &Arm, c: &Fig6Config, dt: f64) -> Result<Fig6Reference> {
     let sigma = Vec3::from(SIGMA_HAND_ANGLE);
-    let task = TaskPoint { r: Vec2::new(c.point[0], c.point[1]), rd: Vec2::zeros(), rdd: Vec2::zeros() };
+    let task = TaskPoint {
+        r: Vec2::new(c.point[0], c.point[1]),
+        rd: Vec2::zeros(),
+        rdd: Vec2::zeros(),
+    };
     let n = ((c.duration + 2.0 * c.rest) / dt).round() as usize;
     let point = |rx: f64, rv: f64| RedundantPoint::new(arm, &sigma, &task, rx, rv, c.elbow);
     let (mut rx, mut rv) = (c.rx0, 0.0);
-    let mut out = Fig6Reference { rx: vec![], rv: vec![], ra: vec![], joints: Reference { dt, q: vec![], qd: vec![], qdd: vec![], tau: vec![] } };
+    let mut out = Fig6Reference {
+        rx: vec![],
+        rv: vec![],
+        ra: vec![],
+        joints: Reference {
+            dt,
+            q: vec![],
+            qd: vec![],
+            qdd: vec![],
+            tau: vec![],
+        },
+    };
     for k in 0..=n {
         let ra = ra_ref(c, k as f64 * dt);
         let p = point(rx, rv)?;
@@ -227,13 +273,25 @@ pub fn fig6_estimates(arm: &Arm, out: &Outcome) -> Result<Vec<[f64; 3]>> {
 }
 
 /// Runs fig6 and summarises it.
-pub fn fig6(model: &Model, arm: &Arm, scenario: &Fig6Config, config: &HarnessConfig) -> Result<(Fig6Reference, Outcome, Vec<[f64; 3]>, Fig6Summary)> {
+pub fn fig6(
+    model: &Model,
+    arm: &Arm,
+    scenario: &Fig6Config,
+    config: &HarnessConfig,
+) -> Result<(Fig6Reference, Outcome, Vec<[f64; 3]>, Fig6Summary)> {
     let reference = fig6_reference(arm, scenario, config.host_period)?;
     let out = run(model, arm, config, &reference.joints)?;
     let est = fig6_estimates(arm, &out)?;
     let rel = |i: usize, r: &[f64]| {
-        let range = r.iter().copied().fold(f64::NEG_INFINITY, f64::max) - r.iter().copied().fold(f64::INFINITY, f64::min);
-        let rms = (r.iter().zip(&est).map(|(a, e)| (e[i] - a).powi(2)).sum::<f64>() / r.len() as f64).sqrt();
+        let range = r.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+            - r.iter().copied().fold(f64::INFINITY, f64::min);
+        let rms = (r
+            .iter()
+            .zip(&est)
+            .map(|(a, e)| (e[i] - a).powi(2))
+            .sum::<f64>()
+            / r.len() as f64)
+            .sqrt();
         rms / range.max(1e-12)
     };
     let summary = Fig6Summary {

@@ -1,0 +1,267 @@
+//! The simulation-in-the-loop harness: the planner's dynamics agree with MuJoCo along a real
+//! plan, the torque gate passes the default plan and can fail, fig6 estimates follow their
+//! references, the observer's accuracy on a known trajectory, determinism, and the CLI.
+
+mod common;
+
+use redundant_plan::arm::Arm;
+use redundant_plan::mujoco::Model;
+use redundant_plan::path::HandPath;
+use redundant_plan::plan::Plan;
+use redundant_plan::planner::search::{Quiet, SearchConfig};
+use redundant_plan::planner::{plan, PlannerConfig};
+use redundant_plan::report::simfiles::write_fig8;
+use redundant_plan::sim::config::HarnessConfig;
+use redundant_plan::sim::observer::{quantise, Tracker3};
+use redundant_plan::sim::scenario::{fig6, fig8, Fig6Config};
+use std::sync::OnceLock;
+
+fn make(margin: f64) -> Plan {
+    let (_, arm) = common::load();
+    let path = HandPath::from_file(&common::root().join("paths/frame.json")).unwrap();
+    let config = PlannerConfig {
+        search: SearchConfig {
+            margin,
+            ..SearchConfig::default()
+        },
+        ..PlannerConfig::default()
+    };
+    let planned = plan(&arm, &path, &config, &Quiet).unwrap();
+    Plan::from_planned(&planned, &config, &common::model_path(), &path).unwrap()
+}
+
+fn default_plan() -> &'static Plan {
+    static P: OnceLock<Plan> = OnceLock::new();
+    P.get_or_init(|| make(0.1))
+}
+
+fn model() -> (Model, Arm) {
+    common::load()
+}
+
+#[test]
+fn ideal_servo_reproduces_the_planned_torque() {
+    // no current lag, no quantisation, feed-forward on: what remains is MuJoCo against the
+    // planner's dynamics on the real trajectory, plus the velocity loop's small corrections
+    let (m, arm) = model();
+    let p = default_plan();
+    let (out, _) = fig8(&m, &arm, p, &HarnessConfig::ideal()).unwrap();
+    for j in 0..3 {
+        let (mut e2, mut r2) = (0.0, 0.0);
+        for k in 0..p.len() {
+            e2 += (out.record.tau[k][j] - p.tau[k][j]).powi(2);
+            r2 += p.tau[k][j].powi(2);
+        }
+        let rel = (e2 / r2).sqrt();
+        // measured 1.8 % / 0.5 % / 0.3 %
+        assert!(
+            rel < 0.04,
+            "joint {}: RMS torque error {:.1} % of RMS torque",
+            j + 1,
+            100.0 * rel
+        );
+    }
+}
+
+#[test]
+fn the_gate_passes_the_default_plan_and_trips_on_margin_zero_or_a_slow_current_loop() {
+    let (m, arm) = model();
+    let (_, ok) = fig8(&m, &arm, default_plan(), &HarnessConfig::default()).unwrap();
+    assert!(
+        ok.pass,
+        "default plan at the default margin must pass: {:?}",
+        ok.joints
+    );
+    assert!(ok.joints.iter().all(|j| j.overshoot_above_planned
+        < default_plan().torque_margin / (1.0 - default_plan().torque_margin)));
+    let (_, zero) = fig8(&m, &arm, &make(0.0), &HarnessConfig::default()).unwrap();
+    assert!(
+        !zero.pass,
+        "a margin-0 plan at its top speed must trip the gate: {:?}",
+        zero.joints
+    );
+    let slow = HarnessConfig {
+        current_lag: 5e-3,
+        ..HarnessConfig::default()
+    };
+    let (_, lag) = fig8(&m, &arm, default_plan(), &slow).unwrap();
+    assert!(
+        !lag.pass,
+        "a 5 ms current loop must trip the gate: {:?}",
+        lag.joints
+    );
+    let (j, t, tau) = lag.failure.unwrap();
+    assert!(tau > arm.torque_limit[j - 1] && t > 0.0);
+}
+
+#[test]
+fn fig6_estimates_follow_the_references() {
+    let (m, arm) = model();
+    let (reference, _, est, s) =
+        fig6(&m, &arm, &Fig6Config::default(), &HarnessConfig::default()).unwrap();
+    // Rx is read from the angles directly (quantisation 4.8e-5 rad against a 0.15 rad swing);
+    // Rv through the observer's speed (lag about 3 / 300 s on 0.1 s ramps);
+    // Ra through its acceleration: the bang-bang steps take about 10 ms to follow and the
+    // estimate vibrates, as in the paper's Fig. 6: measured 0.17 of the 40 rad/s^2 range
+    assert!(s.rx_rms_rel < 0.01, "{s:?}");
+    assert!(s.rv_rms_rel < 0.02, "{s:?}");
+    assert!(s.ra_rms_rel < 0.3, "{s:?}");
+    // and the estimate does see the switching: its mean over each bang has the right sign
+    let mean = |a: usize, b: usize| est[a..b].iter().map(|e| e[2]).sum::<f64>() / (b - a) as f64;
+    assert!(
+        mean(130, 200) > 15.0 && mean(230, 400) < -15.0,
+        "Ra estimate must follow +A, -A"
+    );
+    assert_eq!(reference.ra.len(), est.len());
+}
+
+#[test]
+fn observer_recovers_speed_and_acceleration_of_a_known_trajectory() {
+    // q = A sin(w t), sampled every 1 ms, quantised to 2^17 counts per revolution
+    let (amp, w, h) = (1.0, 2.0 * std::f64::consts::PI * 2.0, 1e-3);
+    let mut o = Tracker3::new(300.0, 0.0);
+    o.v = amp * w; // start on the trajectory (its speed at t = 0)
+    let (mut ev, mut ea) = (0.0f64, 0.0f64);
+    for k in 1..3000 {
+        let t = k as f64 * h;
+        o.update(quantise(amp * (w * t).sin(), 1 << 17), h);
+        if t > 0.1 {
+            ev = ev.max((o.v - amp * w * (w * t).cos()).abs());
+            ea = ea.max((o.a + amp * w * w * (w * t).sin()).abs());
+        }
+    }
+    // bounds: speed within 0.5 % of its amplitude (12.6 rad/s). The acceleration estimate lags
+    // by about 2/w_obs (7 ms at 300 rad/s) behind a trajectory whose jerk is A w^3 = 2000
+    // rad/s^3, so its error is bounded by A w^3 * 2 / w_obs = 13 rad/s (8 % of its 158 rad/s^2
+    // amplitude) plus quantisation noise: measured 19.5, bound 25
+    assert!(ev < 0.005 * amp * w, "speed error {ev}");
+    assert!(ea < 25.0, "acceleration error {ea}");
+}
+
+#[test]
+fn same_plan_and_config_give_byte_identical_files() {
+    let (m, arm) = model();
+    let p = default_plan();
+    let dirs: Vec<_> = (0..2)
+        .map(|i| std::env::temp_dir().join(format!("rp-sim-det-{}-{i}", std::process::id())))
+        .collect();
+    for d in &dirs {
+        std::fs::create_dir_all(d).unwrap();
+        let (out, s) = fig8(&m, &arm, p, &HarnessConfig::default()).unwrap();
+        write_fig8(d, &arm, p, &out, &s).unwrap();
+    }
+    for f in [
+        "fig8.csv",
+        "hand.csv",
+        "summary.json",
+        "fig8.svg",
+        "hand.svg",
+    ] {
+        let a = std::fs::read(dirs[0].join(f)).unwrap();
+        let b = std::fs::read(dirs[1].join(f)).unwrap();
+        assert!(a == b, "{f} differs between two runs");
+    }
+    let header = std::fs::read_to_string(dirs[0].join("fig8.csv")).unwrap();
+    assert!(header.starts_with(
+        "t_s,phase,q1_ref_rad,q1_rad,qd1_ref_rad_s,qd1_est_rad_s,tau1_plan_Nm,tau1_Nm,"
+    ));
+}
+
+fn sim(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_sim"))
+        .args(args)
+        .current_dir(common::root())
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn sim_cli_gate_and_bad_input() {
+    let dir = std::env::temp_dir().join(format!("rp-sim-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let good = dir.join("good.json");
+    default_plan().write(&good).unwrap();
+    let out_dir = dir.join("run");
+    let ok = sim(&[good.to_str().unwrap(), "--out", out_dir.to_str().unwrap()]);
+    assert!(
+        ok.status.success(),
+        "{}",
+        String::from_utf8_lossy(&ok.stderr)
+    );
+    assert!(String::from_utf8_lossy(&ok.stdout).contains("PASS"));
+    for f in [
+        "fig8.csv",
+        "hand.csv",
+        "summary.json",
+        "fig8.svg",
+        "hand.svg",
+    ] {
+        assert!(out_dir.join(f).exists(), "{f}");
+    }
+    // the gate: a slow current loop trips it with exit 1 and one line naming joint, time, value
+    let slow = dir.join("slow.toml");
+    std::fs::write(&slow, "current_lag = 0.005\n").unwrap();
+    let fail = sim(&[
+        good.to_str().unwrap(),
+        "--config",
+        slow.to_str().unwrap(),
+        "--out",
+        dir.join("slow").to_str().unwrap(),
+    ]);
+    assert_eq!(fail.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&fail.stderr);
+    assert!(
+        err.contains("FAIL: joint") && err.contains("exceeds tau_lim") && err.contains("at t ="),
+        "{err}"
+    );
+    // bad input: exit 2 and nothing written
+    let mut wrong_model = default_plan().clone();
+    wrong_model.model.sha256 = "0".repeat(64);
+    let mut nan = default_plan().clone();
+    nan.qd[10][1] = f64::NAN;
+    let mut short = default_plan().clone();
+    short.rx.pop();
+    let cases = [
+        (wrong_model, "made for another model"),
+        (short, "plan rx: has"),
+    ];
+    for (i, (p, want)) in cases.into_iter().enumerate() {
+        let file = dir.join(format!("bad{i}.json"));
+        p.write(&file).unwrap();
+        let target = dir.join(format!("bad{i}"));
+        let r = sim(&[file.to_str().unwrap(), "--out", target.to_str().unwrap()]);
+        assert_eq!(r.status.code(), Some(2));
+        assert!(
+            String::from_utf8_lossy(&r.stderr).contains(want),
+            "{}",
+            String::from_utf8_lossy(&r.stderr)
+        );
+        assert!(!target.exists() && !target.with_extension("partial").exists());
+    }
+    // NaN cannot even be written as JSON; a file with a null in place of a number is refused
+    let text = std::fs::read_to_string(&good)
+        .unwrap()
+        .replacen("\"qd\":[[", "\"qd\":[[null,", 1);
+    let file = dir.join("null.json");
+    std::fs::write(&file, text).unwrap();
+    assert_eq!(
+        sim(&[
+            file.to_str().unwrap(),
+            "--out",
+            dir.join("null").to_str().unwrap()
+        ])
+        .status
+        .code(),
+        Some(2)
+    );
+    let _ = nan;
+    let bad_config = dir.join("bad.toml");
+    std::fs::write(&bad_config, "curent_lag = 1\n").unwrap();
+    let r = sim(&[
+        good.to_str().unwrap(),
+        "--config",
+        bad_config.to_str().unwrap(),
+    ]);
+    assert_eq!(r.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&r.stderr).contains("unknown field"));
+}
