@@ -95,9 +95,7 @@ pub fn fig8(
             .map(|k| (rec.q[k][j] - reference.q[k][j]).abs())
             .collect();
         let creep = (0..n)
-            .filter(|&k| {
-                reference.qd[k][j].abs() > CREEP_BAND[j] && rec.qd[k][j].abs() < CREEP_BAND[j]
-            })
+            .filter(|&k| reference.qd[k][j].abs() > *band && rec.qd[k][j].abs() < *band)
             .count() as f64
             * plan.dt;
         joints.push(JointSummary {
