@@ -1,0 +1,56 @@
+//! Harness benchmark: the fig8 run of the default plan against a bare mj_step loop of the same
+//! number of steps (same model, same torques held per tick), medians of several runs in one
+//! process. `cargo bench --bench harness [-- RUNS]`.
+
+use redundant_plan::arm::Arm;
+use redundant_plan::mujoco::Data;
+use redundant_plan::path::HandPath;
+use redundant_plan::plan::Plan;
+use redundant_plan::planner::search::Quiet;
+use redundant_plan::planner::{plan, PlannerConfig};
+use redundant_plan::sim::config::HarnessConfig;
+use redundant_plan::sim::harness::{run, Reference};
+use std::path::Path;
+use std::time::Instant;
+
+fn median(v: &mut [f64]) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+fn main() {
+    let runs: usize = std::env::args().skip(1).find_map(|a| a.parse().ok()).unwrap_or(11);
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let model_file = root.join("models/arm3.xml");
+    let (model, arm) = Arm::from_file(&model_file).expect("model loads");
+    let path = HandPath::from_file(&root.join("paths/frame.json")).expect("path loads");
+    let config = PlannerConfig::default();
+    let planned = plan(&arm, &path, &config, &Quiet).expect("plans");
+    let p = Plan::from_planned(&planned, &config, &model_file, &path).expect("plan file");
+    let reference = Reference::from_plan(&p);
+    let harness = HarnessConfig::default();
+    let per_tick = (harness.host_period / model.timestep()).round() as usize;
+    let (mut bare, mut full) = (Vec::new(), Vec::new());
+    let mut steps = 0;
+    for _ in 0..runs {
+        let t0 = Instant::now();
+        let mut data = Data::new(&model);
+        data.qpos_mut().copy_from_slice(reference.q[0].as_slice());
+        for tau in &reference.tau {
+            data.ctrl_mut().copy_from_slice(tau.as_slice());
+            for _ in 0..per_tick {
+                data.step().expect("steps");
+            }
+        }
+        bare.push(t0.elapsed().as_secs_f64());
+        let t0 = Instant::now();
+        let out = run(&model, &arm, &harness, &reference).expect("runs");
+        full.push(t0.elapsed().as_secs_f64());
+        steps = out.steps;
+    }
+    let (b, f) = (median(&mut bare), median(&mut full));
+    println!("harness benchmark: {steps} physics steps ({:.3} s simulated), {runs} runs", p.len() as f64 * p.dt);
+    println!("bare mj_step loop: median {:.1} ms ({:.0} steps/s)", 1e3 * b, steps as f64 / b);
+    println!("harness (servo, encoder, observer, recording): median {:.1} ms", 1e3 * f);
+    println!("overhead: {:+.1} %", 100.0 * (f / b - 1.0));
+}
