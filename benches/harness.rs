@@ -19,7 +19,10 @@ fn median(v: &mut [f64]) -> f64 {
 }
 
 fn main() {
-    let runs: usize = std::env::args().skip(1).find_map(|a| a.parse().ok()).unwrap_or(11);
+    let runs: usize = std::env::args()
+        .skip(1)
+        .find_map(|a| a.parse().ok())
+        .unwrap_or(11);
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let model_file = root.join("models/arm3.xml");
     let (model, arm) = Arm::from_file(&model_file).expect("model loads");
@@ -49,8 +52,18 @@ fn main() {
         steps = out.steps;
     }
     let (b, f) = (median(&mut bare), median(&mut full));
-    println!("harness benchmark: {steps} physics steps ({:.3} s simulated), {runs} runs", p.len() as f64 * p.dt);
-    println!("bare mj_step loop: median {:.1} ms ({:.0} steps/s)", 1e3 * b, steps as f64 / b);
-    println!("harness (servo, encoder, observer, recording): median {:.1} ms", 1e3 * f);
+    println!(
+        "harness benchmark: {steps} physics steps ({:.3} s simulated), {runs} runs",
+        p.len() as f64 * p.dt
+    );
+    println!(
+        "bare mj_step loop: median {:.1} ms ({:.0} steps/s)",
+        1e3 * b,
+        steps as f64 / b
+    );
+    println!(
+        "harness (servo, encoder, observer, recording): median {:.1} ms",
+        1e3 * f
+    );
     println!("overhead: {:+.1} %", 100.0 * (f / b - 1.0));
 }

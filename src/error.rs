@@ -72,7 +72,7 @@ pub enum Error {
         reason: String,
     },
     /// A hand point lies outside the arm's workspace.
-    #[error("hand point ({x:.4}, {y:.4}) m at s = {s:.4} m is out of reach: {reason}")]
+    #[error("hand point ({x:.4}, {y:.4}) m{} is out of reach: {reason}", at_s(*s))]
     Unreachable {
         /// Arc length along the path, m.
         s: f64,
@@ -158,6 +158,15 @@ pub enum Error {
         /// The accepted range.
         reason: &'static str,
     },
+}
+
+/// " at s = ... m" when the arc length is known (finite), else nothing.
+fn at_s(s: f64) -> String {
+    if s.is_finite() {
+        format!(" at s = {s:.4} m")
+    } else {
+        String::new()
+    }
 }
 
 /// Result with the crate's [`Error`].

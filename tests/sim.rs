@@ -265,3 +265,22 @@ fn sim_cli_gate_and_bad_input() {
     assert_eq!(r.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&r.stderr).contains("unknown field"));
 }
+
+#[test]
+fn offline_smoother_is_exact_on_quadratics_and_has_no_lag() {
+    use redundant_plan::sim::observer::smooth;
+    let dt = 1e-3;
+    let q: Vec<f64> = (0..200)
+        .map(|k| {
+            let t = k as f64 * dt;
+            0.3 + 2.0 * t - 7.0 * t * t
+        })
+        .collect();
+    for (k, (v, a)) in smooth(&q, dt, 6).iter().enumerate().skip(6).take(180) {
+        let t = k as f64 * dt;
+        assert!(
+            (v - (2.0 - 14.0 * t)).abs() < 1e-9 && (a + 14.0).abs() < 1e-6,
+            "k {k}: {v} {a}"
+        );
+    }
+}

@@ -37,9 +37,24 @@ struct Cli {
     /// Which experiment.
     #[arg(long, value_enum, default_value = "fig8")]
     scenario: Scenario,
+    /// fig6: hand point held still, "x,y" in m.
+    #[arg(long, value_name = "X,Y", default_value = "0.25,0.0", value_parser = parse_point)]
+    point: [f64; 2],
     /// Arm model (MJCF).
     #[arg(long, default_value = "models/arm3.xml")]
     model: PathBuf,
+}
+
+fn parse_point(text: &str) -> Result<[f64; 2], String> {
+    let v: Vec<f64> = text
+        .split(',')
+        .map(|p| p.trim().parse::<f64>())
+        .collect::<Result<_, _>>()
+        .map_err(|e| e.to_string())?;
+    match v[..] {
+        [x, y] if x.is_finite() && y.is_finite() => Ok([x, y]),
+        _ => Err(format!("expected two numbers \"x,y\", got {text:?}")),
+    }
 }
 
 fn plan_default(model: &Path, arm: &Arm) -> Result<PathBuf, Error> {
@@ -67,7 +82,10 @@ fn run(cli: &Cli) -> Result<ExitCode, Error> {
         None => HarnessConfig::default(),
     };
     if cli.scenario == Scenario::Fig6 {
-        let scenario = Fig6Config::default();
+        let scenario = Fig6Config {
+            point: cli.point,
+            ..Fig6Config::default()
+        };
         let (reference, out, est, summary) = fig6(&model, &arm, &scenario, &config)?;
         let dir = cli
             .out

@@ -78,18 +78,30 @@ pub fn write_fig8(
 ) -> Result<()> {
     let rec = &out.record;
     let n = rec.t.len();
+    let half = summary.config.smoother_half_window;
+    let smoothed: Vec<Vec<(f64, f64)>> = (0..3)
+        .map(|j| {
+            crate::sim::observer::smooth(
+                &rec.q.iter().map(|q| q[j]).collect::<Vec<_>>(),
+                plan.dt,
+                half,
+            )
+        })
+        .collect();
     let mut header = vec!["t_s".to_string(), "phase".to_string()];
     for j in 1..=3 {
-        for c in [
+        let mut cols = vec![
             "q{j}_ref_rad",
             "q{j}_rad",
             "qd{j}_ref_rad_s",
             "qd{j}_est_rad_s",
             "tau{j}_plan_Nm",
             "tau{j}_Nm",
-        ] {
-            header.push(c.replace("{j}", &j.to_string()));
+        ];
+        if half > 0 {
+            cols.extend(["qd{j}_smooth_rad_s", "qdd{j}_smooth_rad_s2"]);
         }
+        header.extend(cols.iter().map(|c| c.replace("{j}", &j.to_string())));
     }
     let phase = |k: usize| {
         serde_json::to_value(plan.phase[k])
@@ -99,7 +111,7 @@ pub fn write_fig8(
     };
     let rows = (0..n).map(|k| {
         let mut r = vec![f(rec.t[k]), phase(k)];
-        for j in 0..3 {
+        for (j, sm) in smoothed.iter().enumerate() {
             r.extend(
                 [
                     plan.q[k][j],
@@ -111,6 +123,9 @@ pub fn write_fig8(
                 ]
                 .map(f),
             );
+            if half > 0 {
+                r.extend([f(sm[k].0), f(sm[k].1)]);
+            }
         }
         r
     });

@@ -29,6 +29,9 @@ pub struct HarnessConfig {
     pub encoder_counts: u64,
     /// Bandwidth of the host's observer estimating qd and qdd from the angles, rad/s.
     pub observer_bandwidth: f64,
+    /// Half window (samples) of the offline zero-lag smoother whose qd and qdd are added to
+    /// fig8.csv for analysis; 0 leaves it out.
+    pub smoother_half_window: usize,
 }
 
 impl Default for HarnessConfig {
@@ -43,6 +46,7 @@ impl Default for HarnessConfig {
             current_lag: 2e-4,
             encoder_counts: 1 << 17,
             observer_bandwidth: 300.0,
+            smoother_half_window: 0,
         }
     }
 }

@@ -87,3 +87,35 @@ impl Tracker2 {
         self.v += beta / h * e;
     }
 }
+
+/// Offline, zero-lag smoother for analysis (not causal): a centred quadratic least-squares fit
+/// over 2W + 1 samples (Savitzky-Golay). For the window i = -W..W with m = W (W + 1) / 3:
+/// qd = sum(i q_i) / (dt sum(i^2)), qdd = 2 sum((i^2 - m) q_i) / (dt^2 sum((i^2 - m)^2)).
+/// Returns (qd, qdd) per sample; near the ends the window shrinks.
+pub fn smooth(q: &[f64], dt: f64, half_window: usize) -> Vec<(f64, f64)> {
+    let n = q.len();
+    (0..n)
+        .map(|k| {
+            let w = half_window.min(k).min(n - 1 - k) as i64;
+            if w == 0 {
+                return (0.0, 0.0);
+            }
+            let m = (w * (w + 1)) as f64 / 3.0;
+            let (mut b, mut sb, mut c, mut sc) = (0.0, 0.0, 0.0, 0.0);
+            for i in -w..=w {
+                let qi = q[(k as i64 + i) as usize];
+                let (fi, gi) = (i as f64, (i * i) as f64 - m);
+                b += fi * qi;
+                sb += fi * fi;
+                c += gi * qi;
+                sc += gi * gi;
+            }
+            let qdd = if sc > 0.0 {
+                2.0 * c / (sc * dt * dt)
+            } else {
+                0.0
+            };
+            (b / (sb * dt), qdd)
+        })
+        .collect()
+}
