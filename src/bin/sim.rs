@@ -8,7 +8,7 @@ use redundant_plan::planner::search::Quiet;
 use redundant_plan::planner::{self, PlannerConfig};
 use redundant_plan::report::simfiles::{atomically, write_fig6, write_fig8};
 use redundant_plan::sim::config::HarnessConfig;
-use redundant_plan::sim::scenario::{check_plan_for_model, fig6, fig8, Fig6Config};
+use redundant_plan::sim::scenario::{fig6, fig8, Fig6Config};
 use redundant_plan::Error;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -106,7 +106,7 @@ fn run(cli: &Cli) -> Result<ExitCode, Error> {
         None => plan_default(&cli.model, &arm)?,
     };
     let plan = Plan::read(&plan_file)?;
-    check_plan_for_model(&plan, &cli.model)?;
+    plan.check_model(&cli.model)?;
     let (out, summary) = fig8(&model, &arm, &plan, &config)?;
     let name = plan_file
         .file_stem()

@@ -112,19 +112,7 @@ fn v3(a: &[f64; 3]) -> Vec3 {
 /// Checks `plan` against the arm, the model and its own path; the report of what was
 /// measured, or the first check that failed.
 pub fn check(plan: &Plan, arm: &Arm, model_file: &std::path::Path) -> Result<CheckReport> {
-    plan.validate_structure()?;
-    let sha = super::sha256_file(model_file)?;
-    if sha != plan.model.sha256 {
-        return Err(Error::Plan {
-            what: "model.sha256".into(),
-            reason: format!(
-                "the plan was made for another model ({} vs {} of {})",
-                plan.model.sha256,
-                sha,
-                model_file.display()
-            ),
-        });
-    }
+    plan.check_model(model_file)?;
     let path = HandPath::from_spec(plan.path.clone())?;
     let mut model = Model::from_xml(model_file)?;
     model.disable_frictionloss();

@@ -116,6 +116,23 @@ impl Plan {
         Ok(plan)
     }
 
+    /// The structure is valid and the plan was made for `model_file` (its SHA-256 matches).
+    pub fn check_model(&self, model_file: &Path) -> Result<()> {
+        self.validate_structure()?;
+        let sha = sha256_file(model_file)?;
+        if sha != self.model.sha256 {
+            return Err(bad(
+                "model.sha256",
+                format!(
+                    "the plan was made for another model ({}), not {} ({sha})",
+                    self.model.sha256,
+                    model_file.display()
+                ),
+            ));
+        }
+        Ok(())
+    }
+
     /// Format tag, equal array lengths, finite values, dt > 0, t = k dt.
     pub fn validate_structure(&self) -> Result<()> {
         if self.format != FORMAT {

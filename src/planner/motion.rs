@@ -127,6 +127,13 @@ fn last_interval(rv_of: impl Fn(f64) -> Option<f64>, guess: f64) -> Option<f64> 
     None
 }
 
+/// Intervals of a ramp from 0 to sd (m/s) at about `a` (m/s^2), and the acceleration that makes
+/// it a whole number of samples of dt.
+fn ramp_samples(sd: f64, a: f64, dt: f64) -> (usize, f64) {
+    let n = (sd / (a * dt)).ceil().max(2.0) as usize;
+    (n, sd / (n as f64 * dt))
+}
+
 fn ramp_track(path: &HandPath, s0: f64, sd0: f64, a: f64, n: usize, dt: f64) -> Track {
     let ramp = Ramp {
         s0,
@@ -147,8 +154,7 @@ fn ramp_in(
     a: f64,
 ) -> Option<RampMotion> {
     let dt = stepper.track.dt;
-    let n = (sd / (a * dt)).ceil().max(2.0) as usize;
-    let a = sd / (n as f64 * dt);
+    let (n, a) = ramp_samples(sd, a, dt);
     let track = ramp_track(path, -0.5 * sd * n as f64 * dt, 0.0, a, n, dt);
     let st = Stepper {
         track: &track,
@@ -184,8 +190,7 @@ fn ramp_out(
     a: f64,
 ) -> Option<RampMotion> {
     let dt = stepper.track.dt;
-    let n = (sd / (a * dt)).ceil().max(2.0) as usize;
-    let a = sd / (n as f64 * dt);
+    let (n, a) = ramp_samples(sd, a, dt);
     let track = ramp_track(path, s, sd, -a, n, dt);
     let st = Stepper {
         track: &track,

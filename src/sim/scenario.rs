@@ -5,7 +5,7 @@
 use super::config::HarnessConfig;
 use super::harness::{run, Outcome, Reference};
 use crate::arm::{Arm, Elbow, Vec2, Vec3};
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::mujoco::Model;
 use crate::path::HandPath;
 use crate::plan::Plan;
@@ -58,23 +58,6 @@ pub struct Fig8Summary {
     pub steps: usize,
     /// The harness settings used.
     pub config: HarnessConfig,
-}
-
-/// Checks that the plan was made for this model and is well formed.
-pub fn check_plan_for_model(plan: &Plan, model_file: &std::path::Path) -> Result<()> {
-    plan.validate_structure()?;
-    let sha = crate::plan::sha256_file(model_file)?;
-    if sha != plan.model.sha256 {
-        return Err(Error::Plan {
-            what: "model.sha256".into(),
-            reason: format!(
-                "the plan was made for another model ({}), not {} ({sha})",
-                plan.model.sha256,
-                model_file.display()
-            ),
-        });
-    }
-    Ok(())
 }
 
 /// Runs a plan and measures it against its reference and the limits.
