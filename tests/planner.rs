@@ -167,3 +167,30 @@ fn partition_has_no_gap_and_no_overlap() {
     );
     assert_eq!(default[0].kind, SectionKind::Easy);
 }
+
+#[test]
+fn every_plan_stays_below_the_pointwise_bound() {
+    let (arm, path) = setup();
+    let bound = redundant_plan::planner::bound::pointwise_bound(&arm, &path, 0.1, 5e-3);
+    let min = bound.iter().map(|b| b.speed).fold(f64::INFINITY, f64::min);
+    for (method, p) in plans() {
+        assert!(
+            p.hand_speed <= min,
+            "{method:?}: {} m/s above the pointwise bound {min}",
+            p.hand_speed
+        );
+    }
+    // every point below the cap names what binds there
+    for b in bound
+        .iter()
+        .filter(|b| b.speed < redundant_plan::planner::bound::SPEED_CAP)
+    {
+        assert!(
+            b.binding.starts_with("torque j") || b.binding.starts_with("velocity j"),
+            "{b:?}"
+        );
+    }
+    // a point the planner found feasible at its speed is feasible for the bound too: the bound
+    // at s = 0 is at least the plan's speed there (same state, same limits)
+    assert!(bound[0].speed >= plans()[0].1.hand_speed);
+}

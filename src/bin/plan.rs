@@ -52,6 +52,10 @@ struct Cli {
     /// Run the three methods on the path and write results/table2.md and .csv (Table II).
     #[arg(long)]
     table2: bool,
+    /// Compute the pointwise physical upper bound on the hand speed along the path and write
+    /// results/bound.csv and .svg (where the path is hard, and what binds there).
+    #[arg(long)]
+    bound: bool,
     /// Print a summary of the model and the path, and stop.
     #[arg(long)]
     info: bool,
@@ -208,6 +212,29 @@ fn run(cli: &Cli) -> Result<ExitCode, Error> {
             report::arm_summary(&arm, &cli.model.display().to_string())
         );
         print!("{}", report::path_summary(&path, &arm));
+        return Ok(ExitCode::SUCCESS);
+    }
+    if cli.bound {
+        let t0 = Instant::now();
+        let points = redundant_plan::planner::bound::pointwise_bound(&arm, &path, cli.margin, 1e-3);
+        let dir = cli
+            .output
+            .parent()
+            .map(PathBuf::from)
+            .unwrap_or_else(|| PathBuf::from("results"));
+        let written = report::write_bound(&points, &dir)?;
+        let worst = points.iter().min_by(|a, b| a.speed.total_cmp(&b.speed));
+        if let Some(w) = worst {
+            println!("pointwise bound (margin {}): minimum {:.4} m/s at s = {:.4} m ({}), {} points in {:.1} s", cli.margin, w.speed, w.s, w.binding, points.len(), t0.elapsed().as_secs_f64());
+        }
+        println!(
+            "written: {}",
+            written
+                .iter()
+                .map(|p| p.display().to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
         return Ok(ExitCode::SUCCESS);
     }
     if cli.table2 {

@@ -8,6 +8,7 @@
 
 pub mod attempt;
 pub mod baselines;
+pub mod bound;
 pub mod difficult;
 pub mod easy;
 pub mod motion;

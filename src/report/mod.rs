@@ -135,3 +135,42 @@ pub fn write_table2(
 
 pub mod plots;
 pub mod simfiles;
+
+/// Writes `bound.csv` (s, bound, what binds) and `bound.svg` into `dir`; returns their paths.
+pub fn write_bound(
+    points: &[crate::planner::bound::BoundPoint],
+    dir: &std::path::Path,
+) -> crate::Result<Vec<std::path::PathBuf>> {
+    let io = |path: &std::path::Path| {
+        let path = path.to_path_buf();
+        move |source| crate::Error::Io { path, source }
+    };
+    std::fs::create_dir_all(dir).map_err(io(dir))?;
+    let mut csv = String::from("s_m,bound_m_s,binding\n");
+    for p in points {
+        let _ = writeln!(csv, "{},{},{}", p.s, p.speed, p.binding);
+    }
+    let pcsv = dir.join("bound.csv");
+    std::fs::write(&pcsv, csv).map_err(io(&pcsv))?;
+    let psvg = dir.join("bound.svg");
+    let series = plots::Series {
+        name: "pointwise bound".into(),
+        points: points.iter().map(|p| (p.s, p.speed)).collect(),
+        reference: false,
+    };
+    let min = points.iter().map(|p| p.speed).fold(f64::INFINITY, f64::min);
+    let panel = plots::Panel {
+        title: format!("highest constant hand speed at each s [m/s] (minimum {min:.4}, red)"),
+        series: vec![series],
+        limits: vec![min],
+    };
+    plots::panels(
+        &psvg,
+        "Pointwise physical upper bound",
+        1,
+        1,
+        "s [m]",
+        &[panel],
+    )?;
+    Ok(vec![pcsv, psvg])
+}

@@ -1,0 +1,181 @@
+//! The pointwise physical upper bound on the constant hand speed: at each s, the highest speed
+//! for which some (elbow branch, Rx, Rv) keeps every limit at that point alone, with some
+//! admissible Ra ((13) non-empty and (14) holding), ignoring continuity. Its minimum over s
+//! bounds what any planner can reach on the path. The sup over (Rx, Rv) is found on a grid
+//! (both branches, Rx every 2 degrees, Rv over [F_v, G_v] in 24 steps) refined locally around
+//! the best point, so it is a numerical estimate of the bound, not a proof.
+
+use super::step::Limits;
+use crate::arm::{Arm, Elbow, Vec3};
+use crate::path::HandPath;
+use crate::redundancy::{Configuration, RedundantPoint, TaskPoint, SIGMA_HAND_ANGLE};
+use rayon::prelude::*;
+use serde::Serialize;
+
+/// Rx values per branch on the grid.
+pub const RX_GRID: usize = 180;
+/// Rv values across [F_v, G_v] on the grid.
+pub const RV_GRID: usize = 24;
+/// Highest speed considered, m/s.
+pub const SPEED_CAP: f64 = 2.0;
+
+/// The bound at one arc length.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BoundPoint {
+    /// Arc length, m.
+    pub s: f64,
+    /// Highest feasible constant hand speed there, m/s.
+    pub speed: f64,
+    /// What binds just above it: "torque j<lo>/j<hi>" or "velocity j<i>".
+    pub binding: String,
+}
+
+/// Feasibility margin of a state at speed sd on the path point (side `left`): the torque
+/// interval's width G - F (rad/s^2, negative when empty), or -inf outside the velocity limits.
+fn margin(
+    arm: &Arm,
+    limits: &Limits,
+    task: &TaskPoint,
+    elbow: Elbow,
+    rx: f64,
+    rv: f64,
+) -> (f64, String) {
+    let sigma = Vec3::from(SIGMA_HAND_ANGLE);
+    let Ok(p) = RedundantPoint::new(arm, &sigma, task, rx, rv, elbow) else {
+        return (f64::NEG_INFINITY, "workspace".into());
+    };
+    if let Some(j) = (0..3).find(|&i| p.qd[i].abs() > limits.velocity[i]) {
+        return (f64::NEG_INFINITY, format!("velocity j{}", j + 1));
+    }
+    let b = p.torque_bounds(&limits.torque);
+    let name = |j: Option<usize>| j.map_or("-".into(), |j| (j + 1).to_string());
+    (
+        b.width(),
+        format!("torque j{}/j{}", name(b.lo_joint), name(b.hi_joint)),
+    )
+}
+
+/// The best (largest margin) state at speed sd: grid over both branches, then a local
+/// pattern search around the best grid point.
+fn best_margin(
+    arm: &Arm,
+    limits: &Limits,
+    path: &HandPath,
+    s: f64,
+    left: bool,
+    sd: f64,
+) -> (f64, String) {
+    let pt = if left {
+        path.point_left(s)
+    } else {
+        path.point(s)
+    };
+    let task = TaskPoint {
+        r: pt.f,
+        rd: pt.f1 * sd,
+        rdd: pt.f2 * sd * sd,
+    };
+    let sigma = Vec3::from(SIGMA_HAND_ANGLE);
+    let mut best = (
+        f64::NEG_INFINITY,
+        String::from("workspace"),
+        Elbow::Positive,
+        0.0,
+        0.0,
+    );
+    for elbow in Elbow::BOTH {
+        for i in 0..RX_GRID {
+            let rx = -std::f64::consts::PI
+                + (i as f64 + 0.5) * 2.0 * std::f64::consts::PI / RX_GRID as f64;
+            let Ok(c) = Configuration::new(arm, &sigma, &task.r, rx, elbow) else {
+                continue;
+            };
+            let vb = c.velocity_bounds(&task.rd, &limits.velocity);
+            if !vb.feasible() {
+                continue;
+            }
+            for j in 0..=RV_GRID {
+                let rv = vb.lo + vb.width() * j as f64 / RV_GRID as f64;
+                let (m, why) = margin(arm, limits, &task, elbow, rx, rv);
+                if m > best.0 {
+                    best = (m, why, elbow, rx, rv);
+                }
+            }
+        }
+    }
+    // pattern search around the best grid point
+    let (mut m, mut why, elbow, mut rx, mut rv) = best;
+    let (mut hx, mut hv) = (std::f64::consts::PI / RX_GRID as f64, 0.5);
+    for _ in 0..30 {
+        let mut moved = false;
+        for (dx, dv) in [(hx, 0.0), (-hx, 0.0), (0.0, hv), (0.0, -hv)] {
+            let (mm, w) = margin(arm, limits, &task, elbow, rx + dx, rv + dv);
+            if mm > m {
+                (m, why, rx, rv, moved) = (mm, w, rx + dx, rv + dv, true);
+            }
+        }
+        if !moved {
+            hx /= 2.0;
+            hv /= 2.0;
+        }
+    }
+    (m, why)
+}
+
+/// The highest speed at s (bisection on the sign of the best margin, both sides of a jump).
+fn bound_at(arm: &Arm, limits: &Limits, path: &HandPath, s: f64) -> BoundPoint {
+    let sides: &[bool] = if path
+        .curvature_jumps()
+        .iter()
+        .any(|&j| (j - s).abs() < 1e-12)
+    {
+        &[false, true]
+    } else {
+        &[false]
+    };
+    let feasible = |sd: f64| {
+        sides
+            .iter()
+            .all(|&left| best_margin(arm, limits, path, s, left, sd).0 >= 0.0)
+    };
+    let (mut lo, mut hi) = (0.0, SPEED_CAP);
+    if feasible(hi) {
+        return BoundPoint {
+            s,
+            speed: hi,
+            binding: "none below the cap".into(),
+        };
+    }
+    for _ in 0..14 {
+        let mid = 0.5 * (lo + hi);
+        if feasible(mid) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let binding = sides
+        .iter()
+        .map(|&left| best_margin(arm, limits, path, s, left, hi))
+        .find(|m| m.0 < 0.0)
+        .map_or(String::new(), |m| m.1);
+    BoundPoint {
+        s,
+        speed: lo,
+        binding,
+    }
+}
+
+/// The bound along the path every `ds` (m) and at every curvature jump, under the planning
+/// limits with `margin`.
+pub fn pointwise_bound(arm: &Arm, path: &HandPath, margin: f64, ds: f64) -> Vec<BoundPoint> {
+    let limits = Limits::new(arm, margin);
+    let n = (path.length / ds).ceil().max(1.0) as usize;
+    let mut s: Vec<f64> = (0..=n).map(|k| (k as f64 * ds).min(path.length)).collect();
+    s.extend(path.curvature_jumps());
+    s.sort_by(f64::total_cmp);
+    s.dedup();
+    s.par_iter()
+        .map(|&s| bound_at(arm, &limits, path, s))
+        .collect()
+}
