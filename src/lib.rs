@@ -14,5 +14,6 @@ pub mod planner;
 pub mod redundancy;
 pub mod report;
 pub mod sim;
+pub mod validate;
 
 pub use error::{Error, Result};

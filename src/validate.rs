@@ -1,0 +1,133 @@
+//! Validated speed: plan at a margin, simulate it in the harness, and search the margin until
+//! the fastest plan whose simulated torques stay within tau_lim is found (the paper's V-C says a
+//! margin is needed, not how large). Uses both the planner and the simulator; the planner
+//! itself still knows nothing of the simulator.
+
+use crate::arm::Arm;
+use crate::error::{Error, Result};
+use crate::mujoco::Model;
+use crate::path::HandPath;
+use crate::plan::Plan;
+use crate::planner::search::Quiet;
+use crate::planner::{plan, PlannerConfig};
+use crate::sim::config::HarnessConfig;
+use crate::sim::harness::Outcome;
+use crate::sim::scenario::{fig8, Fig8Summary};
+use serde::Serialize;
+use std::path::Path;
+
+/// One margin tried.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Trial {
+    /// Planning margin.
+    pub margin: f64,
+    /// Speed planned at it, m/s (None when planning failed).
+    pub speed: Option<f64>,
+    /// Simulated peak |tau| / tau_lim per joint.
+    pub peak_torque_ratio: Option<[f64; 3]>,
+    /// Whether the simulated torques stayed within tau_lim.
+    pub pass: bool,
+}
+
+/// The fastest validated plan.
+#[derive(Debug, Clone)]
+pub struct Validated {
+    /// Its plan.
+    pub plan: Plan,
+    /// Its harness run.
+    pub outcome: Outcome,
+    /// Its summary.
+    pub summary: Fig8Summary,
+    /// Every margin tried, in order.
+    pub trials: Vec<Trial>,
+}
+
+/// Plans at `margin` and simulates the plan.
+fn try_margin(
+    model: &Model,
+    arm: &Arm,
+    model_file: &Path,
+    path: &HandPath,
+    base: &PlannerConfig,
+    harness: &HarnessConfig,
+    margin: f64,
+) -> Result<Option<(Plan, Outcome, Fig8Summary)>> {
+    let mut config = *base;
+    config.search.margin = margin;
+    let planned = match plan(arm, path, &config, &Quiet) {
+        Ok(p) => p,
+        Err(Error::Infeasible { .. }) => return Ok(None),
+        Err(e) => return Err(e),
+    };
+    let p = Plan::from_planned(&planned, &config, model_file, path)?;
+    crate::plan::check::check(&p, arm, model_file)?;
+    let (out, summary) = fig8(model, arm, &p, harness)?;
+    Ok(Some((p, out, summary)))
+}
+
+/// Bisection on the margin in [lo, hi] down to `resolution`: the smallest margin whose plan
+/// passes the harness gate (assumed monotone: a larger margin plans slower and overshoots less).
+#[allow(clippy::too_many_arguments)]
+pub fn validate(
+    model: &Model,
+    arm: &Arm,
+    model_file: &Path,
+    path: &HandPath,
+    base: &PlannerConfig,
+    harness: &HarnessConfig,
+    range: [f64; 2],
+    resolution: f64,
+    progress: &dyn Fn(&Trial),
+) -> Result<Validated> {
+    let mut trials = Vec::new();
+    let mut record = |m: f64, r: &Option<(Plan, Outcome, Fig8Summary)>| {
+        let t = Trial {
+            margin: m,
+            speed: r.as_ref().map(|x| x.0.hand_speed),
+            peak_torque_ratio: r
+                .as_ref()
+                .map(|x| [0, 1, 2].map(|j| x.2.joints[j].peak_torque_ratio)),
+            pass: r.as_ref().is_some_and(|x| x.2.pass),
+        };
+        progress(&t);
+        trials.push(t);
+    };
+    let (mut lo, mut hi) = (range[0], range[1]);
+    let top = try_margin(model, arm, model_file, path, base, harness, hi)?;
+    record(hi, &top);
+    let mut best = match top {
+        Some(b) if b.2.pass => b,
+        _ => {
+            return Err(Error::Infeasible {
+                speed: 0.0,
+                s: 0.0,
+                cause: format!("even at margin {hi} the simulated torques leave tau_lim"),
+            })
+        }
+    };
+    let low = try_margin(model, arm, model_file, path, base, harness, lo)?;
+    record(lo, &low);
+    if let Some(b) = low.filter(|b| b.2.pass) {
+        best = b;
+        hi = lo;
+    }
+    while hi - lo > resolution + 1e-12 {
+        let mid = 0.5 * (lo + hi);
+        let r = try_margin(model, arm, model_file, path, base, harness, mid)?;
+        record(mid, &r);
+        match r {
+            Some(b) if b.2.pass => {
+                best = b;
+                hi = mid;
+            }
+            _ => lo = mid,
+        }
+    }
+    let (plan, outcome, summary) = best;
+    Ok(Validated {
+        plan,
+        outcome,
+        summary,
+        trials,
+    })
+}

@@ -1,0 +1,47 @@
+//! The validated speed: the plan found passes the harness gate, and a slightly smaller margin
+//! (a faster plan) does not.
+
+mod common;
+
+use redundant_plan::path::HandPath;
+use redundant_plan::planner::PlannerConfig;
+use redundant_plan::sim::config::HarnessConfig;
+use redundant_plan::validate::validate;
+
+#[test]
+fn validated_plan_passes_and_a_slightly_faster_one_does_not() {
+    let (model, arm) = common::load();
+    let path = HandPath::from_file(&common::root().join("paths/frame.json")).unwrap();
+    let resolution = 0.01;
+    let v = validate(
+        &model,
+        &arm,
+        &common::model_path(),
+        &path,
+        &PlannerConfig::default(),
+        &HarnessConfig::default(),
+        [0.0, 0.3],
+        resolution,
+        &|_| {},
+    )
+    .unwrap();
+    assert!(v.summary.pass, "{:?}", v.summary.joints);
+    assert!(v.summary.joints.iter().all(|j| j.peak_torque_ratio <= 1.0));
+    let m = v.plan.torque_margin;
+    // the bisection ended next to a failing margin: the nearest smaller one tried failed
+    let below = v
+        .trials
+        .iter()
+        .filter(|t| t.margin < m)
+        .max_by(|a, b| a.margin.total_cmp(&b.margin))
+        .expect("a smaller margin was tried");
+    assert!(
+        !below.pass && m - below.margin <= resolution + 1e-12,
+        "{:?}",
+        v.trials
+    );
+    assert!(
+        below.speed.unwrap_or(0.0) > v.plan.hand_speed * 0.99,
+        "the failing plan is (about) as fast or faster"
+    );
+}
