@@ -194,3 +194,33 @@ fn every_plan_stays_below_the_pointwise_bound() {
     // at s = 0 is at least the plan's speed there (same state, same limits)
     assert!(bound[0].speed >= plans()[0].1.hand_speed);
 }
+
+#[test]
+fn automatic_sections_cover_the_corners_of_the_frame() {
+    let (arm, path) = setup();
+    let sections = redundant_plan::planner::auto::partition(
+        &arm,
+        &path,
+        &redundant_plan::planner::search::SearchConfig::default(),
+    );
+    assert_eq!(sections[0].s0, 0.0);
+    assert_eq!(sections.last().unwrap().s1, path.length);
+    for w in sections.windows(2) {
+        assert_eq!(w[0].s1, w[1].s0);
+        assert_ne!(w[0].kind, w[1].kind);
+    }
+    // the measured difficulty finds every corner: each arc overlaps a difficult section
+    for seg in path.segments.iter().filter(|s| s.curvature != 0.0) {
+        let (a, b) = (seg.s0, seg.s0 + seg.length);
+        assert!(
+            sections
+                .iter()
+                .any(|s| s.kind == SectionKind::Difficult && s.s0 < b && a < s.s1),
+            "arc at {a:.4}..{b:.4} m not in a difficult section: {sections:?}"
+        );
+    }
+    assert!(
+        sections.iter().any(|s| s.kind == SectionKind::Easy),
+        "some of the frame is easy"
+    );
+}

@@ -34,6 +34,10 @@ struct Cli {
     /// Arm model (MJCF); the single source of truth for the arm.
     #[arg(long, default_value = "models/arm3.xml")]
     model: PathBuf,
+    /// How the proposed method partitions the path: manual (arcs plus --lead) or auto (where
+    /// the natural Ra = 0 motion breaks a limit, measured).
+    #[arg(long, value_enum, default_value = "manual")]
+    sections: planner::SectionMode,
     /// Lead before and after each arc in its difficult section, m.
     #[arg(long, default_value_t = 0.01)]
     lead: f64,
@@ -115,6 +119,7 @@ fn config_of(cli: &Cli, method: Method) -> PlannerConfig {
             ..SearchConfig::default()
         },
         lead: cli.lead,
+        sections: cli.sections,
     }
 }
 

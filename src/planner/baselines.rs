@@ -16,17 +16,9 @@ use rayon::prelude::*;
 /// Initial Rx values tried per branch.
 pub const RX_GRID: usize = 360;
 
-/// How far each start gets with Ra = 0 at speed sd: (elbow, Rx0, intervals completed).
-fn best_start(
-    arm: &Arm,
-    path: &HandPath,
-    sd: f64,
-    config: &SearchConfig,
-) -> (Elbow, f64, usize, usize) {
-    let track = Track::constant_speed(path, sd, config.dt);
-    let n = track.intervals();
-    let limits = Limits::new(arm, config.margin);
-    let starts: Vec<(Elbow, f64)> = Elbow::BOTH
+/// Initial states of the Ra = 0 search: both branches, RX_GRID values of Rx, Rv = 0.
+pub fn starts() -> Vec<(Elbow, f64)> {
+    Elbow::BOTH
         .iter()
         .flat_map(|&e| {
             (0..RX_GRID).map(move |i| {
@@ -37,8 +29,31 @@ fn best_start(
                 )
             })
         })
-        .collect();
-    let reached: Vec<usize> = starts
+        .collect()
+}
+
+/// Intervals the Ra = 0 motion completes from each start in `starts` at speed sd.
+pub fn reach(
+    arm: &Arm,
+    path: &HandPath,
+    sd: f64,
+    config: &SearchConfig,
+    starts: &[(Elbow, f64)],
+) -> (Vec<usize>, usize) {
+    let track = Track::constant_speed(path, sd, config.dt);
+    reach_on(arm, &track, config, starts)
+}
+
+/// As [`reach`] on any track (starting at its sample 0 with Rv = 0).
+pub fn reach_on(
+    arm: &Arm,
+    track: &Track,
+    config: &SearchConfig,
+    starts: &[(Elbow, f64)],
+) -> (Vec<usize>, usize) {
+    let n = track.intervals();
+    let limits = Limits::new(arm, config.margin);
+    let reached = starts
         .par_iter()
         .map(|&(elbow, rx)| {
             let st = Stepper {
@@ -46,7 +61,7 @@ fn best_start(
                 sigma: Vec3::from(config.sigma),
                 limits,
                 elbow,
-                track: &track,
+                track,
             };
             let Some(mut node) = st.node(0, State { rx, rv: 0.0 }) else {
                 return 0;
@@ -62,6 +77,18 @@ fn best_start(
             k
         })
         .collect();
+    (reached, n)
+}
+
+/// How far each start gets with Ra = 0 at speed sd: (elbow, Rx0, intervals completed).
+fn best_start(
+    arm: &Arm,
+    path: &HandPath,
+    sd: f64,
+    config: &SearchConfig,
+) -> (Elbow, f64, usize, usize) {
+    let starts = starts();
+    let (reached, n) = reach(arm, path, sd, config, &starts);
     let (i, &k) = reached
         .iter()
         .enumerate()

@@ -7,6 +7,7 @@
 //! `motion` (tracing the result, ramps).
 
 pub mod attempt;
+pub mod auto;
 pub mod baselines;
 pub mod bound;
 pub mod difficult;
@@ -55,8 +56,20 @@ pub struct PlannerConfig {
     pub method: Method,
     /// Search settings (speed schedule, grid, margin, dt).
     pub search: SearchConfig,
-    /// Lead before and after each arc in a difficult section, m.
+    /// Lead before and after each arc in a difficult section, m (manual sections).
     pub lead: f64,
+    /// How the proposed method's sections are chosen.
+    pub sections: SectionMode,
+}
+
+/// How the proposed method partitions the path.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum SectionMode {
+    /// Each arc plus a lead before and after it.
+    Manual,
+    /// Where the natural (Ra = 0) motion breaks a limit, measured (`auto`).
+    Auto,
 }
 
 impl Default for PlannerConfig {
@@ -65,6 +78,7 @@ impl Default for PlannerConfig {
             method: Method::Proposed,
             search: SearchConfig::default(),
             lead: 0.01,
+            sections: SectionMode::Manual,
         }
     }
 }
@@ -140,6 +154,9 @@ pub fn plan(
     check_config(config)?;
     path.check_reach(arm, 1e-3)?;
     let sections = match config.method {
+        Method::Proposed if config.sections == SectionMode::Auto => {
+            auto::partition(arm, path, &config.search)
+        }
         Method::Proposed => sections::partition(path, config.lead),
         Method::Previous | Method::Ra0 => sections::whole(path),
     };

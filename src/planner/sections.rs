@@ -26,6 +26,9 @@ pub struct Section {
     pub s1: f64,
 }
 
+/// Easy sections shorter than this (m) are merged into the difficult sections around them.
+pub const MIN_EASY: f64 = 1e-3;
+
 /// Difficult sections around every arc, widened by `lead` (m) on both sides and merged where
 /// they meet; easy sections fill the gaps.
 pub fn partition(path: &HandPath, lead: f64) -> Vec<Section> {
@@ -36,7 +39,7 @@ pub fn partition(path: &HandPath, lead: f64) -> Vec<Section> {
             (seg.s0 + seg.length + lead).min(path.length),
         );
         match hard.last_mut() {
-            Some(last) if a <= last.1 => last.1 = last.1.max(b),
+            Some(last) if a <= last.1 + MIN_EASY => last.1 = last.1.max(b),
             _ => hard.push((a, b)),
         }
     }

@@ -1,0 +1,115 @@
+//! Automatic partitioning (the paper's future work) from a measured difficulty: where the
+//! natural motion (Ra = 0) breaks a limit. The Ra = 0 motion is run from a grid of Rx (both
+//! branches, Rv = 0) at probe starts every PROBE_SPACING along the path, for PROBE_LENGTH, at a
+//! ladder of speeds from the initial speed up; the arc lengths where those runs stop are where
+//! the path is hard. Each such place, with a lead before it (the state has to be
+//! prepared) and a shorter one after, becomes a difficult section; overlapping ones merge.
+
+use super::baselines::reach_on;
+use super::search::SearchConfig;
+use super::sections::{Section, SectionKind, MIN_EASY};
+use super::track::{ConstantSpeed, Track};
+use crate::arm::{Arm, Elbow};
+use crate::path::HandPath;
+
+/// Speeds tried: initial speed x (1 + STEP i), i = 0..RUNGS.
+pub const RUNGS: usize = 6;
+/// Spacing of the probe starts along the path, m.
+pub const PROBE_SPACING: f64 = 0.02;
+/// How far each probe runs, m.
+pub const PROBE_LENGTH: f64 = 0.05;
+/// Initial Rx values per branch of each probe.
+pub const PROBE_RX: usize = 36;
+/// Relative step of the speed ladder.
+pub const STEP: f64 = 0.15;
+/// Lead kept before a stopping point, m.
+pub const LEAD_BEFORE: f64 = 0.015;
+/// Lead kept after a stopping point, m.
+pub const LEAD_AFTER: f64 = 0.005;
+/// A stopping point counts when at least this fraction of the runs that stop at that speed stop
+/// within 1 mm of it.
+pub const SHARE: f64 = 0.05;
+
+/// Where the Ra = 0 probes stop (arc lengths, m), over the speed ladder.
+pub fn stopping_points(arm: &Arm, path: &HandPath, config: &SearchConfig) -> Vec<f64> {
+    let pi = std::f64::consts::PI;
+    let starts: Vec<(Elbow, f64)> = Elbow::BOTH
+        .iter()
+        .flat_map(|&e| {
+            (0..PROBE_RX).map(move |i| (e, -pi + (i as f64 + 0.5) * 2.0 * pi / PROBE_RX as f64))
+        })
+        .collect();
+    let probes = (path.length / PROBE_SPACING).ceil() as usize;
+    let mut points = Vec::new();
+    for i in 0..RUNGS {
+        let sd = config.initial_speed * (1.0 + STEP * i as f64);
+        let samples = (PROBE_LENGTH / (sd * config.dt)).ceil() as usize;
+        for p in 0..probes {
+            let s0 = p as f64 * PROBE_SPACING;
+            let track = Track::new(path, &ConstantSpeed { s0, sd }, samples, config.dt);
+            let (reached, n) = reach_on(arm, &track, config, &starts);
+            // runs that got somewhere (started inside the operational area), stopped on the path
+            let stops: Vec<f64> = reached
+                .iter()
+                .filter(|&&k| k > 0 && k < n)
+                .map(|&k| s0 + k as f64 * sd * config.dt)
+                .filter(|&s| s < path.length)
+                .collect();
+            for &s in &stops {
+                let near = stops.iter().filter(|&&t| (t - s).abs() < 1e-3).count();
+                if near as f64 >= SHARE * stops.len() as f64 {
+                    points.push(s);
+                }
+            }
+        }
+    }
+    points.sort_by(f64::total_cmp);
+    points.dedup_by(|a, b| (*a - *b).abs() < 1e-4);
+    points
+}
+
+/// Sections from the stopping points: difficult [s - LEAD_BEFORE, s + LEAD_AFTER], merged, easy
+/// between. Falls back to the whole path difficult when the natural motion never stops (then
+/// no place is harder than another at these speeds).
+pub fn partition(arm: &Arm, path: &HandPath, config: &SearchConfig) -> Vec<Section> {
+    let points = stopping_points(arm, path, config);
+    let mut hard: Vec<(f64, f64)> = Vec::new();
+    for s in points {
+        let (a, b) = (
+            (s - LEAD_BEFORE).max(0.0),
+            (s + LEAD_AFTER).min(path.length),
+        );
+        match hard.last_mut() {
+            Some(last) if a <= last.1 + MIN_EASY => last.1 = last.1.max(b),
+            _ => hard.push((a, b)),
+        }
+    }
+    if hard.is_empty() {
+        return super::sections::whole(path);
+    }
+    let mut out = Vec::new();
+    let mut s = 0.0;
+    for (a, b) in hard {
+        if a > s + 1e-9 {
+            out.push(Section {
+                kind: SectionKind::Easy,
+                s0: s,
+                s1: a,
+            });
+        }
+        out.push(Section {
+            kind: SectionKind::Difficult,
+            s0: a,
+            s1: b,
+        });
+        s = b;
+    }
+    if s < path.length - 1e-9 {
+        out.push(Section {
+            kind: SectionKind::Easy,
+            s0: s,
+            s1: path.length,
+        });
+    }
+    out
+}
