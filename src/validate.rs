@@ -65,8 +65,9 @@ fn try_margin(
     Ok(Some((p, out, summary)))
 }
 
-/// Bisection on the margin in [lo, hi] down to `resolution`: the smallest margin whose plan
-/// passes the harness gate (assumed monotone: a larger margin plans slower and overshoots less).
+/// Bisection on the margin in [lo, hi] down to `resolution` for the smallest margin whose plan
+/// passes the harness gate (a larger margin plans slower and overshoots less, though the
+/// planner's speed is not strictly monotone in the margin); returns the fastest passing plan.
 #[allow(clippy::too_many_arguments)]
 pub fn validate(
     model: &Model,
@@ -105,10 +106,16 @@ pub fn validate(
             })
         }
     };
+    // the planner is not monotone in the margin: keep the fastest passing plan seen
+    let keep = |best: &mut (Plan, Outcome, Fig8Summary), b: (Plan, Outcome, Fig8Summary)| {
+        if b.0.hand_speed > best.0.hand_speed {
+            *best = b;
+        }
+    };
     let low = try_margin(model, arm, model_file, path, base, harness, lo)?;
     record(lo, &low);
     if let Some(b) = low.filter(|b| b.2.pass) {
-        best = b;
+        keep(&mut best, b);
         hi = lo;
     }
     while hi - lo > resolution + 1e-12 {
@@ -117,7 +124,7 @@ pub fn validate(
         record(mid, &r);
         match r {
             Some(b) if b.2.pass => {
-                best = b;
+                keep(&mut best, b);
                 hi = mid;
             }
             _ => lo = mid,

@@ -35,6 +35,141 @@ struct Cli {
     /// Arm model (MJCF).
     #[arg(long, default_value = "models/arm3.xml")]
     model: PathBuf,
+    /// For every path in paths/: each method's speed, its ratio to the pointwise bound, its
+    /// time, and the validated speed, into results/methods.md and .csv.
+    #[arg(long)]
+    methods: bool,
+}
+
+/// One row of the methods table.
+struct Row {
+    path: String,
+    method: String,
+    speed: f64,
+    seconds: f64,
+}
+
+fn methods_table(
+    cli: &Cli,
+    model: &redundant_plan::mujoco::Model,
+    arm: &Arm,
+    harness: &HarnessConfig,
+) -> Result<(), Error> {
+    use redundant_plan::planner::{plan, search::Quiet, Method, SectionMode};
+    use std::fmt::Write;
+    let mut files: Vec<PathBuf> = std::fs::read_dir("paths")
+        .map_err(|source| Error::Io {
+            path: "paths".into(),
+            source,
+        })?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "json"))
+        .collect();
+    files.sort();
+    let mut md = String::from(
+        "| path | method | speed [m/s] | ratio to bound | time [s] |\n|---|---|---|---|---|\n",
+    );
+    let mut csv = String::from("path,method,speed_m_per_s,ratio_to_bound,time_s\n");
+    for file in files {
+        let path = HandPath::from_file(&file)?;
+        let name = path.name().to_string();
+        let t0 = std::time::Instant::now();
+        let bound = redundant_plan::planner::bound::pointwise_bound(
+            arm,
+            &path,
+            PlannerConfig::default().search.margin,
+            1e-3,
+        );
+        let bound_min = bound.iter().map(|b| b.speed).fold(f64::INFINITY, f64::min);
+        let mut rows = vec![Row {
+            path: name.clone(),
+            method: "pointwise bound".into(),
+            speed: bound_min,
+            seconds: t0.elapsed().as_secs_f64(),
+        }];
+        let variants = [
+            ("proposed", Method::Proposed, SectionMode::Manual),
+            (
+                "proposed, auto sections",
+                Method::Proposed,
+                SectionMode::Auto,
+            ),
+            ("previous", Method::Previous, SectionMode::Manual),
+            ("ra0", Method::Ra0, SectionMode::Manual),
+        ];
+        for (label, method, sections) in variants {
+            let config = PlannerConfig {
+                method,
+                sections,
+                ..PlannerConfig::default()
+            };
+            let t0 = std::time::Instant::now();
+            let speed = plan(arm, &path, &config, &Quiet)
+                .map(|p| p.speed)
+                .unwrap_or(0.0);
+            rows.push(Row {
+                path: name.clone(),
+                method: label.into(),
+                speed,
+                seconds: t0.elapsed().as_secs_f64(),
+            });
+        }
+        let t0 = std::time::Instant::now();
+        let v = validate(
+            model,
+            arm,
+            &cli.model,
+            &path,
+            &PlannerConfig::default(),
+            harness,
+            [cli.margins[0], cli.margins[1]],
+            cli.resolution,
+            &|_| {},
+        )?;
+        rows.push(Row {
+            path: name.clone(),
+            method: format!("validated (proposed, margin {:.3})", v.plan.torque_margin),
+            speed: v.plan.hand_speed,
+            seconds: t0.elapsed().as_secs_f64(),
+        });
+        for r in rows {
+            eprintln!(
+                "{}: {} {:.4} m/s in {:.2} s",
+                r.path, r.method, r.speed, r.seconds
+            );
+            let _ = writeln!(
+                md,
+                "| {} | {} | {:.4} | {:.3} | {:.2} |",
+                r.path,
+                r.method,
+                r.speed,
+                r.speed / bound_min,
+                r.seconds
+            );
+            let _ = writeln!(
+                csv,
+                "{},{},{:.4},{:.4},{:.3}",
+                r.path,
+                r.method,
+                r.speed,
+                r.speed / bound_min,
+                r.seconds
+            );
+        }
+    }
+    std::fs::create_dir_all("results").map_err(|source| Error::Io {
+        path: "results".into(),
+        source,
+    })?;
+    for (f, text) in [("results/methods.md", &md), ("results/methods.csv", &csv)] {
+        std::fs::write(f, text).map_err(|source| Error::Io {
+            path: f.into(),
+            source,
+        })?;
+    }
+    print!("{md}");
+    println!("written: results/methods.md, results/methods.csv");
+    Ok(())
 }
 
 fn run(cli: &Cli) -> Result<(), Error> {
@@ -44,6 +179,9 @@ fn run(cli: &Cli) -> Result<(), Error> {
         Some(f) => HarnessConfig::from_file(f)?,
         None => HarnessConfig::default(),
     };
+    if cli.methods {
+        return methods_table(cli, &model, &arm, &harness);
+    }
     let show = |t: &Trial| match (t.speed, t.peak_torque_ratio) {
         (Some(v), Some(r)) => eprintln!(
             "margin {:.4}: {:.4} m/s, simulated peak |tau|/tau_lim {:.3} / {:.3} / {:.3}: {}",
