@@ -7,7 +7,7 @@
 
 use super::baselines::reach_on;
 use super::search::SearchConfig;
-use super::sections::{Section, SectionKind, MIN_EASY};
+use super::sections::{from_difficult, Section};
 use super::track::{ConstantSpeed, Track};
 use crate::arm::{Arm, Elbow};
 use crate::path::HandPath;
@@ -73,43 +73,13 @@ pub fn stopping_points(arm: &Arm, path: &HandPath, config: &SearchConfig) -> Vec
 /// no place is harder than another at these speeds).
 pub fn partition(arm: &Arm, path: &HandPath, config: &SearchConfig) -> Vec<Section> {
     let points = stopping_points(arm, path, config);
-    let mut hard: Vec<(f64, f64)> = Vec::new();
-    for s in points {
-        let (a, b) = (
-            (s - LEAD_BEFORE).max(0.0),
-            (s + LEAD_AFTER).min(path.length),
-        );
-        match hard.last_mut() {
-            Some(last) if a <= last.1 + MIN_EASY => last.1 = last.1.max(b),
-            _ => hard.push((a, b)),
-        }
-    }
-    if hard.is_empty() {
+    if points.is_empty() {
         return super::sections::whole(path);
     }
-    let mut out = Vec::new();
-    let mut s = 0.0;
-    for (a, b) in hard {
-        if a > s + 1e-9 {
-            out.push(Section {
-                kind: SectionKind::Easy,
-                s0: s,
-                s1: a,
-            });
-        }
-        out.push(Section {
-            kind: SectionKind::Difficult,
-            s0: a,
-            s1: b,
-        });
-        s = b;
-    }
-    if s < path.length - 1e-9 {
-        out.push(Section {
-            kind: SectionKind::Easy,
-            s0: s,
-            s1: path.length,
-        });
-    }
-    out
+    from_difficult(
+        points
+            .into_iter()
+            .map(|s| (s - LEAD_BEFORE, s + LEAD_AFTER)),
+        path.length,
+    )
 }

@@ -32,21 +32,29 @@ pub const MIN_EASY: f64 = 1e-3;
 /// Difficult sections around every arc, widened by `lead` (m) on both sides and merged where
 /// they meet; easy sections fill the gaps.
 pub fn partition(path: &HandPath, lead: f64) -> Vec<Section> {
-    let mut hard: Vec<(f64, f64)> = Vec::new();
-    for seg in path.segments.iter().filter(|seg| seg.curvature != 0.0) {
-        let (a, b) = (
-            (seg.s0 - lead).max(0.0),
-            (seg.s0 + seg.length + lead).min(path.length),
-        );
-        match hard.last_mut() {
+    let hard = path
+        .segments
+        .iter()
+        .filter(|seg| seg.curvature != 0.0)
+        .map(|seg| (seg.s0 - lead, seg.s0 + seg.length + lead));
+    from_difficult(hard, path.length)
+}
+
+/// Sections from difficult intervals (m, in increasing order of start): each clipped to
+/// [0, L], merged where less than [`MIN_EASY`] apart; easy sections fill the gaps.
+pub fn from_difficult(hard: impl IntoIterator<Item = (f64, f64)>, length: f64) -> Vec<Section> {
+    let mut merged: Vec<(f64, f64)> = Vec::new();
+    for (a, b) in hard {
+        let (a, b) = (a.max(0.0), b.min(length));
+        match merged.last_mut() {
             Some(last) if a <= last.1 + MIN_EASY => last.1 = last.1.max(b),
-            _ => hard.push((a, b)),
+            _ => merged.push((a, b)),
         }
     }
     let mut out = Vec::new();
     let mut s = 0.0;
-    for (a, b) in hard {
-        if a > s {
+    for (a, b) in merged {
+        if a > s + 1e-9 {
             out.push(Section {
                 kind: SectionKind::Easy,
                 s0: s,
@@ -55,16 +63,16 @@ pub fn partition(path: &HandPath, lead: f64) -> Vec<Section> {
         }
         out.push(Section {
             kind: SectionKind::Difficult,
-            s0: a,
+            s0: s.max(a),
             s1: b,
         });
         s = b;
     }
-    if s < path.length {
+    if s < length - 1e-9 {
         out.push(Section {
             kind: SectionKind::Easy,
             s0: s,
-            s1: path.length,
+            s1: length,
         });
     }
     out

@@ -77,6 +77,14 @@ pub fn path_summary(path: &HandPath, arm: &Arm) -> String {
     out
 }
 
+/// The error of a failed write to `path`.
+fn io(path: &std::path::Path) -> impl FnOnce(std::io::Error) -> crate::Error + '_ {
+    move |source| crate::Error::Io {
+        path: path.to_path_buf(),
+        source,
+    }
+}
+
 /// One row of Table II.
 #[derive(Debug, Clone)]
 pub struct Table2Row {
@@ -102,10 +110,6 @@ pub fn write_table2(
     rows: &[Table2Row],
     dir: &std::path::Path,
 ) -> crate::Result<Vec<std::path::PathBuf>> {
-    let io = |path: &std::path::Path| {
-        let path = path.to_path_buf();
-        move |source| crate::Error::Io { path, source }
-    };
     std::fs::create_dir_all(dir).map_err(io(dir))?;
     let mut md = String::from("| method | max constant hand speed [m/s] | calculation time [s] | edge states | connections | paper: speed [m/s] | paper: time |\n|---|---|---|---|---|---|---|\n");
     let mut csv = String::from(
@@ -141,10 +145,6 @@ pub fn write_bound(
     points: &[crate::planner::bound::BoundPoint],
     dir: &std::path::Path,
 ) -> crate::Result<Vec<std::path::PathBuf>> {
-    let io = |path: &std::path::Path| {
-        let path = path.to_path_buf();
-        move |source| crate::Error::Io { path, source }
-    };
     std::fs::create_dir_all(dir).map_err(io(dir))?;
     let mut csv = String::from("s_m,bound_m_s,binding\n");
     for p in points {
