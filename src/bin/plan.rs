@@ -15,14 +15,15 @@ use std::time::Instant;
 
 /// Plans the fastest constant-hand-speed motion of the redundant 3-link arm along a hand path
 /// (Okabe & Aiyama), writes it as plan.json and checks it independently.
-#[derive(Parser, Debug)]
+#[derive(Parser, Debug, Clone)]
 #[command(version, about)]
 struct Cli {
     /// Hand path file (JSON, see DESIGN.md).
     #[arg(default_value = "paths/frame.json")]
     path: PathBuf,
-    /// Planner: proposed (partitioned, the paper's), previous (whole path difficult, [3]) or
-    /// ra0 (Ra = 0, minimum joint-acceleration norm).
+    /// Planner: proposed (partitioned, the paper's), previous (whole path difficult, [3]),
+    /// ra0 (Ra = 0, minimum joint-acceleration norm) or optimal (viable sets over the redundant
+    /// state, beyond the paper).
     #[arg(long, value_enum, default_value = "proposed")]
     method: Method,
     /// Fraction of the torque limits held back while planning (the paper's V-C safety margin).
@@ -38,6 +39,12 @@ struct Cli {
     /// the natural Ra = 0 motion breaks a limit, measured).
     #[arg(long, value_enum, default_value = "manual")]
     sections: planner::SectionMode,
+    /// Rx bins per elbow branch of the optimal method's viable sets (finer is slower).
+    #[arg(long, default_value_t = 64)]
+    bins: usize,
+    /// With --method optimal: plan again at twice the bins and report both speeds.
+    #[arg(long)]
+    convergence: bool,
     /// Lead before and after each arc in its difficult section, m.
     #[arg(long, default_value_t = 0.01)]
     lead: f64,
@@ -120,6 +127,7 @@ fn config_of(cli: &Cli, method: Method) -> PlannerConfig {
         },
         lead: cli.lead,
         sections: cli.sections,
+        bins: cli.bins,
     }
 }
 
@@ -276,6 +284,23 @@ fn run(cli: &Cli) -> Result<ExitCode, Error> {
     let (plan, secs, r) = plan_one(cli, &arm, &path, cli.method)?;
     plan.write(&cli.output)?;
     print_summary(&plan, secs, &r, &cli.output);
+    if cli.convergence && cli.method == Method::Optimal {
+        let fine = Cli {
+            bins: 2 * cli.bins,
+            quiet: true,
+            ..cli.clone()
+        };
+        let (p2, s2, _) = plan_one(&fine, &arm, &path, Method::Optimal)?;
+        println!(
+            "convergence: {:.4} m/s at {} bins, {:.4} m/s at {} bins ({:.2} s); change {:+.4} m/s",
+            plan.hand_speed,
+            cli.bins,
+            p2.hand_speed,
+            fine.bins,
+            s2,
+            p2.hand_speed - plan.hand_speed
+        );
+    }
     Ok(ExitCode::SUCCESS)
 }
 

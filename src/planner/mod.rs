@@ -13,6 +13,7 @@ pub mod bound;
 pub mod difficult;
 pub mod easy;
 pub mod motion;
+pub mod optimal;
 pub mod search;
 pub mod sections;
 pub mod step;
@@ -36,6 +37,9 @@ pub enum Method {
     Previous,
     /// The general method: Ra = 0 with the best initial Rx.
     Ra0,
+    /// Beyond the paper: the viable set over (Rx, Rv) backwards from the free end, bisection
+    /// on the speed, the motion extracted through it.
+    Optimal,
 }
 
 impl Method {
@@ -45,6 +49,7 @@ impl Method {
             Method::Proposed => "proposed",
             Method::Previous => "previous",
             Method::Ra0 => "ra0",
+            Method::Optimal => "optimal",
         }
     }
 }
@@ -60,6 +65,8 @@ pub struct PlannerConfig {
     pub lead: f64,
     /// How the proposed method's sections are chosen.
     pub sections: SectionMode,
+    /// Rx bins per branch of the optimal method's viable sets.
+    pub bins: usize,
 }
 
 /// How the proposed method partitions the path.
@@ -79,6 +86,7 @@ impl Default for PlannerConfig {
             search: SearchConfig::default(),
             lead: 0.01,
             sections: SectionMode::Manual,
+            bins: 64,
         }
     }
 }
@@ -158,13 +166,23 @@ pub fn plan(
             auto::partition(arm, path, &config.search)
         }
         Method::Proposed => sections::partition(path, config.lead),
-        Method::Previous | Method::Ra0 => sections::whole(path),
+        Method::Previous | Method::Ra0 | Method::Optimal => sections::whole(path),
     };
     let (chain, stats) = match config.method {
         Method::Ra0 => (
             baselines::ra0(arm, path, &config.search, progress)?,
             Stats::default(),
         ),
+        Method::Optimal => {
+            let (chain, s) = optimal::optimal(arm, path, &config.search, config.bins, progress)?;
+            (
+                chain,
+                Stats {
+                    speeds: s.speeds,
+                    ..Stats::default()
+                },
+            )
+        }
         _ => {
             let r = search::search(arm, path, &sections, &config.search, progress)?;
             (r.chain, r.stats)
