@@ -96,6 +96,11 @@ fn methods_table(
             ),
             ("previous", Method::Previous, SectionMode::Manual),
             ("ra0", Method::Ra0, SectionMode::Manual),
+            (
+                "optimal (viable sets, 64 bins)",
+                Method::Optimal,
+                SectionMode::Manual,
+            ),
         ];
         for (label, method, sections) in variants {
             let config = PlannerConfig {
