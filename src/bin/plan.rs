@@ -97,6 +97,13 @@ impl Progress for Line {
             eprintln!("{msg}");
         }
     }
+    fn section(&self, sd: f64, done: usize, total: usize, alive: usize) {
+        if self.quiet || !self.tty {
+            return;
+        }
+        let msg = format!("[{:6.2} s] {sd:.4} m/s: difficult section {done}/{total} done, {alive} edge states joined", self.start.elapsed().as_secs_f64());
+        eprint!("\r{msg:<70}");
+    }
     fn outcome(&self, sd: f64, found: bool, failure: Option<&Failure>) {
         if self.quiet || self.tty {
             return;

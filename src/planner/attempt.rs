@@ -248,6 +248,7 @@ fn dist(a: &State, b: &State) -> f64 {
 }
 
 /// One speed: every section in order, chaining pieces from s0.
+#[allow(clippy::too_many_arguments)]
 pub fn attempt(
     arm: &Arm,
     path: &HandPath,
@@ -256,6 +257,7 @@ pub fn attempt(
     sd: f64,
     config: &SearchConfig,
     stats: &mut Stats,
+    progress: &dyn super::search::Progress,
 ) -> Attempt {
     let track = Track::constant_speed(path, sd, config.dt);
     let n = track.intervals();
@@ -308,6 +310,7 @@ pub fn attempt(
         if let Some(f) = f.filter(|f| failure.as_ref().is_none_or(|g| f.0 > g.0)) {
             failure = Some(f);
         }
+        progress.section(sd, d + 1, difficult.len(), pieces.len());
         alive_out.push(pieces.iter().map(|p| p.edge).collect());
         layer = (arena.len()..arena.len() + pieces.len()).collect();
         arena.extend(pieces);

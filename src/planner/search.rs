@@ -160,6 +160,9 @@ pub trait Progress: Sync {
     fn speed(&self, sd: f64, edge_states: usize);
     /// Called after each speed with its outcome.
     fn outcome(&self, _sd: f64, _found: bool, _failure: Option<&Failure>) {}
+    /// Called after each difficult section of an attempt: sections done of `total`, and how
+    /// many edge states there joined the motion.
+    fn section(&self, _sd: f64, _done: usize, _total: usize, _alive: usize) {}
 }
 
 /// No progress output.
@@ -211,7 +214,7 @@ pub fn search(
     let run = |sd: f64, edges: &[Vec<EdgeState>], stats: &mut Stats| {
         stats.speeds += 1;
         progress.speed(sd, edges.iter().map(Vec::len).sum());
-        let a = attempt(arm, path, sections, edges, sd, config, stats);
+        let a = attempt(arm, path, sections, edges, sd, config, stats, progress);
         progress.outcome(sd, a.chain.is_some(), a.failure.as_ref());
         a
     };
