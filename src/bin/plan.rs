@@ -203,6 +203,20 @@ fn print_summary(
     );
 }
 
+/// One line naming the files written.
+fn print_written(files: &[PathBuf]) {
+    let names: Vec<String> = files.iter().map(|p| p.display().to_string()).collect();
+    println!("written: {}", names.join(", "));
+}
+
+/// The folder of the output plan (results/ by default), where tables and bounds go too.
+fn results_dir(cli: &Cli) -> PathBuf {
+    cli.output
+        .parent()
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from("results"))
+}
+
 fn run(cli: &Cli) -> Result<ExitCode, Error> {
     let (_model, arm) = Arm::from_file(&cli.model)?;
     if let Some(file) = &cli.check {
@@ -237,24 +251,13 @@ fn run(cli: &Cli) -> Result<ExitCode, Error> {
     if cli.bound {
         let t0 = Instant::now();
         let points = redundant_plan::planner::bound::pointwise_bound(&arm, &path, cli.margin, 1e-3);
-        let dir = cli
-            .output
-            .parent()
-            .map(PathBuf::from)
-            .unwrap_or_else(|| PathBuf::from("results"));
+        let dir = results_dir(cli);
         let written = report::write_bound(&points, &dir)?;
         let worst = points.iter().min_by(|a, b| a.speed.total_cmp(&b.speed));
         if let Some(w) = worst {
             println!("pointwise bound (margin {}): minimum {:.4} m/s at s = {:.4} m ({}), {} points in {:.1} s", cli.margin, w.speed, w.s, w.binding, points.len(), t0.elapsed().as_secs_f64());
         }
-        println!(
-            "written: {}",
-            written
-                .iter()
-                .map(|p| p.display().to_string())
-                .collect::<Vec<_>>()
-                .join(", ")
-        );
+        print_written(&written);
         return Ok(ExitCode::SUCCESS);
     }
     if cli.table2 {
@@ -268,24 +271,13 @@ fn run(cli: &Cli) -> Result<ExitCode, Error> {
                 stats: plan.stats.clone(),
             });
         }
-        let dir = cli
-            .output
-            .parent()
-            .map(PathBuf::from)
-            .unwrap_or_else(|| PathBuf::from("results"));
+        let dir = results_dir(cli);
         let written = report::write_table2(&rows, &dir)?;
         print!(
             "{}",
             std::fs::read_to_string(&written[0]).unwrap_or_default()
         );
-        println!(
-            "written: {}",
-            written
-                .iter()
-                .map(|p| p.display().to_string())
-                .collect::<Vec<_>>()
-                .join(", ")
-        );
+        print_written(&written);
         return Ok(ExitCode::SUCCESS);
     }
     let (plan, secs, r) = plan_one(cli, &arm, &path, cli.method)?;
