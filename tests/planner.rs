@@ -224,3 +224,69 @@ fn automatic_sections_cover_the_corners_of_the_frame() {
         "some of the frame is easy"
     );
 }
+
+#[test]
+fn diagnostics_name_the_binding_joint_and_limit() {
+    use redundant_plan::arm::{Elbow, Vec3};
+    use redundant_plan::planner::step::{Limits, State, Stepper};
+    use redundant_plan::planner::track::Track;
+    let (arm, path) = setup();
+    let track = Track::constant_speed(&path, 0.2, 1e-3);
+    let limits = Limits::new(&arm, 0.1);
+    let st = Stepper {
+        arm: &arm,
+        sigma: Vec3::new(1.0, 1.0, 1.0),
+        limits,
+        elbow: Elbow::Positive,
+        track: &track,
+    };
+    let k = 300;
+    let task = track.samples[k].task;
+    let mut checked = 0;
+    for i in 0..36 {
+        let rx = -3.1 + 0.17 * i as f64;
+        let Ok(c) = redundant_plan::redundancy::Configuration::new(
+            &arm,
+            &st.sigma,
+            &task.r,
+            rx,
+            Elbow::Positive,
+        ) else {
+            continue;
+        };
+        let vb = c.velocity_bounds(&task.rd, &limits.velocity);
+        // just inside the upper velocity bound: the joint that sets G_v is named
+        let x = State {
+            rx,
+            rv: vb.hi - 1e-3 * vb.width(),
+        };
+        if let Some(node) = st.node(k, x) {
+            let msg = st.diagnose(&node);
+            assert_eq!(
+                msg,
+                format!("joint {} velocity limit", vb.hi_joint.unwrap() + 1),
+                "rx {rx}"
+            );
+            checked += 1;
+        }
+        // in the middle of the velocity range the torque limits are named, with the joints
+        // that set F_tau and G_tau
+        if let Some(node) = st.node(
+            k,
+            State {
+                rx,
+                rv: 0.5 * (vb.lo + vb.hi),
+            },
+        ) {
+            let b = node.point.torque_bounds(&limits.torque);
+            let msg = st.diagnose(&node);
+            assert!(
+                msg.contains(&format!("joint {} sets F_tau", b.lo_joint.unwrap() + 1))
+                    && msg.contains(&format!("joint {} sets G_tau", b.hi_joint.unwrap() + 1)),
+                "{msg}"
+            );
+            checked += 1;
+        }
+    }
+    assert!(checked >= 10, "only {checked} states checked");
+}
