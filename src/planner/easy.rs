@@ -72,8 +72,6 @@ pub struct Surface {
     /// Surface paths, ordered across the surface; every path ends on x1 when followed forwards
     /// (through a or b beyond its origin).
     pub paths: Vec<SurfacePath>,
-    /// Index of the (18)-path from x1 itself.
-    pub centre: usize,
 }
 
 /// One path of the surface, followed forwards to x1 through `tail` from its origin.
@@ -120,7 +118,6 @@ impl Surface {
             head: centre,
             tail: None,
         });
-        let centre = paths.len() - 1;
         let mut from_a = grown(&a, usize::MAX);
         from_a.reverse();
         paths.extend(from_a);
@@ -136,27 +133,7 @@ impl Surface {
             k0,
             k1: x1.k,
             paths,
-            centre,
         }
-    }
-
-    /// Only the (18)-path from x1: enough to follow when x0 already lies near it.
-    pub fn centre(stepper: &Stepper, k0: usize, x1: &Node) -> Surface {
-        let centre = grow_back(stepper, x1, k0, Choice::MinTorque);
-        Surface {
-            k0,
-            k1: x1.k,
-            paths: vec![SurfacePath {
-                head: centre,
-                tail: None,
-            }],
-            centre: 0,
-        }
-    }
-
-    /// The state at sample k of the (18)-path from x1, if it reaches back that far.
-    pub fn centre_at(&self, k: usize) -> Option<State> {
-        self.paths[self.centre].head.at(k)
     }
 
     /// The surface at sample k: (path index, state) in order across the surface.
@@ -301,17 +278,6 @@ fn finish(
         beta -= delta[1];
     }
     None
-}
-
-/// Fast path: follow the (18)-path of a centre-only surface from x0 (no phase 1).
-pub fn follow_centre(
-    stepper: &Stepper,
-    surface: &Surface,
-    x0: &Node,
-    x1: &State,
-) -> Option<Vec<Step>> {
-    let reference = |k: usize| surface.reference(surface.centre, k);
-    follow(stepper, &reference, surface.k1, *x0, x1)
 }
 
 /// The natural path forwards from x0 to sample k1 ([`run_out`]): the reference of [`follow_path`].
