@@ -184,16 +184,25 @@ impl<'a> Stepper<'a> {
         let vb = config.velocity_bounds(&end_task.rd, &lim.velocity);
         let dt = self.track.dt;
         let v_as_ra = Bounds::new(ra + (vb.lo - x1.rv) / dt, ra + (vb.hi - x1.rv) / dt);
-        let bounds = b0
+        let torque = b0
             .intersect(&end.torque_bounds(&lim.torque))
-            .intersect(&self.jump_bounds(from, ra)?)
-            .intersect(&v_as_ra);
+            .intersect(&self.jump_bounds(from, ra)?);
         Some(Trial {
-            bounds,
+            bounds: torque.intersect(&v_as_ra),
+            torque,
             x1,
             end,
             v_ok: vb.lo <= x1.rv && x1.rv <= vb.hi,
         })
+    }
+
+    /// The Ra keeping the torque limits over interval k from `from` with Ra = `ra` held (at
+    /// the start, the end and both sides of every jump), rad/s^2, and the state reached at
+    /// k + 1; `None` when the motion leaves the workspace.
+    pub fn interval_torque_bounds(&self, from: &Node, ra: f64) -> Option<(Bounds, State)> {
+        let b0 = from.point.torque_bounds(&self.limits.torque);
+        let t = self.trial(from, ra, &b0)?;
+        Some((t.torque, t.x1))
     }
 
     /// Takes interval k from `from` with the Ra chosen by `choice` inside the admissible
@@ -301,6 +310,7 @@ impl<'a> Stepper<'a> {
 /// One evaluation of an interval at a trial Ra.
 struct Trial {
     bounds: Bounds,
+    torque: Bounds,
     x1: State,
     end: RedundantPoint,
     v_ok: bool,

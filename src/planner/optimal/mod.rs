@@ -1,0 +1,146 @@
+//! The optimum over the redundant state (beyond the paper): for a given constant speed, the
+//! viable set at every sample — the (Rx, Rv) from which the rest of the path can still be
+//! completed within the limits — computed backwards from the free end (`viability`); the
+//! highest speed at which it is non-empty at s0 is found by bisection, and the motion is
+//! extracted forwards through it. The sets are an approximation of the viability kernel on a
+//! grid: the extraction replays the motion with the full stepper (limits over every interval)
+//! and a speed counts only when it succeeds.
+
+pub mod extract;
+mod fronts;
+mod reach;
+pub mod viability;
+
+use super::attempt::Chain;
+use super::step::{Limits, Stepper};
+use super::track::Track;
+use crate::arm::{Arm, Elbow, Vec3};
+use extract::extract;
+use viability::{sample_cells, Cell};
+
+/// The viable sets at every sample: `sets[k][elbow][bin]`.
+pub struct Viability {
+    /// Rx bin count over [-pi, pi).
+    pub bins: usize,
+    /// Per sample, per branch (positive, negative), per bin.
+    pub sets: Vec<[Vec<Cell>; 2]>,
+}
+
+/// The viable sets at the track's speed, backwards from the free end.
+pub fn viability(arm: &Arm, track: &Track, limits: Limits, sigma: Vec3, bins: usize) -> Viability {
+    let n = track.intervals();
+    let mut sets: Vec<[Vec<Cell>; 2]> = vec![[Vec::new(), Vec::new()]; n + 1];
+    for k in (0..=n).rev() {
+        for (e, elbow) in Elbow::BOTH.iter().enumerate() {
+            let st = Stepper {
+                arm,
+                sigma,
+                limits,
+                elbow: *elbow,
+                track,
+            };
+            let next = (k < n).then(|| sets[k + 1][e].clone());
+            sets[k][e] = sample_cells(&st, k, bins, next.as_deref());
+        }
+        if sets[k].iter().flatten().all(Cell::is_empty) {
+            // nothing before k can be viable either
+            for set in sets.iter_mut().take(k) {
+                *set = [vec![Cell::EMPTY; bins], vec![Cell::EMPTY; bins]];
+            }
+            break;
+        }
+    }
+    Viability { bins, sets }
+}
+
+/// Counters of an optimal search.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize)]
+pub struct OptimalStats {
+    /// Speeds tried.
+    pub speeds: usize,
+    /// Rx bins per branch.
+    pub bins: usize,
+}
+
+/// A complete motion at speed sd through the viable sets, with ramps that keep the limits.
+fn at_speed(
+    arm: &Arm,
+    path: &crate::path::HandPath,
+    config: &super::search::SearchConfig,
+    sd: f64,
+    bins: usize,
+) -> Option<Chain> {
+    let track = Track::constant_speed(path, sd, config.dt);
+    let limits = Limits::new(arm, config.margin);
+    let sigma = Vec3::from(config.sigma);
+    let v = viability(arm, &track, limits, sigma, bins);
+    let ramps_keep_limits = |chain: &Chain| {
+        super::motion::generate(arm, path, chain, sigma, limits, config.dt, &config.ramp).is_ok()
+    };
+    extract(arm, &track, limits, sigma, &v, &ramps_keep_limits)
+}
+
+/// Speed factor of the steps up from a feasible probe.
+const GROWTH: f64 = 1.5;
+/// Speed factor of the steps down from an infeasible probe.
+const SHRINK: f64 = 0.85;
+
+/// The highest speed with a viable motion (and ramps): geometric steps from twice the initial
+/// speed until feasible and infeasible speeds bracket it, then bisection to the resolution.
+pub fn optimal(
+    arm: &Arm,
+    path: &crate::path::HandPath,
+    config: &super::search::SearchConfig,
+    bins: usize,
+    progress: &dyn super::search::Progress,
+) -> crate::Result<(Chain, OptimalStats)> {
+    let mut stats = OptimalStats { speeds: 0, bins };
+    let mut try_at = |sd: f64| {
+        stats.speeds += 1;
+        progress.speed(sd, 2 * bins);
+        let r = at_speed(arm, path, config, sd, bins);
+        progress.outcome(sd, r.is_some(), None);
+        r
+    };
+    // a first probe at twice the initial speed, then geometric steps up (after a success) or
+    // down (after a failure) until the other outcome brackets the optimum; infeasible speeds
+    // cost little (the backward pass stops where the viable set empties)
+    let probe = 2.0 * config.initial_speed;
+    let (mut best, mut lo, mut hi) = match try_at(probe) {
+        Some(c) => {
+            let (mut best, mut lo) = (c, probe);
+            loop {
+                let next = lo * GROWTH;
+                match try_at(next) {
+                    Some(c) => (best, lo) = (c, next),
+                    None => break (best, lo, next),
+                }
+            }
+        }
+        None => {
+            let mut hi = probe;
+            loop {
+                let next = hi * SHRINK;
+                if next < config.lowest_speed {
+                    return Err(crate::Error::Infeasible {
+                        speed: hi,
+                        s: 0.0,
+                        cause: "the viable set at s0 is empty at every speed tried".into(),
+                    });
+                }
+                match try_at(next) {
+                    Some(c) => break (c, next, hi),
+                    None => hi = next,
+                }
+            }
+        }
+    };
+    while hi - lo > config.resolution + 1e-12 {
+        let next = 0.5 * (lo + hi);
+        match try_at(next) {
+            Some(c) => (best, lo) = (c, next),
+            None => hi = next,
+        }
+    }
+    Ok((best, stats))
+}

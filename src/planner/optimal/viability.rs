@@ -1,0 +1,214 @@
+//! The viable sets: per sample, per elbow branch and per Rx bin (`bins` over a full turn), the
+//! Rv from which the rest of the path can still be completed within the limits, as an interval.
+//!
+//! A state (Rx, Rv) at sample k is viable when some Ra admissible over the whole interval (13)
+//! (torque at its start, its end and both sides of every jump, as the stepper takes it) moves
+//! it into the viable interval of sample k + 1 at the Rx it reaches: by (10),
+//! Rv' = Rv + dt (Udot^T qd + Ra) and Rx' = Rx + dt Sigma qd.
+//!
+//! Between two non-empty bins the interval ends are interpolated linearly; where the set ends
+//! between two bins, the non-empty one's front (`fronts`) says how far it reaches.
+
+use super::fronts::{with_fronts, Front, STATIC_FRONT};
+use super::reach::{bisect, sampled, torque_end, touching_ends, viable, WARM};
+use crate::planner::step::{State, Stepper};
+use crate::redundancy::{state_rate, Bounds, Configuration};
+
+/// Bisection steps for an end set by the state's own limits (when regula falsi fails).
+const END_REFINE: usize = 10;
+/// The solved ends are tested this far inside, rad/s.
+const END_NUDGE: f64 = 1e-6;
+
+/// The viable Rv of one bin and how far they reach towards empty neighbours.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Cell {
+    /// Lowest viable Rv, rad/s (empty when lo > hi).
+    pub lo: f64,
+    /// Highest viable Rv, rad/s.
+    pub hi: f64,
+    /// Reach towards the lower-Rx neighbour when that one is empty.
+    pub left: Front,
+    /// Reach towards the higher-Rx neighbour when that one is empty.
+    pub right: Front,
+    /// No Rv keeps the limits here at all (reachability, velocity or torque at this point).
+    pub limit: bool,
+}
+
+impl Cell {
+    /// No viable Rv.
+    pub const EMPTY: Cell = Cell {
+        lo: f64::INFINITY,
+        hi: f64::NEG_INFINITY,
+        left: Front::fixed(0.0),
+        right: Front::fixed(0.0),
+        limit: false,
+    };
+    const LIMIT: Cell = Cell {
+        limit: true,
+        ..Cell::EMPTY
+    };
+
+    /// Whether no Rv is viable.
+    pub fn is_empty(&self) -> bool {
+        self.lo > self.hi
+    }
+
+    fn interval(lo: f64, hi: f64) -> Cell {
+        Cell {
+            lo,
+            hi,
+            left: Front::fixed(STATIC_FRONT),
+            right: Front::fixed(STATIC_FRONT),
+            limit: false,
+        }
+    }
+}
+
+/// Centre of bin i of `bins` over [-pi, pi), rad.
+pub fn bin_rx(i: usize, bins: usize) -> f64 {
+    -std::f64::consts::PI + (i as f64 + 0.5) * 2.0 * std::f64::consts::PI / bins as f64
+}
+
+/// Bin spacing, rad.
+pub(super) fn spacing(bins: usize) -> f64 {
+    2.0 * std::f64::consts::PI / bins as f64
+}
+
+/// The viable Rv interval at Rx (rad): interpolated between the two nearest bins (wrapping)
+/// when both are non-empty, the non-empty one's within its front, else empty.
+pub fn lookup(set: &[Cell], rx: f64) -> Cell {
+    let bins = set.len();
+    let two_pi = 2.0 * std::f64::consts::PI;
+    let x = ((rx + std::f64::consts::PI).rem_euclid(two_pi)) / two_pi * bins as f64 - 0.5;
+    let i0 = x.floor();
+    let w = x - i0;
+    let a = set[(i0 as i64).rem_euclid(bins as i64) as usize];
+    let b = set[((i0 as i64) + 1).rem_euclid(bins as i64) as usize];
+    match (a.is_empty(), b.is_empty()) {
+        // disjoint intervals are different pieces of the set: the nearer one holds
+        (false, false) if a.hi < b.lo || b.hi < a.lo => {
+            if w < 0.5 {
+                a
+            } else {
+                b
+            }
+        }
+        (false, false) => Cell::interval(a.lo + w * (b.lo - a.lo), a.hi + w * (b.hi - a.hi)),
+        (false, true) => within(&a, &a.right, w),
+        (true, false) => within(&b, &b.left, 1.0 - w),
+        _ => Cell::EMPTY,
+    }
+}
+
+/// The Rv of `cell` whose front reaches `w` bin spacings away from its centre.
+fn within(cell: &Cell, front: &Front, w: f64) -> Cell {
+    let (lo, hi) = front.cut(cell.lo, cell.hi, w);
+    if lo > hi {
+        Cell::EMPTY
+    } else {
+        Cell { lo, hi, ..*cell }
+    }
+}
+
+/// The viable interval of one bin at sample k (`next` = None: the last sample, where every
+/// state that keeps the limits is viable).
+fn bin_cell(st: &Stepper, k: usize, rx: f64, next: Option<&[Cell]>) -> Cell {
+    let task = st.track.samples[k].task;
+    let Ok(config) = Configuration::new(st.arm, &st.sigma, &task.r, rx, st.elbow) else {
+        return Cell::LIMIT;
+    };
+    let vb = config.velocity_bounds(&task.rd, &st.limits.velocity);
+    if !vb.feasible() {
+        return Cell::LIMIT;
+    }
+    let Some(next) = next else {
+        let ok = |rv: f64| st.node(k, State { rx, rv }).is_some();
+        return sampled(vb.lo, vb.hi, &ok).map_or(Cell::LIMIT, |(lo, hi)| Cell::interval(lo, hi));
+    };
+    if out_of_reach(st, k, &config, &vb, next) {
+        return Cell::EMPTY;
+    }
+    let ok = |rv: f64| viable(st, &config, k, rv, next);
+    // an end clipped to the velocity bounds is tested again there
+    let clip = |(v, keeps): (f64, bool), bound: f64, low: bool| {
+        let clipped = if low { v < bound } else { v > bound };
+        let v = if clipped { bound } else { v };
+        let v = if low { v + END_NUDGE } else { v - END_NUDGE };
+        (v, if clipped { ok(v) } else { keeps })
+    };
+    let solved = touching_ends(st, &config, k, next)
+        .map(|(lo, hi)| (clip(lo, vb.lo, true), clip(hi, vb.hi, false)));
+    match solved {
+        Some(((lo, _), (hi, _))) if lo > hi => Cell::EMPTY,
+        Some(((lo, lo_ok), (hi, hi_ok))) if ok(0.5 * (lo + hi)) => {
+            // an end the next interval does not set is set by the state's own limits
+            let mid = 0.5 * (lo + hi);
+            let start = lookup(next, rx);
+            let limit_end = |outside: f64| {
+                // the end moves little from one sample to the next: first a narrow bracket
+                // around the next sample's end
+                let guess = if outside < mid { start.lo } else { start.hi };
+                let dir = (outside - mid).signum();
+                let near = torque_end(st, &config, k, next, guess - dir * WARM, guess + dir * WARM);
+                let v = near.unwrap_or_else(|| {
+                    torque_end(st, &config, k, next, mid, outside).unwrap_or(mid)
+                });
+                if ok(v) {
+                    v
+                } else {
+                    bisect(&ok, mid, outside, END_REFINE)
+                }
+            };
+            let lo = if lo_ok { lo } else { limit_end(lo) };
+            let hi = if hi_ok { hi } else { limit_end(hi) };
+            Cell::interval(lo, hi)
+        }
+        _ => sampled(vb.lo, vb.hi, &ok).map_or(Cell::EMPTY, |(lo, hi)| Cell::interval(lo, hi)),
+    }
+}
+
+/// Whether no Rv at this Rx can reach the next set in one interval: the Rx reached,
+/// Rx + dt Sigma qd, spans a small range over the velocity bounds (Sigma qd is affine in Rv),
+/// and the next set is empty at its ends and middle.
+fn out_of_reach(
+    st: &Stepper,
+    k: usize,
+    config: &Configuration,
+    vb: &Bounds,
+    next: &[Cell],
+) -> bool {
+    let rd = st.track.samples[k].task.rd;
+    let dt = st.track.dt;
+    let rate = |rv: f64| state_rate(st.arm, &st.sigma, config, &rd, rv, 0.0)[0];
+    let (a, b) = (config.rx + dt * rate(vb.lo), config.rx + dt * rate(vb.hi));
+    [a, 0.5 * (a + b), b]
+        .iter()
+        .all(|&x| lookup(next, x).is_empty())
+}
+
+/// Whether no sampled Rv keeps the limits at all at (sample k, Rx): a limit of the arm there.
+pub(super) fn is_limit(st: &Stepper, k: usize, rx: f64) -> bool {
+    let task = st.track.samples[k].task;
+    let Ok(config) = Configuration::new(st.arm, &st.sigma, &task.r, rx, st.elbow) else {
+        return true;
+    };
+    let vb = config.velocity_bounds(&task.rd, &st.limits.velocity);
+    let keeps = |rv: f64| st.node(k, State { rx, rv }).is_some();
+    !vb.feasible() || sampled(vb.lo, vb.hi, &keeps).is_none()
+}
+
+/// The cells of sample k on one branch (`next`: those of k + 1, None at the last sample).
+pub fn sample_cells(st: &Stepper, k: usize, bins: usize, next: Option<&[Cell]>) -> Vec<Cell> {
+    use rayon::prelude::*;
+    let cells: Vec<Cell> = (0..bins)
+        .into_par_iter()
+        .map(|i| bin_cell(st, k, bin_rx(i, bins), next))
+        .collect();
+    match next {
+        Some(next) => (0..bins)
+            .into_par_iter()
+            .map(|i| with_fronts(st, k, &cells, i, next))
+            .collect(),
+        None => cells,
+    }
+}
