@@ -1,5 +1,6 @@
-//! Planner benchmark: each method on paths/frame.json, several runs, medians and the
-//! previous/proposed time ratio measured in one run. `cargo bench --bench planner [-- RUNS]`.
+//! Planner benchmark: each method (optimal included) on paths/frame.json, several runs, medians
+//! and the previous/proposed time ratio measured in one run.
+//! `cargo bench --bench planner [-- RUNS]`.
 
 use redundant_plan::arm::Arm;
 use redundant_plan::path::HandPath;
@@ -30,7 +31,12 @@ fn main() {
         "method", "speed m/s", "median s", "min s", "max s"
     );
     let mut medians = Vec::new();
-    for method in [Method::Proposed, Method::Previous, Method::Ra0] {
+    for method in [
+        Method::Proposed,
+        Method::Previous,
+        Method::Ra0,
+        Method::Optimal,
+    ] {
         let config = PlannerConfig {
             method,
             ..PlannerConfig::default()
