@@ -1,8 +1,7 @@
 //! The viable-set method (`--method optimal`): its plans pass the independent check; on every
-//! shipped path it reaches the speed of `proposed` (within the 1 mm/s resolution both searches
-//! stop at), which reaches that of the Ra = 0 baseline, all below the pointwise bound; a finer
-//! grid does not lower its speed by more than the stated tolerance on the default and the
-//! free-form paths.
+//! shipped path it is at least as fast as `proposed`, which beats the Ra = 0 baseline, all below
+//! the pointwise bound; a finer grid does not lower its speed by more than the stated tolerance
+//! on any shipped path.
 
 mod common;
 
@@ -10,9 +9,6 @@ use redundant_plan::path::HandPath;
 use redundant_plan::plan::{check::check, Plan};
 use redundant_plan::planner::search::Quiet;
 use redundant_plan::planner::{plan, Method, PlannerConfig};
-
-/// Both speed searches stop once the bracket is this narrow, m/s.
-const RESOLUTION: f64 = 1e-3;
 
 fn speed(path: &HandPath, method: Method, bins: usize) -> f64 {
     let (_, arm) = common::load();
@@ -32,9 +28,9 @@ fn shipped(name: &str) -> HandPath {
 }
 
 #[test]
-fn optimal_reaches_proposed_which_beats_ra0_below_the_bound_on_every_shipped_path() {
+fn optimal_is_at_least_proposed_which_beats_ra0_below_the_bound_on_every_shipped_path() {
     // measured: frame 0.2627 / 0.2381 / 0.2325, frame3 0.2293 / 0.2150 / 0.1819,
-    // freeform 0.2662 / 0.2663 / 0.2138 (optimal / proposed / ra0)
+    // freeform 0.2677 / 0.2663 / 0.2138 (optimal / proposed / ra0)
     let (_, arm) = common::load();
     for name in ["frame", "frame3", "freeform"] {
         let path = shipped(name);
@@ -44,7 +40,7 @@ fn optimal_reaches_proposed_which_beats_ra0_below_the_bound_on_every_shipped_pat
         let bound = redundant_plan::planner::bound::pointwise_bound(&arm, &path, 0.1, 1e-2);
         let min = bound.iter().map(|b| b.speed).fold(f64::INFINITY, f64::min);
         assert!(
-            opt >= proposed - RESOLUTION && proposed > ra0 && opt < min,
+            opt >= proposed && proposed > ra0 && opt < min,
             "{name}: optimal {opt}, proposed {proposed}, ra0 {ra0}, bound {min}"
         );
     }
@@ -52,8 +48,9 @@ fn optimal_reaches_proposed_which_beats_ra0_below_the_bound_on_every_shipped_pat
 
 #[test]
 fn a_finer_grid_does_not_lower_the_optimal_speed_by_over_2_mm_per_s() {
-    // measured: frame 0.2627 m/s at 64 bins, 0.2662 at 128; freeform 0.2662, 0.2684
-    for name in ["frame", "freeform"] {
+    // measured (64 / 128 bins): frame 0.2627 / 0.2670, frame3 0.2293 / 0.2341,
+    // freeform 0.2677 / 0.2684 m/s
+    for name in ["frame", "frame3", "freeform"] {
         let path = shipped(name);
         let coarse = speed(&path, Method::Optimal, 64);
         let fine = speed(&path, Method::Optimal, 128);

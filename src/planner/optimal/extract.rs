@@ -10,7 +10,7 @@ use crate::planner::step::{Choice, Limits, Node, State, Stepper};
 use crate::planner::track::Track;
 
 /// Start states tried, best first.
-const STARTS: usize = 8;
+const STARTS: usize = 24;
 /// Steps the search may take per sample of the track, per start, backtracking included.
 const BUDGET_PER_SAMPLE: usize = 8;
 /// Where inside the next viable interval the candidates aim after the preferred one, as
