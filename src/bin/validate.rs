@@ -3,7 +3,7 @@
 use clap::Parser;
 use redundant_plan::arm::Arm;
 use redundant_plan::path::HandPath;
-use redundant_plan::planner::PlannerConfig;
+use redundant_plan::planner::{Method, PlannerConfig};
 use redundant_plan::report::simfiles::{atomically, write_fig8};
 use redundant_plan::sim::config::HarnessConfig;
 use redundant_plan::validate::{validate, Trial};
@@ -35,8 +35,11 @@ struct Cli {
     /// Arm model (MJCF).
     #[arg(long, default_value = "models/arm3.xml")]
     model: PathBuf,
+    /// Planner whose margin is searched.
+    #[arg(long, value_enum, default_value = "proposed")]
+    method: Method,
     /// For every path in paths/: each method's speed, its ratio to the pointwise bound, its
-    /// time, and the validated speed, into results/methods.md and .csv.
+    /// time, and the validated speeds of proposed and optimal, into results/methods.md and .csv.
     #[arg(long)]
     methods: bool,
 }
@@ -55,7 +58,7 @@ fn methods_table(
     arm: &Arm,
     harness: &HarnessConfig,
 ) -> Result<(), Error> {
-    use redundant_plan::planner::{plan, search::Quiet, Method, SectionMode};
+    use redundant_plan::planner::{plan, search::Quiet, SectionMode};
     use std::fmt::Write;
     let mut files: Vec<PathBuf> = std::fs::read_dir("paths")
         .map_err(|source| Error::Io {
@@ -119,24 +122,34 @@ fn methods_table(
                 seconds: t0.elapsed().as_secs_f64(),
             });
         }
-        let t0 = std::time::Instant::now();
-        let v = validate(
-            model,
-            arm,
-            &cli.model,
-            &path,
-            &PlannerConfig::default(),
-            harness,
-            [cli.margins[0], cli.margins[1]],
-            cli.resolution,
-            &|_| {},
-        )?;
-        rows.push(Row {
-            path: name.clone(),
-            method: format!("validated (proposed, margin {:.3})", v.plan.torque_margin),
-            speed: v.plan.hand_speed,
-            seconds: t0.elapsed().as_secs_f64(),
-        });
+        for method in [Method::Proposed, Method::Optimal] {
+            let t0 = std::time::Instant::now();
+            let base = PlannerConfig {
+                method,
+                ..PlannerConfig::default()
+            };
+            let v = validate(
+                model,
+                arm,
+                &cli.model,
+                &path,
+                &base,
+                harness,
+                [cli.margins[0], cli.margins[1]],
+                cli.resolution,
+                &|_| {},
+            )?;
+            rows.push(Row {
+                path: name.clone(),
+                method: format!(
+                    "validated ({}, margin {:.3})",
+                    method.name(),
+                    v.plan.torque_margin
+                ),
+                speed: v.plan.hand_speed,
+                seconds: t0.elapsed().as_secs_f64(),
+            });
+        }
         for r in rows {
             eprintln!(
                 "{}: {} {:.4} m/s in {:.2} s",
@@ -200,12 +213,16 @@ fn run(cli: &Cli) -> Result<(), Error> {
         _ => eprintln!("margin {:.4}: no plan", t.margin),
     };
     let range = [cli.margins[0], cli.margins[1]];
+    let base = PlannerConfig {
+        method: cli.method,
+        ..PlannerConfig::default()
+    };
     let v = validate(
         &model,
         &arm,
         &cli.model,
         &path,
-        &PlannerConfig::default(),
+        &base,
         &harness,
         range,
         cli.resolution,
