@@ -26,6 +26,10 @@ pub const STEP: f64 = 0.15;
 pub const LEAD_BEFORE: f64 = 0.015;
 /// Lead kept after a stopping point, m.
 pub const LEAD_AFTER: f64 = 0.005;
+/// Easy stretches shorter than this between two difficult sections are made difficult, m
+/// (measured on paths/freeform.json: a 21 mm easy section between its first two corners cost
+/// 0.053 m/s).
+pub const MIN_GAP: f64 = 0.025;
 /// A stopping point counts when at least this fraction of the runs that stop at that speed stop
 /// within 1 mm of it.
 pub const SHARE: f64 = 0.05;
@@ -68,18 +72,25 @@ pub fn stopping_points(arm: &Arm, path: &HandPath, config: &SearchConfig) -> Vec
     points
 }
 
-/// Sections from the stopping points: difficult [s - LEAD_BEFORE, s + LEAD_AFTER], merged, easy
-/// between. Falls back to the whole path difficult when the natural motion never stops (then
-/// no place is harder than another at these speeds).
+/// Sections from the stopping points: difficult [s - LEAD_BEFORE, s + LEAD_AFTER], merged where
+/// less than MIN_GAP apart, easy between. Falls back to the whole path difficult when the
+/// natural motion never stops (then no place is harder than another at these speeds).
 pub fn partition(arm: &Arm, path: &HandPath, config: &SearchConfig) -> Vec<Section> {
     let points = stopping_points(arm, path, config);
     if points.is_empty() {
         return super::sections::whole(path);
     }
-    from_difficult(
-        points
-            .into_iter()
-            .map(|s| (s - LEAD_BEFORE, s + LEAD_AFTER)),
-        path.length,
-    )
+    // a short easy stretch between two hard places leaves too little room to steer the
+    // redundancy from one's exit to the other's entry through fixed edge states: bridge it
+    let mut hard: Vec<(f64, f64)> = Vec::new();
+    for (a, b) in points
+        .into_iter()
+        .map(|s| (s - LEAD_BEFORE, s + LEAD_AFTER))
+    {
+        match hard.last_mut() {
+            Some(last) if a <= last.1 + MIN_GAP => last.1 = last.1.max(b),
+            _ => hard.push((a, b)),
+        }
+    }
+    from_difficult(hard, path.length)
 }
