@@ -30,18 +30,16 @@ pub struct Viability {
 pub fn viability(arm: &Arm, track: &Track, limits: Limits, sigma: Vec3, bins: usize) -> Viability {
     let n = track.intervals();
     let mut sets: Vec<[Vec<Cell>; 2]> = vec![[Vec::new(), Vec::new()]; n + 1];
+    let steppers = Elbow::BOTH.map(|elbow| Stepper {
+        arm,
+        sigma,
+        limits,
+        elbow,
+        track,
+    });
     for k in (0..=n).rev() {
-        for (e, elbow) in Elbow::BOTH.iter().enumerate() {
-            let st = Stepper {
-                arm,
-                sigma,
-                limits,
-                elbow: *elbow,
-                track,
-            };
-            let next = (k < n).then(|| sets[k + 1][e].clone());
-            sets[k][e] = sample_cells(&st, k, bins, next.as_deref());
-        }
+        // the last sample has no next one: every state keeping the limits is viable there
+        sets[k] = sample_cells(&steppers, k, bins, sets.get(k + 1));
         if sets[k].iter().flatten().all(Cell::is_empty) {
             // nothing before k can be viable either
             for set in sets.iter_mut().take(k) {

@@ -197,18 +197,36 @@ pub(super) fn is_limit(st: &Stepper, k: usize, rx: f64) -> bool {
     !vb.feasible() || sampled(vb.lo, vb.hi, &keeps).is_none()
 }
 
-/// The cells of sample k on one branch (`next`: those of k + 1, None at the last sample).
-pub fn sample_cells(st: &Stepper, k: usize, bins: usize, next: Option<&[Cell]>) -> Vec<Cell> {
+/// The cells of sample k on both branches (`steppers`: positive and negative elbow; `next`:
+/// the cells of k + 1, None at the last sample), all bins of both in one parallel pass, then
+/// their fronts in another.
+pub fn sample_cells(
+    steppers: &[Stepper; 2],
+    k: usize,
+    bins: usize,
+    next: Option<&[Vec<Cell>; 2]>,
+) -> [Vec<Cell>; 2] {
     use rayon::prelude::*;
-    let cells: Vec<Cell> = (0..bins)
+    let cells: Vec<Cell> = (0..2 * bins)
         .into_par_iter()
-        .map(|i| bin_cell(st, k, bin_rx(i, bins), next))
+        .map(|j| {
+            let e = j / bins;
+            let n = next.map(|n| n[e].as_slice());
+            bin_cell(&steppers[e], k, bin_rx(j % bins, bins), n)
+        })
         .collect();
-    match next {
-        Some(next) => (0..bins)
-            .into_par_iter()
-            .map(|i| with_fronts(st, k, &cells, i, next))
-            .collect(),
-        None => cells,
-    }
+    let (pos, neg) = cells.split_at(bins);
+    let Some(next) = next else {
+        return [pos.to_vec(), neg.to_vec()];
+    };
+    let both = [pos, neg];
+    let fronted: Vec<Cell> = (0..2 * bins)
+        .into_par_iter()
+        .map(|j| {
+            let e = j / bins;
+            with_fronts(&steppers[e], k, both[e], j % bins, &next[e])
+        })
+        .collect();
+    let (pos, neg) = fronted.split_at(bins);
+    [pos.to_vec(), neg.to_vec()]
 }
