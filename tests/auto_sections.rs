@@ -6,20 +6,14 @@
 mod common;
 
 use redundant_plan::path::HandPath;
-use redundant_plan::plan::{check::check, Plan};
-use redundant_plan::planner::search::Quiet;
-use redundant_plan::planner::{plan, PlannerConfig, SectionMode};
+use redundant_plan::planner::{PlannerConfig, SectionMode};
 
 fn speed(path: &HandPath, sections: SectionMode) -> f64 {
-    let (_, arm) = common::load();
     let config = PlannerConfig {
         sections,
         ..PlannerConfig::default()
     };
-    let planned = plan(&arm, path, &config, &Quiet).unwrap();
-    let p = Plan::from_planned(&planned, &config, &common::model_path(), path).unwrap();
-    check(&p, &arm, &common::model_path()).unwrap();
-    planned.speed
+    common::checked_speed(path, &config)
 }
 
 #[test]

@@ -6,21 +6,15 @@
 mod common;
 
 use redundant_plan::path::HandPath;
-use redundant_plan::plan::{check::check, Plan};
-use redundant_plan::planner::search::Quiet;
-use redundant_plan::planner::{plan, Method, PlannerConfig};
+use redundant_plan::planner::{Method, PlannerConfig};
 
 fn speed(path: &HandPath, method: Method, bins: usize) -> f64 {
-    let (_, arm) = common::load();
     let config = PlannerConfig {
         method,
         bins,
         ..PlannerConfig::default()
     };
-    let planned = plan(&arm, path, &config, &Quiet).unwrap();
-    let p = Plan::from_planned(&planned, &config, &common::model_path(), path).unwrap();
-    check(&p, &arm, &common::model_path()).unwrap();
-    planned.speed
+    common::checked_speed(path, &config)
 }
 
 fn shipped(name: &str) -> HandPath {

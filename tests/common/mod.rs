@@ -43,3 +43,18 @@ pub fn model_path() -> PathBuf {
 pub fn load() -> (Model, Arm) {
     Arm::from_file(&model_path()).expect("models/arm3.xml loads")
 }
+
+/// Plans `path` with `config`, checks the plan independently, and returns its hand speed, m/s.
+pub fn checked_speed(
+    path: &redundant_plan::path::HandPath,
+    config: &redundant_plan::planner::PlannerConfig,
+) -> f64 {
+    use redundant_plan::plan::{check::check, Plan};
+    let (_, arm) = load();
+    let planned =
+        redundant_plan::planner::plan(&arm, path, config, &redundant_plan::planner::search::Quiet)
+            .unwrap();
+    let p = Plan::from_planned(&planned, config, &model_path(), path).unwrap();
+    check(&p, &arm, &model_path()).unwrap();
+    planned.speed
+}
