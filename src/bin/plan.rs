@@ -87,8 +87,14 @@ impl Progress for Line {
         if self.quiet {
             return;
         }
+        // the optimal method has no edge states (it reports 0)
+        let with = if edges > 0 {
+            format!(" with {edges} edge states")
+        } else {
+            String::new()
+        };
         let msg = format!(
-            "[{:6.2} s] trying {sd:.4} m/s with {edges} edge states",
+            "[{:6.2} s] trying {sd:.4} m/s{with}",
             self.start.elapsed().as_secs_f64()
         );
         if self.tty {
@@ -173,17 +179,24 @@ fn print_summary(
         "method {}: {:.4} m/s constant hand speed, planned in {:.2} s",
         plan.method, plan.hand_speed, secs
     );
-    println!(
-        "  sections {} ({} difficult); speeds tried {}, edge states {}, connections {}",
-        plan.sections.len(),
-        plan.sections
-            .iter()
-            .filter(|s| s.kind == planner::sections::SectionKind::Difficult)
-            .count(),
-        stats["speeds"],
-        stats["edge_states"],
-        stats["connections"]
-    );
+    if plan.method == planner::Method::Optimal.name() {
+        println!(
+            "  viable sets over (Rx, Rv), both elbow branches; speeds tried {}",
+            stats["speeds"]
+        );
+    } else {
+        println!(
+            "  sections {} ({} difficult); speeds tried {}, edge states {}, connections {}",
+            plan.sections.len(),
+            plan.sections
+                .iter()
+                .filter(|s| s.kind == planner::sections::SectionKind::Difficult)
+                .count(),
+            stats["speeds"],
+            stats["edge_states"],
+            stats["connections"]
+        );
+    }
     let ratio = |v: [f64; 3]| format!("{:.3} / {:.3} / {:.3}", v[0], v[1], v[2]);
     println!(
         "  check passed: path deviation {:.2e} m, speed error {:.1e}, tau error {:.1e} N m",

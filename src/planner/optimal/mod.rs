@@ -95,7 +95,7 @@ pub fn optimal(
     let mut stats = OptimalStats { speeds: 0, bins };
     let mut try_at = |sd: f64| {
         stats.speeds += 1;
-        progress.speed(sd, 2 * bins);
+        progress.speed(sd, 0);
         let r = at_speed(arm, path, config, sd, bins);
         progress.outcome(sd, r.is_some(), None);
         r
