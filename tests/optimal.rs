@@ -23,8 +23,8 @@ fn shipped(name: &str) -> HandPath {
 
 #[test]
 fn optimal_is_at_least_proposed_which_beats_ra0_below_the_bound_on_every_shipped_path() {
-    // measured: frame 0.2627 / 0.2381 / 0.2325, frame3 0.2293 / 0.2150 / 0.1819,
-    // freeform 0.2677 / 0.2663 / 0.2138 (optimal / proposed / ra0)
+    // measured: frame 0.2824 / 0.2381 / 0.2325, frame3 0.2371 / 0.2150 / 0.1819,
+    // freeform 0.2726 / 0.2663 / 0.2138 (optimal / proposed / ra0)
     let (_, arm) = common::load();
     for name in ["frame", "frame3", "freeform"] {
         let path = shipped(name);
@@ -42,8 +42,8 @@ fn optimal_is_at_least_proposed_which_beats_ra0_below_the_bound_on_every_shipped
 
 #[test]
 fn a_finer_grid_does_not_lower_the_optimal_speed_by_over_2_mm_per_s() {
-    // measured (64 / 128 bins): frame 0.2627 / 0.2670, frame3 0.2293 / 0.2341,
-    // freeform 0.2677 / 0.2684 m/s
+    // measured (64 / 128 bins): frame 0.2824 / 0.2824, frame3 0.2371 / 0.2383,
+    // freeform 0.2726 / 0.2733 m/s
     for name in ["frame", "frame3", "freeform"] {
         let path = shipped(name);
         let coarse = speed(&path, Method::Optimal, 64);

@@ -16,8 +16,6 @@ const BUDGET_PER_SAMPLE: usize = 8;
 /// Where inside the next viable interval the candidates aim after the preferred one, as
 /// fractions from its low end.
 const AIMS: [f64; 5] = [0.5, 0.25, 0.75, 0.1, 0.9];
-/// How far outside its viable interval a state may land, rad/s.
-const LANDING: f64 = 2e-2;
 /// The preferred candidate keeps this fraction of the next interval's width to either end.
 const MARGIN: f64 = 0.1;
 
@@ -101,12 +99,10 @@ fn search(st: &Stepper, v: &Viability, e: usize, start: State) -> Option<Vec<f64
         let Some(step) = st.step(node, choice) else {
             continue;
         };
+        // no test that the child lies in its own viable interval: the sets are pessimistic in
+        // places (a check within 0.02 rad/s cost 20 mm/s on the frame); a child that cannot go
+        // on has no candidates and sends the search back
         let child = step.next;
-        // the stepper's Ra (clamped, integrated by Heun) may land outside the aim
-        let own = lookup(&v.sets[child.k][e], child.x.rx);
-        if own.is_empty() || child.x.rv < own.lo - LANDING || child.x.rv > own.hi + LANDING {
-            continue;
-        }
         let child_cands = if child.k < n {
             candidates(st, v, e, &child)
         } else {
