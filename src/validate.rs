@@ -67,7 +67,8 @@ fn try_margin(
 
 /// Bisection on the margin in [lo, hi] down to `resolution` for the smallest margin whose plan
 /// passes the harness gate (a larger margin plans slower and overshoots less, though the
-/// planner's speed is not strictly monotone in the margin); returns the fastest passing plan.
+/// planner's speed is not strictly monotone in the margin), then the base config's margin if
+/// not tried yet; returns the fastest passing plan.
 #[allow(clippy::too_many_arguments)]
 pub fn validate(
     model: &Model,
@@ -94,6 +95,7 @@ pub fn validate(
         trials.push(t);
     };
     let (mut lo, mut hi) = (range[0], range[1]);
+    let mut tried = vec![lo, hi];
     let top = try_margin(model, arm, model_file, path, base, harness, hi)?;
     record(hi, &top);
     let mut best = match top {
@@ -120,6 +122,7 @@ pub fn validate(
     }
     while hi - lo > resolution + 1e-12 {
         let mid = 0.5 * (lo + hi);
+        tried.push(mid);
         let r = try_margin(model, arm, model_file, path, base, harness, mid)?;
         record(mid, &r);
         match r {
@@ -128,6 +131,15 @@ pub fn validate(
                 hi = mid;
             }
             _ => lo = mid,
+        }
+    }
+    // the base margin too, inside the range and not tried yet: a larger margin can plan faster
+    let m = base.search.margin;
+    if (range[0]..=range[1]).contains(&m) && tried.iter().all(|t| (t - m).abs() > 1e-12) {
+        let r = try_margin(model, arm, model_file, path, base, harness, m)?;
+        record(m, &r);
+        if let Some(b) = r.filter(|b| b.2.pass) {
+            keep(&mut best, b);
         }
     }
     let (plan, outcome, summary) = best;
