@@ -45,6 +45,17 @@ fn bad_input_exits_2_with_one_clear_line() {
             vec!["--info", "--model", "no/such/model.xml"],
             "MuJoCo could not load no/such/model.xml",
         ),
+        (
+            vec![
+                "--method",
+                "optimal",
+                "--bins",
+                "0",
+                "-o",
+                "/dev/null/never.json",
+            ],
+            "invalid setting bins = 0",
+        ),
     ];
     for (args, want) in cases {
         let out = plan(&args);

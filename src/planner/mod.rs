@@ -106,9 +106,12 @@ pub struct Planned {
     pub stats: Stats,
 }
 
+/// Fewest Rx bins per branch the optimal method accepts.
+pub const MIN_BINS: usize = 8;
+
 fn check_config(c: &PlannerConfig) -> Result<()> {
     let s = &c.search;
-    let checks: [(&'static str, f64, bool, &'static str); 5] = [
+    let checks: [(&'static str, f64, bool, &'static str); 6] = [
         (
             "margin",
             s.margin,
@@ -138,6 +141,12 @@ fn check_config(c: &PlannerConfig) -> Result<()> {
             s.ramp.acceleration,
             s.ramp.acceleration > 0.0 && s.ramp.acceleration.is_finite(),
             "> 0 m/s^2",
+        ),
+        (
+            "bins",
+            c.bins as f64,
+            c.bins >= MIN_BINS,
+            ">= 8 Rx bins per branch (0.8 rad apart at most)",
         ),
     ];
     for (name, value, ok, reason) in checks {
