@@ -81,6 +81,14 @@ pub fn validate(
     resolution: f64,
     progress: &dyn Fn(&Trial),
 ) -> Result<Validated> {
+    let settings_ok = resolution > 0.0 && resolution.is_finite() && range[0] < range[1];
+    if !settings_ok {
+        return Err(Error::Setting {
+            name: "margin resolution",
+            value: resolution,
+            reason: "> 0, with the smallest margin below the largest",
+        });
+    }
     let mut trials = Vec::new();
     let mut record = |m: f64, r: &Option<(Plan, Outcome, Fig8Summary)>| {
         let t = Trial {
@@ -136,7 +144,8 @@ pub fn validate(
     // the base margin too, inside the range and not tried yet: a larger margin can plan faster
     let m = base.search.margin;
     if (range[0]..=range[1]).contains(&m) && tried.iter().all(|t| (t - m).abs() > 1e-12) {
-        let r = try_margin(model, arm, model_file, path, base, harness, m)?;
+        // best effort: an error here leaves the passing plan already found
+        let r = try_margin(model, arm, model_file, path, base, harness, m).unwrap_or(None);
         record(m, &r);
         if let Some(b) = r.filter(|b| b.2.pass) {
             keep(&mut best, b);

@@ -3,7 +3,8 @@
 //! branches, Rv = 0) at probe starts every PROBE_SPACING along the path, for PROBE_LENGTH, at a
 //! ladder of speeds from the initial speed up; the arc lengths where those runs stop are where
 //! the path is hard. Each such place, with a lead before it (the state has to be
-//! prepared) and a shorter one after, becomes a difficult section; overlapping ones merge.
+//! prepared) and a shorter one after, becomes a difficult section; ones that overlap or lie less
+//! than MIN_GAP apart merge.
 
 use super::baselines::reach_on;
 use super::search::SearchConfig;

@@ -111,7 +111,7 @@ pub const MIN_BINS: usize = 8;
 
 fn check_config(c: &PlannerConfig) -> Result<()> {
     let s = &c.search;
-    let checks: [(&'static str, f64, bool, &'static str); 6] = [
+    let checks: [(&'static str, f64, bool, &'static str); 7] = [
         (
             "margin",
             s.margin,
@@ -122,6 +122,12 @@ fn check_config(c: &PlannerConfig) -> Result<()> {
             "initial speed",
             s.initial_speed,
             s.initial_speed > 0.0 && s.initial_speed.is_finite(),
+            "> 0 m/s",
+        ),
+        (
+            "lowest speed",
+            s.lowest_speed,
+            s.lowest_speed > 0.0 && s.lowest_speed.is_finite(),
             "> 0 m/s",
         ),
         (

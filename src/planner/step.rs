@@ -198,7 +198,7 @@ impl<'a> Stepper<'a> {
 
     /// The Ra keeping the torque limits over interval k from `from` with Ra = `ra` held (at
     /// the start, the end and both sides of every jump), rad/s^2, and the state reached at
-    /// k + 1; `None` when the motion leaves the workspace.
+    /// k + 1; `None` when the motion leaves the workspace or k is the last sample.
     pub fn interval_torque_bounds(&self, from: &Node, ra: f64) -> Option<(Bounds, State)> {
         let b0 = from.point.torque_bounds(&self.limits.torque);
         let t = self.trial(from, ra, &b0)?;

@@ -1,6 +1,7 @@
-//! The motion extracted forwards through the viable sets with the full stepper: a depth-first
-//! search over a few Ra per sample, the preferred first, backtracking (within a budget) where
-//! the sets promised more than the stepper grants — they are interpolated between bins.
+//! The motion extracted forwards with the full stepper, the viable sets aiming it: a depth-first
+//! search over a few Ra per sample (aimed inside the next sample's viable interval, the
+//! preferred first), backtracking within a budget where the sets promised more than the stepper
+//! grants — they are an approximation on a grid.
 
 use super::viability::{bin_rx, lookup};
 use super::Viability;

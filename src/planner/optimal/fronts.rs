@@ -44,9 +44,9 @@ impl Front {
 pub(super) const STATIC_FRONT: f64 = 0.5;
 
 /// The front of `next` beyond bin i towards `dir` (+1 higher Rx, -1 lower), bin spacings from
-/// bin i's centre, with the Rv interval of the cell it belongs to: 1 when the neighbour is
-/// non-empty, the bin's reach when only it is, the neighbour-behind's reach less one when only
-/// that one is.
+/// bin i's centre, with the Rv interval of the cell it belongs to: 1 when bin i and the
+/// neighbour are both non-empty, bin i's reach when only it is, the neighbour-behind's reach
+/// less one when bin i is empty and that one is not, else 0 (which errs on the small side).
 pub(super) fn front_at(next: &[Cell], i: usize, dir: i64) -> (Front, f64, f64) {
     let bins = next.len() as i64;
     let at = |j: i64| next[j.rem_euclid(bins) as usize];

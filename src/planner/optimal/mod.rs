@@ -2,9 +2,10 @@
 //! viable set at every sample — the (Rx, Rv) from which the rest of the path can still be
 //! completed within the limits — computed backwards from the free end (`viability`); the
 //! highest speed at which it is non-empty at s0 is found by bisection, and the motion is
-//! extracted forwards through it. The sets are an approximation of the viability kernel on a
-//! grid: the extraction replays the motion with the full stepper (limits over every interval)
-//! and a speed counts only when it succeeds.
+//! extracted forwards, the sets aiming each step. The sets are an approximation of the
+//! viability kernel on a grid (pessimistic in places, optimistic in others): the extraction
+//! takes every step with the full stepper (limits over every interval) and a speed counts only
+//! when it reaches the end and its ramps keep the limits.
 
 pub mod extract;
 mod fronts;
@@ -52,12 +53,10 @@ pub fn viability(arm: &Arm, track: &Track, limits: Limits, sigma: Vec3, bins: us
 }
 
 /// Counters of an optimal search.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct OptimalStats {
     /// Speeds tried.
     pub speeds: usize,
-    /// Rx bins per branch.
-    pub bins: usize,
 }
 
 /// A complete motion at speed sd through the viable sets, with ramps that keep the limits.
@@ -92,7 +91,7 @@ pub fn optimal(
     bins: usize,
     progress: &dyn super::search::Progress,
 ) -> crate::Result<(Chain, OptimalStats)> {
-    let mut stats = OptimalStats { speeds: 0, bins };
+    let mut stats = OptimalStats { speeds: 0 };
     let mut try_at = |sd: f64| {
         stats.speeds += 1;
         progress.speed(sd, 0);
@@ -123,7 +122,9 @@ pub fn optimal(
                     return Err(crate::Error::Infeasible {
                         speed: hi,
                         s: 0.0,
-                        cause: "the viable set at s0 is empty at every speed tried".into(),
+                        cause: "no motion through the viable sets (empty at s0, or no extraction \
+                                with ramps within the limits) at any speed tried"
+                            .into(),
                     });
                 }
                 match try_at(next) {

@@ -43,7 +43,7 @@ pub(super) enum Side {
     /// The bounds at the interval's start and Euler's end state: a cheap first guess.
     Cheap,
     /// The bounds over the whole interval as the stepper takes it (start, end and jumps) with Ra
-    /// held at the start's middle value.
+    /// held at the admissible value nearest 0 at the start.
     Middle,
     /// As `Middle` with Ra at F_tau: the lowest reachable Rv' is exact.
     Lower,
@@ -77,6 +77,8 @@ pub(super) fn successor(
         rx: config.rx + dt * r[0],
         rv: rv + dt * (r[1] + ra),
     };
+    // a motion that leaves the workspace within the interval: the start bounds stand in (the
+    // extraction's stepper refuses such a step)
     let held = |ra: f64| {
         st.interval_torque_bounds(&node, ra)
             .unwrap_or((b0, euler(ra)))

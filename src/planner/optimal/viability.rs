@@ -30,7 +30,8 @@ pub struct Cell {
     pub left: Front,
     /// Reach towards the higher-Rx neighbour when that one is empty.
     pub right: Front,
-    /// No Rv keeps the limits here at all (reachability, velocity or torque at this point).
+    /// The arm cannot be at this Rx here at all (unreachable, or no Rv within the velocity
+    /// limits); a bin where the torque limits exclude every Rv is found by `is_limit`.
     pub limit: bool,
 }
 
@@ -75,9 +76,13 @@ pub(super) fn spacing(bins: usize) -> f64 {
 }
 
 /// The viable Rv interval at Rx (rad): interpolated between the two nearest bins (wrapping)
-/// when both are non-empty, the non-empty one's within its front, else empty.
+/// when both are non-empty (the nearer one's when their intervals are disjoint: different
+/// pieces of the set), the non-empty one's within its front, else empty.
 pub fn lookup(set: &[Cell], rx: f64) -> Cell {
     let bins = set.len();
+    if bins == 0 || !rx.is_finite() {
+        return Cell::EMPTY;
+    }
     let two_pi = 2.0 * std::f64::consts::PI;
     let x = ((rx + std::f64::consts::PI).rem_euclid(two_pi)) / two_pi * bins as f64 - 0.5;
     let i0 = x.floor();
@@ -150,6 +155,10 @@ fn bin_cell(st: &Stepper, k: usize, rx: f64, next: Option<&[Cell]>) -> Cell {
                 let guess = if outside < mid { start.lo } else { start.hi };
                 let dir = (outside - mid).signum();
                 let near = torque_end(st, &config, k, next, guess - dir * WARM, guess + dir * WARM);
+                // where neither bracket holds the end, the middle stands for it, and a warm end
+                // inside the middle is kept: both err on the small side (the extraction checks
+                // every step with the stepper); bisecting instead changed no 64-bin speed and
+                // cost 4 mm/s on freeform at 128 bins
                 let v = near.unwrap_or_else(|| {
                     torque_end(st, &config, k, next, mid, outside).unwrap_or(mid)
                 });
