@@ -82,16 +82,12 @@ pub fn partition(arm: &Arm, path: &HandPath, config: &SearchConfig) -> Vec<Secti
         return super::sections::whole(path);
     }
     // a short easy stretch between two hard places leaves too little room to steer the
-    // redundancy from one's exit to the other's entry through fixed edge states: bridge it
-    let mut hard: Vec<(f64, f64)> = Vec::new();
-    for (a, b) in points
-        .into_iter()
-        .map(|s| (s - LEAD_BEFORE, s + LEAD_AFTER))
-    {
-        match hard.last_mut() {
-            Some(last) if a <= last.1 + MIN_GAP => last.1 = last.1.max(b),
-            _ => hard.push((a, b)),
-        }
-    }
-    from_difficult(hard, path.length)
+    // redundancy from one's exit to the other's entry through fixed edge states: bridged
+    from_difficult(
+        points
+            .into_iter()
+            .map(|s| (s - LEAD_BEFORE, s + LEAD_AFTER)),
+        path.length,
+        MIN_GAP,
+    )
 }

@@ -37,17 +37,23 @@ pub fn partition(path: &HandPath, lead: f64) -> Vec<Section> {
         .iter()
         .filter(|seg| seg.curvature != 0.0)
         .map(|seg| (seg.s0 - lead, seg.s0 + seg.length + lead));
-    from_difficult(hard, path.length)
+    from_difficult(hard, path.length, MIN_EASY)
 }
 
 /// Sections from difficult intervals (m, in increasing order of start): each clipped to
-/// [0, L], merged where less than [`MIN_EASY`] apart; easy sections fill the gaps.
-pub fn from_difficult(hard: impl IntoIterator<Item = (f64, f64)>, length: f64) -> Vec<Section> {
+/// [0, L], merged where less than `min_easy` (m, at least [`MIN_EASY`]) apart; easy sections
+/// fill the gaps.
+pub fn from_difficult(
+    hard: impl IntoIterator<Item = (f64, f64)>,
+    length: f64,
+    min_easy: f64,
+) -> Vec<Section> {
+    let gap = min_easy.max(MIN_EASY);
     let mut merged: Vec<(f64, f64)> = Vec::new();
     for (a, b) in hard {
         let (a, b) = (a.max(0.0), b.min(length));
         match merged.last_mut() {
-            Some(last) if a <= last.1 + MIN_EASY => last.1 = last.1.max(b),
+            Some(last) if a <= last.1 + gap => last.1 = last.1.max(b),
             _ => merged.push((a, b)),
         }
     }

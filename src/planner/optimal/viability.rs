@@ -127,8 +127,8 @@ fn bin_cell(st: &Stepper, k: usize, rx: f64, next: Option<&[Cell]>) -> Cell {
         return Cell::LIMIT;
     }
     let Some(next) = next else {
-        let ok = |rv: f64| st.node(k, State { rx, rv }).is_some();
-        return sampled(vb.lo, vb.hi, &ok).map_or(Cell::LIMIT, |(lo, hi)| Cell::interval(lo, hi));
+        return keeping_limits(st, k, rx, &vb)
+            .map_or(Cell::LIMIT, |(lo, hi)| Cell::interval(lo, hi));
     };
     if out_of_reach(st, k, &config, &vb, next) {
         return Cell::EMPTY;
@@ -202,8 +202,14 @@ pub(super) fn is_limit(st: &Stepper, k: usize, rx: f64) -> bool {
         return true;
     };
     let vb = config.velocity_bounds(&task.rd, &st.limits.velocity);
+    !vb.feasible() || keeping_limits(st, k, rx, &vb).is_none()
+}
+
+/// The first and last sampled Rv within the velocity bounds `vb` where (Rx, Rv) at sample k
+/// keeps the limits itself (rad/s); `None` when none does.
+fn keeping_limits(st: &Stepper, k: usize, rx: f64, vb: &Bounds) -> Option<(f64, f64)> {
     let keeps = |rv: f64| st.node(k, State { rx, rv }).is_some();
-    !vb.feasible() || sampled(vb.lo, vb.hi, &keeps).is_none()
+    sampled(vb.lo, vb.hi, &keeps)
 }
 
 /// The cells of sample k on both branches (`steppers`: positive and negative elbow; `next`:
