@@ -20,11 +20,12 @@ const AIMS: [f64; 5] = [0.5, 0.25, 0.75, 0.1, 0.9];
 /// The preferred candidate keeps this fraction of the next interval's width to either end.
 const MARGIN: f64 = 0.1;
 
-/// Start states at s0: per non-empty bin, Rv = 0 where that is viable (else the middle of the
-/// interval), ordered by the room they leave (Rv = 0 first).
-fn starts(v: &Viability) -> Vec<(Elbow, State)> {
-    let mut starts: Vec<(f64, Elbow, State)> = Vec::new();
-    for (e, elbow) in Elbow::BOTH.iter().enumerate() {
+/// Start states at s0 with their branch (the index into `Elbow::BOTH`): per non-empty bin,
+/// Rv = 0 where that is viable (else the middle of the interval), ordered by the room they
+/// leave (Rv = 0 first).
+fn starts(v: &Viability) -> Vec<(usize, State)> {
+    let mut starts: Vec<(f64, usize, State)> = Vec::new();
+    for e in 0..Elbow::BOTH.len() {
         for (i, iv) in v.sets[0][e]
             .iter()
             .enumerate()
@@ -37,7 +38,7 @@ fn starts(v: &Viability) -> Vec<(Elbow, State)> {
             };
             let room = (rv - iv.lo).min(iv.hi - rv) + if rv == 0.0 { 10.0 } else { 0.0 };
             let rx = bin_rx(i, v.bins);
-            starts.push((room, *elbow, State { rx, rv }));
+            starts.push((room, e, State { rx, rv }));
         }
     }
     starts.sort_by(|a, b| b.0.total_cmp(&a.0));
@@ -126,25 +127,22 @@ pub fn extract(
     accept: &dyn Fn(&Chain) -> bool,
 ) -> Option<Chain> {
     let speed = track.samples.first().map_or(0.0, |s| s.sd);
-    starts(v)
-        .into_iter()
-        .take(STARTS)
-        .find_map(|(elbow, start)| {
-            let st = Stepper {
-                arm,
-                sigma,
-                limits,
-                elbow,
-                track,
-            };
-            let e = (elbow == Elbow::Negative) as usize;
-            let ras = search(&st, v, e, start)?;
-            let chain = Chain {
-                elbow,
-                speed,
-                start,
-                ras,
-            };
-            accept(&chain).then_some(chain)
-        })
+    starts(v).into_iter().take(STARTS).find_map(|(e, start)| {
+        let elbow = Elbow::BOTH[e];
+        let st = Stepper {
+            arm,
+            sigma,
+            limits,
+            elbow,
+            track,
+        };
+        let ras = search(&st, v, e, start)?;
+        let chain = Chain {
+            elbow,
+            speed,
+            start,
+            ras,
+        };
+        accept(&chain).then_some(chain)
+    })
 }
