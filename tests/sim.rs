@@ -1,6 +1,7 @@
 //! The simulation-in-the-loop harness: the planner's dynamics agree with MuJoCo along a real
-//! plan, the torque gate passes the default plan and can fail, fig6 estimates follow their
-//! references, the observer's accuracy on a known trajectory, determinism, and the CLI.
+//! plan, the torque gate passes the default plan (and the optimal one) and can fail, fig6
+//! estimates follow their references, the observer's accuracy on a known trajectory,
+//! determinism, and the CLI.
 
 mod common;
 
@@ -283,4 +284,24 @@ fn offline_smoother_is_exact_on_quadratics_and_has_no_lag() {
             "k {k}: {v} {a}"
         );
     }
+}
+
+#[test]
+fn the_optimal_plan_on_the_frame_passes_the_gate_at_the_default_margin() {
+    // measured: 0.2824 m/s, simulated peaks 0.949 / 0.977 / 0.891 of tau_lim: the 10 % margin
+    // covers what the servo adds to the faster, longer-saturated optimal motion too
+    let (m, arm) = model();
+    let path = HandPath::from_file(&common::root().join("paths/frame.json")).unwrap();
+    let config = PlannerConfig {
+        method: redundant_plan::planner::Method::Optimal,
+        ..PlannerConfig::default()
+    };
+    let planned = plan(&arm, &path, &config, &Quiet).unwrap();
+    let p = Plan::from_planned(&planned, &config, &common::model_path(), &path).unwrap();
+    let (_, s) = fig8(&m, &arm, &p, &HarnessConfig::default()).unwrap();
+    assert!(
+        s.pass,
+        "optimal plan at {} m/s: {:?}",
+        p.hand_speed, s.joints
+    );
 }
