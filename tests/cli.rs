@@ -162,3 +162,38 @@ fn table2_writes_markdown_and_csv_with_the_papers_figures() {
     assert!(md.contains("18 h 17 min") && md.contains("74 h 30 min") && md.contains("27 s"));
     assert_eq!(csv.lines().count(), 4, "{csv}");
 }
+
+#[test]
+fn optimal_sets_profile_is_written_beside_the_plan() {
+    let dir = temp("sets");
+    let file = dir.join("plan.json");
+    let out = plan(&[
+        "--method",
+        "optimal",
+        "--sets",
+        "--quiet",
+        "-o",
+        file.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let csv = std::fs::read_to_string(dir.join("viability.csv")).unwrap();
+    let rows: Vec<Vec<f64>> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    // one row per sample of the constant-speed part (0.2824 m/s over 0.29 m: ~1000)
+    assert!(rows.len() > 500, "{} rows", rows.len());
+    assert!(rows
+        .iter()
+        .all(|r| (0.0..=1.0).contains(&r[1]) && (0.0..=1.0).contains(&r[2])));
+    // the sets narrow somewhere (a corner) and are wide somewhere else
+    let least = rows.iter().map(|r| r[1].max(r[2])).fold(1.0, f64::min);
+    let most = rows.iter().map(|r| r[1].max(r[2])).fold(0.0, f64::max);
+    assert!(least < 0.5 * most, "shares {least}..{most}");
+    assert!(dir.join("viability.svg").exists());
+}

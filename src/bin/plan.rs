@@ -45,6 +45,10 @@ struct Cli {
     /// With --method optimal: plan again at twice the bins and report both speeds.
     #[arg(long)]
     convergence: bool,
+    /// With --method optimal: write viability.csv and .svg beside the plan (where the viable
+    /// sets narrow along s, and the plan's Rv against the viable interval at its Rx).
+    #[arg(long)]
+    sets: bool,
     /// Lead before and after each arc in its difficult section, m.
     #[arg(long, default_value_t = 0.01)]
     lead: f64,
@@ -222,6 +226,29 @@ fn print_written(files: &[PathBuf]) {
     println!("written: {}", names.join(", "));
 }
 
+/// The optimal method's sets along the plan, into viability.csv and .svg beside it.
+fn write_sets(cli: &Cli, arm: &Arm, path: &HandPath, plan: &Plan) -> Result<(), Error> {
+    let first = plan
+        .phase
+        .iter()
+        .position(|&p| p == planner::motion::Phase::Path)
+        .unwrap_or(0);
+    let points = planner::optimal::profile::profile(
+        arm,
+        path,
+        plan.hand_speed,
+        plan.torque_margin,
+        redundant_plan::arm::Vec3::from(plan.sigma),
+        plan.dt,
+        cli.bins,
+        plan.elbow,
+        &plan.rx[first..],
+        &plan.rv[first..],
+    );
+    print_written(&report::write_viability(&points, &results_dir(cli))?);
+    Ok(())
+}
+
 /// The folder of the output plan (results/ by default), where tables and bounds go too.
 fn results_dir(cli: &Cli) -> PathBuf {
     cli.output
@@ -296,6 +323,9 @@ fn run(cli: &Cli) -> Result<ExitCode, Error> {
     let (plan, secs, r) = plan_one(cli, &arm, &path, cli.method)?;
     plan.write(&cli.output)?;
     print_summary(&plan, secs, &r, &cli.output);
+    if cli.sets && cli.method == Method::Optimal {
+        write_sets(cli, &arm, &path, &plan)?;
+    }
     if cli.convergence && cli.method == Method::Optimal {
         let fine = Cli {
             bins: 2 * cli.bins,

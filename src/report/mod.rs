@@ -137,6 +137,66 @@ pub fn write_table2(
     Ok(vec![pmd, pcsv])
 }
 
+/// Writes `viability.csv` and `viability.svg` into `dir` (the optimal method's sets along the
+/// plan: where they narrow, and how closely the plan rides them); returns their paths.
+pub fn write_viability(
+    points: &[crate::planner::optimal::profile::ProfilePoint],
+    dir: &std::path::Path,
+) -> crate::Result<Vec<std::path::PathBuf>> {
+    std::fs::create_dir_all(dir).map_err(io(dir))?;
+    let mut csv =
+        String::from("s_m,viable_share_positive,viable_share_negative,rv_lo,rv_hi,rv_plan\n");
+    for p in points {
+        let _ = writeln!(
+            csv,
+            "{},{},{},{},{},{}",
+            p.s, p.share[0], p.share[1], p.interval.0, p.interval.1, p.rv
+        );
+    }
+    let pcsv = dir.join("viability.csv");
+    std::fs::write(&pcsv, csv).map_err(io(&pcsv))?;
+    let line = |name: &str,
+                reference: bool,
+                f: &dyn Fn(&crate::planner::optimal::profile::ProfilePoint) -> f64| {
+        plots::Series {
+            name: name.into(),
+            points: points
+                .iter()
+                .map(|p| (p.s, f(p)))
+                .filter(|q| q.1.is_finite())
+                .collect(),
+            reference,
+        }
+    };
+    let shares = plots::Panel {
+        title: "share of Rx bins with a viable Rv (narrow: hard)".into(),
+        series: vec![
+            line("positive elbow", false, &|p| p.share[0]),
+            line("negative elbow", false, &|p| p.share[1]),
+        ],
+        limits: vec![],
+    };
+    let rv = plots::Panel {
+        title: "plan's Rv, viable Rv at its Rx [rad/s]".into(),
+        series: vec![
+            line("viable: lowest", true, &|p| p.interval.0),
+            line("viable: highest", true, &|p| p.interval.1),
+            line("plan", false, &|p| p.rv),
+        ],
+        limits: vec![],
+    };
+    let psvg = dir.join("viability.svg");
+    plots::panels(
+        &psvg,
+        "Viable sets along the path",
+        2,
+        1,
+        "s [m]",
+        &[shares, rv],
+    )?;
+    Ok(vec![pcsv, psvg])
+}
+
 pub mod plots;
 pub mod simfiles;
 

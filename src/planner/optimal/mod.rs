@@ -9,6 +9,7 @@
 
 pub mod extract;
 mod fronts;
+pub mod profile;
 mod reach;
 pub mod viability;
 

@@ -1,0 +1,66 @@
+//! Where the viable sets narrow along the path, for a plot: at the plan's speed, per sample,
+//! the share of Rx bins with a viable Rv on each elbow branch, and the viable Rv interval at the
+//! plan's own (Rx, Rv) beside its Rv (how closely it rides the set's edge).
+
+use super::viability::lookup;
+use crate::arm::{Arm, Elbow, Vec3};
+use crate::path::HandPath;
+use crate::planner::step::Limits;
+use crate::planner::track::Track;
+
+/// The viable sets at one sample of a plan.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ProfilePoint {
+    /// Arc length, m.
+    pub s: f64,
+    /// Share of Rx bins with a viable Rv, positive and negative elbow branch, in [0, 1].
+    pub share: [f64; 2],
+    /// Viable Rv interval at the plan's Rx on its branch (NaN when empty), rad/s.
+    pub interval: (f64, f64),
+    /// The plan's Rv, rad/s.
+    pub rv: f64,
+}
+
+/// The profile of a constant-speed motion at `speed` (m/s) with torque `margin`, sampled every
+/// `dt` (s) with `bins` Rx bins: `rx`, `rv` are the motion's redundant states at the track's
+/// samples (rad, rad/s; as many as the track has, extra ones are ignored) on branch `elbow`.
+#[allow(clippy::too_many_arguments)]
+pub fn profile(
+    arm: &Arm,
+    path: &HandPath,
+    speed: f64,
+    margin: f64,
+    sigma: Vec3,
+    dt: f64,
+    bins: usize,
+    elbow: Elbow,
+    rx: &[f64],
+    rv: &[f64],
+) -> Vec<ProfilePoint> {
+    let track = Track::constant_speed(path, speed, dt);
+    let v = super::viability(arm, &track, Limits::new(arm, margin), sigma, bins);
+    let e = (elbow == Elbow::Negative) as usize;
+    let share = |k: usize, b: usize| {
+        v.sets[k][b].iter().filter(|c| !c.is_empty()).count() as f64 / bins.max(1) as f64
+    };
+    track
+        .samples
+        .iter()
+        .enumerate()
+        .zip(rx.iter().zip(rv))
+        .map(|((k, sample), (&x, &r))| {
+            let cell = lookup(&v.sets[k][e], x);
+            let interval = if cell.is_empty() {
+                (f64::NAN, f64::NAN)
+            } else {
+                (cell.lo, cell.hi)
+            };
+            ProfilePoint {
+                s: sample.s,
+                share: [share(k, 0), share(k, 1)],
+                interval,
+                rv: r,
+            }
+        })
+        .collect()
+}
