@@ -42,27 +42,57 @@ pub struct Validated {
     pub trials: Vec<Trial>,
 }
 
-/// Plans at `margin` and simulates the plan.
-fn try_margin(
-    model: &Model,
-    arm: &Arm,
-    model_file: &Path,
-    path: &HandPath,
-    base: &PlannerConfig,
-    harness: &HarnessConfig,
-    margin: f64,
-) -> Result<Option<(Plan, Outcome, Fig8Summary)>> {
-    let mut config = *base;
-    config.search.margin = margin;
-    let planned = match plan(arm, path, &config, &Quiet) {
-        Ok(p) => p,
-        Err(Error::Infeasible { .. }) => return Ok(None),
-        Err(e) => return Err(e),
-    };
-    let p = Plan::from_planned(&planned, &config, model_file, path)?;
-    crate::plan::check::check(&p, arm, model_file)?;
-    let (out, summary) = fig8(model, arm, &p, harness)?;
-    Ok(Some((p, out, summary)))
+/// A plan, its simulated run and the run's summary.
+type Run = (Plan, Outcome, Fig8Summary);
+
+/// What every margin trial shares, and the trials so far.
+struct Trials<'a> {
+    model: &'a Model,
+    arm: &'a Arm,
+    model_file: &'a Path,
+    path: &'a HandPath,
+    base: &'a PlannerConfig,
+    harness: &'a HarnessConfig,
+    progress: &'a dyn Fn(&Trial),
+    done: Vec<Trial>,
+}
+
+impl Trials<'_> {
+    /// Plans at `margin`, simulates the plan, and records the trial; `None` when no motion is
+    /// feasible at that margin.
+    fn at(&mut self, margin: f64) -> Result<Option<Run>> {
+        let r = self.run(margin)?;
+        let t = Trial {
+            margin,
+            speed: r.as_ref().map(|x| x.0.hand_speed),
+            peak_torque_ratio: r
+                .as_ref()
+                .map(|x| [0, 1, 2].map(|j| x.2.joints[j].peak_torque_ratio)),
+            pass: r.as_ref().is_some_and(|x| x.2.pass),
+        };
+        (self.progress)(&t);
+        self.done.push(t);
+        Ok(r)
+    }
+
+    fn run(&self, margin: f64) -> Result<Option<Run>> {
+        let mut config = *self.base;
+        config.search.margin = margin;
+        let planned = match plan(self.arm, self.path, &config, &Quiet) {
+            Ok(p) => p,
+            Err(Error::Infeasible { .. }) => return Ok(None),
+            Err(e) => return Err(e),
+        };
+        let p = Plan::from_planned(&planned, &config, self.model_file, self.path)?;
+        crate::plan::check::check(&p, self.arm, self.model_file)?;
+        let (out, summary) = fig8(self.model, self.arm, &p, self.harness)?;
+        Ok(Some((p, out, summary)))
+    }
+
+    /// Whether `margin` was tried already.
+    fn tried(&self, margin: f64) -> bool {
+        self.done.iter().any(|t| (t.margin - margin).abs() <= 1e-12)
+    }
 }
 
 /// Bisection on the margin in [lo, hi] down to `resolution` for the smallest margin whose plan
@@ -89,24 +119,18 @@ pub fn validate(
             reason: "> 0, with the smallest margin below the largest",
         });
     }
-    let mut trials = Vec::new();
-    let mut record = |m: f64, r: &Option<(Plan, Outcome, Fig8Summary)>| {
-        let t = Trial {
-            margin: m,
-            speed: r.as_ref().map(|x| x.0.hand_speed),
-            peak_torque_ratio: r
-                .as_ref()
-                .map(|x| [0, 1, 2].map(|j| x.2.joints[j].peak_torque_ratio)),
-            pass: r.as_ref().is_some_and(|x| x.2.pass),
-        };
-        progress(&t);
-        trials.push(t);
+    let mut trials = Trials {
+        model,
+        arm,
+        model_file,
+        path,
+        base,
+        harness,
+        progress,
+        done: Vec::new(),
     };
     let (mut lo, mut hi) = (range[0], range[1]);
-    let mut tried = vec![lo, hi];
-    let top = try_margin(model, arm, model_file, path, base, harness, hi)?;
-    record(hi, &top);
-    let mut best = match top {
+    let mut best = match trials.at(hi)? {
         Some(b) if b.2.pass => b,
         _ => {
             return Err(Error::Infeasible {
@@ -117,23 +141,18 @@ pub fn validate(
         }
     };
     // the planner is not monotone in the margin: keep the fastest passing plan seen
-    let keep = |best: &mut (Plan, Outcome, Fig8Summary), b: (Plan, Outcome, Fig8Summary)| {
+    let keep = |best: &mut Run, b: Run| {
         if b.0.hand_speed > best.0.hand_speed {
             *best = b;
         }
     };
-    let low = try_margin(model, arm, model_file, path, base, harness, lo)?;
-    record(lo, &low);
-    if let Some(b) = low.filter(|b| b.2.pass) {
+    if let Some(b) = trials.at(lo)?.filter(|b| b.2.pass) {
         keep(&mut best, b);
         hi = lo;
     }
     while hi - lo > resolution + 1e-12 {
         let mid = 0.5 * (lo + hi);
-        tried.push(mid);
-        let r = try_margin(model, arm, model_file, path, base, harness, mid)?;
-        record(mid, &r);
-        match r {
+        match trials.at(mid)? {
             Some(b) if b.2.pass => {
                 keep(&mut best, b);
                 hi = mid;
@@ -143,11 +162,9 @@ pub fn validate(
     }
     // the base margin too, inside the range and not tried yet: a larger margin can plan faster
     let m = base.search.margin;
-    if (range[0]..=range[1]).contains(&m) && tried.iter().all(|t| (t - m).abs() > 1e-12) {
+    if (range[0]..=range[1]).contains(&m) && !trials.tried(m) {
         // best effort: an error here leaves the passing plan already found
-        let r = try_margin(model, arm, model_file, path, base, harness, m).unwrap_or(None);
-        record(m, &r);
-        if let Some(b) = r.filter(|b| b.2.pass) {
+        if let Some(b) = trials.at(m).unwrap_or(None).filter(|b| b.2.pass) {
             keep(&mut best, b);
         }
     }
@@ -156,6 +173,6 @@ pub fn validate(
         plan,
         outcome,
         summary,
-        trials,
+        trials: trials.done,
     })
 }
