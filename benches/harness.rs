@@ -13,16 +13,12 @@ use redundant_plan::sim::harness::{run, Reference};
 use std::path::Path;
 use std::time::Instant;
 
-fn median(v: &mut [f64]) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
-}
+mod common;
+
+use common::{median, runs};
 
 fn main() {
-    let runs: usize = std::env::args()
-        .skip(1)
-        .find_map(|a| a.parse().ok())
-        .unwrap_or(11);
+    let runs = runs(11);
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let model_file = root.join("models/arm3.xml");
     let (model, arm) = Arm::from_file(&model_file).expect("model loads");

@@ -9,16 +9,12 @@ use redundant_plan::planner::{plan, Method, PlannerConfig};
 use std::path::Path;
 use std::time::Instant;
 
-fn median(v: &mut [f64]) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
-}
+mod common;
+
+use common::{median, runs};
 
 fn main() {
-    let runs: usize = std::env::args()
-        .skip(1)
-        .find_map(|a| a.parse().ok())
-        .unwrap_or(5);
+    let runs = runs(5);
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let (_model, arm) = Arm::from_file(&root.join("models/arm3.xml")).expect("model loads");
     let path = HandPath::from_file(&root.join("paths/frame.json")).expect("path loads");

@@ -171,3 +171,15 @@ fn at_s(s: f64) -> String {
 
 /// Result with the crate's [`Error`].
 pub type Result<T> = std::result::Result<T, Error>;
+
+/// The process exit of a command: its own exit code, or the error on one `error:` line of
+/// stderr and exit code 2.
+pub fn exit_code(result: Result<std::process::ExitCode>) -> std::process::ExitCode {
+    match result {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("error: {e}");
+            std::process::ExitCode::from(2)
+        }
+    }
+}

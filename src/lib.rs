@@ -16,4 +16,4 @@ pub mod report;
 pub mod sim;
 pub mod validate;
 
-pub use error::{Error, Result};
+pub use error::{exit_code, Error, Result};

@@ -251,11 +251,5 @@ fn run(cli: &Cli) -> Result<(), Error> {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    match run(&cli) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("error: {e}");
-            ExitCode::from(2)
-        }
-    }
+    redundant_plan::exit_code(run(&cli).map(|()| ExitCode::SUCCESS))
 }
