@@ -17,6 +17,15 @@ use redundant_plan::sim::observer::{quantise, Tracker3};
 use redundant_plan::sim::scenario::{fig6, fig8, Fig6Config};
 use std::sync::OnceLock;
 
+/// The files a fig8 run writes.
+const FIG8_FILES: [&str; 5] = [
+    "fig8.csv",
+    "hand.csv",
+    "summary.json",
+    "fig8.svg",
+    "hand.svg",
+];
+
 fn make(margin: f64) -> Plan {
     let (_, arm) = common::load();
     let path = HandPath::from_file(&common::root().join("paths/frame.json")).unwrap();
@@ -151,13 +160,7 @@ fn same_plan_and_config_give_byte_identical_files() {
         let (out, s) = fig8(&m, &arm, p, &HarnessConfig::default()).unwrap();
         write_fig8(d, &arm, p, &out, &s).unwrap();
     }
-    for f in [
-        "fig8.csv",
-        "hand.csv",
-        "summary.json",
-        "fig8.svg",
-        "hand.svg",
-    ] {
+    for f in FIG8_FILES {
         let a = std::fs::read(dirs[0].join(f)).unwrap();
         let b = std::fs::read(dirs[1].join(f)).unwrap();
         assert!(a == b, "{f} differs between two runs");
@@ -190,13 +193,7 @@ fn sim_cli_gate_and_bad_input() {
         String::from_utf8_lossy(&ok.stderr)
     );
     assert!(String::from_utf8_lossy(&ok.stdout).contains("PASS"));
-    for f in [
-        "fig8.csv",
-        "hand.csv",
-        "summary.json",
-        "fig8.svg",
-        "hand.svg",
-    ] {
+    for f in FIG8_FILES {
         assert!(out_dir.join(f).exists(), "{f}");
     }
     // the gate: a slow current loop trips it with exit 1 and one line naming joint, time, value
