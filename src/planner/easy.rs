@@ -43,8 +43,9 @@ pub fn grow_back(stepper: &Stepper, origin: &Node, k_stop: usize, choice: Choice
     let mut states = vec![origin.x];
     let mut ras = Vec::new();
     let mut node = *origin;
+    let mut jacobian = None;
     while node.k > k_stop {
-        let Some((prev, step)) = stepper.step_back(&node, choice) else {
+        let Some((prev, step)) = stepper.step_back_with(&node, choice, &mut jacobian) else {
             break;
         };
         states.push(prev.x);

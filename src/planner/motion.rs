@@ -162,10 +162,11 @@ fn ramp_in(
     };
     let mut node = st.node(n, first.x)?;
     let mut ras = Vec::with_capacity(n);
+    let mut jacobian = None;
     while node.k > 1 {
         // backwards, Rv_k = Rv_k+1 - dt (Ra + drift): the same law with the time left to s0
         let want = node.x.rv / (node.k as f64 * dt) - node.point.state_derivative(0.0)[1];
-        let (prev, step) = st.step_back(&node, Choice::Value(want))?;
+        let (prev, step) = st.step_back_with(&node, Choice::Value(want), &mut jacobian)?;
         ras.push(step.ra);
         node = prev;
     }

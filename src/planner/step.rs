@@ -8,6 +8,7 @@
 use super::track::Track;
 use crate::arm::{Arm, Elbow, Vec3};
 use crate::redundancy::{state_rate, Bounds, Configuration, RedundantPoint, TaskPoint};
+use nalgebra::{Matrix2, Vector2};
 
 /// Below this joint speed (rad/s) at an acceleration jump inside an interval, the joint may be
 /// reversing there: its Coulomb friction is taken with both signs.
@@ -266,38 +267,105 @@ impl<'a> Stepper<'a> {
     /// step used to grow paths towards s0 from a terminal edge state. Newton's method on the
     /// one-step map with a finite-difference Jacobian.
     pub fn step_back(&self, to: &Node, choice: Choice) -> Option<(Node, Step)> {
+        self.step_back_with(to, choice, &mut None)
+    }
+
+    /// As [`Stepper::step_back`], reusing `jacobian` (the inverse 2x2 Jacobian of the one-step
+    /// map, d x_k+1 / d x_k, from the step before) when it converges, and leaving there the one
+    /// used: along a path it changes little from one sample to the next, so a chain of backward
+    /// steps needs one forward step per Newton iteration instead of three.
+    pub fn step_back_with(
+        &self,
+        to: &Node,
+        choice: Choice,
+        jacobian: &mut Option<Matrix2<f64>>,
+    ) -> Option<(Node, Step)> {
         let k = to.k.checked_sub(1)?;
         let dt = self.track.dt;
-        let r = to.point.state_derivative(0.0);
-        let mut x = State {
+        // predictor x_k = x_k+1 - dt f(x_k+1, Ra), Ra as the choice would pick it at `to`
+        let r = to.point.state_derivative(self.pick_at(to, choice));
+        let guess = State {
             rx: to.x.rx - dt * r[0],
             rv: to.x.rv - dt * r[1],
         };
-        let forward = |x: State| -> Option<(Node, Step)> {
-            let node = self.node(k, x)?;
-            let step = self.step(&node, choice)?;
-            Some((node, step))
+        if let Some(inv) = *jacobian {
+            if let Some(found) = self.newton_back(k, to, choice, guess, inv, 4) {
+                return Some(found);
+            }
+        }
+        let (node, step) = self.back_trial(k, guess, choice)?;
+        let (hx, hv) = (1e-7, 1e-6);
+        let (_, sx) = self.back_trial(
+            k,
+            State {
+                rx: guess.rx + hx,
+                ..guess
+            },
+            choice,
+        )?;
+        let (_, sv) = self.back_trial(
+            k,
+            State {
+                rv: guess.rv + hv,
+                ..guess
+            },
+            choice,
+        )?;
+        let jac = Matrix2::new(
+            (sx.next.x.rx - step.next.x.rx) / hx,
+            (sv.next.x.rx - step.next.x.rx) / hv,
+            (sx.next.x.rv - step.next.x.rv) / hx,
+            (sv.next.x.rv - step.next.x.rv) / hv,
+        );
+        let inv = jac.try_inverse()?;
+        *jacobian = Some(inv);
+        if back_converged(&step, to) {
+            return Some((node, step));
+        }
+        let d = inv * Vector2::new(step.next.x.rx - to.x.rx, step.next.x.rv - to.x.rv);
+        let x = State {
+            rx: guess.rx - d[0],
+            rv: guess.rv - d[1],
         };
-        let mut jac_inv: Option<nalgebra::Matrix2<f64>> = None;
-        for _ in 0..10 {
-            let (node, step) = forward(x)?;
-            let res = nalgebra::Vector2::new(step.next.x.rx - to.x.rx, step.next.x.rv - to.x.rv);
-            if res[0].abs() < 1e-12 && res[1].abs() < 1e-10 {
+        self.newton_back(k, to, choice, x, inv, 9)
+    }
+
+    /// The Ra `choice` picks at `node` within its start bounds (a predictor only).
+    fn pick_at(&self, node: &Node, choice: Choice) -> f64 {
+        let b = node.point.torque_bounds(&self.limits.torque);
+        if !b.feasible() {
+            return 0.0;
+        }
+        match choice {
+            Choice::Value(v) | Choice::Exact(v) => b.clamp(v),
+            Choice::Fraction(f) => b.lo + f * b.width(),
+            Choice::MinTorque => b.clamp(node.point.min_torque_norm_ra(&self.limits.torque)),
+        }
+    }
+
+    /// The node at k from state x and the step `choice` takes from it.
+    fn back_trial(&self, k: usize, x: State, choice: Choice) -> Option<(Node, Step)> {
+        let node = self.node(k, x)?;
+        let step = self.step(&node, choice)?;
+        Some((node, step))
+    }
+
+    /// Newton iterations x <- x - J^-1 (step(x) - to) with a fixed inverse Jacobian.
+    fn newton_back(
+        &self,
+        k: usize,
+        to: &Node,
+        choice: Choice,
+        mut x: State,
+        inv: Matrix2<f64>,
+        iterations: usize,
+    ) -> Option<(Node, Step)> {
+        for _ in 0..iterations {
+            let (node, step) = self.back_trial(k, x, choice)?;
+            if back_converged(&step, to) {
                 return Some((node, step));
             }
-            if jac_inv.is_none() {
-                let (hx, hv) = (1e-7, 1e-6);
-                let (_, sx) = forward(State { rx: x.rx + hx, ..x })?;
-                let (_, sv) = forward(State { rv: x.rv + hv, ..x })?;
-                let jac = nalgebra::Matrix2::new(
-                    (sx.next.x.rx - step.next.x.rx) / hx,
-                    (sv.next.x.rx - step.next.x.rx) / hv,
-                    (sx.next.x.rv - step.next.x.rv) / hx,
-                    (sv.next.x.rv - step.next.x.rv) / hv,
-                );
-                jac_inv = jac.try_inverse();
-            }
-            let d = jac_inv? * res;
+            let d = inv * Vector2::new(step.next.x.rx - to.x.rx, step.next.x.rv - to.x.rv);
             x = State {
                 rx: x.rx - d[0],
                 rv: x.rv - d[1],
@@ -305,6 +373,11 @@ impl<'a> Stepper<'a> {
         }
         None
     }
+}
+
+/// Whether a backward step landed on `to`: |Rx| within 1e-12 rad, |Rv| within 1e-10 rad/s.
+fn back_converged(step: &Step, to: &Node) -> bool {
+    (step.next.x.rx - to.x.rx).abs() < 1e-12 && (step.next.x.rv - to.x.rv).abs() < 1e-10
 }
 
 /// One evaluation of an interval at a trial Ra.
