@@ -81,6 +81,55 @@ fn proposed_is_faster_in_hand_speed_than_ra0() {
 }
 
 #[test]
+fn proposed_and_previous_reach_the_same_speed() {
+    let speed = |m: Method| plans().iter().find(|(x, _)| *x == m).unwrap().1.hand_speed;
+    let (a, b) = (speed(Method::Proposed), speed(Method::Previous));
+    // the target; 2 mm/s is twice the bisection's resolution
+    assert!((a - b).abs() <= 2e-3, "proposed {a} vs previous {b}");
+}
+
+/// At speed a start at rest in the redundancy (Rv = 0 at s0) can be out of every ramp's reach:
+/// the limits at s0 force Rv to change faster than the ramp from rest can follow. Such starts
+/// must not be taken for granted; when they were (until Dec 2026), proposed and previous
+/// stopped at 0.2381 m/s on the frame with "no ramp from or to rest meets the motion".
+#[test]
+fn a_start_at_rest_in_rv_is_not_always_reachable_by_a_ramp() {
+    use redundant_plan::arm::{Elbow, Vec3};
+    use redundant_plan::planner::motion::{ramp_in_feasible, RampConfig};
+    use redundant_plan::planner::step::{Limits, State, Stepper};
+    use redundant_plan::planner::track::Track;
+    let (arm, path) = setup();
+    let sd = 0.24;
+    let track = Track::constant_speed(&path, sd, 1e-3);
+    let st = Stepper {
+        arm: &arm,
+        sigma: Vec3::from(redundant_plan::redundancy::SIGMA_HAND_ANGLE),
+        limits: Limits::new(&arm, 0.1),
+        elbow: Elbow::Positive,
+        track: &track,
+    };
+    let reachable = |rx: f64| {
+        let node = st
+            .node(0, State { rx, rv: 0.0 })
+            .expect("in the operational area");
+        ramp_in_feasible(&path, &st, &node, sd, &RampConfig::default())
+    };
+    assert!(
+        !reachable(-2.8),
+        "expected no ramp to reach Rx = -2.8 rad, Rv = 0"
+    );
+    assert!(reachable(0.5), "a ramp should reach Rx = 0.5 rad, Rv = 0");
+    for m in [Method::Proposed, Method::Previous] {
+        let p = &plans().iter().find(|(x, _)| *x == m).unwrap().1;
+        assert!(
+            p.hand_speed > 0.24,
+            "{m:?} reached only {} m/s",
+            p.hand_speed
+        );
+    }
+}
+
+#[test]
 fn the_check_fails_on_perturbed_plans() {
     let (arm, _) = setup();
     let good = &plans()[0].1;

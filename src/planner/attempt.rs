@@ -176,9 +176,10 @@ impl Ctx<'_> {
                 edge: *edge,
             }
         });
-        // a start the ramp from rest cannot reach is no start (one at rest, Rv = 0, always is)
+        // a start the ramp from rest cannot reach is no start (not even one at Rv = 0: at speed
+        // the limits may force Rv to change at s0 faster than a ramp can follow)
         let piece = piece.filter(|p| {
-            let Some(start) = p.start.filter(|x| x.rv != 0.0) else {
+            let Some(start) = p.start else {
                 return true;
             };
             st.node(0, start).is_some_and(|n| {
@@ -387,7 +388,8 @@ enum Arrival {
 
 /// States at sample k0 where natural paths (Ra = 0 where admissible) arrive: from the pieces
 /// that reach the easy section before k0 (their references), or, for the first difficult
-/// section, from a grid of Rx at s0 with Rv = 0 (states a ramp from rest reaches easily).
+/// section, from a grid of Rx at s0 with Rv = 0 (kept only where a ramp from rest reaches the
+/// start: see `try_edge`).
 fn natural_arrivals(ctx: &Ctx, entry: &Entry, k0: usize) -> Vec<(EdgeState, Arrival)> {
     match entry {
         Entry::From { arena, ids, refs } => (0..ids.len())
