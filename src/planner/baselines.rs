@@ -1,10 +1,12 @@
 //! The general method of Table II: Ra = 0 everywhere (the minimum joint-acceleration-norm
 //! motion), with the best initial Rx found by search over a grid on both elbow branches
-//! (Rv = 0 at s0), and the highest speed at which some start keeps the limits.
+//! (Rv = 0 at s0), and the highest speed at which some start keeps the limits, its ramps from
+//! and to rest included.
 //! The previous method [3] is the search of Fig. 2 with the whole path one difficult section
 //! (`sections::whole`).
 
 use super::attempt::Chain;
+use super::motion::generate;
 use super::search::{Progress, SearchConfig};
 use super::step::{Choice, Limits, State, Stepper};
 use super::track::Track;
@@ -80,24 +82,47 @@ pub fn reach_on(
     (reached, n)
 }
 
-/// How far each start gets with Ra = 0 at speed sd: (elbow, Rx0, intervals completed).
+/// The Ra = 0 motion at speed sd from the first start (in [`starts`] order) that completes the
+/// path and whose ramps from and to rest keep the limits (of the first
+/// [`RAMP_TRIES`](super::attempt::RAMP_TRIES) that complete); otherwise how far the best start
+/// got (intervals) and whether it was the ramps that failed.
 fn best_start(
     arm: &Arm,
     path: &HandPath,
     sd: f64,
     config: &SearchConfig,
-) -> (Elbow, f64, usize, usize) {
+) -> std::result::Result<Chain, (usize, bool)> {
     let starts = starts();
     let (reached, n) = reach(arm, path, sd, config, &starts);
-    let (i, &k) = reached
+    let chains: Vec<Chain> = starts
         .iter()
-        .enumerate()
-        .max_by_key(|(i, k)| (**k, usize::MAX - i))
-        .unwrap_or((0, &0));
-    (starts[i].0, starts[i].1, k, n)
+        .zip(&reached)
+        .filter(|(_, &k)| k == n)
+        .take(super::attempt::RAMP_TRIES)
+        .map(|(&(elbow, rx), _)| Chain {
+            elbow,
+            speed: sd,
+            start: State { rx, rv: 0.0 },
+            ras: vec![0.0; n],
+        })
+        .collect();
+    let limits = Limits::new(arm, config.margin);
+    let sigma = Vec3::from(config.sigma);
+    let ramps_ok: Vec<bool> = chains
+        .par_iter()
+        .map(|c| generate(arm, path, c, sigma, limits, config.dt, &config.ramp).is_ok())
+        .collect();
+    let ramps_failed = !chains.is_empty();
+    chains
+        .into_iter()
+        .zip(ramps_ok)
+        .find(|(_, ok)| *ok)
+        .map(|(c, _)| c)
+        .ok_or((reached.iter().copied().max().unwrap_or(0), ramps_failed))
 }
 
-/// The fastest Ra = 0 motion: halve the speed until some start completes the path, then bisect.
+/// The fastest Ra = 0 motion: halve the speed until some start completes the path (ramps
+/// included), then bisect.
 pub fn ra0(
     arm: &Arm,
     path: &HandPath,
@@ -106,45 +131,48 @@ pub fn ra0(
 ) -> Result<Chain> {
     let feasible = |sd: f64| {
         progress.speed(sd, 2 * RX_GRID);
-        let (elbow, rx, k, n) = best_start(arm, path, sd, config);
-        (k == n).then_some((elbow, rx, n, k)).ok_or((k, n))
+        best_start(arm, path, sd, config)
     };
     let mut sd = config.initial_speed;
     let mut ok = loop {
         match feasible(sd) {
-            Ok(v) => break (sd, v),
-            Err((k, _)) if sd / 2.0 < config.lowest_speed => {
-                let s = k as f64 * sd * config.dt;
+            Ok(chain) => break chain,
+            Err((k, ramps)) if sd / 2.0 < config.lowest_speed => {
+                let (s, cause) = if ramps {
+                    (
+                        0.0,
+                        "no ramp from or to rest meets an Ra = 0 motion within the limits",
+                    )
+                } else {
+                    (
+                        k as f64 * sd * config.dt,
+                        "Ra = 0 from every initial Rx breaks a limit",
+                    )
+                };
                 return Err(Error::Infeasible {
                     speed: sd,
                     s,
-                    cause: "Ra = 0 from every initial Rx breaks a limit".into(),
+                    cause: cause.into(),
                 });
             }
             Err(_) => sd /= 2.0,
         }
     };
-    let mut hi = if ok.0 < config.initial_speed {
-        2.0 * ok.0
+    let mut hi = if ok.speed < config.initial_speed {
+        2.0 * ok.speed
     } else {
         f64::INFINITY
     };
-    while hi - ok.0 > config.resolution + 1e-12 {
+    while hi - ok.speed > config.resolution + 1e-12 {
         let next = if hi.is_finite() {
-            0.5 * (ok.0 + hi)
+            0.5 * (ok.speed + hi)
         } else {
-            ok.0 + config.speed_step
+            ok.speed + config.speed_step
         };
         match feasible(next) {
-            Ok(v) => ok = (next, v),
+            Ok(chain) => ok = chain,
             Err(_) => hi = next,
         }
     }
-    let (speed, (elbow, rx, n, _)) = ok;
-    Ok(Chain {
-        elbow,
-        speed,
-        start: State { rx, rv: 0.0 },
-        ras: vec![0.0; n],
-    })
+    Ok(ok)
 }
