@@ -88,6 +88,12 @@ fn untrackable_paths_end_with_exit_2_naming_s_and_why() {
             r#"{"start": [0.3985, -0.01], "heading_deg": 90, "segments": [{"line": 0.02}]}"#,
             "stopped at s = 0.0000 m (no edge state in the operational area)",
         ),
+        // a 0.2 mm corner: planned, but passed in 4 samples; the check says why it refuses it
+        (
+            r#"{"start": [0.25, 0], "heading_deg": 0, "segments": [{"line": 0.02},
+                {"arc": {"radius": 0.0002, "angle_deg": 90}}, {"line": 0.02}]}"#,
+            "on an arc of radius 0.20 mm passed in",
+        ),
     ];
     for (i, (text, want)) in cases.iter().enumerate() {
         let path = dir.join(format!("p{i}.json"));

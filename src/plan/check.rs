@@ -72,6 +72,29 @@ fn fail(what: &'static str, plan: &Plan, k: usize, detail: String) -> Error {
     }
 }
 
+/// Arcs passed in fewer samples than this are too short for finite differences at dt.
+pub const SHORT_ARC_SAMPLES: f64 = 8.0;
+
+/// When interval k lies on an arc the samples cannot resolve (passed in fewer than
+/// [`SHORT_ARC_SAMPLES`] samples at the plan's speed), a hint naming it; empty otherwise.
+fn short_arc_hint(path: &HandPath, plan: &Plan, k: usize) -> String {
+    let (a, b) = (plan.s[k], plan.s[(k + 1).min(plan.len() - 1)]);
+    path.segments
+        .iter()
+        .filter(|g| g.curvature != 0.0 && g.s0 < b && g.s0 + g.length > a)
+        .map(|g| (g, g.length / (plan.hand_speed * plan.dt)))
+        .find(|(_, samples)| *samples < SHORT_ARC_SAMPLES)
+        .map_or(String::new(), |(g, samples)| {
+            format!(
+                "; the hand is on an arc of radius {:.2} mm passed in {samples:.1} samples at \
+                 {:.4} m/s: too short to be followed at {} ms samples, give it a larger radius",
+                1e3 / g.curvature.abs(),
+                plan.hand_speed,
+                plan.dt * 1e3
+            )
+        })
+}
+
 /// The check's own inverse dynamics: MuJoCo's M qdd + C + b qd, plus c sign(qd).
 struct Torque<'m> {
     data: Data<'m>,
@@ -245,7 +268,10 @@ fn check_interval(
             "qd inconsistent with q",
             plan,
             k,
-            format!("trapezoid residual {e_q:.3e} rad/s"),
+            format!(
+                "trapezoid residual {e_q:.3e} rad/s{}",
+                short_arc_hint(path, plan, k)
+            ),
         ));
     }
     let both_path = plan.phase[k] == Phase::Path && plan.phase[k + 1] == Phase::Path;
@@ -296,7 +322,7 @@ fn check_interval(
             "qdd inconsistent with qd",
             plan,
             k,
-            format!("relative residual {e:.3e}"),
+            format!("relative residual {e:.3e}{}", short_arc_hint(path, plan, k)),
         ));
     }
     for (q, qd, qdd, phi) in points {
