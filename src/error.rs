@@ -148,6 +148,14 @@ pub enum Error {
         /// The numbers.
         detail: String,
     },
+    /// An output could not be written as asked (a folder holding other files, a CSV writer).
+    #[error("{path}: {reason}")]
+    Output {
+        /// The file or folder.
+        path: PathBuf,
+        /// What is wrong.
+        reason: String,
+    },
     /// A planner or plan setting is out of range.
     #[error("invalid setting {name} = {value}: {reason}")]
     Setting {

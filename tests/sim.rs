@@ -56,21 +56,22 @@ fn ideal_servo_reproduces_the_planned_torque() {
     let (m, arm) = model();
     let p = default_plan();
     let (out, _) = fig8(&m, &arm, p, &HarnessConfig::ideal()).unwrap();
-    for j in 0..3 {
-        let (mut e2, mut r2) = (0.0, 0.0);
-        for k in 0..p.len() {
-            e2 += (out.record.tau[k][j] - p.tau[k][j]).powi(2);
-            r2 += p.tau[k][j].powi(2);
-        }
-        let rel = (e2 / r2).sqrt();
-        // measured 1.8 % / 0.5 % / 0.3 %
-        assert!(
-            rel < 0.04,
-            "joint {}: RMS torque error {:.1} % of RMS torque",
-            j + 1,
-            100.0 * rel
-        );
-    }
+    let rel: Vec<f64> = (0..3)
+        .map(|j| {
+            let (mut e2, mut r2) = (0.0, 0.0);
+            for k in 0..p.len() {
+                e2 += (out.record.tau[k][j] - p.tau[k][j]).powi(2);
+                r2 += p.tau[k][j].powi(2);
+            }
+            (e2 / r2).sqrt()
+        })
+        .collect();
+    // RMS torque error / RMS torque, measured 3.5 % / 0.68 % / 0.064 % on the 0.2444 m/s plan
+    let bound = [0.05, 0.015, 0.002];
+    assert!(
+        (0..3).all(|j| rel[j] < bound[j]),
+        "RMS torque error / RMS torque per joint {rel:?}, bounds {bound:?}"
+    );
 }
 
 #[test]
@@ -82,8 +83,20 @@ fn the_gate_passes_the_default_plan_and_trips_on_margin_zero_or_a_slow_current_l
         "default plan at the default margin must pass: {:?}",
         ok.joints
     );
-    assert!(ok.joints.iter().all(|j| j.overshoot_above_planned
-        < default_plan().torque_margin / (1.0 - default_plan().torque_margin)));
+    let (out, _) = fig8(&m, &arm, default_plan(), &HarnessConfig::default()).unwrap();
+    for (j, s) in ok.joints.iter().enumerate() {
+        // the summary's peaks are the record's: the largest per-tick peak over the run
+        let peak = out.record.tau_peak.iter().map(|t| t[j]).fold(0.0, f64::max);
+        assert!(
+            (s.peak_torque_ratio - peak / arm.torque_limit[j]).abs() < 1e-12,
+            "joint {}: summary {} vs record {}",
+            j + 1,
+            s.peak_torque_ratio,
+            peak / arm.torque_limit[j]
+        );
+        let planned = arm.torque_limit[j] * (1.0 - default_plan().torque_margin);
+        assert!((s.overshoot_above_planned - (peak / planned - 1.0)).abs() < 1e-12);
+    }
     let (_, zero) = fig8(&m, &arm, &make(0.0), &HarnessConfig::default()).unwrap();
     assert!(
         !zero.pass,
@@ -94,14 +107,24 @@ fn the_gate_passes_the_default_plan_and_trips_on_margin_zero_or_a_slow_current_l
         current_lag: 5e-3,
         ..HarnessConfig::default()
     };
-    let (_, lag) = fig8(&m, &arm, default_plan(), &slow).unwrap();
+    let (lag_out, lag) = fig8(&m, &arm, default_plan(), &slow).unwrap();
     assert!(
         !lag.pass,
         "a 5 ms current loop must trip the gate: {:?}",
         lag.joints
     );
+    // the failure named is in the record: joint j's largest per-tick peak, at that tick
     let (j, t, tau) = lag.failure.unwrap();
-    assert!(tau > arm.torque_limit[j - 1] && t > 0.0);
+    let (k, peak) = lag_out
+        .record
+        .tau_peak
+        .iter()
+        .map(|p| p[j - 1])
+        .enumerate()
+        .fold((0, 0.0), |a, (k, p)| if p > a.1 { (k, p) } else { a });
+    assert!((tau - peak).abs() < 1e-12 && (t - lag_out.record.t[k]).abs() < 1e-9);
+    // and no joint before j exceeded its limit
+    assert!((0..j - 1).all(|i| lag.joints[i].peak_torque_ratio <= 1.0));
 }
 
 #[test]
@@ -215,8 +238,6 @@ fn sim_cli_gate_and_bad_input() {
     // bad input: exit 2 and nothing written
     let mut wrong_model = default_plan().clone();
     wrong_model.model.sha256 = "0".repeat(64);
-    let mut nan = default_plan().clone();
-    nan.qd[10][1] = f64::NAN;
     let mut short = default_plan().clone();
     short.rx.pop();
     let cases = [
@@ -242,17 +263,27 @@ fn sim_cli_gate_and_bad_input() {
         .replacen("\"qd\":[[", "\"qd\":[[null,", 1);
     let file = dir.join("null.json");
     std::fs::write(&file, text).unwrap();
-    assert_eq!(
-        sim(&[
-            file.to_str().unwrap(),
-            "--out",
-            dir.join("null").to_str().unwrap()
-        ])
-        .status
-        .code(),
-        Some(2)
+    let target = dir.join("null");
+    let r = sim(&[file.to_str().unwrap(), "--out", target.to_str().unwrap()]);
+    assert_eq!(r.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&r.stderr);
+    assert!(err.starts_with("error: ") && err.contains("null"), "{err}");
+    assert!(!target.exists() && !target.with_extension("partial").exists());
+    // an --out folder holding anything sim does not write is refused and left as it was
+    let foreign = dir.join("foreign");
+    std::fs::create_dir_all(&foreign).unwrap();
+    std::fs::write(foreign.join("plan.json"), "{}").unwrap();
+    let r = sim(&[good.to_str().unwrap(), "--out", foreign.to_str().unwrap()]);
+    assert_eq!(r.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&r.stderr).contains("refusing to replace"));
+    assert!(foreign.join("plan.json").exists() && !foreign.join("fig8.csv").exists());
+    // while a folder a run wrote is replaced by the next run
+    let again = sim(&[good.to_str().unwrap(), "--out", out_dir.to_str().unwrap()]);
+    assert!(
+        again.status.success(),
+        "{}",
+        String::from_utf8_lossy(&again.stderr)
     );
-    let _ = nan;
     let bad_config = dir.join("bad.toml");
     std::fs::write(&bad_config, "curent_lag = 1\n").unwrap();
     let r = sim(&[

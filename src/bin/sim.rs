@@ -95,11 +95,16 @@ fn run(cli: &Cli) -> Result<ExitCode, Error> {
             write_fig6(tmp, &reference, &out, &est, &summary)
         })?;
         println!(
-            "fig6: RMS error / range: Rx {:.3}, Rv {:.3}, Ra {:.3}",
-            summary.rx_rms_rel, summary.rv_rms_rel, summary.ra_rms_rel
+            "fig6: RMS error / range: Rx {:.3}, Rv {:.3}, Ra {:.3}; peak |tau|/tau_lim {:.3} / {:.3} / {:.3}",
+            summary.rx_rms_rel,
+            summary.rv_rms_rel,
+            summary.ra_rms_rel,
+            summary.peak_torque_ratio[0],
+            summary.peak_torque_ratio[1],
+            summary.peak_torque_ratio[2]
         );
         println!("files in {}", dir.display());
-        return Ok(ExitCode::SUCCESS);
+        return Ok(gate(&arm, summary.failure));
     }
     let plan_file = match &cli.plan {
         Some(p) => p.clone(),
@@ -139,17 +144,23 @@ fn run(cli: &Cli) -> Result<ExitCode, Error> {
         summary.hand_speed_error_max_pct
     );
     println!("  files in {}", dir.display());
-    match summary.failure {
+    Ok(gate(&arm, summary.failure))
+}
+
+/// The torque gate: exit 0 with PASS when no joint left tau_lim, else exit 1 with one line
+/// naming the joint, its torque (N m) and the time (s).
+fn gate(arm: &Arm, failure: Option<(usize, f64, f64)>) -> ExitCode {
+    match failure {
         None => {
             println!("PASS: every joint's torque stays within tau_lim");
-            Ok(ExitCode::SUCCESS)
+            ExitCode::SUCCESS
         }
         Some((j, t, tau)) => {
             eprintln!(
                 "FAIL: joint {j} torque {tau:.4} N m exceeds tau_lim {:.3} N m at t = {t:.3} s",
                 arm.torque_limit[j - 1]
             );
-            Ok(ExitCode::from(1))
+            ExitCode::from(1)
         }
     }
 }

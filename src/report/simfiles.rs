@@ -23,14 +23,11 @@ fn write_csv(
     header: &[String],
     rows: impl Iterator<Item = Vec<String>>,
 ) -> Result<()> {
-    let mut w = csv::Writer::from_path(path).map_err(|e| Error::Plan {
-        what: path.display().to_string(),
-        reason: e.to_string(),
-    })?;
-    let fail = |e: csv::Error| Error::Plan {
-        what: path.display().to_string(),
+    let fail = |e: csv::Error| Error::Output {
+        path: path.to_path_buf(),
         reason: e.to_string(),
     };
+    let mut w = csv::Writer::from_path(path).map_err(fail)?;
     w.write_record(header).map_err(fail)?;
     for r in rows {
         w.write_record(&r).map_err(fail)?;
@@ -46,9 +43,34 @@ fn json(path: &Path, value: &impl serde::Serialize) -> Result<()> {
     std::fs::write(path, text + "\n").map_err(io(path))
 }
 
-/// Runs `write` into `<dir>.partial`, then replaces `dir` with it.
+/// Every file a sim or validate run writes into its folder (fig8 and fig6 scenarios).
+pub const WRITTEN: [&str; 7] = [
+    "fig8.csv",
+    "hand.csv",
+    "summary.json",
+    "fig8.svg",
+    "hand.svg",
+    "fig6.csv",
+    "fig6.svg",
+];
+
+/// Runs `write` into `<dir>.partial`, then replaces `dir` with it. A folder is only replaced
+/// (or a stale `.partial` removed) when it holds nothing but files of [`WRITTEN`]
+/// (`--out results` must not delete a plan or other runs).
 pub fn atomically(dir: &Path, write: impl FnOnce(&Path) -> Result<()>) -> Result<PathBuf> {
     let tmp = dir.with_extension("partial");
+    for d in [dir, tmp.as_path()] {
+        if let Some(other) = foreign_entry(d)? {
+            return Err(Error::Output {
+                path: d.to_path_buf(),
+                reason: format!(
+                    "refusing to replace this folder: it holds {}, which sim does not write \
+                     (choose another --out)",
+                    other.display()
+                ),
+            });
+        }
+    }
     if tmp.exists() {
         std::fs::remove_dir_all(&tmp).map_err(io(&tmp))?;
     }
@@ -62,6 +84,30 @@ pub fn atomically(dir: &Path, write: impl FnOnce(&Path) -> Result<()>) -> Result
     }
     std::fs::rename(&tmp, dir).map_err(io(dir))?;
     Ok(dir.to_path_buf())
+}
+
+/// The first entry of folder `dir` that a sim run would not have written (a sub-folder, or a
+/// file not in [`WRITTEN`]); `None` when there is none or `dir` does not exist. A path that
+/// exists but is not a folder is itself foreign.
+fn foreign_entry(dir: &Path) -> Result<Option<PathBuf>> {
+    if !dir.exists() {
+        return Ok(None);
+    }
+    if !dir.is_dir() {
+        return Ok(Some(dir.to_path_buf()));
+    }
+    for entry in std::fs::read_dir(dir).map_err(io(dir))? {
+        let path = entry.map_err(io(dir))?.path();
+        let ours = path.is_file()
+            && path
+                .file_name()
+                .and_then(|n| n.to_str())
+                .is_some_and(|n| WRITTEN.contains(&n));
+        if !ours {
+            return Ok(Some(path));
+        }
+    }
+    Ok(None)
 }
 
 fn f(x: f64) -> String {

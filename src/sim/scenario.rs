@@ -4,6 +4,7 @@
 
 use super::config::HarnessConfig;
 use super::harness::{run, Outcome, Reference};
+use super::observer::quantise;
 use crate::arm::{Arm, Elbow, Vec2, Vec3};
 use crate::error::Result;
 use crate::mujoco::Model;
@@ -60,6 +61,14 @@ pub struct Fig8Summary {
     pub config: HarnessConfig,
 }
 
+/// The gate: the first joint whose peak |tau| exceeds tau_lim, as (joint 1-based, time of its
+/// peak s, peak |tau| N m).
+fn first_over_limit(arm: &Arm, out: &Outcome) -> Option<(usize, f64, f64)> {
+    (0..3)
+        .find(|&j| out.peak_torque[j] > arm.torque_limit[j])
+        .map(|j| (j + 1, out.peak_time[j], out.peak_torque[j]))
+}
+
 /// Runs a plan and measures it against its reference and the limits.
 pub fn fig8(
     model: &Model,
@@ -102,9 +111,7 @@ pub fn fig8(
                 * 100.0
         })
         .collect();
-    let failure = (0..3)
-        .find(|&j| out.peak_torque[j] > arm.torque_limit[j])
-        .map(|j| (j + 1, out.peak_time[j], out.peak_torque[j]));
+    let failure = first_over_limit(arm, &out);
     let summary = Fig8Summary {
         method: plan.method.clone(),
         hand_speed: plan.hand_speed,
@@ -233,20 +240,25 @@ pub struct Fig6Summary {
     pub ra_rms_rel: f64,
     /// Peak |tau| / tau_lim per joint.
     pub peak_torque_ratio: [f64; 3],
+    /// Every joint's peak |tau| within tau_lim.
+    pub pass: bool,
+    /// The first joint over its limit: (joint 1-based, time of its peak s, peak |tau| N m).
+    pub failure: Option<(usize, f64, f64)>,
     /// Scenario settings.
     pub scenario: Fig6Config,
     /// Harness settings.
     pub config: HarnessConfig,
 }
 
-/// Estimates (Rx, Rv, Ra) per tick by (7), (19), (20) from the measured angles and the
-/// observer's qd, qdd.
-pub fn fig6_estimates(arm: &Arm, out: &Outcome) -> Result<Vec<[f64; 3]>> {
+/// Estimates (Rx rad, Rv rad/s, Ra rad/s^2) per tick by (7), (19), (20) from the measured
+/// angles (the true angles quantised as the encoder of `counts` per revolution reads them) and
+/// the observer's qd, qdd.
+pub fn fig6_estimates(arm: &Arm, out: &Outcome, counts: u64) -> Result<Vec<[f64; 3]>> {
     let sigma = Vec3::from(SIGMA_HAND_ANGLE);
     let rec = &out.record;
     (0..rec.t.len())
         .map(|k| {
-            let q = rec.q[k];
+            let q = rec.q[k].map(|x| quantise(x, counts));
             let u = null_vector(&arm.jacobian(&q), &sigma, &q)?;
             Ok([sigma.dot(&q), u.dot(&rec.qd_est[k]), u.dot(&rec.qdd_est[k])])
         })
@@ -262,7 +274,7 @@ pub fn fig6(
 ) -> Result<(Fig6Reference, Outcome, Vec<[f64; 3]>, Fig6Summary)> {
     let reference = fig6_reference(arm, scenario, config.host_period)?;
     let out = run(model, arm, config, &reference.joints)?;
-    let est = fig6_estimates(arm, &out)?;
+    let est = fig6_estimates(arm, &out, config.encoder_counts)?;
     let rel = |i: usize, r: &[f64]| {
         let range = r.iter().copied().fold(f64::NEG_INFINITY, f64::max)
             - r.iter().copied().fold(f64::INFINITY, f64::min);
@@ -275,11 +287,15 @@ pub fn fig6(
             .sqrt();
         rms / range.max(1e-12)
     };
+    let peak_torque_ratio = [0, 1, 2].map(|j| out.peak_torque[j] / arm.torque_limit[j]);
+    let failure = first_over_limit(arm, &out);
     let summary = Fig6Summary {
         rx_rms_rel: rel(0, &reference.rx),
         rv_rms_rel: rel(1, &reference.rv),
         ra_rms_rel: rel(2, &reference.ra),
-        peak_torque_ratio: [0, 1, 2].map(|j| out.peak_torque[j] / arm.torque_limit[j]),
+        peak_torque_ratio,
+        pass: failure.is_none(),
+        failure,
         scenario: *scenario,
         config: config.clone(),
     };
