@@ -44,12 +44,27 @@ struct Cli {
     methods: bool,
 }
 
-/// One row of the methods table.
+/// One row of the methods table: the speed, or why there is none.
 struct Row {
     path: String,
     method: String,
-    speed: f64,
+    speed: Result<f64, String>,
     seconds: f64,
+}
+
+/// The speed of a plan that passed the independent check, m/s.
+fn checked_speed(
+    arm: &Arm,
+    model_file: &std::path::Path,
+    path: &HandPath,
+    config: &PlannerConfig,
+) -> Result<f64, Error> {
+    use redundant_plan::plan::{check::check, Plan};
+    let planned =
+        redundant_plan::planner::plan(arm, path, config, &redundant_plan::planner::search::Quiet)?;
+    let p = Plan::from_planned(&planned, config, model_file, path)?;
+    check(&p, arm, model_file)?;
+    Ok(planned.speed)
 }
 
 fn methods_table(
@@ -58,7 +73,7 @@ fn methods_table(
     arm: &Arm,
     harness: &HarnessConfig,
 ) -> Result<(), Error> {
-    use redundant_plan::planner::{plan, search::Quiet, SectionMode};
+    use redundant_plan::planner::SectionMode;
     use std::fmt::Write;
     let mut files: Vec<PathBuf> = std::fs::read_dir("paths")
         .map_err(|source| Error::Io {
@@ -72,7 +87,7 @@ fn methods_table(
     let mut md = String::from(
         "| path | method | speed [m/s] | ratio to bound | time [s] |\n|---|---|---|---|---|\n",
     );
-    let mut csv = String::from("path,method,speed_m_per_s,ratio_to_bound,time_s\n");
+    let mut csv = String::from("path,method,speed_m_per_s,ratio_to_bound,error,time_s\n");
     for file in files {
         let path = HandPath::from_file(&file)?;
         let name = path.name().to_string();
@@ -87,7 +102,7 @@ fn methods_table(
         let mut rows = vec![Row {
             path: name.clone(),
             method: "pointwise bound".into(),
-            speed: bound_min,
+            speed: Ok(bound_min),
             seconds: t0.elapsed().as_secs_f64(),
         }];
         let variants = [
@@ -112,9 +127,7 @@ fn methods_table(
                 ..PlannerConfig::default()
             };
             let t0 = std::time::Instant::now();
-            let speed = plan(arm, &path, &config, &Quiet)
-                .map(|p| p.speed)
-                .unwrap_or(0.0);
+            let speed = checked_speed(arm, &cli.model, &path, &config).map_err(|e| e.to_string());
             rows.push(Row {
                 path: name.clone(),
                 method: label.into(),
@@ -146,33 +159,28 @@ fn methods_table(
                     method.name(),
                     v.plan.torque_margin
                 ),
-                speed: v.plan.hand_speed,
+                speed: Ok(v.plan.hand_speed),
                 seconds: t0.elapsed().as_secs_f64(),
             });
         }
         for r in rows {
-            eprintln!(
-                "{}: {} {:.4} m/s in {:.2} s",
-                r.path, r.method, r.speed, r.seconds
-            );
+            let (cells, fields) = match &r.speed {
+                Ok(v) => (
+                    format!("{v:.4} | {:.3}", v / bound_min),
+                    format!("{v:.4},{:.4},", v / bound_min),
+                ),
+                Err(e) => (
+                    format!("failed: {e} | -"),
+                    format!(",,\"{}\"", e.replace('"', "'")),
+                ),
+            };
+            eprintln!("{}: {} {} in {:.2} s", r.path, r.method, cells, r.seconds);
             let _ = writeln!(
                 md,
-                "| {} | {} | {:.4} | {:.3} | {:.2} |",
-                r.path,
-                r.method,
-                r.speed,
-                r.speed / bound_min,
-                r.seconds
+                "| {} | {} | {} | {:.2} |",
+                r.path, r.method, cells, r.seconds
             );
-            let _ = writeln!(
-                csv,
-                "{},{},{:.4},{:.4},{:.3}",
-                r.path,
-                r.method,
-                r.speed,
-                r.speed / bound_min,
-                r.seconds
-            );
+            let _ = writeln!(csv, "{},{},{},{:.3}", r.path, r.method, fields, r.seconds);
         }
     }
     std::fs::create_dir_all("results").map_err(|source| Error::Io {
