@@ -6,6 +6,7 @@ mod common;
 use redundant_plan::arm::Arm;
 use redundant_plan::path::HandPath;
 use redundant_plan::plan::{check::check, Plan};
+use redundant_plan::planner::motion::Phase;
 use redundant_plan::planner::search::Quiet;
 use redundant_plan::planner::sections::{partition, SectionKind};
 use redundant_plan::planner::{plan, Method, PlannerConfig};
@@ -144,7 +145,44 @@ fn the_check_fails_on_perturbed_plans() {
     over.torque_margin = 0.5; // the same torques against tighter limits
                               // a perturbed q is caught by the finite differences of the interval before it, or as the
                               // hand leaving the path
+                              // the shape of the motion: covering the path, in phase order, from and to rest
+    let mut truncated = good.clone();
+    let last_path = (0..good.len())
+        .rev()
+        .find(|&k| good.phase[k] == Phase::Path)
+        .unwrap();
+    for v in [
+        &mut truncated.q,
+        &mut truncated.qd,
+        &mut truncated.qdd,
+        &mut truncated.tau,
+    ] {
+        v.drain(last_path - 99..=last_path);
+    }
+    for v in [
+        &mut truncated.s,
+        &mut truncated.rx,
+        &mut truncated.rv,
+        &mut truncated.ra,
+    ] {
+        v.drain(last_path - 99..=last_path);
+    }
+    truncated.phase.drain(last_path - 99..=last_path);
+    truncated.t.truncate(truncated.q.len());
+    let mut moving = good.clone();
+    moving.qd[0][0] = 1e-3;
+    let mut disordered = good.clone();
+    disordered.phase[k] = Phase::RampIn;
+    let mut bad_rx = good.clone();
+    bad_rx.rx[k] += 1e-6;
+    let mut other_sigma = good.clone();
+    other_sigma.sigma = [1.0, 1.0, 2.0];
     let cases = [
+        (truncated, vec!["path phase does not cover the path"]),
+        (moving, vec!["not at rest"]),
+        (disordered, vec!["phases out of order"]),
+        (bad_rx, vec!["Rx, Rv inconsistent with q, qd"]),
+        (other_sigma, vec!["unsupported Sigma"]),
         (bad_q, vec!["hand off the path", "qd inconsistent with q"]),
         (bad_qd, vec!["qd inconsistent", "hand speed not constant"]),
         (bad_tau, vec!["planned torque differs"]),

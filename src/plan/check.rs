@@ -117,15 +117,73 @@ impl Torque<'_> {
 /// qdd solving J qdd = rdd - Jdot qd and U^T qdd = ra at (q, qd), U the unit null vector of J.
 fn redundant_qdd(arm: &Arm, q: &Vec3, qd: &Vec3, rdd: &Vec2, ra: f64) -> Option<Vec3> {
     let j = arm.jacobian(q);
+    let u = null_u(&j);
+    let rhs = rdd - arm.jacobian_dot_qd(q, qd);
+    let a = Matrix3::from_rows(&[j.row(0).into_owned(), j.row(1).into_owned(), u.transpose()]);
+    a.try_inverse().map(|inv| inv * Vec3::new(rhs.x, rhs.y, ra))
+}
+
+/// The unit null vector U (3) of J (2x3) with Sigma·U > 0 for Sigma = [1, 1, 1]: the
+/// normalised cross product of J's rows.
+fn null_u(j: &crate::arm::Mat23) -> Vec3 {
     let u = j
         .row(0)
         .transpose()
         .cross(&j.row(1).transpose())
         .normalize();
-    let u = if u.sum() < 0.0 { -u } else { u };
-    let rhs = rdd - arm.jacobian_dot_qd(q, qd);
-    let a = Matrix3::from_rows(&[j.row(0).into_owned(), j.row(1).into_owned(), u.transpose()]);
-    a.try_inverse().map(|inv| inv * Vec3::new(rhs.x, rhs.y, ra))
+    if u.sum() < 0.0 {
+        -u
+    } else {
+        u
+    }
+}
+
+/// The motion's shape: Sigma = [1, 1, 1] (the check's U assumes it); phases ramp_in, path,
+/// ramp_out in that order with a path phase; at rest (qd = 0) at the first and last samples;
+/// the path phase's s at k sd dt from 0 (within 1e-9 m) and covering [0, L] (its last sample at
+/// L or less than one sample beyond).
+fn shape(plan: &Plan, path: &HandPath) -> Result<()> {
+    if plan.sigma != [1.0, 1.0, 1.0] {
+        return Err(fail(
+            "unsupported Sigma",
+            plan,
+            0,
+            format!("{:?}: the check needs [1, 1, 1]", plan.sigma),
+        ));
+    }
+    let rank = |p: Phase| match p {
+        Phase::RampIn => 0,
+        Phase::Path => 1,
+        Phase::RampOut => 2,
+    };
+    let n = plan.len();
+    if let Some(k) = (1..n).find(|&k| rank(plan.phase[k]) < rank(plan.phase[k - 1])) {
+        return Err(fail("phases out of order", plan, k, String::new()));
+    }
+    for k in [0, n - 1] {
+        if plan.qd[k].iter().any(|v| v.abs() > 1e-12) {
+            let detail = format!("qd = {:?} rad/s", plan.qd[k]);
+            return Err(fail("not at rest at the start or the end", plan, k, detail));
+        }
+    }
+    let on_path: Vec<usize> = (0..n).filter(|&k| plan.phase[k] == Phase::Path).collect();
+    let (Some(&a), Some(&b)) = (on_path.first(), on_path.last()) else {
+        return Err(fail("no path phase", plan, 0, String::new()));
+    };
+    let step = plan.hand_speed * plan.dt;
+    // s_k = (k - a) sd dt along the path phase
+    if let Some(k) = (a..=b).find(|&k| (plan.s[k] - (k - a) as f64 * step).abs() > 1e-9) {
+        let detail = format!("s = {} m, expected {} m", plan.s[k], (k - a) as f64 * step);
+        return Err(fail("path phase off its constant-speed s", plan, k, detail));
+    }
+    if plan.s[b] < path.length - 1e-9 || plan.s[b] - step >= path.length {
+        let detail = format!(
+            "ends at s = {} m, the path at L = {} m",
+            plan.s[b], path.length
+        );
+        return Err(fail("path phase does not cover the path", plan, b, detail));
+    }
+    Ok(())
 }
 
 fn v3(a: &[f64; 3]) -> Vec3 {
@@ -145,6 +203,7 @@ pub fn check(plan: &Plan, arm: &Arm, model_file: &std::path::Path) -> Result<Che
     };
     let lim = arm.torque_limit.map(|t| t * (1.0 - plan.torque_margin));
     let mut r = CheckReport::default();
+    shape(plan, &path)?;
     let n = plan.len();
     let qdd_max = plan
         .qdd
@@ -163,6 +222,15 @@ pub fn check(plan: &Plan, arm: &Arm, model_file: &std::path::Path) -> Result<Che
                 k,
                 format!("{:.3e} m from f(s = {:.5} m)", dev, plan.s[k]),
             ));
+        }
+        // (7) and (19): Rx = Sigma q, Rv = U^T qd
+        let (rx, rv) = (q.sum(), null_u(&arm.jacobian(&q)).dot(&qd));
+        if (rx - plan.rx[k]).abs() > 1e-9 || (rv - plan.rv[k]).abs() > 1e-9 {
+            let detail = format!(
+                "plan Rx {} rad, Rv {} rad/s; from q, qd {rx} rad, {rv} rad/s",
+                plan.rx[k], plan.rv[k]
+            );
+            return Err(fail("Rx, Rv inconsistent with q, qd", plan, k, detail));
         }
         if plan.phase[k] == Phase::Path {
             let speed = (arm.jacobian(&q) * qd).norm();
