@@ -177,12 +177,15 @@ fn the_check_fails_on_perturbed_plans() {
     bad_rx.rx[k] += 1e-6;
     let mut other_sigma = good.clone();
     other_sigma.sigma = [1.0, 1.0, 2.0];
+    let mut steep_ramp = good.clone();
+    steep_ramp.ramp_acceleration[0] *= 2.0;
     let cases = [
         (truncated, vec!["path phase does not cover the path"]),
         (moving, vec!["not at rest"]),
         (disordered, vec!["phases out of order"]),
         (bad_rx, vec!["Rx, Rv inconsistent with q, qd"]),
         (other_sigma, vec!["unsupported Sigma"]),
+        (steep_ramp, vec!["hand speed off the ramp's trapezoid"]),
         (bad_q, vec!["hand off the path", "qd inconsistent with q"]),
         (bad_qd, vec!["qd inconsistent", "hand speed not constant"]),
         (bad_tau, vec!["planned torque differs"]),

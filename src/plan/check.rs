@@ -355,7 +355,26 @@ fn check_interval(
                 format!("relative residual {e:.3e}"),
             ));
         }
-        return Ok(());
+        // the torque at the interval's end with Ra held, under the ramp's hand acceleration
+        // (straight extensions: rdd = f' sdd)
+        let Some(sdd) = ramp_sdd(plan, k) else {
+            return Ok(());
+        };
+        // the hand speed |J qd| changes by sdd dt over a ramp interval
+        let (v0, v1) = (
+            (arm.jacobian(&q0) * qd0).norm(),
+            (arm.jacobian(&q1) * qd1).norm(),
+        );
+        if (v1 - v0 - sdd * dt).abs() > 1e-9 {
+            let detail = format!(
+                "{v0:.6} -> {v1:.6} m/s in one sample, the recorded ramp acceleration {sdd} m/s^2"
+            );
+            return Err(fail("hand speed off the ramp's trapezoid", plan, k, detail));
+        }
+        let rdd = path.point_left(plan.s[k + 1]).f1 * sdd;
+        let qdd_end = redundant_qdd(arm, &q1, &qd1, &rdd, plan.ra[k])
+            .ok_or_else(|| fail("singular configuration", plan, k + 1, String::new()))?;
+        return interval_torques(plan, arm, torque, k, lim, &[(q1, qd1, qdd_end, 1.0)], r);
     }
     let sd = plan.hand_speed;
     let ra = plan.ra[k];
@@ -393,7 +412,35 @@ fn check_interval(
             format!("relative residual {e:.3e}{}", short_arc_hint(path, plan, k)),
         ));
     }
-    for (q, qd, qdd, phi) in points {
+    interval_torques(plan, arm, torque, k, lim, &points, r)
+}
+
+/// The hand's acceleration along the ramp over interval k, m/s^2 (+a_in on the ramp-in and
+/// into the path, -a_out out of it); `None` while the arm holds at rest.
+fn ramp_sdd(plan: &Plan, k: usize) -> Option<f64> {
+    let at_rest = |k: usize| plan.qd[k].iter().all(|v| v.abs() <= 1e-12);
+    if at_rest(k) && at_rest(k + 1) {
+        return None;
+    }
+    match (plan.phase[k], plan.phase[k + 1]) {
+        (_, Phase::RampIn) | (Phase::RampIn, _) => Some(plan.ramp_acceleration[0]),
+        (_, Phase::RampOut) => Some(-plan.ramp_acceleration[1]),
+        _ => None,
+    }
+}
+
+/// The torques (MuJoCo's inverse dynamics plus Coulomb) at the given points inside interval k,
+/// each (q rad, qd rad/s, qdd rad/s^2, fraction of the interval), against the limits.
+fn interval_torques(
+    plan: &Plan,
+    arm: &Arm,
+    torque: &mut Torque,
+    k: usize,
+    lim: &[f64; 3],
+    points: &[(Vec3, Vec3, Vec3, f64)],
+    r: &mut CheckReport,
+) -> Result<()> {
+    for &(q, qd, qdd, phi) in points {
         let tau = torque.at(&q, &qd, &qdd)?;
         // a joint this slow inside the interval may be reversing: both friction signs must fit
         let slow =
