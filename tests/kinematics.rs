@@ -5,7 +5,7 @@ mod common;
 
 use common::Rng;
 use redundant_plan::arm::{Elbow, Vec2, Vec3};
-use redundant_plan::mujoco::Data;
+use redundant_plan::mujoco::{Data, ObjType};
 
 #[test]
 fn jacobian_matches_finite_differences() {
@@ -85,23 +85,22 @@ fn inverse_kinematics_refuses_unreachable_wrist() {
 #[test]
 fn forward_kinematics_matches_mujoco_hand_site() {
     let (model, arm) = common::load();
+    let hand = model
+        .name2id(ObjType::Site, "hand")
+        .expect("the model has a hand site");
     let mut data = Data::new(&model);
     let mut rng = Rng::new(4);
-    // MuJoCo's site_xpos is not exposed; compare joint 3's lever instead through the mass
-    // matrix-free route: the hand site equals link3 origin + l3 e3. Here we check the link
-    // lengths the arm read against MuJoCo's body chain at random configurations by energy:
-    // both must give the same kinetic energy 0.5 qd^T M qd.
-    for _ in 0..100 {
-        let (q, qd) = (rng.vec3(-3.0, 3.0), rng.vec3(-5.0, 5.0));
+    for _ in 0..200 {
+        let q = rng.vec3(-3.0, 3.0);
         data.qpos_mut().copy_from_slice(q.as_slice());
-        data.qvel_mut().copy_from_slice(qd.as_slice());
         data.forward().unwrap();
-        let m = data.full_mass_matrix();
-        let ke_mj: f64 = 0.5
-            * (0..3)
-                .map(|i| (0..3).map(|j| qd[i] * m[(i, j)] * qd[j]).sum::<f64>())
-                .sum::<f64>();
-        let ke = 0.5 * qd.dot(&(arm.mass_matrix(&q) * qd));
-        assert!((ke - ke_mj).abs() < 1e-12);
+        let site = data.site_xpos(hand).unwrap();
+        let r = arm.forward_kinematics(&q);
+        // the arm moves in the horizontal plane z = const
+        assert!(
+            (r.x - site[0]).abs() < 1e-12 && (r.y - site[1]).abs() < 1e-12,
+            "q = {q:?}: planner {r:?} vs MuJoCo site {site:?}"
+        );
     }
+    assert!(data.site_xpos(usize::MAX).is_none());
 }

@@ -410,6 +410,18 @@ impl<'m> Data<'m> {
         self.take_warning()
     }
 
+    /// World position of site `id`, m (3; valid after forward), or `None` for no such site.
+    pub fn site_xpos(&self, id: usize) -> Option<[f64; 3]> {
+        let n = self.model.raw().nsite as usize;
+        if id >= n {
+            return None;
+        }
+        // SAFETY: MuJoCo allocates site_xpos with 3 nsite entries for the lifetime of the
+        // mjData, which bounds the borrow of `self`; id < nsite was checked above.
+        let all = unsafe { slice((*self.ptr).site_xpos, 3 * n) };
+        Some([all[3 * id], all[3 * id + 1], all[3 * id + 2]])
+    }
+
     /// The full joint-space mass matrix M(q), kg m^2: nv x nv (valid after forward/inverse).
     pub fn full_mass_matrix(&self) -> DMatrix<f64> {
         let nv = self.model.nv();
