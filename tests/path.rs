@@ -113,7 +113,8 @@ fn malformed_paths_are_refused_with_their_message() {
             "within ±360°",
         ),
         (seg(""), "no segments"),
-        (seg(r#"{"line": 0.01, "arc": 1}"#), "inline"),
+        // two kinds in one segment (serde's externally tagged enum stops at the second key)
+        (seg(r#"{"line": 0.01, "arc": 1}"#), "inline: expected value"),
         (seg(r#"{"spline": 0.01}"#), "unknown variant `spline`"),
         (
             seg(r#"{"arc": {"radius": 0.01, "angle_deg": 90, "colour": 1}}"#),
@@ -125,7 +126,7 @@ fn malformed_paths_are_refused_with_their_message() {
         ),
         (
             r#"{"start": [0.25], "heading_deg": 0, "segments": [{"line": 0.1}]}"#.to_string(),
-            "inline",
+            "invalid length 1, expected an array of length 2",
         ),
         (
             r#"{"heading_deg": 0, "segments": [{"line": 0.1}]}"#.to_string(),
@@ -134,9 +135,9 @@ fn malformed_paths_are_refused_with_their_message() {
         (
             r#"{"start": [0.25, 0.0], "heading_deg": 1e999, "segments": [{"line": 0.1}]}"#
                 .to_string(),
-            "inline",
+            "number out of range",
         ),
-        ("not json".to_string(), "inline"),
+        ("not json".to_string(), "inline: expected ident"),
     ];
     for (text, want) in catalogue {
         let err = HandPath::from_json(&text, "inline")

@@ -35,12 +35,14 @@ fn random_point(rng: &mut Rng) -> (TaskPoint, f64, f64, Elbow) {
 fn null_vector_is_unit_orthogonal_and_signed() {
     let (_, arm) = common::load();
     let mut rng = Rng::new(20);
+    let mut checked = 0;
     for _ in 0..1000 {
         let q = rng.vec3(-3.0, 3.0);
         let j = arm.jacobian(&q);
         let (Ok(u), Ok(jp)) = (null_vector(&j, &sigma(), &q), pseudo_inverse(&j, &q)) else {
             continue;
         };
+        checked += 1;
         assert!((j * u).norm() < 1e-12, "J U = 0");
         assert!((u.norm() - 1.0).abs() < 1e-12, "|U| = 1");
         assert!(sigma().dot(&u) > 0.0, "Sigma·U > 0");
@@ -53,6 +55,10 @@ fn null_vector_is_unit_orthogonal_and_signed() {
             "J+ columns orthogonal to U"
         );
     }
+    assert!(
+        checked > 900,
+        "only {checked} of 1000 configurations were regular"
+    );
 }
 
 #[test]
@@ -139,11 +145,13 @@ fn min_torque_norm_ra_18_minimises_the_normalised_torque() {
     let lim = arm.torque_limit;
     let norm = |t: Vec3| (0..3).map(|i| (t[i] / lim[i]).powi(2)).sum::<f64>();
     let mut rng = Rng::new(23);
+    let mut checked = 0;
     for _ in 0..500 {
         let (task, rx, rv, elbow) = random_point(&mut rng);
         let Ok(p) = RedundantPoint::new(&arm, &sigma(), &task, rx, rv, elbow) else {
             continue;
         };
+        checked += 1;
         // (16)-(18): the torque without friction, tau = M U Ra + tau_J
         let dynamic = |ra: f64| p.m_u * ra + p.tau_j;
         let ra = p.min_torque_norm_ra(&lim);
@@ -152,6 +160,10 @@ fn min_torque_norm_ra_18_minimises_the_normalised_torque() {
             assert!(norm(dynamic(ra + d)) >= best - 1e-12);
         }
     }
+    assert!(
+        checked > 100,
+        "only {checked} of 500 random points were reachable"
+    );
 }
 
 /// (10) along the path at constant hand speed `sd`: d/dt (Rx, Rv) at arc length s.
