@@ -148,6 +148,14 @@ pub enum Error {
         /// The numbers.
         detail: String,
     },
+    /// No plan passes the harness's torque gate within the margins searched.
+    #[error("no plan passes the harness's torque gate at margins up to {margin}: {reason}")]
+    Unvalidated {
+        /// The largest margin searched.
+        margin: f64,
+        /// What happened at that margin.
+        reason: String,
+    },
     /// An output could not be written as asked (a folder holding other files, a CSV writer).
     #[error("{path}: {reason}")]
     Output {

@@ -132,12 +132,15 @@ pub fn validate(
     let (mut lo, mut hi) = (range[0], range[1]);
     let mut best = match trials.at(hi)? {
         Some(b) if b.2.pass => b,
-        _ => {
-            return Err(Error::Infeasible {
-                speed: 0.0,
-                s: 0.0,
-                cause: format!("even at margin {hi} the simulated torques leave tau_lim"),
-            })
+        other => {
+            let reason = match other.as_ref().and_then(|b| b.2.failure.map(|f| (b, f))) {
+                Some((b, (j, t, tau))) => format!(
+                    "its plan at {:.4} m/s drives joint {j} to {tau:.4} N m at t = {t:.3} s",
+                    b.0.hand_speed
+                ),
+                None => "no motion is feasible there".into(),
+            };
+            return Err(Error::Unvalidated { margin: hi, reason });
         }
     };
     // the planner is not monotone in the margin: keep the fastest passing plan seen

@@ -45,3 +45,29 @@ fn validated_plan_passes_and_a_slightly_faster_one_does_not() {
         "the failing plan is (about) as fast or faster"
     );
 }
+
+#[test]
+fn no_passing_margin_is_an_error_naming_the_overshoot() {
+    let (model, arm) = common::load();
+    let path = HandPath::from_file(&common::root().join("paths/frame.json")).unwrap();
+    // margins up to 0.01 plan at about 0.295 m/s, which the harness cannot hold within tau_lim
+    let err = validate(
+        &model,
+        &arm,
+        &common::model_path(),
+        &path,
+        &PlannerConfig::default(),
+        &HarnessConfig::default(),
+        [0.0, 0.01],
+        0.005,
+        &|_| {},
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        err.contains("at margins up to 0.01")
+            && err.contains("drives joint")
+            && err.contains("N m at t ="),
+        "{err}"
+    );
+}

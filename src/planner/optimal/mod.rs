@@ -60,22 +60,39 @@ pub struct OptimalStats {
     pub speeds: usize,
 }
 
-/// A complete motion at speed sd through the viable sets, with ramps that keep the limits.
+/// Why no motion was found at a speed: the arc length (m) and what happened there.
+type Miss = (f64, &'static str);
+
+/// A complete motion at speed sd through the viable sets, with ramps that keep the limits;
+/// otherwise where the viable set emptied (the last sample, going back from the end, whose set
+/// is empty) or that the extraction failed.
 fn at_speed(
     arm: &Arm,
     path: &crate::path::HandPath,
     config: &super::search::SearchConfig,
     sd: f64,
     bins: usize,
-) -> Option<Chain> {
+) -> std::result::Result<Chain, Miss> {
     let track = Track::constant_speed(path, sd, config.dt);
     let limits = Limits::new(arm, config.margin);
     let sigma = Vec3::from(config.sigma);
     let v = viability(arm, &track, limits, sigma, bins);
+    if let Some(k) = (0..v.sets.len())
+        .rev()
+        .find(|&k| v.sets[k].iter().flatten().all(Cell::is_empty))
+    {
+        return Err((
+            track.samples[k].s,
+            "the viable set over (Rx, Rv) is empty there",
+        ));
+    }
     let ramps_keep_limits = |chain: &Chain| {
         super::motion::generate(arm, path, chain, sigma, limits, config.dt, &config.ramp).is_ok()
     };
-    extract(arm, &track, limits, sigma, &v, &ramps_keep_limits)
+    extract(arm, &track, limits, sigma, &v, &ramps_keep_limits).ok_or((
+        0.0,
+        "the viable set reaches s0, but no motion with ramps within the limits was extracted",
+    ))
 }
 
 /// Speed factor of the steps up from a feasible probe.
@@ -93,12 +110,17 @@ pub fn optimal(
     progress: &dyn super::search::Progress,
 ) -> crate::Result<(Chain, OptimalStats)> {
     let mut stats = OptimalStats { speeds: 0 };
+    let mut last_miss: Miss = (0.0, "no speed tried");
     let mut try_at = |sd: f64| {
         stats.speeds += 1;
         progress.speed(sd, 0);
         let r = at_speed(arm, path, config, sd, bins);
-        progress.outcome(sd, r.is_some(), None);
-        r
+        let failure = r.as_ref().err().map(|&(s, cause)| super::search::Failure {
+            s,
+            cause: cause.into(),
+        });
+        progress.outcome(sd, r.is_ok(), failure.as_ref());
+        r.map_err(|m| last_miss = m).ok()
     };
     // a first probe at twice the initial speed, then geometric steps up (after a success) or
     // down (after a failure) until the other outcome brackets the optimum; infeasible speeds
@@ -122,10 +144,8 @@ pub fn optimal(
                 if next < config.lowest_speed {
                     return Err(crate::Error::Infeasible {
                         speed: hi,
-                        s: 0.0,
-                        cause: "no motion through the viable sets (empty at s0, or no extraction \
-                                with ramps within the limits) at any speed tried"
-                            .into(),
+                        s: last_miss.0,
+                        cause: last_miss.1.into(),
                     });
                 }
                 match try_at(next) {
