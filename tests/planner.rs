@@ -380,3 +380,29 @@ fn diagnostics_name_the_binding_joint_and_limit() {
     }
     assert!(checked >= 10, "only {checked} states checked");
 }
+
+#[test]
+fn settings_out_of_range_are_errors_before_any_planning() {
+    use redundant_plan::planner::search::SearchConfig;
+    let (arm, path) = setup();
+    let with = |f: &dyn Fn(&mut SearchConfig)| {
+        let mut config = PlannerConfig::default();
+        f(&mut config.search);
+        config
+    };
+    let cases = [
+        (with(&|s| s.dt = 0.0), "invalid setting dt = 0"),
+        (
+            with(&|s| s.resolution = -1e-3),
+            "invalid setting resolution",
+        ),
+        (with(&|s| s.grid = [0.4, f64::NAN]), "grid Rv spacing"),
+        (with(&|s| s.keep = 0), "invalid setting keep = 0"),
+        (with(&|s| s.tries_per_terminal = 0), "tries per terminal"),
+        (with(&|s| s.ramp.hold = f64::INFINITY), "ramp hold"),
+    ];
+    for (config, want) in cases {
+        let err = plan(&arm, &path, &config, &Quiet).unwrap_err().to_string();
+        assert!(err.contains(want), "{err}");
+    }
+}

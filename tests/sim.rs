@@ -333,3 +333,20 @@ fn the_optimal_plan_on_the_frame_passes_the_gate_at_the_default_margin() {
         p.hand_speed, s.joints
     );
 }
+
+#[test]
+fn a_reference_of_unequal_lengths_is_an_error_not_a_panic() {
+    use redundant_plan::sim::harness::{run, Reference};
+    let (m, arm) = model();
+    let mut reference = Reference::from_plan(default_plan());
+    reference.tau.pop();
+    let err = run(&m, &arm, &HarnessConfig::default(), &reference)
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("reference tau: expected"), "{err}");
+    let empty = Reference {
+        q: Vec::new(),
+        ..reference
+    };
+    assert!(run(&m, &arm, &HarnessConfig::default(), &empty).is_err());
+}

@@ -111,7 +111,35 @@ pub const MIN_BINS: usize = 8;
 
 fn check_config(c: &PlannerConfig) -> Result<()> {
     let s = &c.search;
-    let checks: [(&'static str, f64, bool, &'static str); 7] = [
+    let positive = |x: f64| x > 0.0 && x.is_finite();
+    let checks: [(&'static str, f64, bool, &'static str); 14] = [
+        ("dt", s.dt, positive(s.dt), "> 0 s"),
+        (
+            "resolution",
+            s.resolution,
+            positive(s.resolution),
+            "> 0 m/s",
+        ),
+        ("grid Rx spacing", s.grid[0], positive(s.grid[0]), "> 0 rad"),
+        (
+            "grid Rv spacing",
+            s.grid[1],
+            positive(s.grid[1]),
+            "> 0 rad/s",
+        ),
+        ("keep", s.keep as f64, s.keep >= 1, ">= 1 edge state"),
+        (
+            "tries per terminal",
+            s.tries_per_terminal as f64,
+            s.tries_per_terminal >= 1,
+            ">= 1",
+        ),
+        (
+            "ramp hold",
+            s.ramp.hold,
+            s.ramp.hold >= 0.0 && s.ramp.hold.is_finite(),
+            ">= 0 s",
+        ),
         (
             "margin",
             s.margin,

@@ -28,6 +28,33 @@ pub struct Reference {
 }
 
 impl Reference {
+    /// Equal, non-zero lengths of q, qd, qdd and tau, and a model of 3 joints (nq = nv = 3).
+    fn check_lengths(&self, model: &Model) -> Result<()> {
+        let n = self.q.len();
+        let checks = [
+            ("model nq", 3, model.nq()),
+            ("model nv", 3, model.nv()),
+            ("reference qd", n, self.qd.len()),
+            ("reference qdd", n, self.qdd.len()),
+            ("reference tau", n, self.tau.len()),
+        ];
+        if n == 0 {
+            return Err(Error::Length {
+                what: "reference q".into(),
+                expected: 1,
+                got: 0,
+            });
+        }
+        match checks.into_iter().find(|c| c.1 != c.2) {
+            Some((what, expected, got)) => Err(Error::Length {
+                what: what.into(),
+                expected,
+                got,
+            }),
+            None => Ok(()),
+        }
+    }
+
     /// From a plan file's arrays.
     pub fn from_plan(plan: &crate::plan::Plan) -> Reference {
         let v = |a: &[[f64; 3]]| a.iter().map(|x| Vec3::new(x[0], x[1], x[2])).collect();
@@ -107,6 +134,7 @@ pub fn run(
             reason: "must equal the host period",
         });
     }
+    reference.check_lengths(model)?;
     let n = reference.q.len();
     let q0 = reference.q.first().copied().unwrap_or_else(Vec3::zeros);
     let mut data = Data::new(model);
