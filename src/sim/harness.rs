@@ -40,14 +40,14 @@ impl Reference {
         ];
         if n == 0 {
             return Err(Error::Length {
-                what: "reference q".into(),
+                what: "reference q",
                 expected: 1,
                 got: 0,
             });
         }
         match checks.into_iter().find(|c| c.1 != c.2) {
             Some((what, expected, got)) => Err(Error::Length {
-                what: what.into(),
+                what,
                 expected,
                 got,
             }),
