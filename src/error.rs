@@ -156,9 +156,10 @@ pub enum Error {
         /// What happened at that margin.
         reason: String,
     },
-    /// An output could not be written as asked (a folder holding other files, a CSV writer).
+    /// A file or folder could not be read or written as asked (malformed settings, an output
+    /// folder holding other files, a CSV writer).
     #[error("{path}: {reason}")]
-    Output {
+    File {
         /// The file or folder.
         path: PathBuf,
         /// What is wrong.

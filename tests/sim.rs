@@ -292,7 +292,31 @@ fn sim_cli_gate_and_bad_input() {
         bad_config.to_str().unwrap(),
     ]);
     assert_eq!(r.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&r.stderr).contains("unknown field"));
+    let err = String::from_utf8_lossy(&r.stderr);
+    assert!(
+        err.contains("unknown field") && err.lines().count() == 1,
+        "{err}"
+    );
+    // settings out of range: an infinite bandwidth, a negative lag
+    for (text, want) in [
+        (
+            "observer_bandwidth = inf\n",
+            "observer_bandwidth = inf: must be positive and finite",
+        ),
+        (
+            "current_lag = -1e-3\n",
+            "current_lag = -0.001: must be finite and >= 0",
+        ),
+    ] {
+        std::fs::write(&bad_config, text).unwrap();
+        let r = sim(&[
+            good.to_str().unwrap(),
+            "--config",
+            bad_config.to_str().unwrap(),
+        ]);
+        assert_eq!(r.status.code(), Some(2));
+        assert!(String::from_utf8_lossy(&r.stderr).contains(want), "{text}");
+    }
 }
 
 #[test]

@@ -23,7 +23,7 @@ fn write_csv(
     header: &[String],
     rows: impl Iterator<Item = Vec<String>>,
 ) -> Result<()> {
-    let fail = |e: csv::Error| Error::Output {
+    let fail = |e: csv::Error| Error::File {
         path: path.to_path_buf(),
         reason: e.to_string(),
     };
@@ -61,7 +61,7 @@ pub fn atomically(dir: &Path, write: impl FnOnce(&Path) -> Result<()>) -> Result
     let tmp = dir.with_extension("partial");
     for d in [dir, tmp.as_path()] {
         if let Some(other) = foreign_entry(d)? {
-            return Err(Error::Output {
+            return Err(Error::File {
                 path: d.to_path_buf(),
                 reason: format!(
                     "refusing to replace this folder: it holds {}, which sim does not write \

@@ -68,49 +68,63 @@ impl HarnessConfig {
             path: path.to_path_buf(),
             source,
         })?;
-        let config: HarnessConfig = toml::from_str(&text).map_err(|e| Error::Plan {
-            what: format!("config {}", path.display()),
-            reason: e.to_string(),
+        let config: HarnessConfig = toml::from_str(&text).map_err(|e| {
+            // one line: "TOML parse error at line L, column C: what"
+            let at = e.to_string().lines().next().unwrap_or_default().to_string();
+            Error::File {
+                path: path.to_path_buf(),
+                reason: format!(
+                    "harness settings: {at}: {}",
+                    e.message().replace('\n', "; ")
+                ),
+            }
         })?;
         config.validate()?;
         Ok(config)
     }
 
-    /// Positive periods, bandwidths and gains.
+    /// Positive periods and bandwidths, non-negative gains and lag, all finite.
     pub fn validate(&self) -> Result<()> {
-        let checks: [(&'static str, f64, bool); 5] = [
+        let positive = |x: f64| x > 0.0 && x.is_finite();
+        let non_negative = |x: f64| x >= 0.0 && x.is_finite();
+        let checks: [(&'static str, f64, bool, &'static str); 5] = [
             (
                 "host_period",
                 self.host_period,
-                self.host_period > 0.0 && self.host_period.is_finite(),
+                positive(self.host_period),
+                "must be positive and finite",
             ),
             (
                 "position_gain",
                 self.position_gain,
-                self.position_gain >= 0.0 && self.position_gain.is_finite(),
+                non_negative(self.position_gain),
+                "must be finite and >= 0",
             ),
             (
                 "servo_speed_bandwidth",
                 self.servo_speed_bandwidth,
-                self.servo_speed_bandwidth > 0.0,
+                positive(self.servo_speed_bandwidth),
+                "must be positive and finite",
             ),
             (
                 "current_lag",
                 self.current_lag,
-                self.current_lag >= 0.0 && self.current_lag.is_finite(),
+                non_negative(self.current_lag),
+                "must be finite and >= 0 (0: torque follows at once)",
             ),
             (
                 "observer_bandwidth",
                 self.observer_bandwidth,
-                self.observer_bandwidth > 0.0,
+                positive(self.observer_bandwidth),
+                "must be positive and finite",
             ),
         ];
-        for (name, value, ok) in checks {
+        for (name, value, ok, reason) in checks {
             if !ok {
                 return Err(Error::Setting {
                     name,
                     value,
-                    reason: "must be positive and finite",
+                    reason,
                 });
             }
         }
