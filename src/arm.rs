@@ -53,7 +53,7 @@ pub struct Arm {
     pub mass: [f64; 3],
     /// Centre of gravity of each link in its own frame (x along the link), m.
     pub com: [[f64; 2]; 3],
-    /// Link inertia about its centre of gravity, about z, kg m^2 (plus the joint's armature).
+    /// Link inertia about its centre of gravity, about z, kg m^2 (the rotor's is `armature`).
     pub inertia: [f64; 3],
     /// Rotor (armature) inertia added on the diagonal of M, kg m^2.
     pub armature: [f64; 3],

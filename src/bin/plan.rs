@@ -27,7 +27,7 @@ struct Cli {
     #[arg(long, value_enum, default_value = "proposed")]
     method: Method,
     /// Fraction of the torque limits held back while planning (the paper's V-C safety margin).
-    #[arg(long, default_value_t = 0.1)]
+    #[arg(long, default_value_t = PlannerConfig::default().search.margin)]
     margin: f64,
     /// Output plan file.
     #[arg(short, long, default_value = "results/plan.json")]
@@ -40,7 +40,7 @@ struct Cli {
     #[arg(long, value_enum, default_value = "manual")]
     sections: planner::SectionMode,
     /// Rx bins per elbow branch of the optimal method's viable sets (finer is slower).
-    #[arg(long, default_value_t = 64)]
+    #[arg(long, default_value_t = PlannerConfig::default().bins)]
     bins: usize,
     /// With --method optimal: plan again at twice the bins and report both speeds.
     #[arg(long)]
@@ -50,16 +50,16 @@ struct Cli {
     #[arg(long)]
     sets: bool,
     /// Lead before and after each arc in its difficult section, m.
-    #[arg(long, default_value_t = 0.01)]
+    #[arg(long, default_value_t = PlannerConfig::default().lead)]
     lead: f64,
     /// First constant hand speed tried, m/s (halved automatically while infeasible).
-    #[arg(long, default_value_t = 0.15)]
+    #[arg(long, default_value_t = PlannerConfig::default().search.initial_speed)]
     initial_speed: f64,
     /// Speed step between attempts, m/s (then bisection to 0.001 m/s).
-    #[arg(long, default_value_t = 0.01)]
+    #[arg(long, default_value_t = PlannerConfig::default().search.speed_step)]
     speed_step: f64,
     /// Hand acceleration of the trapezoidal ramps in and out, m/s^2 (halved when needed).
-    #[arg(long, default_value_t = 2.0)]
+    #[arg(long, default_value_t = PlannerConfig::default().search.ramp.acceleration)]
     ramp_acceleration: f64,
     /// Check an existing plan file instead of planning (exit 1 when it fails).
     #[arg(long, value_name = "PLAN.json")]
@@ -215,7 +215,7 @@ fn print_summary(
     println!(
         "  {} samples ({:.3} s with ramps) written to {}",
         plan.len(),
-        plan.len() as f64 * plan.dt,
+        (plan.len() - 1) as f64 * plan.dt,
         out.display()
     );
 }

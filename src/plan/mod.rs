@@ -30,7 +30,7 @@ pub struct Plan {
     pub format: String,
     /// The model.
     pub model: ModelRef,
-    /// What produced it: "proposed", "previous", "ra0".
+    /// What produced it: "proposed", "previous", "ra0" or "optimal".
     pub method: String,
     /// Constant hand speed of the path phase, m/s.
     pub hand_speed: f64,

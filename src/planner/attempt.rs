@@ -78,7 +78,7 @@ struct Piece {
     edge: EdgeState,
 }
 
-/// The sample index of arc length s at speed sd.
+/// The sample index of arc length s (m) at speed sd (m/s) and period dt (s), at most n.
 pub fn sample_of(s: f64, sd: f64, dt: f64, n: usize) -> usize {
     ((s / (sd * dt)).round() as usize).min(n)
 }
@@ -248,7 +248,8 @@ fn dist(a: &State, b: &State) -> f64 {
     (a.rx - b.rx).powi(2) + (0.1 * (a.rv - b.rv)).powi(2)
 }
 
-/// One speed: every section in order, chaining pieces from s0.
+/// One speed sd (m/s): every section in order, chaining pieces from s0; `edges` holds the
+/// edge states of each difficult section (Rx rad, Rv rad/s).
 #[allow(clippy::too_many_arguments)]
 pub fn attempt(
     arm: &Arm,

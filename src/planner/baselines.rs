@@ -34,7 +34,8 @@ pub fn starts() -> Vec<(Elbow, f64)> {
         .collect()
 }
 
-/// Intervals the Ra = 0 motion completes from each start in `starts` at speed sd.
+/// Intervals the Ra = 0 motion completes from each start (elbow, Rx rad) in `starts` at speed
+/// sd (m/s), and the track's interval count.
 pub fn reach(
     arm: &Arm,
     path: &HandPath,

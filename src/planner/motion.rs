@@ -217,7 +217,8 @@ fn ramp_out(
 }
 
 /// Whether some ramp from rest (the configured acceleration, halved up to five times) reaches
-/// `first`, the state at the path's sample 0 on `stepper`'s track, within the limits.
+/// `first`, the state at the path's sample 0 on `stepper`'s track, at hand speed sd (m/s),
+/// within the limits.
 pub fn ramp_in_feasible(
     path: &HandPath,
     stepper: &Stepper,
@@ -271,7 +272,7 @@ pub struct Motion {
 }
 
 /// Replays the chain on the path and adds the ramps; a ramp's acceleration is halved (up to
-/// five times) until its motion keeps the limits.
+/// five times) until its motion keeps the limits. Samples every dt (s); Sigma (3).
 pub fn generate(
     arm: &Arm,
     path: &HandPath,

@@ -70,7 +70,8 @@ pub struct EdgeState {
     pub x: State,
 }
 
-/// The initial grid of edge states with spacing w over the operational area at sample k.
+/// The initial grid of edge states with spacing w = [w_Rx rad, w_Rv rad/s] over the
+/// operational area at sample k.
 pub fn initial_edges<'a>(
     stepper_of: &dyn Fn(Elbow) -> Stepper<'a>,
     k: usize,
