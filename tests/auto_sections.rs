@@ -18,7 +18,7 @@ fn speed(path: &HandPath, sections: SectionMode) -> f64 {
 
 #[test]
 fn automatic_sections_reach_the_speed_of_manual_ones_on_every_shipped_path() {
-    // measured (auto / manual): frame 0.2444 / 0.2381, frame3 0.2163 / 0.2150,
+    // measured (auto / manual): frame 0.2444 / 0.2444, frame3 0.2163 / 0.2150,
     // freeform 0.2656 / 0.2663 m/s
     for name in ["frame", "frame3", "freeform"] {
         let path = HandPath::from_file(&common::root().join(format!("paths/{name}.json"))).unwrap();

@@ -23,7 +23,7 @@ fn shipped(name: &str) -> HandPath {
 
 #[test]
 fn optimal_is_at_least_proposed_which_beats_ra0_below_the_bound_on_every_shipped_path() {
-    // measured: frame 0.2824 / 0.2381 / 0.2325, frame3 0.2371 / 0.2150 / 0.1819,
+    // measured: frame 0.2824 / 0.2444 / 0.2325, frame3 0.2371 / 0.2150 / 0.1819,
     // freeform 0.2726 / 0.2663 / 0.2138 (optimal / proposed / ra0)
     let (_, arm) = common::load();
     for name in ["frame", "frame3", "freeform"] {

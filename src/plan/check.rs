@@ -29,6 +29,12 @@ pub mod tol {
     pub const QD_FD: f64 = 2e-3;
     /// As QD_FD on the ramps, against qdd_k alone (first order), relative to max |qdd|.
     pub const RAMP_QD_FD: f64 = 0.1;
+    /// Joint speed inside an interval below which the check takes the Coulomb friction with
+    /// both signs (a reversal may fall there), rad/s. Half the planner's own 0.02 rad/s: the
+    /// check estimates the state inside an interval by a Taylor expansion, the planner by its
+    /// integration, and a joint near the planner's threshold must not be judged by a stricter
+    /// rule than the planner applied.
+    pub const REVERSAL_SPEED: f64 = 0.01;
     /// Plan tau against the recomputed torque, N m.
     pub const TAU: f64 = 1e-8;
     /// Torque above the planning limit allowed inside an interval, N m: the state at a jump is
@@ -444,7 +450,7 @@ fn interval_torques(
         let tau = torque.at(&q, &qd, &qdd)?;
         // a joint this slow inside the interval may be reversing: both friction signs must fit
         let slow =
-            |i: usize| phi < 1.0 && qd[i].abs() < 0.5 * crate::planner::step::AMBIGUOUS_SPEED;
+            |i: usize| phi < 1.0 && qd[i].abs() < tol::REVERSAL_SPEED;
         for i in 0..3 {
             // max over both signs of |x + c sign| = |x| + c, x the torque without Coulomb friction
             let without = tau[i] - arm.coulomb[i] * crate::arm::sign(qd[i]);
