@@ -449,8 +449,7 @@ fn interval_torques(
     for &(q, qd, qdd, phi) in points {
         let tau = torque.at(&q, &qd, &qdd)?;
         // a joint this slow inside the interval may be reversing: both friction signs must fit
-        let slow =
-            |i: usize| phi < 1.0 && qd[i].abs() < tol::REVERSAL_SPEED;
+        let slow = |i: usize| phi < 1.0 && qd[i].abs() < tol::REVERSAL_SPEED;
         for i in 0..3 {
             // max over both signs of |x + c sign| = |x| + c, x the torque without Coulomb friction
             let without = tau[i] - arm.coulomb[i] * crate::arm::sign(qd[i]);
