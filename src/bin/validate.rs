@@ -236,11 +236,13 @@ fn run(cli: &Cli) -> Result<(), Error> {
         cli.resolution,
         &show,
     )?;
-    v.plan.write(&cli.output)?;
+    // the results folder first: it is refused when it holds other files, and then nothing is
+    // written
     let dir = cli.output.with_extension("");
     let dir = atomically(&dir, |tmp| {
         write_fig8(tmp, &arm, &v.plan, &v.outcome, &v.summary)
     })?;
+    v.plan.write(&cli.output)?;
     let r: Vec<f64> = v
         .summary
         .joints
