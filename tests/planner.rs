@@ -135,6 +135,8 @@ fn the_check_fails_on_perturbed_plans() {
     let (arm, _) = setup();
     let good = &plans()[0].1;
     let k = good.len() / 2;
+    // a perturbed q is caught by the finite differences of the interval before it, or as the
+    // hand leaving the path
     let mut bad_q = good.clone();
     bad_q.q[k][1] += 1e-3;
     let mut bad_qd = good.clone();
@@ -142,10 +144,9 @@ fn the_check_fails_on_perturbed_plans() {
     let mut bad_tau = good.clone();
     bad_tau.tau[k][0] += 1e-3;
     let mut over = good.clone();
-    over.torque_margin = 0.5; // the same torques against tighter limits
-                              // a perturbed q is caught by the finite differences of the interval before it, or as the
-                              // hand leaving the path
-                              // the shape of the motion: covering the path, in phase order, from and to rest
+    // the same torques against tighter limits
+    over.torque_margin = 0.5;
+    // the shape of the motion: covering the path, in phase order, from and to rest
     let mut truncated = good.clone();
     let last_path = (0..good.len())
         .rev()
@@ -175,17 +176,23 @@ fn the_check_fails_on_perturbed_plans() {
     disordered.phase[k] = Phase::RampIn;
     let mut bad_rx = good.clone();
     bad_rx.rx[k] += 1e-6;
+    let mut bad_rv = good.clone();
+    bad_rv.rv[k] -= 1e-6;
     let mut other_sigma = good.clone();
     other_sigma.sigma = [1.0, 1.0, 2.0];
     let mut steep_ramp = good.clone();
     steep_ramp.ramp_acceleration[0] *= 2.0;
+    let mut soft_stop = good.clone();
+    soft_stop.ramp_acceleration[1] *= 0.5;
     let cases = [
         (truncated, vec!["path phase does not cover the path"]),
         (moving, vec!["not at rest"]),
         (disordered, vec!["phases out of order"]),
         (bad_rx, vec!["Rx, Rv inconsistent with q, qd"]),
+        (bad_rv, vec!["Rx, Rv inconsistent with q, qd"]),
         (other_sigma, vec!["unsupported Sigma"]),
         (steep_ramp, vec!["hand speed off the ramp's trapezoid"]),
+        (soft_stop, vec!["hand speed off the ramp's trapezoid"]),
         (bad_q, vec!["hand off the path", "qd inconsistent with q"]),
         (bad_qd, vec!["qd inconsistent", "hand speed not constant"]),
         (bad_tau, vec!["planned torque differs"]),

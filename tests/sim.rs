@@ -374,3 +374,24 @@ fn a_reference_of_unequal_lengths_is_an_error_not_a_panic() {
     };
     assert!(run(&m, &arm, &HarnessConfig::default(), &empty).is_err());
 }
+
+#[test]
+fn fig6_gates_on_the_torque_limits_too() {
+    let (m, arm) = model();
+    let (_, out, _, calm) =
+        fig6(&m, &arm, &Fig6Config::default(), &HarnessConfig::default()).unwrap();
+    // measured 0.21 / 0.58 / 0.79 of tau_lim at the default 20 rad/s^2
+    assert!(calm.pass && calm.failure.is_none(), "{calm:?}");
+    let peak = |j: usize| out.peak_torque[j] / arm.torque_limit[j];
+    assert!((0..3).all(|j| (calm.peak_torque_ratio[j] - peak(j)).abs() < 1e-12));
+    // four times the bang-bang amplitude asks more torque than the motors may give
+    let hard = Fig6Config {
+        amplitude: 80.0,
+        ..Fig6Config::default()
+    };
+    let (_, out, _, s) = fig6(&m, &arm, &hard, &HarnessConfig::default()).unwrap();
+    assert!(!s.pass, "{s:?}");
+    let (j, t, tau) = s.failure.unwrap();
+    assert!(tau > arm.torque_limit[j - 1] && (tau - out.peak_torque[j - 1]).abs() < 1e-12);
+    assert!((t - out.peak_time[j - 1]).abs() < 1e-12);
+}

@@ -6,7 +6,7 @@ use redundant_plan::path::HandPath;
 use redundant_plan::plan::{check::check, Plan};
 use redundant_plan::planner::search::Quiet;
 use redundant_plan::planner::{self, PlannerConfig};
-use redundant_plan::report::simfiles::{atomically, write_fig6, write_fig8};
+use redundant_plan::report::simfiles::{atomically, check_replaceable, write_fig6, write_fig8};
 use redundant_plan::sim::config::HarnessConfig;
 use redundant_plan::sim::scenario::{fig6, fig8, Fig6Config};
 use redundant_plan::Error;
@@ -86,11 +86,12 @@ fn run(cli: &Cli) -> Result<ExitCode, Error> {
             point: cli.point,
             ..Fig6Config::default()
         };
-        let (reference, out, est, summary) = fig6(&model, &arm, &scenario, &config)?;
         let dir = cli
             .out
             .clone()
             .unwrap_or_else(|| PathBuf::from("results/fig6"));
+        check_replaceable(&dir)?;
+        let (reference, out, est, summary) = fig6(&model, &arm, &scenario, &config)?;
         let dir = atomically(&dir, |tmp| {
             write_fig6(tmp, &reference, &out, &est, &summary)
         })?;
@@ -112,7 +113,6 @@ fn run(cli: &Cli) -> Result<ExitCode, Error> {
     };
     let plan = Plan::read(&plan_file)?;
     plan.check_model(&cli.model)?;
-    let (out, summary) = fig8(&model, &arm, &plan, &config)?;
     let name = plan_file
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
@@ -121,6 +121,8 @@ fn run(cli: &Cli) -> Result<ExitCode, Error> {
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("results").join(name));
+    check_replaceable(&dir)?;
+    let (out, summary) = fig8(&model, &arm, &plan, &config)?;
     let dir = atomically(&dir, |tmp| write_fig8(tmp, &arm, &plan, &out, &summary))?;
     println!(
         "{} plan at {:.4} m/s (margin {}), {} physics steps",

@@ -4,7 +4,7 @@ use clap::Parser;
 use redundant_plan::arm::Arm;
 use redundant_plan::path::HandPath;
 use redundant_plan::planner::{Method, PlannerConfig};
-use redundant_plan::report::simfiles::{atomically, write_fig8};
+use redundant_plan::report::simfiles::{atomically, check_replaceable, write_fig8};
 use redundant_plan::sim::config::HarnessConfig;
 use redundant_plan::validate::{validate, Trial};
 use redundant_plan::Error;
@@ -50,6 +50,15 @@ struct Row {
     method: String,
     speed: Result<f64, String>,
     seconds: f64,
+}
+
+/// One CSV field, quoted (and its quotes doubled) when it holds a comma, a quote or a newline.
+fn csv_field(f: &str) -> String {
+    if f.contains([',', '"', '\n']) {
+        format!("\"{}\"", f.replace('"', "\"\""))
+    } else {
+        f.to_string()
+    }
 }
 
 /// The speed of a plan that passed the independent check, m/s.
@@ -151,15 +160,22 @@ fn methods_table(
                 [cli.margins[0], cli.margins[1]],
                 cli.resolution,
                 &|_| {},
-            )?;
+            );
+            let (method, speed) = match v {
+                Ok(v) => (
+                    format!(
+                        "validated ({}, margin {:.3})",
+                        method.name(),
+                        v.plan.torque_margin
+                    ),
+                    Ok(v.plan.hand_speed),
+                ),
+                Err(e) => (format!("validated ({})", method.name()), Err(e.to_string())),
+            };
             rows.push(Row {
                 path: name.clone(),
-                method: format!(
-                    "validated ({}, margin {:.3})",
-                    method.name(),
-                    v.plan.torque_margin
-                ),
-                speed: Ok(v.plan.hand_speed),
+                method,
+                speed,
                 seconds: t0.elapsed().as_secs_f64(),
             });
         }
@@ -167,11 +183,16 @@ fn methods_table(
             let (cells, fields) = match &r.speed {
                 Ok(v) => (
                     format!("{v:.4} | {:.3}", v / bound_min),
-                    format!("{v:.4},{:.4},", v / bound_min),
+                    [
+                        format!("{v:.4}"),
+                        format!("{:.4}", v / bound_min),
+                        String::new(),
+                    ],
                 ),
+                // a '|' inside a cell would split the markdown row
                 Err(e) => (
-                    format!("failed: {e} | -"),
-                    format!(",,\"{}\"", e.replace('"', "'")),
+                    format!("failed: {} | -", e.replace('|', "\\|")),
+                    [String::new(), String::new(), e.clone()],
                 ),
             };
             eprintln!("{}: {} {} in {:.2} s", r.path, r.method, cells, r.seconds);
@@ -180,7 +201,10 @@ fn methods_table(
                 "| {} | {} | {} | {:.2} |",
                 r.path, r.method, cells, r.seconds
             );
-            let _ = writeln!(csv, "{},{},{},{:.3}", r.path, r.method, fields, r.seconds);
+            let [speed, ratio, error] = fields;
+            let seconds = format!("{:.3}", r.seconds);
+            let record = [&r.path, &r.method, &speed, &ratio, &error, &seconds];
+            let _ = writeln!(csv, "{}", record.map(|f| csv_field(f)).join(","));
         }
     }
     std::fs::create_dir_all("results").map_err(|source| Error::Io {
@@ -225,6 +249,8 @@ fn run(cli: &Cli) -> Result<(), Error> {
         method: cli.method,
         ..PlannerConfig::default()
     };
+    // a results folder that would be refused fails now, not after the search
+    check_replaceable(&cli.output.with_extension(""))?;
     let v = validate(
         &model,
         &arm,

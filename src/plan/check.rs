@@ -164,7 +164,8 @@ fn shape(plan: &Plan, path: &HandPath) -> Result<()> {
     };
     let n = plan.len();
     if let Some(k) = (1..n).find(|&k| rank(plan.phase[k]) < rank(plan.phase[k - 1])) {
-        return Err(fail("phases out of order", plan, k, String::new()));
+        let detail = format!("{:?} after {:?}", plan.phase[k], plan.phase[k - 1]);
+        return Err(fail("phases out of order", plan, k, detail));
     }
     for k in [0, n - 1] {
         if plan.qd[k].iter().any(|v| v.abs() > 1e-12) {
@@ -174,7 +175,8 @@ fn shape(plan: &Plan, path: &HandPath) -> Result<()> {
     }
     let on_path: Vec<usize> = (0..n).filter(|&k| plan.phase[k] == Phase::Path).collect();
     let (Some(&a), Some(&b)) = (on_path.first(), on_path.last()) else {
-        return Err(fail("no path phase", plan, 0, String::new()));
+        let detail = "no sample has phase \"path\"".to_string();
+        return Err(fail("no path phase", plan, 0, detail));
     };
     let step = plan.hand_speed * plan.dt;
     // s_k = (k - a) sd dt along the path phase
@@ -190,6 +192,11 @@ fn shape(plan: &Plan, path: &HandPath) -> Result<()> {
         return Err(fail("path phase does not cover the path", plan, b, detail));
     }
     Ok(())
+}
+
+/// |x| <= tol, false for a NaN (U at a singular J must fail a check, not pass it).
+fn within(x: f64, tol: f64) -> bool {
+    x.abs() <= tol
 }
 
 fn v3(a: &[f64; 3]) -> Vec3 {
@@ -231,7 +238,7 @@ pub fn check(plan: &Plan, arm: &Arm, model_file: &std::path::Path) -> Result<Che
         }
         // (7) and (19): Rx = Sigma q, Rv = U^T qd
         let (rx, rv) = (q.sum(), null_u(&arm.jacobian(&q)).dot(&qd));
-        if (rx - plan.rx[k]).abs() > 1e-9 || (rv - plan.rv[k]).abs() > 1e-9 {
+        if !(within(rx - plan.rx[k], 1e-9) && within(rv - plan.rv[k], 1e-9)) {
             let detail = format!(
                 "plan Rx {} rad, Rv {} rad/s; from q, qd {rx} rad, {rv} rad/s",
                 plan.rx[k], plan.rv[k]
@@ -304,8 +311,9 @@ pub fn check(plan: &Plan, arm: &Arm, model_file: &std::path::Path) -> Result<Che
     Ok(r)
 }
 
-/// One interval k -> k+1: finite differences, and in the path phase the torque at its end with
-/// Ra held and on both sides of every curvature jump inside it.
+/// One interval k -> k+1: finite differences; the torque at its end with Ra held, and in the
+/// path phase on both sides of every curvature jump inside it; on the ramps the hand speed
+/// against the recorded trapezoid.
 #[allow(clippy::too_many_arguments)]
 fn check_interval(
     plan: &Plan,
@@ -371,22 +379,34 @@ fn check_interval(
             (arm.jacobian(&q0) * qd0).norm(),
             (arm.jacobian(&q1) * qd1).norm(),
         );
-        if (v1 - v0 - sdd * dt).abs() > 1e-9 {
+        if !within(v1 - v0 - sdd * dt, 1e-9) {
             let detail = format!(
                 "{v0:.6} -> {v1:.6} m/s in one sample, the recorded ramp acceleration {sdd} m/s^2"
             );
             return Err(fail("hand speed off the ramp's trapezoid", plan, k, detail));
         }
         let rdd = path.point_left(plan.s[k + 1]).f1 * sdd;
-        let qdd_end = redundant_qdd(arm, &q1, &qd1, &rdd, plan.ra[k])
-            .ok_or_else(|| fail("singular configuration", plan, k + 1, String::new()))?;
+        let qdd_end = redundant_qdd(arm, &q1, &qd1, &rdd, plan.ra[k]).ok_or_else(|| {
+            fail(
+                "singular configuration",
+                plan,
+                k + 1,
+                "[J; U] not invertible".into(),
+            )
+        })?;
         return interval_torques(plan, arm, torque, k, lim, &[(q1, qd1, qdd_end, 1.0)], r);
     }
     let sd = plan.hand_speed;
     let ra = plan.ra[k];
     let end_rdd = path.point_left(plan.s[k + 1]).f2 * sd * sd;
-    let qdd_end = redundant_qdd(arm, &q1, &qd1, &end_rdd, ra)
-        .ok_or_else(|| fail("singular configuration", plan, k + 1, String::new()))?;
+    let qdd_end = redundant_qdd(arm, &q1, &qd1, &end_rdd, ra).ok_or_else(|| {
+        fail(
+            "singular configuration",
+            plan,
+            k + 1,
+            "[J; U] not invertible".into(),
+        )
+    })?;
     let mut points = vec![(q1, qd1, qdd_end, 1.0)];
     // mean qdd over the interval, piecewise where the curvature jumps inside it
     let (mut mean, mut phi0, mut qdd0) = (Vec3::zeros(), 0.0, v3(&plan.qdd[k]));
@@ -397,8 +417,14 @@ fn check_interval(
         let q = q0 + h * qd0 + 0.5 * h * h * v3(&plan.qdd[k]);
         let qd = qd0 + h * v3(&plan.qdd[k]);
         let solve = |rdd: Vec2| {
-            redundant_qdd(arm, &q, &qd, &rdd, ra)
-                .ok_or_else(|| fail("singular configuration", plan, k, String::new()))
+            redundant_qdd(arm, &q, &qd, &rdd, ra).ok_or_else(|| {
+                fail(
+                    "singular configuration",
+                    plan,
+                    k,
+                    "[J; U] not invertible".into(),
+                )
+            })
         };
         let before = solve(path.point_left(sj).f2 * sd * sd)?;
         let after = solve(path.point(sj).f2 * sd * sd)?;

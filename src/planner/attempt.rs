@@ -176,12 +176,13 @@ impl Ctx<'_> {
                 edge: *edge,
             }
         });
+        let Some(piece) = piece else {
+            let why = "no connection over the easy section reaches this edge state";
+            return (Err((k0, why.into())), true, tried);
+        };
         // a start the ramp from rest cannot reach is no start (not even one at Rv = 0: at speed
         // the limits may force Rv to change at s0 faster than a ramp can follow)
-        let piece = piece.filter(|p| {
-            let Some(start) = p.start else {
-                return true;
-            };
+        let reachable = piece.start.is_none_or(|start| {
             st.node(0, start).is_some_and(|n| {
                 ramp_in_feasible(
                     self.path,
@@ -192,17 +193,11 @@ impl Ctx<'_> {
                 )
             })
         });
-        match piece {
-            Some(p) => (Ok(p), true, tried),
-            None => (
-                Err((
-                    k0,
-                    "no connection over the easy section reaches this edge state".into(),
-                )),
-                true,
-                tried,
-            ),
+        if !reachable {
+            let why = "no ramp from rest reaches the start this edge state's motion needs";
+            return (Err((0, why.into())), true, tried);
         }
+        (Ok(piece), true, tried)
     }
 
     /// Connects the nearest pieces to x1: first by following their own (18)-paths steered onto

@@ -271,9 +271,10 @@ impl<'a> Stepper<'a> {
     }
 
     /// As [`Stepper::step_back`], reusing `jacobian` (the inverse 2x2 Jacobian of the one-step
-    /// map, d x_k+1 / d x_k, from the step before) when it converges, and leaving there the one
-    /// used: along a path it changes little from one sample to the next, so a chain of backward
-    /// steps needs one forward step per Newton iteration instead of three.
+    /// map, d x_k+1 / d x_k, from the last step that computed one) when Newton's method
+    /// converges with it, and leaving there any one computed anew: along a path it changes
+    /// little from one sample to the next, so most backward steps skip the two finite-difference
+    /// evaluations.
     pub fn step_back_with(
         &self,
         to: &Node,
@@ -294,6 +295,9 @@ impl<'a> Stepper<'a> {
             }
         }
         let (node, step) = self.back_trial(k, guess, choice)?;
+        if back_converged(&step, to) {
+            return Some((node, step));
+        }
         let (hx, hv) = (1e-7, 1e-6);
         let (_, sx) = self.back_trial(
             k,
@@ -319,9 +323,6 @@ impl<'a> Stepper<'a> {
         );
         let inv = jac.try_inverse()?;
         *jacobian = Some(inv);
-        if back_converged(&step, to) {
-            return Some((node, step));
-        }
         let d = inv * Vector2::new(step.next.x.rx - to.x.rx, step.next.x.rv - to.x.rv);
         let x = State {
             rx: guess.rx - d[0],

@@ -26,9 +26,9 @@ pub struct Panel {
 }
 
 fn plot_error(path: &Path, e: impl std::fmt::Display) -> Error {
-    Error::Plan {
-        what: format!("plot {}", path.display()),
-        reason: e.to_string(),
+    Error::File {
+        path: path.to_path_buf(),
+        reason: format!("plot: {e}"),
     }
 }
 

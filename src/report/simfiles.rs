@@ -58,19 +58,8 @@ pub const WRITTEN: [&str; 7] = [
 /// (or a stale `.partial` removed) when it holds nothing but files of [`WRITTEN`]
 /// (`--out results` must not delete a plan or other runs).
 pub fn atomically(dir: &Path, write: impl FnOnce(&Path) -> Result<()>) -> Result<PathBuf> {
-    let tmp = dir.with_extension("partial");
-    for d in [dir, tmp.as_path()] {
-        if let Some(other) = foreign_entry(d)? {
-            return Err(Error::File {
-                path: d.to_path_buf(),
-                reason: format!(
-                    "refusing to replace this folder: it holds {}, which sim does not write \
-                     (choose another --out)",
-                    other.display()
-                ),
-            });
-        }
-    }
+    check_replaceable(dir)?;
+    let tmp = partial(dir);
     if tmp.exists() {
         std::fs::remove_dir_all(&tmp).map_err(io(&tmp))?;
     }
@@ -84,6 +73,31 @@ pub fn atomically(dir: &Path, write: impl FnOnce(&Path) -> Result<()>) -> Result
     }
     std::fs::rename(&tmp, dir).map_err(io(dir))?;
     Ok(dir.to_path_buf())
+}
+
+/// `<dir>.partial` beside `dir` (the whole name extended: `a.1` and `a.2` get their own).
+fn partial(dir: &Path) -> PathBuf {
+    let mut name = dir.file_name().unwrap_or_default().to_os_string();
+    name.push(".partial");
+    dir.with_file_name(name)
+}
+
+/// Whether `dir` (and its `.partial`) may be replaced by a run's output: absent, or holding
+/// nothing but files of [`WRITTEN`]. Call it before a long run so a bad `--out` fails at once.
+pub fn check_replaceable(dir: &Path) -> Result<()> {
+    for d in [dir.to_path_buf(), partial(dir)] {
+        if let Some(other) = foreign_entry(&d)? {
+            return Err(Error::File {
+                path: d,
+                reason: format!(
+                    "refusing to replace this folder: it holds {}, which sim does not write \
+                     (choose another --out)",
+                    other.display()
+                ),
+            });
+        }
+    }
+    Ok(())
 }
 
 /// The first entry of folder `dir` that a sim run would not have written (a sub-folder, or a

@@ -28,12 +28,13 @@ pub struct Reference {
 }
 
 impl Reference {
-    /// Equal, non-zero lengths of q, qd, qdd and tau, and a model of 3 joints (nq = nv = 3).
+    /// Equal, non-zero lengths of q, qd, qdd and tau, and a model of 3 joints and 3 motors.
     fn check_lengths(&self, model: &Model) -> Result<()> {
         let n = self.q.len();
         let checks = [
             ("model nq", 3, model.nq()),
             ("model nv", 3, model.nv()),
+            ("model nu (actuators)", 3, model.nu()),
             ("reference qd", n, self.qd.len()),
             ("reference qdd", n, self.qdd.len()),
             ("reference tau", n, self.tau.len()),
