@@ -6,25 +6,29 @@ mod common;
 use redundant_plan::path::HandPath;
 use redundant_plan::planner::PlannerConfig;
 use redundant_plan::sim::config::HarnessConfig;
-use redundant_plan::validate::validate;
+use redundant_plan::validate::{validate, Validated};
 
-#[test]
-fn validated_plan_passes_and_a_slightly_faster_one_does_not() {
+/// The margin search on the default path with the default planner and harness.
+fn validate_frame(range: [f64; 2], resolution: f64) -> redundant_plan::Result<Validated> {
     let (model, arm) = common::load();
     let path = HandPath::from_file(&common::root().join("paths/frame.json")).unwrap();
-    let resolution = 0.01;
-    let v = validate(
+    validate(
         &model,
         &arm,
         &common::model_path(),
         &path,
         &PlannerConfig::default(),
         &HarnessConfig::default(),
-        [0.0, 0.3],
+        range,
         resolution,
         &|_| {},
     )
-    .unwrap();
+}
+
+#[test]
+fn validated_plan_passes_and_a_slightly_faster_one_does_not() {
+    let resolution = 0.01;
+    let v = validate_frame([0.0, 0.3], resolution).unwrap();
     assert!(v.summary.pass, "{:?}", v.summary.joints);
     assert!(v.summary.joints.iter().all(|j| j.peak_torque_ratio <= 1.0));
     let m = v.plan.torque_margin;
@@ -48,22 +52,8 @@ fn validated_plan_passes_and_a_slightly_faster_one_does_not() {
 
 #[test]
 fn no_passing_margin_is_an_error_naming_the_overshoot() {
-    let (model, arm) = common::load();
-    let path = HandPath::from_file(&common::root().join("paths/frame.json")).unwrap();
     // margins up to 0.01 plan at about 0.295 m/s, which the harness cannot hold within tau_lim
-    let err = validate(
-        &model,
-        &arm,
-        &common::model_path(),
-        &path,
-        &PlannerConfig::default(),
-        &HarnessConfig::default(),
-        [0.0, 0.01],
-        0.005,
-        &|_| {},
-    )
-    .unwrap_err()
-    .to_string();
+    let err = validate_frame([0.0, 0.01], 0.005).unwrap_err().to_string();
     assert!(
         err.contains("at margins up to 0.01")
             && err.contains("drives joint")

@@ -386,27 +386,12 @@ fn check_interval(
             return Err(fail("hand speed off the ramp's trapezoid", plan, k, detail));
         }
         let rdd = path.point_left(plan.s[k + 1]).f1 * sdd;
-        let qdd_end = redundant_qdd(arm, &q1, &qd1, &rdd, plan.ra[k]).ok_or_else(|| {
-            fail(
-                "singular configuration",
-                plan,
-                k + 1,
-                "[J; U] not invertible".into(),
-            )
-        })?;
+        let qdd_end = end_qdd(arm, plan, k, &rdd)?;
         return interval_torques(plan, arm, torque, k, lim, &[(q1, qd1, qdd_end, 1.0)], r);
     }
     let sd = plan.hand_speed;
     let ra = plan.ra[k];
-    let end_rdd = path.point_left(plan.s[k + 1]).f2 * sd * sd;
-    let qdd_end = redundant_qdd(arm, &q1, &qd1, &end_rdd, ra).ok_or_else(|| {
-        fail(
-            "singular configuration",
-            plan,
-            k + 1,
-            "[J; U] not invertible".into(),
-        )
-    })?;
+    let qdd_end = end_qdd(arm, plan, k, &(path.point_left(plan.s[k + 1]).f2 * sd * sd))?;
     let mut points = vec![(q1, qd1, qdd_end, 1.0)];
     // mean qdd over the interval, piecewise where the curvature jumps inside it
     let (mut mean, mut phi0, mut qdd0) = (Vec3::zeros(), 0.0, v3(&plan.qdd[k]));
@@ -445,6 +430,20 @@ fn check_interval(
         ));
     }
     interval_torques(plan, arm, torque, k, lim, &points, r)
+}
+
+/// qdd (3, rad/s^2) at the end of interval k (the state of sample k + 1) with interval k's Ra
+/// held, under hand acceleration `rdd` (2, m/s^2) just before sample k + 1.
+fn end_qdd(arm: &Arm, plan: &Plan, k: usize, rdd: &Vec2) -> Result<Vec3> {
+    let (q1, qd1) = (v3(&plan.q[k + 1]), v3(&plan.qd[k + 1]));
+    redundant_qdd(arm, &q1, &qd1, rdd, plan.ra[k]).ok_or_else(|| {
+        fail(
+            "singular configuration",
+            plan,
+            k + 1,
+            "[J; U] not invertible".into(),
+        )
+    })
 }
 
 /// The hand's acceleration along the ramp over interval k, m/s^2 (+a_in on the ramp-in and
