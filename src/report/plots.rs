@@ -7,7 +7,7 @@ use std::path::Path;
 
 /// One named line.
 pub struct Series {
-    /// Legend name.
+    /// Legend name (empty: no legend entry).
     pub name: String,
     /// Points (x, y).
     pub points: Vec<(f64, f64)>,
@@ -101,11 +101,15 @@ pub fn panels(
                 filled: false,
                 stroke_width: if s.reference { 2 } else { 1 },
             };
-            chart
+            let drawn = chart
                 .draw_series(LineSeries::new(s.points.iter().copied(), style))
-                .map_err(|e| plot_error(path, e))?
-                .label(s.name.clone())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], style));
+                .map_err(|e| plot_error(path, e))?;
+            // an unnamed series (the other half of a named one) has no legend entry
+            if !s.name.is_empty() {
+                drawn
+                    .label(s.name.clone())
+                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], style));
+            }
         }
         for &l in &panel.limits {
             chart

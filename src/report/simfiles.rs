@@ -280,6 +280,11 @@ fn fig8_svg(dir: &Path, arm: &Arm, plan: &Plan, out: &Outcome) -> Result<()> {
                     true,
                     vec![(t[0], planned), (t[t.len() - 1], planned)],
                 ),
+                line(
+                    "",
+                    true,
+                    vec![(t[0], -planned), (t[t.len() - 1], -planned)],
+                ),
             ],
             limits: vec![-lim, lim],
         });
