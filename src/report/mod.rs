@@ -169,6 +169,7 @@ pub fn write_viability(
         }
     };
     let shares = plots::Panel {
+        x_label: None,
         title: "share of Rx bins with a viable Rv (narrow: hard)".into(),
         series: vec![
             line("positive elbow", false, &|p| p.share[0]),
@@ -177,6 +178,7 @@ pub fn write_viability(
         limits: vec![],
     };
     let rv = plots::Panel {
+        x_label: None,
         title: "plan's Rv, viable Rv at its Rx [rad/s]".into(),
         series: vec![
             line("viable: lowest", true, &|p| p.interval.0),
@@ -220,6 +222,7 @@ pub fn write_bound(
     };
     let min = points.iter().map(|p| p.speed).fold(f64::INFINITY, f64::min);
     let panel = plots::Panel {
+        x_label: None,
         title: format!("highest constant hand speed at each s [m/s] (minimum {min:.4}, red)"),
         series: vec![series],
         limits: vec![min],

@@ -23,6 +23,8 @@ pub struct Panel {
     pub series: Vec<Series>,
     /// Horizontal lines at these y (limits), drawn in red.
     pub limits: Vec<f64>,
+    /// This panel's x axis label, when not the grid's common one.
+    pub x_label: Option<String>,
 }
 
 fn plot_error(path: &Path, e: impl std::fmt::Display) -> Error {
@@ -85,7 +87,7 @@ pub fn panels(
             .map_err(|e| plot_error(path, e))?;
         chart
             .configure_mesh()
-            .x_desc(x_label)
+            .x_desc(panel.x_label.as_deref().unwrap_or(x_label))
             .x_labels(6)
             .y_labels(6)
             .draw()

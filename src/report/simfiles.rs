@@ -242,6 +242,7 @@ fn fig8_svg(dir: &Path, arm: &Arm, plan: &Plan, out: &Outcome) -> Result<()> {
     let mut ps = Vec::new();
     for j in 0..3 {
         ps.push(Panel {
+            x_label: None,
             title: format!("joint {} angle [rad]", j + 1),
             series: vec![
                 line("reference", true, col(&|k| plan.q[k][j])),
@@ -253,6 +254,7 @@ fn fig8_svg(dir: &Path, arm: &Arm, plan: &Plan, out: &Outcome) -> Result<()> {
     for j in 0..3 {
         let lim = arm.velocity_limit[j];
         ps.push(Panel {
+            x_label: None,
             title: format!("joint {} velocity [rad/s]", j + 1),
             series: vec![
                 line("reference", true, col(&|k| plan.qd[k][j])),
@@ -271,6 +273,7 @@ fn fig8_svg(dir: &Path, arm: &Arm, plan: &Plan, out: &Outcome) -> Result<()> {
             arm.torque_limit[j] * (1.0 - plan.torque_margin),
         );
         ps.push(Panel {
+            x_label: None,
             title: format!("joint {} torque [N m] (red: tau_lim)", j + 1),
             series: vec![
                 line("plan", true, col(&|k| plan.tau[k][j])),
@@ -280,11 +283,7 @@ fn fig8_svg(dir: &Path, arm: &Arm, plan: &Plan, out: &Outcome) -> Result<()> {
                     true,
                     vec![(t[0], planned), (t[t.len() - 1], planned)],
                 ),
-                line(
-                    "",
-                    true,
-                    vec![(t[0], -planned), (t[t.len() - 1], -planned)],
-                ),
+                line("", true, vec![(t[0], -planned), (t[t.len() - 1], -planned)]),
             ],
             limits: vec![-lim, lim],
         });
@@ -308,6 +307,7 @@ fn hand_svg(dir: &Path, arm: &Arm, plan: &Plan, out: &Outcome) -> Result<()> {
             .collect::<Vec<_>>()
     };
     let path = Panel {
+        x_label: Some("x [m]".into()),
         title: "hand path [m] (y against x)".into(),
         series: vec![
             line(
@@ -328,7 +328,8 @@ fn hand_svg(dir: &Path, arm: &Arm, plan: &Plan, out: &Outcome) -> Result<()> {
             .collect::<Vec<_>>()
     };
     let sp = Panel {
-        title: "hand speed [m/s] against t [s]".into(),
+        x_label: None,
+        title: "hand speed [m/s]".into(),
         series: vec![
             line(
                 "reference",
@@ -345,14 +346,7 @@ fn hand_svg(dir: &Path, arm: &Arm, plan: &Plan, out: &Outcome) -> Result<()> {
         limits: vec![],
     };
     let title = format!("Fig. 9: hand trajectory at {:.4} m/s", plan.hand_speed);
-    panels(
-        &dir.join("hand.svg"),
-        &title,
-        1,
-        2,
-        "x [m] | t [s]",
-        &[path, sp],
-    )
+    panels(&dir.join("hand.svg"), &title, 1, 2, "t [s]", &[path, sp])
 }
 
 /// fig6.csv, summary.json and fig6.svg of the self-motion verification.
@@ -392,6 +386,7 @@ pub fn write_fig6(
     let refs = [&reference.rx, &reference.rv, &reference.ra];
     let ps: Vec<Panel> = (0..3)
         .map(|i| Panel {
+            x_label: None,
             title: names[i].to_string(),
             series: vec![
                 line("reference", true, col(&|k| refs[i][k])),
