@@ -83,8 +83,13 @@ impl Trials<'_> {
             Err(Error::Infeasible { .. }) => return Ok(None),
             Err(e) => return Err(e),
         };
-        let p = Plan::from_planned(&planned, &config, self.model_file, self.path)?;
-        crate::plan::check::check(&p, self.arm, self.model_file)?;
+        let (p, _) = crate::plan::check::checked_plan(
+            &planned,
+            &config,
+            self.arm,
+            self.model_file,
+            self.path,
+        )?;
         let (out, summary) = fig8(self.model, self.arm, &p, self.harness)?;
         Ok(Some((p, out, summary)))
     }

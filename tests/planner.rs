@@ -152,23 +152,11 @@ fn the_check_fails_on_perturbed_plans() {
         .rev()
         .find(|&k| good.phase[k] == Phase::Path)
         .unwrap();
-    for v in [
-        &mut truncated.q,
-        &mut truncated.qd,
-        &mut truncated.qdd,
-        &mut truncated.tau,
-    ] {
-        v.drain(last_path - 99..=last_path);
+    // the last 100 samples of the path phase removed from every per-sample array (t stays k dt)
+    macro_rules! cut {
+        ($($field:ident),*) => { $( truncated.$field.drain(last_path - 99..=last_path); )* };
     }
-    for v in [
-        &mut truncated.s,
-        &mut truncated.rx,
-        &mut truncated.rv,
-        &mut truncated.ra,
-    ] {
-        v.drain(last_path - 99..=last_path);
-    }
-    truncated.phase.drain(last_path - 99..=last_path);
+    cut!(q, qd, qdd, tau, s, rx, rv, ra, phase);
     truncated.t.truncate(truncated.q.len());
     let mut moving = good.clone();
     moving.qd[0][0] = 1e-3;

@@ -12,19 +12,11 @@ use redundant_plan::plan::Plan;
 use redundant_plan::planner::search::{Quiet, SearchConfig};
 use redundant_plan::planner::{plan, PlannerConfig};
 use redundant_plan::report::simfiles::write_fig8;
+use redundant_plan::report::simfiles::FIG8_FILES;
 use redundant_plan::sim::config::HarnessConfig;
 use redundant_plan::sim::observer::{quantise, Tracker3};
 use redundant_plan::sim::scenario::{fig6, fig8, Fig6Config};
 use std::sync::OnceLock;
-
-/// The files a fig8 run writes.
-const FIG8_FILES: [&str; 5] = [
-    "fig8.csv",
-    "hand.csv",
-    "summary.json",
-    "fig8.svg",
-    "hand.svg",
-];
 
 fn make(margin: f64) -> Plan {
     let (_, arm) = common::load();

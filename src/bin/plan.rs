@@ -3,7 +3,10 @@
 use clap::Parser;
 use redundant_plan::arm::Arm;
 use redundant_plan::path::HandPath;
-use redundant_plan::plan::{check::check, Plan};
+use redundant_plan::plan::{
+    check::{check, checked_plan},
+    Plan,
+};
 use redundant_plan::planner::motion::RampConfig;
 use redundant_plan::planner::search::{Failure, Progress, SearchConfig};
 use redundant_plan::planner::{self, Method, PlannerConfig};
@@ -167,8 +170,7 @@ fn plan_one(
     if progress.tty && !cli.quiet {
         eprintln!();
     }
-    let plan = Plan::from_planned(&planned, &config, &cli.model, path)?;
-    let report = check(&plan, arm, &cli.model)?;
+    let (plan, report) = checked_plan(&planned, &config, arm, &cli.model, path)?;
     Ok((plan, secs, report))
 }
 

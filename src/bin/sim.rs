@@ -3,7 +3,7 @@
 use clap::{Parser, ValueEnum};
 use redundant_plan::arm::Arm;
 use redundant_plan::path::HandPath;
-use redundant_plan::plan::{check::check, Plan};
+use redundant_plan::plan::{check::checked_plan, Plan};
 use redundant_plan::planner::search::Quiet;
 use redundant_plan::planner::{self, PlannerConfig};
 use redundant_plan::report::simfiles::{atomically, check_replaceable, write_fig6, write_fig8};
@@ -63,8 +63,7 @@ fn plan_default(model: &Path, arm: &Arm) -> Result<PathBuf, Error> {
     eprintln!("no plan given: planning {} first", path_file.display());
     let config = PlannerConfig::default();
     let planned = planner::plan(arm, &path, &config, &Quiet)?;
-    let plan = Plan::from_planned(&planned, &config, model, &path)?;
-    check(&plan, arm, model)?;
+    let (plan, _) = checked_plan(&planned, &config, arm, model, &path)?;
     let out = PathBuf::from("results/plan.json");
     plan.write(&out)?;
     eprintln!(

@@ -68,11 +68,9 @@ fn checked_speed(
     path: &HandPath,
     config: &PlannerConfig,
 ) -> Result<f64, Error> {
-    use redundant_plan::plan::{check::check, Plan};
     let planned =
         redundant_plan::planner::plan(arm, path, config, &redundant_plan::planner::search::Quiet)?;
-    let p = Plan::from_planned(&planned, config, model_file, path)?;
-    check(&p, arm, model_file)?;
+    redundant_plan::plan::check::checked_plan(&planned, config, arm, model_file, path)?;
     Ok(planned.speed)
 }
 

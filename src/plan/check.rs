@@ -168,7 +168,7 @@ fn shape(plan: &Plan, path: &HandPath) -> Result<()> {
         return Err(fail("phases out of order", plan, k, detail));
     }
     for k in [0, n - 1] {
-        if plan.qd[k].iter().any(|v| v.abs() > 1e-12) {
+        if !at_rest(plan, k) {
             let detail = format!("qd = {:?} rad/s", plan.qd[k]);
             return Err(fail("not at rest at the start or the end", plan, k, detail));
         }
@@ -194,6 +194,11 @@ fn shape(plan: &Plan, path: &HandPath) -> Result<()> {
     Ok(())
 }
 
+/// Whether sample k is at rest: every |qd| within 1e-12 rad/s.
+fn at_rest(plan: &Plan, k: usize) -> bool {
+    plan.qd[k].iter().all(|v| within(*v, 1e-12))
+}
+
 /// |x| <= tol, false for a NaN (U at a singular J must fail a check, not pass it).
 fn within(x: f64, tol: f64) -> bool {
     x.abs() <= tol
@@ -201,6 +206,20 @@ fn within(x: f64, tol: f64) -> bool {
 
 fn v3(a: &[f64; 3]) -> Vec3 {
     Vec3::new(a[0], a[1], a[2])
+}
+
+/// The plan file of a planned motion ([`Plan::from_planned`]) once it has passed [`check`],
+/// with the check's report: what every command writes or simulates.
+pub fn checked_plan(
+    planned: &crate::planner::Planned,
+    config: &crate::planner::PlannerConfig,
+    arm: &Arm,
+    model_file: &std::path::Path,
+    path: &HandPath,
+) -> Result<(Plan, CheckReport)> {
+    let plan = Plan::from_planned(planned, config, model_file, path)?;
+    let report = check(&plan, arm, model_file)?;
+    Ok((plan, report))
 }
 
 /// Checks `plan` against the arm, the model and its own path; the report of what was
@@ -237,7 +256,8 @@ pub fn check(plan: &Plan, arm: &Arm, model_file: &std::path::Path) -> Result<Che
             ));
         }
         // (7) and (19): Rx = Sigma q, Rv = U^T qd
-        let (rx, rv) = (q.sum(), null_u(&arm.jacobian(&q)).dot(&qd));
+        let j = arm.jacobian(&q);
+        let (rx, rv) = (q.sum(), null_u(&j).dot(&qd));
         if !(within(rx - plan.rx[k], 1e-9) && within(rv - plan.rv[k], 1e-9)) {
             let detail = format!(
                 "plan Rx {} rad, Rv {} rad/s; from q, qd {rx} rad, {rv} rad/s",
@@ -246,7 +266,7 @@ pub fn check(plan: &Plan, arm: &Arm, model_file: &std::path::Path) -> Result<Che
             return Err(fail("Rx, Rv inconsistent with q, qd", plan, k, detail));
         }
         if plan.phase[k] == Phase::Path {
-            let speed = (arm.jacobian(&q) * qd).norm();
+            let speed = (j * qd).norm();
             let e = (speed - plan.hand_speed).abs() / plan.hand_speed;
             r.speed_error = r.speed_error.max(e);
             if e > tol::SPEED {
@@ -449,8 +469,7 @@ fn end_qdd(arm: &Arm, plan: &Plan, k: usize, rdd: &Vec2) -> Result<Vec3> {
 /// The hand's acceleration along the ramp over interval k, m/s^2 (+a_in on the ramp-in and
 /// into the path, -a_out out of it); `None` while the arm holds at rest.
 fn ramp_sdd(plan: &Plan, k: usize) -> Option<f64> {
-    let at_rest = |k: usize| plan.qd[k].iter().all(|v| v.abs() <= 1e-12);
-    if at_rest(k) && at_rest(k + 1) {
+    if at_rest(plan, k) && at_rest(plan, k + 1) {
         return None;
     }
     match (plan.phase[k], plan.phase[k + 1]) {

@@ -10,7 +10,7 @@ use super::difficult::find_path_or_natural;
 use super::easy::{
     connect, follow_path, forward_reference, run_in, run_out, BackPath, Surface, Tried,
 };
-use super::motion::{generate, ramp_in_feasible};
+use super::motion::{first_with_ramps, ramp_in_feasible};
 use super::search::{EdgeState, SearchConfig};
 use super::sections::{Section, SectionKind};
 use super::step::{Limits, Node, State, Step, Stepper};
@@ -336,17 +336,15 @@ pub fn attempt(
         })
         .collect();
     // a motion counts only when its ramps from and to rest keep the limits too
-    let limits = ctx.limits;
-    let with_ramps: Vec<bool> = complete
-        .par_iter()
-        .take(RAMP_TRIES)
-        .map(|c| generate(arm, path, c, ctx.sigma, limits, config.dt, &config.ramp).is_ok())
-        .collect();
-    let chain = complete
-        .iter()
-        .zip(with_ramps)
-        .find(|(_, ok)| *ok)
-        .map(|(c, _)| c.clone());
+    let chain = first_with_ramps(
+        arm,
+        path,
+        &complete,
+        ctx.sigma,
+        ctx.limits,
+        config.dt,
+        &config.ramp,
+    );
     if chain.is_none() && !layer.is_empty() {
         failure = Some(if complete.is_empty() {
             (n, "no free end from the last difficult section".into())
@@ -366,9 +364,6 @@ pub fn attempt(
         }),
     }
 }
-
-/// Complete motions whose ramps are tried per speed.
-pub const RAMP_TRIES: usize = 8;
 
 /// Initial Rx values per branch for the natural arrivals at the first difficult section.
 pub const ARRIVAL_GRID: usize = 72;

@@ -6,7 +6,7 @@
 //! (`sections::whole`).
 
 use super::attempt::Chain;
-use super::motion::generate;
+use super::motion::{first_with_ramps, RAMP_TRIES};
 use super::search::{Progress, SearchConfig};
 use super::step::{Choice, Limits, State, Stepper};
 use super::track::Track;
@@ -85,7 +85,7 @@ pub fn reach_on(
 
 /// The Ra = 0 motion at speed sd from the first start (in [`starts`] order) that completes the
 /// path and whose ramps from and to rest keep the limits (of the first
-/// [`RAMP_TRIES`](super::attempt::RAMP_TRIES) that complete); otherwise how far the best start
+/// [`RAMP_TRIES`] that complete); otherwise how far the best start
 /// got (intervals) and whether it was the ramps that failed.
 fn best_start(
     arm: &Arm,
@@ -99,7 +99,7 @@ fn best_start(
         .iter()
         .zip(&reached)
         .filter(|(_, &k)| k == n)
-        .take(super::attempt::RAMP_TRIES)
+        .take(RAMP_TRIES)
         .map(|(&(elbow, rx), _)| Chain {
             elbow,
             speed: sd,
@@ -109,16 +109,8 @@ fn best_start(
         .collect();
     let limits = Limits::new(arm, config.margin);
     let sigma = Vec3::from(config.sigma);
-    let ramps_ok: Vec<bool> = chains
-        .par_iter()
-        .map(|c| generate(arm, path, c, sigma, limits, config.dt, &config.ramp).is_ok())
-        .collect();
     let ramps_failed = !chains.is_empty();
-    chains
-        .into_iter()
-        .zip(ramps_ok)
-        .find(|(_, ok)| *ok)
-        .map(|(c, _)| c)
+    first_with_ramps(arm, path, &chains, sigma, limits, config.dt, &config.ramp)
         .ok_or((reached.iter().copied().max().unwrap_or(0), ramps_failed))
 }
 

@@ -216,6 +216,33 @@ fn ramp_out(
     Some((nodes, ras, a))
 }
 
+/// Complete motions whose ramps are tried per speed.
+pub const RAMP_TRIES: usize = 8;
+
+/// The first of (at most [`RAMP_TRIES`] of) `chains` whose motion, ramps included, keeps the
+/// limits ([`generate`] succeeds), the candidates generated in parallel; samples every dt (s).
+pub fn first_with_ramps(
+    arm: &Arm,
+    path: &HandPath,
+    chains: &[Chain],
+    sigma: Vec3,
+    limits: Limits,
+    dt: f64,
+    ramp: &RampConfig,
+) -> Option<Chain> {
+    use rayon::prelude::*;
+    let ok: Vec<bool> = chains
+        .par_iter()
+        .take(RAMP_TRIES)
+        .map(|c| generate(arm, path, c, sigma, limits, dt, ramp).is_ok())
+        .collect();
+    chains
+        .iter()
+        .zip(ok)
+        .find(|(_, ok)| *ok)
+        .map(|(c, _)| c.clone())
+}
+
 /// Whether some ramp from rest (the configured acceleration, halved up to five times) reaches
 /// `first`, the state at the path's sample 0 on `stepper`'s track, at hand speed sd (m/s),
 /// within the limits.

@@ -298,37 +298,27 @@ impl<'a> Stepper<'a> {
         if back_converged(&step, to) {
             return Some((node, step));
         }
+        // finite-difference Jacobian of the one-step map at the guess
         let (hx, hv) = (1e-7, 1e-6);
-        let (_, sx) = self.back_trial(
-            k,
-            State {
-                rx: guess.rx + hx,
-                ..guess
-            },
-            choice,
-        )?;
-        let (_, sv) = self.back_trial(
-            k,
-            State {
-                rv: guess.rv + hv,
-                ..guess
-            },
-            choice,
-        )?;
+        let end_from = |x: State| self.back_trial(k, x, choice).map(|(_, s)| s.next.x);
+        let ex = end_from(State {
+            rx: guess.rx + hx,
+            ..guess
+        })?;
+        let ev = end_from(State {
+            rv: guess.rv + hv,
+            ..guess
+        })?;
+        let e0 = step.next.x;
         let jac = Matrix2::new(
-            (sx.next.x.rx - step.next.x.rx) / hx,
-            (sv.next.x.rx - step.next.x.rx) / hv,
-            (sx.next.x.rv - step.next.x.rv) / hx,
-            (sv.next.x.rv - step.next.x.rv) / hv,
+            (ex.rx - e0.rx) / hx,
+            (ev.rx - e0.rx) / hv,
+            (ex.rv - e0.rv) / hx,
+            (ev.rv - e0.rv) / hv,
         );
         let inv = jac.try_inverse()?;
         *jacobian = Some(inv);
-        let d = inv * Vector2::new(step.next.x.rx - to.x.rx, step.next.x.rv - to.x.rv);
-        let x = State {
-            rx: guess.rx - d[0],
-            rv: guess.rv - d[1],
-        };
-        self.newton_back(k, to, choice, x, inv, 9)
+        self.newton_back(k, to, choice, newton_update(guess, &step, to, &inv), inv, 9)
     }
 
     /// The Ra `choice` picks at `node` within its start bounds (a predictor only).
@@ -366,13 +356,18 @@ impl<'a> Stepper<'a> {
             if back_converged(&step, to) {
                 return Some((node, step));
             }
-            let d = inv * Vector2::new(step.next.x.rx - to.x.rx, step.next.x.rv - to.x.rv);
-            x = State {
-                rx: x.rx - d[0],
-                rv: x.rv - d[1],
-            };
+            x = newton_update(x, &step, to, &inv);
         }
         None
+    }
+}
+
+/// One Newton update x - J^-1 (step(x) - to) of a backward step's start state.
+fn newton_update(x: State, step: &Step, to: &Node, inv: &Matrix2<f64>) -> State {
+    let d = inv * Vector2::new(step.next.x.rx - to.x.rx, step.next.x.rv - to.x.rv);
+    State {
+        rx: x.rx - d[0],
+        rv: x.rv - d[1],
     }
 }
 

@@ -43,19 +43,21 @@ fn json(path: &Path, value: &impl serde::Serialize) -> Result<()> {
     std::fs::write(path, text + "\n").map_err(io(path))
 }
 
-/// Every file a sim or validate run writes into its folder (fig8 and fig6 scenarios).
-pub const WRITTEN: [&str; 7] = [
+/// The files a fig8 run (sim or validate) writes into its folder.
+pub const FIG8_FILES: [&str; 5] = [
     "fig8.csv",
     "hand.csv",
     "summary.json",
     "fig8.svg",
     "hand.svg",
-    "fig6.csv",
-    "fig6.svg",
 ];
 
+/// The files a fig6 run writes into its folder.
+pub const FIG6_FILES: [&str; 3] = ["fig6.csv", "summary.json", "fig6.svg"];
+
 /// Runs `write` into `<dir>.partial`, then replaces `dir` with it. A folder is only replaced
-/// (or a stale `.partial` removed) when it holds nothing but files of [`WRITTEN`]
+/// (or a stale `.partial` removed) when it holds nothing but files of [`FIG8_FILES`] and
+/// [`FIG6_FILES`]
 /// (`--out results` must not delete a plan or other runs).
 pub fn atomically(dir: &Path, write: impl FnOnce(&Path) -> Result<()>) -> Result<PathBuf> {
     check_replaceable(dir)?;
@@ -83,7 +85,7 @@ fn partial(dir: &Path) -> PathBuf {
 }
 
 /// Whether `dir` (and its `.partial`) may be replaced by a run's output: absent, or holding
-/// nothing but files of [`WRITTEN`]. Call it before a long run so a bad `--out` fails at once.
+/// nothing but the files a run writes. Call it before a long run so a bad `--out` fails at once.
 pub fn check_replaceable(dir: &Path) -> Result<()> {
     for d in [dir.to_path_buf(), partial(dir)] {
         if let Some(other) = foreign_entry(&d)? {
@@ -101,8 +103,8 @@ pub fn check_replaceable(dir: &Path) -> Result<()> {
 }
 
 /// The first entry of folder `dir` that a sim run would not have written (a sub-folder, or a
-/// file not in [`WRITTEN`]); `None` when there is none or `dir` does not exist. A path that
-/// exists but is not a folder is itself foreign.
+/// file not in [`FIG8_FILES`] or [`FIG6_FILES`]); `None` when there is none or `dir` does not
+/// exist. A path that exists but is not a folder is itself foreign.
 fn foreign_entry(dir: &Path) -> Result<Option<PathBuf>> {
     if !dir.exists() {
         return Ok(None);
@@ -116,7 +118,7 @@ fn foreign_entry(dir: &Path) -> Result<Option<PathBuf>> {
             && path
                 .file_name()
                 .and_then(|n| n.to_str())
-                .is_some_and(|n| WRITTEN.contains(&n));
+                .is_some_and(|n| FIG8_FILES.contains(&n) || FIG6_FILES.contains(&n));
         if !ours {
             return Ok(Some(path));
         }

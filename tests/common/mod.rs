@@ -49,12 +49,10 @@ pub fn checked_speed(
     path: &redundant_plan::path::HandPath,
     config: &redundant_plan::planner::PlannerConfig,
 ) -> f64 {
-    use redundant_plan::plan::{check::check, Plan};
     let (_, arm) = load();
     let planned =
         redundant_plan::planner::plan(&arm, path, config, &redundant_plan::planner::search::Quiet)
             .unwrap();
-    let p = Plan::from_planned(&planned, config, &model_path(), path).unwrap();
-    check(&p, &arm, &model_path()).unwrap();
+    redundant_plan::plan::check::checked_plan(&planned, config, &arm, &model_path(), path).unwrap();
     planned.speed
 }
