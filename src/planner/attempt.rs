@@ -10,7 +10,7 @@ use super::difficult::find_path_or_natural;
 use super::easy::{
     connect, follow_path, forward_reference, run_in, run_out, BackPath, Surface, Tried,
 };
-use super::motion::{first_with_ramps, ramp_in_feasible};
+use super::motion::{first_with_ramps, ramp_in_feasible, Generated};
 use super::search::{EdgeState, SearchConfig};
 use super::sections::{Section, SectionKind};
 use super::step::{Limits, Node, State, Step, Stepper};
@@ -59,8 +59,8 @@ pub struct Failure {
 /// The outcome at one speed.
 #[derive(Debug, Clone)]
 pub struct Attempt {
-    /// A complete motion, when one was found.
-    pub chain: Option<Chain>,
+    /// A complete motion (its chain and the motion generated with ramps), when one was found.
+    pub chain: Option<Generated>,
     /// Per difficult section, the edge states whose path joined the motion from s0 (the
     /// previous ones where the search did not get that far).
     pub alive: Vec<Vec<EdgeState>>,

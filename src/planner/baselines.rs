@@ -6,7 +6,7 @@
 //! (`sections::whole`).
 
 use super::attempt::Chain;
-use super::motion::{first_with_ramps, RAMP_TRIES};
+use super::motion::{first_with_ramps, Generated, RAMP_TRIES};
 use super::search::{Progress, SearchConfig};
 use super::step::{Choice, Limits, State, Stepper};
 use super::track::Track;
@@ -92,7 +92,7 @@ fn best_start(
     path: &HandPath,
     sd: f64,
     config: &SearchConfig,
-) -> std::result::Result<Chain, (usize, bool)> {
+) -> std::result::Result<Generated, (usize, bool)> {
     let starts = starts();
     let (reached, n) = reach(arm, path, sd, config, &starts);
     let chains: Vec<Chain> = starts
@@ -114,14 +114,14 @@ fn best_start(
         .ok_or((reached.iter().copied().max().unwrap_or(0), ramps_failed))
 }
 
-/// The fastest Ra = 0 motion: halve the speed until some start completes the path (ramps
+/// The fastest Ra = 0 motion (its chain and generated motion): halve the speed until some start completes the path (ramps
 /// included), then bisect.
 pub fn ra0(
     arm: &Arm,
     path: &HandPath,
     config: &SearchConfig,
     progress: &dyn Progress,
-) -> Result<Chain> {
+) -> Result<Generated> {
     let feasible = |sd: f64| {
         progress.speed(sd, 2 * RX_GRID);
         best_start(arm, path, sd, config)
@@ -129,12 +129,13 @@ pub fn ra0(
     let mut sd = config.initial_speed;
     let mut ok = loop {
         match feasible(sd) {
-            Ok(chain) => break chain,
+            Ok(generated) => break generated,
             Err((k, ramps)) if sd / 2.0 < config.lowest_speed => {
                 let (s, cause) = if ramps {
                     (
                         0.0,
-                        "no ramp from or to rest meets an Ra = 0 motion within the limits",
+                        "no ramp from rest to s0, or back to rest from the end, meets an Ra = 0 \
+                         motion within the limits",
                     )
                 } else {
                     (
@@ -151,19 +152,19 @@ pub fn ra0(
             Err(_) => sd /= 2.0,
         }
     };
-    let mut hi = if ok.speed < config.initial_speed {
-        2.0 * ok.speed
+    let mut hi = if ok.0.speed < config.initial_speed {
+        2.0 * ok.0.speed
     } else {
         f64::INFINITY
     };
-    while hi - ok.speed > config.resolution + 1e-12 {
+    while hi - ok.0.speed > config.resolution + 1e-12 {
         let next = if hi.is_finite() {
-            0.5 * (ok.speed + hi)
+            0.5 * (ok.0.speed + hi)
         } else {
-            ok.speed + config.speed_step
+            ok.0.speed + config.speed_step
         };
         match feasible(next) {
-            Ok(chain) => ok = chain,
+            Ok(generated) => ok = generated,
             Err(_) => hi = next,
         }
     }

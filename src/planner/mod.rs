@@ -19,13 +19,12 @@ pub mod sections;
 pub mod step;
 pub mod track;
 
-use crate::arm::{Arm, Vec3};
+use crate::arm::Arm;
 use crate::error::{Error, Result};
 use crate::path::HandPath;
 use motion::Motion;
 use search::{Progress, SearchConfig, Stats};
 use sections::Section;
-use step::Limits;
 
 /// Which planner.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, clap::ValueEnum)]
@@ -211,15 +210,16 @@ pub fn plan(
         Method::Proposed => sections::partition(path, config.lead),
         Method::Previous | Method::Ra0 | Method::Optimal => sections::whole(path),
     };
-    let (chain, stats) = match config.method {
+    let ((chain, motion), stats) = match config.method {
         Method::Ra0 => (
             baselines::ra0(arm, path, &config.search, progress)?,
             Stats::default(),
         ),
         Method::Optimal => {
-            let (chain, s) = optimal::optimal(arm, path, &config.search, config.bins, progress)?;
+            let (generated, s) =
+                optimal::optimal(arm, path, &config.search, config.bins, progress)?;
             (
-                chain,
+                generated,
                 Stats {
                     speeds: s.speeds,
                     ..Stats::default()
@@ -228,19 +228,10 @@ pub fn plan(
         }
         _ => {
             let r = search::search(arm, path, &sections, &config.search, progress)?;
-            (r.chain, r.stats)
+            ((r.chain, r.motion), r.stats)
         }
     };
-    let limits = Limits::new(arm, config.search.margin);
-    let motion = motion::generate(
-        arm,
-        path,
-        &chain,
-        Vec3::from(config.search.sigma),
-        limits,
-        config.search.dt,
-        &config.search.ramp,
-    )?;
+    // every method generated its motion (ramps included) when it accepted the chain
     Ok(Planned {
         motion,
         speed: chain.speed,

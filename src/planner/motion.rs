@@ -219,8 +219,12 @@ fn ramp_out(
 /// Complete motions whose ramps are tried per speed.
 pub const RAMP_TRIES: usize = 8;
 
+/// A chain and the motion generated from it, ramps included.
+pub type Generated = (Chain, Motion);
+
 /// The first of (at most [`RAMP_TRIES`] of) `chains` whose motion, ramps included, keeps the
-/// limits ([`generate`] succeeds), the candidates generated in parallel; samples every dt (s).
+/// limits ([`generate`] succeeds), with that motion; the candidates generated in parallel;
+/// samples every dt (s).
 pub fn first_with_ramps(
     arm: &Arm,
     path: &HandPath,
@@ -229,18 +233,17 @@ pub fn first_with_ramps(
     limits: Limits,
     dt: f64,
     ramp: &RampConfig,
-) -> Option<Chain> {
+) -> Option<Generated> {
     use rayon::prelude::*;
-    let ok: Vec<bool> = chains
+    let motions: Vec<Option<Motion>> = chains
         .par_iter()
         .take(RAMP_TRIES)
-        .map(|c| generate(arm, path, c, sigma, limits, dt, ramp).is_ok())
+        .map(|c| generate(arm, path, c, sigma, limits, dt, ramp).ok())
         .collect();
     chains
         .iter()
-        .zip(ok)
-        .find(|(_, ok)| *ok)
-        .map(|(c, _)| c.clone())
+        .zip(motions)
+        .find_map(|(c, m)| m.map(|m| (c.clone(), m)))
 }
 
 /// Whether some ramp from rest (the configured acceleration, halved up to five times) reaches

@@ -177,6 +177,8 @@ impl Progress for Quiet {
 pub struct SearchResult {
     /// The fastest complete motion found.
     pub chain: Chain,
+    /// Its motion, ramps included.
+    pub motion: super::motion::Motion,
     /// Counters.
     pub stats: Stats,
 }
@@ -224,8 +226,8 @@ pub fn search(
     let (mut best, mut alive) = loop {
         let edges = grid_at(sd);
         let a = run(sd, &edges, &mut stats);
-        if let Some(chain) = a.chain {
-            break (chain, a.alive);
+        if let Some(generated) = a.chain {
+            break (generated, a.alive);
         }
         if sd / 2.0 < config.lowest_speed {
             let f = a.failure.unwrap_or(Failure {
@@ -255,8 +257,8 @@ pub fn search(
         };
         let a = run(next, &edges, &mut stats);
         match a.chain {
-            Some(chain) => {
-                best = chain;
+            Some(generated) => {
+                best = generated;
                 lo = next;
                 alive = a.alive;
             }
@@ -266,5 +268,10 @@ pub fn search(
             }
         }
     }
-    Ok(SearchResult { chain: best, stats })
+    let (chain, motion) = best;
+    Ok(SearchResult {
+        chain,
+        motion,
+        stats,
+    })
 }

@@ -7,6 +7,7 @@ use super::viability::{bin_rx, lookup};
 use super::Viability;
 use crate::arm::{Arm, Elbow, Vec3};
 use crate::planner::attempt::Chain;
+use crate::planner::motion::{Generated, Motion};
 use crate::planner::step::{Choice, Limits, Node, State, Stepper};
 use crate::planner::track::Track;
 
@@ -117,15 +118,16 @@ fn search(st: &Stepper, v: &Viability, e: usize, start: State) -> Option<Vec<f64
 }
 
 /// Extracts a motion forwards through the viable sets from the best starts; the first that
-/// reaches s1 and that `accept` takes (its ramps keep the limits) wins.
+/// reaches s1 and that `accept` takes (the motion generated with its ramps, when they keep the
+/// limits) wins, with that motion.
 pub fn extract(
     arm: &Arm,
     track: &Track,
     limits: Limits,
     sigma: Vec3,
     v: &Viability,
-    accept: &dyn Fn(&Chain) -> bool,
-) -> Option<Chain> {
+    accept: &dyn Fn(&Chain) -> Option<Motion>,
+) -> Option<Generated> {
     let speed = track.samples.first().map_or(0.0, |s| s.sd);
     starts(v).into_iter().take(STARTS).find_map(|(e, start)| {
         let elbow = Elbow::BOTH[e];
@@ -143,6 +145,6 @@ pub fn extract(
             start,
             ras,
         };
-        accept(&chain).then_some(chain)
+        accept(&chain).map(|motion| (chain, motion))
     })
 }

@@ -14,6 +14,7 @@ mod reach;
 pub mod viability;
 
 use super::attempt::Chain;
+use super::motion::Generated;
 use super::step::{Limits, Stepper};
 use super::track::Track;
 use crate::arm::{Arm, Elbow, Vec3};
@@ -72,7 +73,7 @@ fn at_speed(
     config: &super::search::SearchConfig,
     sd: f64,
     bins: usize,
-) -> std::result::Result<Chain, Miss> {
+) -> std::result::Result<Generated, Miss> {
     let track = Track::constant_speed(path, sd, config.dt);
     let limits = Limits::new(arm, config.margin);
     let sigma = Vec3::from(config.sigma);
@@ -86,10 +87,10 @@ fn at_speed(
             "the viable set over (Rx, Rv) is empty there",
         ));
     }
-    let ramps_keep_limits = |chain: &Chain| {
-        super::motion::generate(arm, path, chain, sigma, limits, config.dt, &config.ramp).is_ok()
+    let with_ramps = |chain: &Chain| {
+        super::motion::generate(arm, path, chain, sigma, limits, config.dt, &config.ramp).ok()
     };
-    extract(arm, &track, limits, sigma, &v, &ramps_keep_limits).ok_or((
+    extract(arm, &track, limits, sigma, &v, &with_ramps).ok_or((
         0.0,
         "the viable set reaches s0, but no motion with ramps within the limits was extracted",
     ))
@@ -108,7 +109,7 @@ pub fn optimal(
     config: &super::search::SearchConfig,
     bins: usize,
     progress: &dyn super::search::Progress,
-) -> crate::Result<(Chain, OptimalStats)> {
+) -> crate::Result<(Generated, OptimalStats)> {
     let mut stats = OptimalStats { speeds: 0 };
     let mut last_miss: Miss = (0.0, "no speed tried");
     let mut try_at = |sd: f64| {
