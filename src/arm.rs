@@ -208,9 +208,32 @@ impl Arm {
             arm.coulomb[i] = model.dof_frictionloss()[i];
             arm.viscous[i] = model.dof_damping()[i];
         }
+        check_physics(&arm)?;
         arm.peak_torque = actuator_peaks(model)?;
         Ok(arm)
     }
+}
+
+/// Every mass, inertia (link and rotor) and friction coefficient is finite and not negative
+/// (a negative damping would feed energy in; MuJoCo accepts it), each named by its joint or
+/// body.
+fn check_physics(arm: &Arm) -> Result<()> {
+    for i in 0..3 {
+        let values = [
+            (format!("joint {} damping", i + 1), arm.viscous[i]),
+            (format!("joint {} frictionloss", i + 1), arm.coulomb[i]),
+            (format!("joint {} armature", i + 1), arm.armature[i]),
+            (format!("link {} body mass", i + 1), arm.mass[i]),
+            (format!("link {} body inertia", i + 1), arm.inertia[i]),
+        ];
+        for (name, v) in values {
+            if !(v.is_finite() && v >= 0.0) {
+                let why = format!("must be finite and not negative, got {v}");
+                return Err(field(name, why));
+            }
+        }
+    }
+    Ok(())
 }
 
 /// Peak torque per joint from the actuators' force ranges, N m (one motor per joint, gear 1).

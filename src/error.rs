@@ -29,6 +29,14 @@ pub enum Error {
         /// MuJoCo's error text.
         message: String,
     },
+    /// A plan's model was not found (with its recorded hash) where it was looked for.
+    #[error("the plan's model {file} (with the plan's SHA-256) was not found; looked for {}; name it with --model", looked.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", "))]
+    ModelNotFound {
+        /// The model file recorded in the plan.
+        file: String,
+        /// Where it was looked for, in order.
+        looked: Vec<PathBuf>,
+    },
     /// The model loaded but does not describe the arm this tool plans for.
     #[error("model field {field}: {reason}")]
     ModelField {
@@ -58,10 +66,12 @@ pub enum Error {
         got: usize,
     },
     /// One segment of a hand path is malformed.
-    #[error("path segment {index}: {reason}")]
+    #[error("path segment {number} of {count} (counted from 1): {reason}")]
     PathSegment {
-        /// Zero-based index of the segment in `segments`.
-        index: usize,
+        /// Its number in `segments`, counted from 1.
+        number: usize,
+        /// How many segments the path has.
+        count: usize,
         /// What is wrong with it.
         reason: String,
     },
@@ -165,6 +175,14 @@ pub enum Error {
         /// What is wrong.
         reason: String,
     },
+    /// An output destination is refused before anything is planned or written.
+    #[error("{}: {why}", path.display())]
+    Output {
+        /// The destination as given.
+        path: PathBuf,
+        /// Why.
+        why: Refusal,
+    },
     /// A planner or plan setting is out of range.
     #[error("invalid setting {name} = {value}: {reason}")]
     Setting {
@@ -174,6 +192,55 @@ pub enum Error {
         value: f64,
         /// The accepted range.
         reason: &'static str,
+    },
+}
+
+/// Why an output destination is refused (see [`crate::output`]).
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum Refusal {
+    /// A file is to be written where something else is.
+    #[error("refusing to write a file here: it is {kind}")]
+    NotARegularFile {
+        /// What is there ("a folder", "a FIFO", "a device", "a socket").
+        kind: &'static str,
+    },
+    /// A results folder is to be written where something else is.
+    #[error("refusing to replace this with a results folder: it is {kind}")]
+    NotAFolder {
+        /// What is there.
+        kind: &'static str,
+    },
+    /// A results folder holds something a run does not write.
+    #[error("refusing to replace this folder: it holds {}, which a run does not write (choose another --out)", entry.display())]
+    ForeignEntry {
+        /// The first such entry.
+        entry: PathBuf,
+    },
+    /// Part of the destination's folder path is not a folder.
+    #[error("cannot create a folder here: it is {kind}")]
+    NotAFolderOnTheWay {
+        /// What is there.
+        kind: &'static str,
+    },
+    /// The destination's folder may not be written.
+    #[error("folder not writable ({reason})")]
+    FolderNotWritable {
+        /// The operating system's reason.
+        reason: String,
+    },
+    /// Symbolic links that lead to each other.
+    #[error("a loop of symbolic links")]
+    LinkLoop,
+    /// The destination was replaced by other processes on every try.
+    #[error("the folder kept changing while it was being replaced (other runs?); try again")]
+    KeptChanging,
+    /// An output name without the extension it needs.
+    #[error("must end in {expected} ({why})")]
+    Extension {
+        /// The extension, e.g. ".json".
+        expected: &'static str,
+        /// What depends on it.
+        why: &'static str,
     },
 }
 

@@ -8,6 +8,7 @@
 pub mod arm;
 pub mod error;
 pub mod mujoco;
+pub mod output;
 pub mod path;
 pub mod plan;
 pub mod planner;
@@ -16,4 +17,4 @@ pub mod report;
 pub mod sim;
 pub mod validate;
 
-pub use error::{exit_code, Error, Result};
+pub use error::{exit_code, Error, Refusal, Result};

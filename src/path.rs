@@ -90,44 +90,48 @@ pub struct HandPath {
     pub length: f64,
 }
 
-fn segment_error(index: usize, reason: impl Into<String>) -> Error {
-    Error::PathSegment {
-        index,
-        reason: reason.into(),
-    }
-}
+/// Shortest segment accepted, m: below it a segment is a typo or rounding noise, not geometry.
+pub const MIN_SEGMENT_LENGTH: f64 = 1e-6;
+/// Hand points closer to the base than this are out of reach, m.
+pub const MIN_BASE_DISTANCE: f64 = 1e-3;
+/// Shortest path accepted, m (about three samples at 0.3 m/s and 1 ms).
+pub const MIN_PATH_LENGTH: f64 = 1e-3;
 
-/// Length (m) and curvature (1/m) of a segment spec, validated.
-fn length_and_curvature(index: usize, seg: &SegmentSpec) -> Result<(f64, f64)> {
-    match *seg {
+/// Length (m) and curvature (1/m) of a segment spec, validated; the reason when it is not.
+fn length_and_curvature(seg: &SegmentSpec) -> std::result::Result<(f64, f64), String> {
+    let (length, curvature) = match *seg {
         SegmentSpec::Line(l) => {
             if !l.is_finite() || l <= 0.0 {
-                return Err(segment_error(
-                    index,
-                    format!("line length must be positive and finite, got {l}"),
+                return Err(format!(
+                    "line length must be positive and finite, got {l:?}"
                 ));
             }
-            Ok((l, 0.0))
+            (l, 0.0)
         }
         SegmentSpec::Arc(ArcSpec { radius, angle_deg }) => {
             if !radius.is_finite() || radius <= 0.0 {
-                return Err(segment_error(
-                    index,
-                    format!("arc radius must be positive and finite, got {radius}"),
+                return Err(format!(
+                    "arc radius must be positive and finite, got {radius:?}"
                 ));
             }
             if !angle_deg.is_finite() || angle_deg == 0.0 || angle_deg.abs() > 360.0 {
-                return Err(segment_error(
-                    index,
-                    format!("arc angle must be finite, non-zero and within ±360°, got {angle_deg}"),
+                return Err(format!(
+                    "arc angle must be finite, non-zero and within ±360°, got {angle_deg:?}"
                 ));
             }
-            Ok((
+            (
                 radius * angle_deg.abs().to_radians(),
                 angle_deg.signum() / radius,
-            ))
+            )
         }
+    };
+    if length < MIN_SEGMENT_LENGTH {
+        return Err(format!(
+            "{length:.3e} m long: too short (at least {} µm)",
+            MIN_SEGMENT_LENGTH * 1e6
+        ));
     }
+    Ok((length, curvature))
 }
 
 /// Point of a segment at local arc length `u` (m); u may leave [0, length] on straight ends.
@@ -159,6 +163,14 @@ impl HandPath {
 
     /// Parses and validates a path from JSON text; `what` names the source in errors.
     pub fn from_json(text: &str, what: &str) -> Result<HandPath> {
+        // serde would also take the fields as a positional array
+        if text.trim_start().starts_with('[') {
+            return Err(Error::Path {
+                reason: format!(
+                    "{what}: a path file is one JSON object with named fields (\"start\", \"heading_deg\", \"segments\"), not an array"
+                ),
+            });
+        }
         let spec: PathSpec = serde_json::from_str(text).map_err(|source| Error::Json {
             what: what.to_string(),
             source,
@@ -173,9 +185,12 @@ impl HandPath {
                 reason: format!("start must be finite, got {:?}", spec.start),
             });
         }
-        if !spec.heading_deg.is_finite() {
+        if !(spec.heading_deg.is_finite() && spec.heading_deg.abs() <= 360.0) {
             return Err(Error::Path {
-                reason: format!("heading_deg must be finite, got {}", spec.heading_deg),
+                reason: format!(
+                    "heading_deg must be an angle within ±360°, got {:?}",
+                    spec.heading_deg
+                ),
             });
         }
         if spec.segments.is_empty() {
@@ -189,8 +204,14 @@ impl HandPath {
             Vec2::new(spec.start[0], spec.start[1]),
             spec.heading_deg.to_radians(),
         );
+        let count = spec.segments.len();
         for (i, seg) in spec.segments.iter().enumerate() {
-            let (length, curvature) = length_and_curvature(i, seg)?;
+            let (length, curvature) =
+                length_and_curvature(seg).map_err(|reason| Error::PathSegment {
+                    number: i + 1,
+                    count,
+                    reason,
+                })?;
             let compiled = Segment {
                 s0: s,
                 length,
@@ -202,6 +223,15 @@ impl HandPath {
             heading += curvature * length;
             s += length;
             segments.push(compiled);
+        }
+        if s < MIN_PATH_LENGTH {
+            return Err(Error::Path {
+                reason: format!(
+                    "the path is {:.3e} m long: too short to plan (at least {} mm)",
+                    s,
+                    MIN_PATH_LENGTH * 1e3
+                ),
+            });
         }
         Ok(HandPath {
             spec,
@@ -299,7 +329,8 @@ impl HandPath {
     }
 
     /// Checks that every point (sampled every `step` m and at every segment end) is inside the
-    /// arm's reachable annulus; the first point out of reach is reported with its s.
+    /// arm's reachable annulus (and not within [`MIN_BASE_DISTANCE`] of the base); the first
+    /// point out of reach is reported with its s.
     pub fn check_reach(&self, arm: &Arm, step: f64) -> Result<()> {
         let (rmin, rmax) = arm.reach();
         let n = (self.length / step).ceil().max(1.0) as usize;
@@ -308,13 +339,26 @@ impl HandPath {
         for s in samples.chain(ends) {
             let f = self.point(s).f;
             let d = f.norm();
-            if d < rmin || d > rmax {
+            // the arm folds onto itself near the base: points closer than 1 mm are refused
+            let inner = rmin.max(MIN_BASE_DISTANCE);
+            if d < inner || d > rmax {
+                let fold = if inner > rmin {
+                    format!(
+                        " (no closer than {} mm: the arm folds onto itself there)",
+                        MIN_BASE_DISTANCE * 1e3
+                    )
+                } else {
+                    String::new()
+                };
                 return Err(Error::Unreachable {
                     s,
                     x: f.x,
                     y: f.y,
                     reason: format!(
-                        "{d:.4} m from the base, the hand reaches {rmin:.4}..{rmax:.4} m"
+                        "{:.3} mm from the base, the hand reaches {:.3} to {:.3} mm{fold}",
+                        d * 1e3,
+                        inner * 1e3,
+                        rmax * 1e3
                     ),
                 });
             }

@@ -116,12 +116,27 @@ pub fn validate(
     resolution: f64,
     progress: &dyn Fn(&Trial),
 ) -> Result<Validated> {
-    let settings_ok = resolution > 0.0 && resolution.is_finite() && range[0] < range[1];
-    if !settings_ok {
+    if !(resolution > 0.0 && resolution.is_finite()) {
         return Err(Error::Setting {
             name: "margin resolution",
             value: resolution,
-            reason: "> 0, with the smallest margin below the largest",
+            reason: "must be > 0 and finite",
+        });
+    }
+    for m in range {
+        if !(0.0..1.0).contains(&m) {
+            return Err(Error::Setting {
+                name: "margins",
+                value: m,
+                reason: "each margin must be in [0, 1)",
+            });
+        }
+    }
+    if range[0] >= range[1] {
+        return Err(Error::Setting {
+            name: "margins",
+            value: range[0],
+            reason: "the first (smallest) margin must be below the second (--margins LO HI)",
         });
     }
     let mut trials = Trials {

@@ -38,7 +38,7 @@ fn bad_input_exits_2_with_one_clear_line() {
     let cases = [
         (
             vec!["--info", bad.to_str().unwrap()],
-            "path segment 0: line length must be positive",
+            "path segment 1 of 1 (counted from 1): line length must be positive",
         ),
         (vec!["--info", "no/such/path.json"], "no/such/path.json"),
         (
@@ -83,11 +83,6 @@ fn untrackable_paths_end_with_exit_2_naming_s_and_why() {
             r#"{"start": [0.35, 0.0], "heading_deg": 0, "segments": [{"line": 0.1}]}"#,
             "at s = 0.05",
         ),
-        // within reach but only fully stretched: no operational area anywhere
-        (
-            r#"{"start": [0.3985, -0.01], "heading_deg": 90, "segments": [{"line": 0.02}]}"#,
-            "stopped at s = 0.0000 m (no edge state in the operational area)",
-        ),
         // a 0.2 mm corner: planned, but passed in 4 samples; the check says why it refuses it
         (
             r#"{"start": [0.25, 0], "heading_deg": 0, "segments": [{"line": 0.02},
@@ -109,6 +104,41 @@ fn untrackable_paths_end_with_exit_2_naming_s_and_why() {
         let err = String::from_utf8_lossy(&out.stderr);
         assert!(err.contains(want), "{err}");
         assert!(!out_file.exists(), "no plan is written on failure");
+    }
+}
+
+#[test]
+fn a_path_without_an_arc_plans_with_the_default_method() {
+    let dir = temp("no-arc");
+    // one 45 mm line; and a 20 mm line near full stretch (once "no edge state in the
+    // operational area": a path without a difficult section had nothing to search)
+    let cases = [
+        r#"{"start": [0.25, -0.02], "heading_deg": 90, "segments": [{"line": 0.045}]}"#,
+        r#"{"start": [0.3985, -0.01], "heading_deg": 90, "segments": [{"line": 0.02}]}"#,
+    ];
+    for (i, text) in cases.iter().enumerate() {
+        let path = dir.join(format!("line{i}.json"));
+        std::fs::write(&path, text).unwrap();
+        let out_file = dir.join(format!("plan{i}.json"));
+        let out = plan(&[
+            path.to_str().unwrap(),
+            "-o",
+            out_file.to_str().unwrap(),
+            "--quiet",
+        ]);
+        let text = String::from_utf8_lossy(&out.stdout);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        assert!(text.contains("sections 1 (0 difficult)"), "{text}");
+        let check = plan(&["--check", out_file.to_str().unwrap()]);
+        assert!(
+            check.status.success(),
+            "{}",
+            String::from_utf8_lossy(&check.stderr)
+        );
     }
 }
 

@@ -90,15 +90,15 @@ fn malformed_paths_are_refused_with_their_message() {
     let catalogue = [
         (
             seg(r#"{"line": 0.0}"#),
-            "segment 0: line length must be positive",
+            "segment 1 of 1 (counted from 1): line length must be positive",
         ),
         (
             seg(r#"{"line": -0.01}"#),
-            "segment 0: line length must be positive",
+            "segment 1 of 1 (counted from 1): line length must be positive",
         ),
         (
             seg(r#"{"line": 0.01}, {"arc": {"radius": 0.0, "angle_deg": 90}}"#),
-            "segment 1: arc radius must be positive",
+            "segment 2 of 2 (counted from 1): arc radius must be positive",
         ),
         (
             seg(r#"{"arc": {"radius": -1, "angle_deg": 90}}"#),
@@ -138,6 +138,22 @@ fn malformed_paths_are_refused_with_their_message() {
             "number out of range",
         ),
         ("not json".to_string(), "inline: expected ident"),
+        // the fields as a positional array (serde alone would take it)
+        (
+            r#"[[0.25, 0.0], 0, [{"line": 0.1}]]"#.to_string(),
+            "a path file is one JSON object with named fields",
+        ),
+        (seg(r#"{"line": 1e-9}"#), "1.000e-9 m long: too short"),
+        (
+            r#"{"start": [0.25, 0.0], "heading_deg": 1e300, "segments": [{"line": 0.1}]}"#
+                .to_string(),
+            "heading_deg must be an angle within ±360°, got 1e300",
+        ),
+        (
+            r#"{"start": [0.25, 0.0], "heading_deg": 0, "segments": [{"line": 0.0005}]}"#
+                .to_string(),
+            "too short to plan (at least 1 mm)",
+        ),
     ];
     for (text, want) in catalogue {
         let err = HandPath::from_json(&text, "inline")

@@ -2,6 +2,7 @@
 
 use clap::Parser;
 use redundant_plan::arm::Arm;
+use redundant_plan::output::OutFile;
 use redundant_plan::path::HandPath;
 use redundant_plan::plan::{
     check::{check, checked_plan},
@@ -12,7 +13,7 @@ use redundant_plan::planner::search::{Failure, Progress, SearchConfig};
 use redundant_plan::planner::{self, Method, PlannerConfig};
 use redundant_plan::{report, Error};
 use std::io::IsTerminal;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 
@@ -30,14 +31,15 @@ struct Cli {
     #[arg(long, value_enum, default_value = "proposed")]
     method: Method,
     /// Fraction of the torque limits held back while planning (the paper's V-C safety margin).
-    #[arg(long, default_value_t = PlannerConfig::default().search.margin)]
+    #[arg(long, default_value_t = PlannerConfig::default().search.margin, allow_negative_numbers = true)]
     margin: f64,
     /// Output plan file.
     #[arg(short, long, default_value = "results/plan.json")]
     output: PathBuf,
-    /// Arm model (MJCF); the single source of truth for the arm.
-    #[arg(long, default_value = "models/arm3.xml")]
-    model: PathBuf,
+    /// Arm model (MJCF); the single source of truth for the arm [default: models/arm3.xml;
+    /// with --check, the plan's own model, found as `sim` finds it].
+    #[arg(long)]
+    model: Option<PathBuf>,
     /// How the proposed method partitions the path: manual (arcs plus --lead) or auto (where
     /// the natural Ra = 0 motion breaks a limit, measured).
     #[arg(long, value_enum, default_value = "manual")]
@@ -170,7 +172,7 @@ fn plan_one(
     if progress.tty && !cli.quiet {
         eprintln!();
     }
-    let (plan, report) = checked_plan(&planned, &config, arm, &cli.model, path)?;
+    let (plan, report) = checked_plan(&planned, &config, arm, &model_of(cli), path)?;
     Ok((plan, secs, report))
 }
 
@@ -228,8 +230,14 @@ fn print_written(files: &[PathBuf]) {
     println!("written: {}", names.join(", "));
 }
 
-/// The optimal method's sets along the plan, into viability.csv and .svg beside it.
-fn write_sets(cli: &Cli, arm: &Arm, path: &HandPath, plan: &Plan) -> Result<(), Error> {
+/// The optimal method's sets along the plan, into viability.csv and .svg beside it (`out`).
+fn write_sets(
+    cli: &Cli,
+    arm: &Arm,
+    path: &HandPath,
+    plan: &Plan,
+    out: &[OutFile; 2],
+) -> Result<(), Error> {
     let first = plan
         .phase
         .iter()
@@ -247,7 +255,7 @@ fn write_sets(cli: &Cli, arm: &Arm, path: &HandPath, plan: &Plan) -> Result<(), 
         &plan.rx[first..],
         &plan.rv[first..],
     );
-    print_written(&report::write_viability(&points, &results_dir(cli))?);
+    print_written(&report::write_viability(&points, out)?);
     Ok(())
 }
 
@@ -259,93 +267,137 @@ fn results_dir(cli: &Cli) -> PathBuf {
         .unwrap_or_else(|| PathBuf::from("results"))
 }
 
-fn run(cli: &Cli) -> Result<ExitCode, Error> {
-    let (_model, arm) = Arm::from_file(&cli.model)?;
-    if let Some(file) = &cli.check {
-        let plan = Plan::read(file)?;
-        return Ok(match check(&plan, &arm, &cli.model) {
-            Ok(r) => {
-                println!(
-                    "{}: check passed ({:.4} m/s, {} samples)",
-                    file.display(),
-                    plan.hand_speed,
-                    plan.len()
-                );
-                println!("{}", serde_json::to_string_pretty(&r).unwrap_or_default());
-                ExitCode::SUCCESS
-            }
-            Err(e @ Error::Check { .. }) => {
-                eprintln!("error: {}: {e}", file.display());
-                ExitCode::from(1)
-            }
-            Err(e) => return Err(e),
+/// The model file of a planning run.
+fn model_of(cli: &Cli) -> PathBuf {
+    cli.model.clone().unwrap_or_else(|| DEFAULT_MODEL.into())
+}
+
+/// The model used when none is named.
+const DEFAULT_MODEL: &str = "models/arm3.xml";
+
+/// `--check`: the independent check of an existing plan (exit 1 when it fails).
+fn run_check(cli: &Cli, file: &Path) -> Result<ExitCode, Error> {
+    let plan = Plan::read(file)?;
+    let model = plan.locate_model(file, cli.model.as_deref())?;
+    let (_, arm) = Arm::from_file(&model)?;
+    Ok(match check(&plan, &arm, &model) {
+        Ok(r) => {
+            println!(
+                "{}: check passed ({:.4} m/s, {} samples)",
+                file.display(),
+                plan.hand_speed,
+                plan.len()
+            );
+            println!("{}", serde_json::to_string_pretty(&r).unwrap_or_default());
+            ExitCode::SUCCESS
+        }
+        Err(e @ Error::Check { .. }) => {
+            eprintln!("error: {}: {e}", file.display());
+            ExitCode::from(1)
+        }
+        Err(e) => return Err(e),
+    })
+}
+
+/// `--bound`: the pointwise upper bound along the path into bound.csv and .svg.
+fn run_bound(cli: &Cli, arm: &Arm, path: &HandPath) -> Result<ExitCode, Error> {
+    let out = report::outputs(&results_dir(cli), "bound", ["csv", "svg"])?;
+    let t0 = Instant::now();
+    let points = redundant_plan::planner::bound::pointwise_bound(arm, path, cli.margin, 1e-3);
+    let written = report::write_bound(&points, &out)?;
+    let worst = points.iter().min_by(|a, b| a.speed.total_cmp(&b.speed));
+    if let Some(w) = worst {
+        println!("pointwise bound (margin {}): minimum {:.4} m/s at s = {:.4} m ({}), {} points in {:.1} s", cli.margin, w.speed, w.s, w.binding, points.len(), t0.elapsed().as_secs_f64());
+    }
+    print_written(&written);
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `--table2`: the paper's three methods into table2.md and .csv.
+fn run_table2(cli: &Cli, arm: &Arm, path: &HandPath) -> Result<ExitCode, Error> {
+    let out = report::outputs(&results_dir(cli), "table2", ["md", "csv"])?;
+    let mut rows = Vec::new();
+    for method in [Method::Proposed, Method::Previous, Method::Ra0] {
+        let (plan, secs, _) = plan_one(cli, arm, path, method)?;
+        rows.push(report::Table2Row {
+            method: method.name(),
+            speed: plan.hand_speed,
+            seconds: secs,
+            stats: plan.stats.clone(),
         });
     }
+    let written = report::write_table2(&rows, &out)?;
+    print!(
+        "{}",
+        std::fs::read_to_string(&written[0]).unwrap_or_default()
+    );
+    print_written(&written);
+    Ok(ExitCode::SUCCESS)
+}
+
+fn run(cli: &Cli) -> Result<ExitCode, Error> {
+    if let Some(file) = &cli.check {
+        return run_check(cli, file);
+    }
+    let (_model, arm) = Arm::from_file(&model_of(cli))?;
     let path = HandPath::from_file(&cli.path)?;
     if cli.info {
         print!(
             "{}",
-            report::arm_summary(&arm, &cli.model.display().to_string())
+            report::arm_summary(&arm, &model_of(cli).display().to_string())
         );
         print!("{}", report::path_summary(&path, &arm));
         return Ok(ExitCode::SUCCESS);
     }
+    // the settings are checked before any output or planning
+    planner::check_config(&config_of(cli, cli.method))?;
     if cli.bound {
-        let t0 = Instant::now();
-        let points = redundant_plan::planner::bound::pointwise_bound(&arm, &path, cli.margin, 1e-3);
-        let dir = results_dir(cli);
-        let written = report::write_bound(&points, &dir)?;
-        let worst = points.iter().min_by(|a, b| a.speed.total_cmp(&b.speed));
-        if let Some(w) = worst {
-            println!("pointwise bound (margin {}): minimum {:.4} m/s at s = {:.4} m ({}), {} points in {:.1} s", cli.margin, w.speed, w.s, w.binding, points.len(), t0.elapsed().as_secs_f64());
-        }
-        print_written(&written);
-        return Ok(ExitCode::SUCCESS);
+        return run_bound(cli, &arm, &path);
     }
     if cli.table2 {
-        let mut rows = Vec::new();
-        for method in [Method::Proposed, Method::Previous, Method::Ra0] {
-            let (plan, secs, _) = plan_one(cli, &arm, &path, method)?;
-            rows.push(report::Table2Row {
-                method: method.name(),
-                speed: plan.hand_speed,
-                seconds: secs,
-                stats: plan.stats.clone(),
-            });
-        }
-        let dir = results_dir(cli);
-        let written = report::write_table2(&rows, &dir)?;
-        print!(
-            "{}",
-            std::fs::read_to_string(&written[0]).unwrap_or_default()
-        );
-        print_written(&written);
-        return Ok(ExitCode::SUCCESS);
+        return run_table2(cli, &arm, &path);
     }
+    // every destination is checked before planning
+    let out = OutFile::new(&cli.output)?;
+    let sets = if cli.sets && cli.method == Method::Optimal {
+        Some(report::outputs(
+            &results_dir(cli),
+            "viability",
+            ["csv", "svg"],
+        )?)
+    } else {
+        None
+    };
     let (plan, secs, r) = plan_one(cli, &arm, &path, cli.method)?;
-    plan.write(&cli.output)?;
+    plan.write_to(&out)?;
     print_summary(&plan, secs, &r, &cli.output);
-    if cli.sets && cli.method == Method::Optimal {
-        write_sets(cli, &arm, &path, &plan)?;
+    if let Some(files) = &sets {
+        write_sets(cli, &arm, &path, &plan, files)?;
     }
     if cli.convergence && cli.method == Method::Optimal {
-        let fine = Cli {
-            bins: 2 * cli.bins,
-            quiet: true,
-            ..cli.clone()
-        };
-        let (p2, s2, _) = plan_one(&fine, &arm, &path, Method::Optimal)?;
-        println!(
-            "convergence: {:.4} m/s at {} bins, {:.4} m/s at {} bins ({:.2} s); change {:+.4} m/s",
-            plan.hand_speed,
-            cli.bins,
-            p2.hand_speed,
-            fine.bins,
-            s2,
-            p2.hand_speed - plan.hand_speed
-        );
+        convergence(cli, &arm, &path, &plan)?;
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// `--convergence`: the optimal method again at twice the bins, both speeds printed.
+fn convergence(cli: &Cli, arm: &Arm, path: &HandPath, plan: &Plan) -> Result<(), Error> {
+    let fine = Cli {
+        bins: 2 * cli.bins,
+        quiet: true,
+        ..cli.clone()
+    };
+    let (p2, s2, _) = plan_one(&fine, arm, path, Method::Optimal)?;
+    println!(
+        "convergence: {:.4} m/s at {} bins, {:.4} m/s at {} bins ({:.2} s); change {:+.4} m/s",
+        plan.hand_speed,
+        cli.bins,
+        p2.hand_speed,
+        fine.bins,
+        s2,
+        p2.hand_speed - plan.hand_speed
+    );
+    Ok(())
 }
 
 fn main() -> ExitCode {

@@ -2,13 +2,15 @@
 
 use clap::{Parser, ValueEnum};
 use redundant_plan::arm::Arm;
+use redundant_plan::output::{OutDir, OutFile};
 use redundant_plan::path::HandPath;
-use redundant_plan::plan::{check::checked_plan, Plan};
+use redundant_plan::plan::check::{check_consistency, checked_plan};
+use redundant_plan::plan::Plan;
 use redundant_plan::planner::search::Quiet;
 use redundant_plan::planner::{self, PlannerConfig};
-use redundant_plan::report::simfiles::{atomically, check_replaceable, write_fig6, write_fig8};
+use redundant_plan::report::simfiles::{write_fig6, write_fig8, RUN_FILES};
 use redundant_plan::sim::config::HarnessConfig;
-use redundant_plan::sim::scenario::{fig6, fig8, Fig6Config};
+use redundant_plan::sim::scenario::{fig6, fig8, Fig6Config, Fig8Summary};
 use redundant_plan::Error;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -40,10 +42,17 @@ struct Cli {
     /// fig6: hand point held still, "x,y" in m.
     #[arg(long, value_name = "X,Y", default_value = "0.25,0.0", value_parser = parse_point)]
     point: [f64; 2],
-    /// Arm model (MJCF).
-    #[arg(long, default_value = "models/arm3.xml")]
-    model: PathBuf,
+    /// Arm model (MJCF). Default: the plan's own model (as recorded, found relative to the
+    /// plan file's folder or a folder above it, or the working folder, checked by its
+    /// SHA-256), or models/arm3.xml when there is no plan.
+    #[arg(long)]
+    model: Option<PathBuf>,
 }
+
+/// The model when no plan names one.
+const DEFAULT_MODEL: &str = "models/arm3.xml";
+/// Where `sim` without a plan writes the plan it makes.
+const DEFAULT_PLAN: &str = "results/plan.json";
 
 fn parse_point(text: &str) -> Result<[f64; 2], String> {
     let v: Vec<f64> = text
@@ -57,72 +66,93 @@ fn parse_point(text: &str) -> Result<[f64; 2], String> {
     }
 }
 
-fn plan_default(model: &Path, arm: &Arm) -> Result<PathBuf, Error> {
+/// Plans the default path into `out` (no plan given).
+fn plan_default(model: &Path, arm: &Arm, out: &OutFile) -> Result<(), Error> {
     let path_file = PathBuf::from("paths/frame.json");
     let path = HandPath::from_file(&path_file)?;
     eprintln!("no plan given: planning {} first", path_file.display());
     let config = PlannerConfig::default();
     let planned = planner::plan(arm, &path, &config, &Quiet)?;
     let (plan, _) = checked_plan(&planned, &config, arm, model, &path)?;
-    let out = PathBuf::from("results/plan.json");
-    plan.write(&out)?;
+    plan.write_to(out)?;
     eprintln!(
         "planned {:.4} m/s, written to {}",
         plan.hand_speed,
-        out.display()
+        out.path.display()
     );
-    Ok(out)
+    Ok(())
 }
 
 fn run(cli: &Cli) -> Result<ExitCode, Error> {
-    let (model, arm) = Arm::from_file(&cli.model)?;
     let config = match &cli.config {
         Some(f) => HarnessConfig::from_file(f)?,
         None => HarnessConfig::default(),
     };
     if cli.scenario == Scenario::Fig6 {
-        let scenario = Fig6Config {
-            point: cli.point,
-            ..Fig6Config::default()
-        };
-        let dir = cli
-            .out
-            .clone()
-            .unwrap_or_else(|| PathBuf::from("results/fig6"));
-        check_replaceable(&dir)?;
-        let (reference, out, est, summary) = fig6(&model, &arm, &scenario, &config)?;
-        let dir = atomically(&dir, |tmp| {
-            write_fig6(tmp, &reference, &out, &est, &summary)
-        })?;
-        println!(
-            "fig6: RMS error / range: Rx {:.3}, Rv {:.3}, Ra {:.3}; peak |tau|/tau_lim {:.3} / {:.3} / {:.3}",
-            summary.rx_rms_rel,
-            summary.rv_rms_rel,
-            summary.ra_rms_rel,
-            summary.peak_torque_ratio[0],
-            summary.peak_torque_ratio[1],
-            summary.peak_torque_ratio[2]
-        );
-        println!("files in {}", dir.display());
-        return Ok(gate(&arm, summary.failure));
+        return run_fig6(cli, &config);
     }
-    let plan_file = match &cli.plan {
-        Some(p) => p.clone(),
-        None => plan_default(&cli.model, &arm)?,
+    // every destination is checked before planning or simulating
+    let plan_out = match &cli.plan {
+        Some(_) => None,
+        None => Some(OutFile::new(Path::new(DEFAULT_PLAN))?),
     };
-    let plan = Plan::read(&plan_file)?;
-    plan.check_model(&cli.model)?;
+    let plan_file = cli.plan.clone().unwrap_or_else(|| DEFAULT_PLAN.into());
     let name = plan_file
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_else(|| "plan".into());
-    let dir = cli
+    let out_dir = cli
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("results").join(name));
-    check_replaceable(&dir)?;
+    let out_dir = OutDir::new(&out_dir, &RUN_FILES)?;
+    let model_file = match (&plan_out, &cli.model) {
+        (Some(_), m) => m.clone().unwrap_or_else(|| DEFAULT_MODEL.into()),
+        (None, m) => Plan::read(&plan_file)?.locate_model(&plan_file, m.as_deref())?,
+    };
+    let (model, arm) = Arm::from_file(&model_file)?;
+    if let Some(out) = &plan_out {
+        plan_default(&model_file, &arm, out)?;
+    }
+    let plan = Plan::read(&plan_file)?;
+    // an inconsistent plan is refused (exit 2); its limits are what the simulation judges
+    check_consistency(&plan, &arm, &model_file)?;
     let (out, summary) = fig8(&model, &arm, &plan, &config)?;
-    let dir = atomically(&dir, |tmp| write_fig8(tmp, &arm, &plan, &out, &summary))?;
+    let dir = out_dir.write(|tmp| write_fig8(tmp, &arm, &plan, &out, &summary))?;
+    print_fig8(&plan, &summary, &dir);
+    Ok(gate(&arm, summary.failure))
+}
+
+/// The fig6 scenario: the hand held still at --point.
+fn run_fig6(cli: &Cli, config: &HarnessConfig) -> Result<ExitCode, Error> {
+    let dir = cli
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("results/fig6"));
+    let out_dir = OutDir::new(&dir, &RUN_FILES)?;
+    let model_file = cli.model.clone().unwrap_or_else(|| DEFAULT_MODEL.into());
+    let (model, arm) = Arm::from_file(&model_file)?;
+    let scenario = Fig6Config {
+        point: cli.point,
+        ..Fig6Config::default()
+    };
+    let (reference, out, est, summary) = fig6(&model, &arm, &scenario, config)?;
+    let dir = out_dir.write(|tmp| write_fig6(tmp, &reference, &out, &est, &summary))?;
+    println!(
+        "fig6: RMS error / range: Rx {:.3}, Rv {:.3}, Ra {:.3}; peak |tau|/tau_lim {:.3} / {:.3} / {:.3}",
+        summary.rx_rms_rel,
+        summary.rv_rms_rel,
+        summary.ra_rms_rel,
+        summary.peak_torque_ratio[0],
+        summary.peak_torque_ratio[1],
+        summary.peak_torque_ratio[2]
+    );
+    println!("files in {}", dir.display());
+    Ok(gate(&arm, summary.failure))
+}
+
+/// The fig8 run's lines on stdout.
+fn print_fig8(plan: &Plan, summary: &Fig8Summary, dir: &Path) {
     println!(
         "{} plan at {:.4} m/s (margin {}), {} physics steps",
         plan.method, plan.hand_speed, plan.torque_margin, summary.steps
@@ -145,7 +175,6 @@ fn run(cli: &Cli) -> Result<ExitCode, Error> {
         summary.hand_speed_error_max_pct
     );
     println!("  files in {}", dir.display());
-    Ok(gate(&arm, summary.failure))
 }
 
 /// The torque gate: exit 0 with PASS when no joint left tau_lim, else exit 1 with one line

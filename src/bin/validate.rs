@@ -2,12 +2,14 @@
 
 use clap::Parser;
 use redundant_plan::arm::Arm;
+use redundant_plan::output::{OutDir, OutFile};
 use redundant_plan::path::HandPath;
 use redundant_plan::planner::{Method, PlannerConfig};
-use redundant_plan::report::simfiles::{atomically, check_replaceable, write_fig8};
+use redundant_plan::report::simfiles::{write_fig8, RUN_FILES};
 use redundant_plan::sim::config::HarnessConfig;
 use redundant_plan::validate::{validate, Trial};
 use redundant_plan::Error;
+use redundant_plan::Refusal;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -24,7 +26,7 @@ struct Cli {
     #[arg(long)]
     config: Option<PathBuf>,
     /// Smallest and largest margin searched.
-    #[arg(long, num_args = 2, default_values_t = [0.0, 0.3])]
+    #[arg(long, num_args = 2, default_values_t = [0.0, 0.3], allow_negative_numbers = true)]
     margins: Vec<f64>,
     /// Margin resolution of the bisection.
     #[arg(long, default_value_t = 0.005)]
@@ -82,6 +84,8 @@ fn methods_table(
 ) -> Result<(), Error> {
     use redundant_plan::planner::SectionMode;
     use std::fmt::Write;
+    let out =
+        redundant_plan::report::outputs(std::path::Path::new("results"), "methods", ["md", "csv"])?;
     let mut files: Vec<PathBuf> = std::fs::read_dir("paths")
         .map_err(|source| Error::Io {
             path: "paths".into(),
@@ -205,19 +209,27 @@ fn methods_table(
             let _ = writeln!(csv, "{}", record.map(|f| csv_field(f)).join(","));
         }
     }
-    std::fs::create_dir_all("results").map_err(|source| Error::Io {
-        path: "results".into(),
-        source,
-    })?;
-    for (f, text) in [("results/methods.md", &md), ("results/methods.csv", &csv)] {
-        std::fs::write(f, text).map_err(|source| Error::Io {
-            path: f.into(),
-            source,
-        })?;
+    for (f, text) in out.iter().zip([&md, &csv]) {
+        f.write(text.as_bytes())?;
     }
     print!("{md}");
     println!("written: results/methods.md, results/methods.csv");
     Ok(())
+}
+
+/// The validated plan's file and its results folder (the file's path without `.json`).
+fn destinations(output: &std::path::Path) -> Result<(OutFile, OutDir), Error> {
+    let file = OutFile::new(output)?;
+    if output.extension().is_none_or(|e| e != "json") {
+        return Err(Error::Output {
+            path: output.to_path_buf(),
+            why: Refusal::Extension {
+                expected: ".json",
+                why: "the results folder beside the plan is named without it",
+            },
+        });
+    }
+    Ok((file, OutDir::new(&output.with_extension(""), &RUN_FILES)?))
 }
 
 fn run(cli: &Cli) -> Result<(), Error> {
@@ -247,8 +259,8 @@ fn run(cli: &Cli) -> Result<(), Error> {
         method: cli.method,
         ..PlannerConfig::default()
     };
-    // a results folder that would be refused fails now, not after the search
-    check_replaceable(&cli.output.with_extension(""))?;
+    // every destination is checked now, not after the search
+    let (out, dir) = destinations(&cli.output)?;
     let v = validate(
         &model,
         &arm,
@@ -260,13 +272,8 @@ fn run(cli: &Cli) -> Result<(), Error> {
         cli.resolution,
         &show,
     )?;
-    // the results folder first: it is refused when it holds other files, and then nothing is
-    // written
-    let dir = cli.output.with_extension("");
-    let dir = atomically(&dir, |tmp| {
-        write_fig8(tmp, &arm, &v.plan, &v.outcome, &v.summary)
-    })?;
-    v.plan.write(&cli.output)?;
+    let dir = dir.write(|tmp| write_fig8(tmp, &arm, &v.plan, &v.outcome, &v.summary))?;
+    v.plan.write_to(&out)?;
     let r: Vec<f64> = v
         .summary
         .joints

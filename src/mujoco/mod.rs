@@ -186,6 +186,11 @@ impl Model {
             path: path.to_path_buf(),
             message,
         };
+        if !path.is_file() {
+            let looked = std::path::absolute(path).unwrap_or_else(|_| path.to_path_buf());
+            let message = format!("no such model file (looked for {})", looked.display());
+            return Err(load_err(message));
+        }
         let cpath = CString::new(path.to_string_lossy().as_bytes())
             .map_err(|_| load_err("path contains a NUL byte".into()))?;
         let mut buf = vec![0 as c_char; 1000];
@@ -201,7 +206,13 @@ impl Model {
         if ptr.is_null() {
             // SAFETY: MuJoCo writes a NUL-terminated message into `buf` (zeroed beforehand).
             let msg = unsafe { CStr::from_ptr(buf.as_ptr()) }.to_string_lossy();
-            return Err(load_err(msg.trim().to_string()));
+            // one line: MuJoCo's message may span several
+            let one_line: Vec<&str> = msg
+                .lines()
+                .map(str::trim)
+                .filter(|l| !l.is_empty())
+                .collect();
+            return Err(load_err(one_line.join("; ")));
         }
         Ok(Model { ptr })
     }

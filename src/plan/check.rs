@@ -225,6 +225,23 @@ pub fn checked_plan(
 /// Checks `plan` against the arm, the model and its own path; the report of what was
 /// measured, or the first check that failed.
 pub fn check(plan: &Plan, arm: &Arm, model_file: &std::path::Path) -> Result<CheckReport> {
+    run(plan, arm, model_file, true)
+}
+
+/// The consistency part of [`check`] alone: the model's hash, the motion's shape, the hand on
+/// the path at constant speed, Rx and Rv from q and qd, the finite differences and tau against
+/// MuJoCo's inverse dynamics; not the torque and velocity limits (what a simulation judges).
+/// The report's limit ratios are 0.
+pub fn check_consistency(
+    plan: &Plan,
+    arm: &Arm,
+    model_file: &std::path::Path,
+) -> Result<CheckReport> {
+    run(plan, arm, model_file, false)
+}
+
+/// [`check`] with the limits judged or (`limits` false) taken as infinite.
+fn run(plan: &Plan, arm: &Arm, model_file: &std::path::Path, limits: bool) -> Result<CheckReport> {
     plan.check_model(model_file)?;
     let path = HandPath::from_spec(plan.path.clone())?;
     let mut model = Model::from_xml(model_file)?;
@@ -233,7 +250,11 @@ pub fn check(plan: &Plan, arm: &Arm, model_file: &std::path::Path) -> Result<Che
         data: Data::new(&model),
         coulomb: arm.coulomb,
     };
-    let lim = arm.torque_limit.map(|t| t * (1.0 - plan.torque_margin));
+    let judged = |v: f64| if limits { v } else { f64::INFINITY };
+    let lim = arm
+        .torque_limit
+        .map(|t| judged(t * (1.0 - plan.torque_margin)));
+    let vlim = arm.velocity_limit.map(judged);
     let mut r = CheckReport::default();
     shape(plan, &path)?;
     let n = plan.len();
@@ -296,7 +317,7 @@ pub fn check(plan: &Plan, arm: &Arm, model_file: &std::path::Path) -> Result<Che
                 ));
             }
             r.torque_ratio[i] = r.torque_ratio[i].max(tau[i].abs() / lim[i]);
-            r.velocity_ratio[i] = r.velocity_ratio[i].max(qd[i].abs() / arm.velocity_limit[i]);
+            r.velocity_ratio[i] = r.velocity_ratio[i].max(qd[i].abs() / vlim[i]);
             if tau[i].abs() > lim[i] * (1.0 + 1e-9) {
                 return Err(fail(
                     "torque limit",
@@ -310,7 +331,7 @@ pub fn check(plan: &Plan, arm: &Arm, model_file: &std::path::Path) -> Result<Che
                     ),
                 ));
             }
-            if qd[i].abs() > arm.velocity_limit[i] * (1.0 + 1e-9) {
+            if qd[i].abs() > vlim[i] * (1.0 + 1e-9) {
                 return Err(fail(
                     "velocity limit",
                     plan,
@@ -319,7 +340,7 @@ pub fn check(plan: &Plan, arm: &Arm, model_file: &std::path::Path) -> Result<Che
                         "joint {}: |qd| = {:.4} > {:.4} rad/s",
                         i + 1,
                         qd[i].abs(),
-                        arm.velocity_limit[i]
+                        vlim[i]
                     ),
                 ));
             }

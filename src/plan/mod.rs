@@ -4,12 +4,13 @@
 pub mod check;
 
 use crate::error::{Error, Result};
+use crate::output::OutFile;
 use crate::path::PathSpec;
 use crate::planner::motion::Phase;
 use crate::planner::sections::Section;
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// The format tag.
 pub const FORMAT: &str = "redundant-plan/1";
@@ -108,8 +109,20 @@ impl Plan {
             path: path.to_path_buf(),
             source,
         })?;
-        let plan: Plan = serde_json::from_str(&text).map_err(|source| Error::Json {
-            what: path.display().to_string(),
+        Plan::from_json(&text, &path.display().to_string())
+    }
+
+    /// Parses a plan from JSON text and checks its structure; `what` names the source in
+    /// errors. The text must be one JSON object (serde would also take a positional array).
+    pub fn from_json(text: &str, what: &str) -> Result<Plan> {
+        if text.trim_start().starts_with('[') {
+            return Err(bad(
+                "file",
+                format!("{what}: a plan file is one JSON object with named fields, not an array"),
+            ));
+        }
+        let plan: Plan = serde_json::from_str(text).map_err(|source| Error::Json {
+            what: what.to_string(),
             source,
         })?;
         plan.validate_structure()?;
@@ -131,6 +144,38 @@ impl Plan {
             ));
         }
         Ok(())
+    }
+
+    /// The model file this plan was made for: `given` when the user named one (its hash is
+    /// checked later), else the recorded file, found as recorded when absolute, otherwise
+    /// relative to the plan file's folder or any folder above it, then to the working folder;
+    /// the first candidate whose SHA-256 matches the plan's.
+    pub fn locate_model(&self, plan_file: &Path, given: Option<&Path>) -> Result<PathBuf> {
+        if let Some(g) = given {
+            return Ok(g.to_path_buf());
+        }
+        let recorded = Path::new(&self.model.file);
+        let mut looked = Vec::new();
+        if recorded.is_absolute() {
+            looked.push(recorded.to_path_buf());
+        } else {
+            let folder = plan_file.parent().unwrap_or(Path::new(""));
+            let folder = std::path::absolute(folder).unwrap_or_else(|_| folder.to_path_buf());
+            looked.extend(folder.ancestors().map(|a| a.join(recorded)));
+            looked.push(recorded.to_path_buf());
+        }
+        let matches = |c: &&PathBuf| sha256_file(c).is_ok_and(|h| h == self.model.sha256);
+        if let Some(found) = looked.iter().filter(|c| c.is_file()).find(matches) {
+            return Ok(found.clone());
+        }
+        // a file of that name with another hash: say so ("made for another model")
+        if let Some(other) = looked.iter().find(|c| c.is_file()) {
+            self.check_model(other)?;
+        }
+        Err(Error::ModelNotFound {
+            file: self.model.file.clone(),
+            looked,
+        })
     }
 
     /// Format tag, equal array lengths, finite values, dt > 0, t = k dt.
@@ -200,25 +245,19 @@ impl Plan {
         Ok(())
     }
 
-    /// Writes the plan as JSON through a temporary file, so no half-written plan is left.
+    /// Checks `path` as an output ([`OutFile::new`]) and writes the plan there
+    /// ([`Plan::write_to`]).
     pub fn write(&self, path: &Path) -> Result<()> {
-        let io = |source| Error::Io {
-            path: path.to_path_buf(),
-            source,
-        };
-        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-            std::fs::create_dir_all(dir).map_err(io)?;
-        }
+        self.write_to(&OutFile::new(path)?)
+    }
+
+    /// Writes the plan as JSON, atomically: no half-written plan is ever seen.
+    pub fn write_to(&self, out: &OutFile) -> Result<()> {
         let text = serde_json::to_string(self).map_err(|source| Error::Json {
-            what: path.display().to_string(),
+            what: out.path.display().to_string(),
             source,
         })?;
-        let tmp = path.with_extension("json.partial");
-        std::fs::write(&tmp, text).map_err(|source| Error::Io {
-            path: tmp.clone(),
-            source,
-        })?;
-        std::fs::rename(&tmp, path).map_err(io)
+        out.write(text.as_bytes())
     }
 }
 

@@ -320,21 +320,25 @@ pub fn attempt(
     stats.connections += tried.connections;
     stats.surfaces += tried.surfaces;
     let last_easy = sections.last().is_some_and(|s| s.kind == SectionKind::Easy);
-    let complete: Vec<Chain> = layer
-        .iter()
-        .filter_map(|&p| {
-            let tail = if last_easy {
-                let st = ctx.stepper(arena[p].edge.elbow);
-                run_out(&st, &arena[p].end, n)?
-                    .iter()
-                    .map(|s| s.ra)
-                    .collect()
-            } else {
-                Vec::new()
-            };
-            Some(assemble(&arena, p, tail, sd))
-        })
-        .collect();
+    let complete: Vec<Chain> = if difficult.is_empty() {
+        natural_chains(&ctx, sd, n)
+    } else {
+        layer
+            .iter()
+            .filter_map(|&p| {
+                let tail = if last_easy {
+                    let st = ctx.stepper(arena[p].edge.elbow);
+                    run_out(&st, &arena[p].end, n)?
+                        .iter()
+                        .map(|s| s.ra)
+                        .collect()
+                } else {
+                    Vec::new()
+                };
+                Some(assemble(&arena, p, tail, sd))
+            })
+            .collect()
+    };
     // a motion counts only when its ramps from and to rest keep the limits too
     let chain = first_with_ramps(
         arm,
@@ -345,8 +349,13 @@ pub fn attempt(
         config.dt,
         &config.ramp,
     );
-    if chain.is_none() && !layer.is_empty() {
-        failure = Some(if complete.is_empty() {
+    if chain.is_none() && (!layer.is_empty() || difficult.is_empty()) {
+        failure = Some(if complete.is_empty() && difficult.is_empty() {
+            (
+                n,
+                "no natural path from a start at rest in Rv follows the easy path".into(),
+            )
+        } else if complete.is_empty() {
             (n, "no free end from the last difficult section".into())
         } else {
             (
@@ -511,6 +520,24 @@ fn run_layer(
         }
     }
     (pieces, failure)
+}
+
+/// A path without a difficult section is one easy section: the complete motions are the
+/// natural paths (Ra = 0) from the start grid of [`natural_arrivals`] to the end (sample n).
+fn natural_chains(ctx: &Ctx, sd: f64, n: usize) -> Vec<Chain> {
+    let whole = Entry::Start { through_easy: true };
+    natural_arrivals(ctx, &whole, n)
+        .into_iter()
+        .filter_map(|(edge, arrival)| match arrival {
+            Arrival::FromStart { start, ras } => Some(Chain {
+                elbow: edge.elbow,
+                speed: sd,
+                start,
+                ras,
+            }),
+            Arrival::FromPiece(_) => None,
+        })
+        .collect()
 }
 
 /// Follows the pieces back from `last` to s0 and joins their Ra.

@@ -108,7 +108,8 @@ pub struct Planned {
 /// Fewest Rx bins per branch the optimal method accepts.
 pub const MIN_BINS: usize = 8;
 
-fn check_config(c: &PlannerConfig) -> Result<()> {
+/// Every setting of `c` in its range (an [`Error::Setting`] naming the first that is not).
+pub fn check_config(c: &PlannerConfig) -> Result<()> {
     let s = &c.search;
     let positive = |x: f64| x > 0.0 && x.is_finite();
     let checks: [(&'static str, f64, bool, &'static str); 14] = [

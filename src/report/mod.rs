@@ -1,8 +1,10 @@
 //! Human-readable summaries of what the tool works with (model, path).
 
 use crate::arm::Arm;
+use crate::output::OutFile;
 use crate::path::{HandPath, SegmentSpec};
 use std::fmt::Write;
+use std::path::{Path, PathBuf};
 
 /// A table of the arm's parameters as read from the model, one row per joint.
 pub fn arm_summary(arm: &Arm, model_file: &str) -> String {
@@ -77,14 +79,6 @@ pub fn path_summary(path: &HandPath, arm: &Arm) -> String {
     out
 }
 
-/// The error of a failed write to `path`.
-fn io(path: &std::path::Path) -> impl FnOnce(std::io::Error) -> crate::Error + '_ {
-    move |source| crate::Error::Io {
-        path: path.to_path_buf(),
-        source,
-    }
-}
-
 /// One row of Table II.
 #[derive(Debug, Clone)]
 pub struct Table2Row {
@@ -105,12 +99,26 @@ pub const PAPER_TABLE2: [(&str, f64, &str); 3] = [
     ("ra0", 0.01, "27 s"),
 ];
 
-/// Writes `table2.md` and `table2.csv` into `dir`; returns their paths (md first).
-pub fn write_table2(
-    rows: &[Table2Row],
-    dir: &std::path::Path,
-) -> crate::Result<Vec<std::path::PathBuf>> {
-    std::fs::create_dir_all(dir).map_err(io(dir))?;
+/// The two files of a report in `dir` (`<stem>.<a>`, `<stem>.<b>`), checked as outputs now,
+/// before the work that fills them.
+pub fn outputs(dir: &Path, stem: &str, ext: [&str; 2]) -> crate::Result<[OutFile; 2]> {
+    Ok([
+        OutFile::in_folder(dir, &format!("{stem}.{}", ext[0]))?,
+        OutFile::in_folder(dir, &format!("{stem}.{}", ext[1]))?,
+    ])
+}
+
+/// Writes each text to its file; returns the files' paths.
+fn write_all(files: &[OutFile], texts: &[&str]) -> crate::Result<Vec<PathBuf>> {
+    for (f, t) in files.iter().zip(texts) {
+        f.write(t.as_bytes())?;
+    }
+    Ok(files.iter().map(|f| f.path.clone()).collect())
+}
+
+/// Writes `table2.md` and `table2.csv` (`out`, from [`outputs`]); returns their paths (md
+/// first).
+pub fn write_table2(rows: &[Table2Row], out: &[OutFile; 2]) -> crate::Result<Vec<PathBuf>> {
     let mut md = String::from("| method | max constant hand speed [m/s] | calculation time [s] | edge states | connections | paper: speed [m/s] | paper: time |\n|---|---|---|---|---|---|---|\n");
     let mut csv = String::from(
         "method,speed_m_per_s,time_s,edge_states,connections,paper_speed_m_per_s,paper_time\n",
@@ -131,19 +139,16 @@ pub fn write_table2(
             r.method, r.speed, r.seconds, r.stats["edge_states"], r.stats["connections"], ps, pt
         );
     }
-    let (pmd, pcsv) = (dir.join("table2.md"), dir.join("table2.csv"));
-    std::fs::write(&pmd, md).map_err(io(&pmd))?;
-    std::fs::write(&pcsv, csv).map_err(io(&pcsv))?;
-    Ok(vec![pmd, pcsv])
+    write_all(out, &[&md, &csv])
 }
 
-/// Writes `viability.csv` and `viability.svg` into `dir` (the optimal method's sets along the
-/// plan: where they narrow, and how closely the plan rides them); returns their paths.
+/// Writes `viability.csv` and `viability.svg` (`out`, from [`outputs`]: the optimal method's
+/// sets along the plan, where they narrow, and how closely the plan rides them); returns their
+/// paths.
 pub fn write_viability(
     points: &[crate::planner::optimal::profile::ProfilePoint],
-    dir: &std::path::Path,
-) -> crate::Result<Vec<std::path::PathBuf>> {
-    std::fs::create_dir_all(dir).map_err(io(dir))?;
+    out: &[OutFile; 2],
+) -> crate::Result<Vec<PathBuf>> {
     let mut csv =
         String::from("s_m,viable_share_positive,viable_share_negative,rv_lo,rv_hi,rv_plan\n");
     for p in points {
@@ -153,8 +158,6 @@ pub fn write_viability(
             p.s, p.share[0], p.share[1], p.interval.0, p.interval.1, p.rv
         );
     }
-    let pcsv = dir.join("viability.csv");
-    std::fs::write(&pcsv, csv).map_err(io(&pcsv))?;
     let line = |name: &str,
                 reference: bool,
                 f: &dyn Fn(&crate::planner::optimal::profile::ProfilePoint) -> f64| {
@@ -187,34 +190,30 @@ pub fn write_viability(
         ],
         limits: vec![],
     };
-    let psvg = dir.join("viability.svg");
-    plots::panels(
-        &psvg,
+    let svg = plots::svg(
+        &out[1].path,
         "Viable sets along the path",
         2,
         1,
         "s [m]",
         &[shares, rv],
     )?;
-    Ok(vec![pcsv, psvg])
+    write_all(out, &[&csv, &svg])
 }
 
 pub mod plots;
 pub mod simfiles;
 
-/// Writes `bound.csv` (s, bound, what binds) and `bound.svg` into `dir`; returns their paths.
+/// Writes `bound.csv` (s, bound, what binds) and `bound.svg` (`out`, from [`outputs`]);
+/// returns their paths.
 pub fn write_bound(
     points: &[crate::planner::bound::BoundPoint],
-    dir: &std::path::Path,
-) -> crate::Result<Vec<std::path::PathBuf>> {
-    std::fs::create_dir_all(dir).map_err(io(dir))?;
+    out: &[OutFile; 2],
+) -> crate::Result<Vec<PathBuf>> {
     let mut csv = String::from("s_m,bound_m_s,binding\n");
     for p in points {
         let _ = writeln!(csv, "{},{},{}", p.s, p.speed, p.binding);
     }
-    let pcsv = dir.join("bound.csv");
-    std::fs::write(&pcsv, csv).map_err(io(&pcsv))?;
-    let psvg = dir.join("bound.svg");
     let series = plots::Series {
         name: "pointwise bound".into(),
         points: points.iter().map(|p| (p.s, p.speed)).collect(),
@@ -227,13 +226,13 @@ pub fn write_bound(
         series: vec![series],
         limits: vec![min],
     };
-    plots::panels(
-        &psvg,
+    let svg = plots::svg(
+        &out[1].path,
         "Pointwise physical upper bound",
         1,
         1,
         "s [m]",
         &[panel],
     )?;
-    Ok(vec![pcsv, psvg])
+    write_all(out, &[&csv, &svg])
 }

@@ -58,8 +58,8 @@ fn range(panel: &Panel) -> ((f64, f64), (f64, f64)) {
     ((x0, x1), (y0 - pad, y1 + pad))
 }
 
-/// Draws `panels` in a rows x cols grid into an SVG file; x is time in seconds unless `x_label`
-/// says otherwise.
+/// Draws `panels` in a rows x cols grid into an SVG file (written directly: for files inside a
+/// staging folder, see [`crate::output`]); x is time in seconds unless `x_label` says otherwise.
 pub fn panels(
     path: &Path,
     title: &str,
@@ -68,8 +68,39 @@ pub fn panels(
     x_label: &str,
     panels: &[Panel],
 ) -> Result<()> {
+    let text = svg(path, title, rows, cols, x_label, panels)?;
+    std::fs::write(path, text).map_err(|source| Error::Io {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
+/// The SVG text of [`panels`]; `path` only names the figure in errors.
+pub fn svg(
+    path: &Path,
+    title: &str,
+    rows: usize,
+    cols: usize,
+    x_label: &str,
+    panels: &[Panel],
+) -> Result<String> {
     let size = (420 * cols as u32, 300 * rows as u32 + 40);
-    let root = SVGBackend::new(path, size).into_drawing_area();
+    let mut text = String::new();
+    draw(&mut text, path, title, (rows, cols), size, x_label, panels)?;
+    Ok(text)
+}
+
+/// Draws the grid into `text`.
+fn draw(
+    text: &mut String,
+    path: &Path,
+    title: &str,
+    (rows, cols): (usize, usize),
+    size: (u32, u32),
+    x_label: &str,
+    panels: &[Panel],
+) -> Result<()> {
+    let root = SVGBackend::with_string(text, size).into_drawing_area();
     root.fill(&WHITE).map_err(|e| plot_error(path, e))?;
     let root = root
         .titled(title, ("sans-serif", 22))

@@ -1,6 +1,6 @@
 //! What `sim` writes into its results folder: CSV (units in the headers), summary.json and the
-//! SVG plots of the same. The folder is written as `<dir>.partial` and renamed at the end, so a
-//! failed run leaves no partial output.
+//! SVG plots of the same, written into the staging folder of a [`crate::output::OutDir`] (which
+//! swaps it in whole, so a failed run leaves no partial output).
 
 use super::plots::{panels, Panel, Series};
 use crate::arm::Arm;
@@ -8,7 +8,7 @@ use crate::error::{Error, Result};
 use crate::plan::Plan;
 use crate::sim::harness::Outcome;
 use crate::sim::scenario::{Fig6Reference, Fig6Summary, Fig8Summary};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 fn io(path: &Path) -> impl FnOnce(std::io::Error) -> Error + '_ {
     move |source| Error::Io {
@@ -55,76 +55,17 @@ pub const FIG8_FILES: [&str; 5] = [
 /// The files a fig6 run writes into its folder.
 pub const FIG6_FILES: [&str; 3] = ["fig6.csv", "summary.json", "fig6.svg"];
 
-/// Runs `write` into `<dir>.partial`, then replaces `dir` with it. A folder is only replaced
-/// (or a stale `.partial` removed) when it holds nothing but files of [`FIG8_FILES`] and
-/// [`FIG6_FILES`]
-/// (`--out results` must not delete a plan or other runs).
-pub fn atomically(dir: &Path, write: impl FnOnce(&Path) -> Result<()>) -> Result<PathBuf> {
-    check_replaceable(dir)?;
-    let tmp = partial(dir);
-    if tmp.exists() {
-        std::fs::remove_dir_all(&tmp).map_err(io(&tmp))?;
-    }
-    std::fs::create_dir_all(&tmp).map_err(io(&tmp))?;
-    if let Err(e) = write(&tmp) {
-        let _ = std::fs::remove_dir_all(&tmp);
-        return Err(e);
-    }
-    if dir.exists() {
-        std::fs::remove_dir_all(dir).map_err(io(dir))?;
-    }
-    std::fs::rename(&tmp, dir).map_err(io(dir))?;
-    Ok(dir.to_path_buf())
-}
-
-/// `<dir>.partial` beside `dir` (the whole name extended: `a.1` and `a.2` get their own).
-fn partial(dir: &Path) -> PathBuf {
-    let mut name = dir.file_name().unwrap_or_default().to_os_string();
-    name.push(".partial");
-    dir.with_file_name(name)
-}
-
-/// Whether `dir` (and its `.partial`) may be replaced by a run's output: absent, or holding
-/// nothing but the files a run writes. Call it before a long run so a bad `--out` fails at once.
-pub fn check_replaceable(dir: &Path) -> Result<()> {
-    for d in [dir.to_path_buf(), partial(dir)] {
-        if let Some(other) = foreign_entry(&d)? {
-            return Err(Error::File {
-                path: d,
-                reason: format!(
-                    "refusing to replace this folder: it holds {}, which sim does not write \
-                     (choose another --out)",
-                    other.display()
-                ),
-            });
-        }
-    }
-    Ok(())
-}
-
-/// The first entry of folder `dir` that a sim run would not have written (a sub-folder, or a
-/// file not in [`FIG8_FILES`] or [`FIG6_FILES`]); `None` when there is none or `dir` does not
-/// exist. A path that exists but is not a folder is itself foreign.
-fn foreign_entry(dir: &Path) -> Result<Option<PathBuf>> {
-    if !dir.exists() {
-        return Ok(None);
-    }
-    if !dir.is_dir() {
-        return Ok(Some(dir.to_path_buf()));
-    }
-    for entry in std::fs::read_dir(dir).map_err(io(dir))? {
-        let path = entry.map_err(io(dir))?.path();
-        let ours = path.is_file()
-            && path
-                .file_name()
-                .and_then(|n| n.to_str())
-                .is_some_and(|n| FIG8_FILES.contains(&n) || FIG6_FILES.contains(&n));
-        if !ours {
-            return Ok(Some(path));
-        }
-    }
-    Ok(None)
-}
+/// Every file a results folder of either scenario may hold: a folder holding only these is
+/// replaced by the next run into it ([`crate::output::OutDir`]).
+pub const RUN_FILES: [&str; 7] = [
+    "fig8.csv",
+    "hand.csv",
+    "summary.json",
+    "fig8.svg",
+    "hand.svg",
+    "fig6.csv",
+    "fig6.svg",
+];
 
 fn f(x: f64) -> String {
     format!("{x}")

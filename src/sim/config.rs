@@ -68,7 +68,14 @@ impl HarnessConfig {
             path: path.to_path_buf(),
             source,
         })?;
-        let config: HarnessConfig = toml::from_str(&text).map_err(|e| {
+        HarnessConfig::from_toml(&text, path)
+    }
+
+    /// Parses settings from TOML text (missing keys take the defaults) and validates them;
+    /// `source` names the file in errors.
+    pub fn from_toml(text: &str, source: &Path) -> Result<Self> {
+        let path = source;
+        let config: HarnessConfig = toml::from_str(text).map_err(|e| {
             // one line: "TOML parse error at line L, column C: what"
             let at = e.to_string().lines().next().unwrap_or_default().to_string();
             Error::File {

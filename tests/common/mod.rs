@@ -56,3 +56,104 @@ pub fn checked_speed(
     redundant_plan::plan::check::checked_plan(&planned, config, &arm, &model_path(), path).unwrap();
     planned.speed
 }
+
+/// What a binary printed and how it exited.
+pub struct Run {
+    /// Exit code (None: killed by a signal).
+    pub code: Option<i32>,
+    pub stdout: String,
+    pub stderr: String,
+}
+
+/// Runs one of the crate's binaries ("plan", "sim", "validate") with `args` in folder `cwd`.
+pub fn run_bin(name: &str, args: &[&str], cwd: &std::path::Path) -> Run {
+    let exe = match name {
+        "plan" => env!("CARGO_BIN_EXE_plan"),
+        "sim" => env!("CARGO_BIN_EXE_sim"),
+        "validate" => env!("CARGO_BIN_EXE_validate"),
+        other => panic!("no binary {other}"),
+    };
+    let out = std::process::Command::new(exe)
+        .args(args)
+        .current_dir(cwd)
+        .output()
+        .unwrap();
+    Run {
+        code: out.status.code(),
+        stdout: String::from_utf8_lossy(&out.stdout).into_owned(),
+        stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
+    }
+}
+
+/// Everything under `dir`, by path relative to it: a regular file's bytes, a folder as
+/// "name/" (empty), a symbolic link as "name -> target", anything else as "name (kind)". Never
+/// opens a FIFO or a device.
+pub fn snapshot(dir: &std::path::Path) -> std::collections::BTreeMap<PathBuf, Vec<u8>> {
+    let mut out = std::collections::BTreeMap::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap() {
+            let e = e.unwrap();
+            let rel = e.path().strip_prefix(dir).unwrap().to_path_buf();
+            let t = e.file_type().unwrap();
+            if t.is_symlink() {
+                let to = std::fs::read_link(e.path()).unwrap();
+                out.insert(
+                    PathBuf::from(format!("{} -> {}", rel.display(), to.display())),
+                    Vec::new(),
+                );
+            } else if t.is_dir() {
+                out.insert(PathBuf::from(format!("{}/", rel.display())), Vec::new());
+                stack.push(e.path());
+            } else if t.is_file() {
+                out.insert(rel, std::fs::read(e.path()).unwrap());
+            } else {
+                out.insert(
+                    PathBuf::from(format!("{} (special)", rel.display())),
+                    Vec::new(),
+                );
+            }
+        }
+    }
+    out
+}
+
+/// A 45 mm line: planned by every method in well under a second.
+pub const LINE_PATH: &str =
+    r#"{"start": [0.25, -0.02], "heading_deg": 90, "segments": [{"line": 0.045}]}"#;
+
+/// A plan of [`LINE_PATH`] by `method`, made once per test process by the `plan` binary run
+/// from the project folder (so it records the model as "models/arm3.xml").
+fn line_plan(method: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("rp-line-plans-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("line.json");
+    std::fs::write(&path, LINE_PATH).unwrap();
+    let file = dir.join(format!("line_{method}.json"));
+    let r = run_bin(
+        "plan",
+        &[
+            path.to_str().unwrap(),
+            "--method",
+            method,
+            "-o",
+            file.to_str().unwrap(),
+            "--quiet",
+        ],
+        &root(),
+    );
+    assert_eq!(r.code, Some(0), "{}", r.stderr);
+    file
+}
+
+/// The proposed plan of [`LINE_PATH`] (made once).
+pub fn short_plan() -> PathBuf {
+    static P: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
+    P.get_or_init(|| line_plan("proposed")).clone()
+}
+
+/// The optimal plan of [`LINE_PATH`] (made once).
+pub fn short_plan_optimal() -> PathBuf {
+    static P: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
+    P.get_or_init(|| line_plan("optimal")).clone()
+}
