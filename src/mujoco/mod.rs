@@ -212,7 +212,8 @@ impl Model {
                 .map(str::trim)
                 .filter(|l| !l.is_empty())
                 .collect();
-            return Err(load_err(one_line.join("; ")));
+            let joined = one_line.join("; ").replace(":; ", ": ");
+            return Err(load_err(joined));
         }
         Ok(Model { ptr })
     }

@@ -116,10 +116,8 @@ impl Plan {
     /// errors. The text must be one JSON object (serde would also take a positional array).
     pub fn from_json(text: &str, what: &str) -> Result<Plan> {
         if text.trim_start().starts_with('[') {
-            return Err(bad(
-                "file",
-                format!("{what}: a plan file is one JSON object with named fields, not an array"),
-            ));
+            let why = "must be one JSON object with named fields, not an array";
+            return Err(bad(what, why.into()));
         }
         let plan: Plan = serde_json::from_str(text).map_err(|source| Error::Json {
             what: what.to_string(),
