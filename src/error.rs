@@ -14,7 +14,7 @@ pub enum Error {
         source: std::io::Error,
     },
     /// A JSON document did not parse or did not match its schema.
-    #[error("{what}: {source}")]
+    #[error("{}: {}", one_line(what), one_line(&source.to_string()))]
     Json {
         /// What was being read (usually a file name).
         what: String,
@@ -244,6 +244,20 @@ pub enum Refusal {
     },
 }
 
+/// `text` with its control characters (a newline quoted from a malformed file) escaped, so an
+/// error stays on one line.
+pub fn one_line(text: &str) -> String {
+    text.chars()
+        .map(|c| {
+            if c.is_control() {
+                c.escape_default().to_string()
+            } else {
+                c.to_string()
+            }
+        })
+        .collect()
+}
+
 /// " at s = ... m" when the arc length is known (finite), else nothing.
 fn at_s(s: f64) -> String {
     if s.is_finite() {
@@ -262,7 +276,7 @@ pub fn exit_code(result: Result<std::process::ExitCode>) -> std::process::ExitCo
     match result {
         Ok(code) => code,
         Err(e) => {
-            eprintln!("error: {e}");
+            eprintln!("error: {}", one_line(&e.to_string()));
             std::process::ExitCode::from(2)
         }
     }

@@ -90,6 +90,12 @@ pub struct HandPath {
     pub length: f64,
 }
 
+/// Largest arc radius accepted, m: beyond it the arc's closed form loses its precision
+/// ((sin th - sin th0) / kappa cancels) and the arc is a line for any arm.
+pub const MAX_RADIUS: f64 = 1e3;
+/// Longest path accepted, m (about 0.4 m of reach: 10 m is many laps; the planner's memory
+/// grows with the number of samples, L / (speed dt)).
+pub const MAX_PATH_LENGTH: f64 = 10.0;
 /// Shortest segment accepted, m: below it a segment is a typo or rounding noise, not geometry.
 pub const MIN_SEGMENT_LENGTH: f64 = 1e-6;
 /// Hand points closer to the base than this are out of reach, m.
@@ -112,6 +118,11 @@ fn length_and_curvature(seg: &SegmentSpec) -> std::result::Result<(f64, f64), St
             if !radius.is_finite() || radius <= 0.0 {
                 return Err(format!(
                     "arc radius must be positive and finite, got {radius:?}"
+                ));
+            }
+            if radius > MAX_RADIUS {
+                return Err(format!(
+                    "arc radius {radius:?} m is above {MAX_RADIUS} m: write it as a line"
                 ));
             }
             if !angle_deg.is_finite() || angle_deg == 0.0 || angle_deg.abs() > 360.0 {
@@ -223,6 +234,14 @@ impl HandPath {
             heading += curvature * length;
             s += length;
             segments.push(compiled);
+        }
+        if s > MAX_PATH_LENGTH {
+            return Err(Error::Path {
+                reason: format!(
+                    "the path is {s:.4e} m long: longer than {MAX_PATH_LENGTH} m is not a path \
+                     within this arm's reach (split it)"
+                ),
+            });
         }
         if s < MIN_PATH_LENGTH {
             return Err(Error::Path {
