@@ -74,6 +74,24 @@ fn temp(name: &str) -> std::path::PathBuf {
     dir
 }
 
+/// Plans the path `text` (written to `dir/p<i>.json`) into `dir/plan<i>.json`, quietly.
+fn plan_text(
+    dir: &std::path::Path,
+    i: usize,
+    text: &str,
+) -> (std::process::Output, std::path::PathBuf) {
+    let path = dir.join(format!("p{i}.json"));
+    std::fs::write(&path, text).unwrap();
+    let out_file = dir.join(format!("plan{i}.json"));
+    let out = plan(&[
+        path.to_str().unwrap(),
+        "-o",
+        out_file.to_str().unwrap(),
+        "--quiet",
+    ]);
+    (out, out_file)
+}
+
 #[test]
 fn untrackable_paths_end_with_exit_2_naming_s_and_why() {
     let dir = temp("untrackable");
@@ -91,15 +109,7 @@ fn untrackable_paths_end_with_exit_2_naming_s_and_why() {
         ),
     ];
     for (i, (text, want)) in cases.iter().enumerate() {
-        let path = dir.join(format!("p{i}.json"));
-        std::fs::write(&path, text).unwrap();
-        let out_file = dir.join(format!("plan{i}.json"));
-        let out = plan(&[
-            path.to_str().unwrap(),
-            "-o",
-            out_file.to_str().unwrap(),
-            "--quiet",
-        ]);
+        let (out, out_file) = plan_text(&dir, i, text);
         assert_eq!(out.status.code(), Some(2), "{text}");
         let err = String::from_utf8_lossy(&out.stderr);
         assert!(err.contains(want), "{err}");
@@ -117,15 +127,7 @@ fn a_path_without_an_arc_plans_with_the_default_method() {
         r#"{"start": [0.3985, -0.01], "heading_deg": 90, "segments": [{"line": 0.02}]}"#,
     ];
     for (i, text) in cases.iter().enumerate() {
-        let path = dir.join(format!("line{i}.json"));
-        std::fs::write(&path, text).unwrap();
-        let out_file = dir.join(format!("plan{i}.json"));
-        let out = plan(&[
-            path.to_str().unwrap(),
-            "-o",
-            out_file.to_str().unwrap(),
-            "--quiet",
-        ]);
+        let (out, out_file) = plan_text(&dir, i, text);
         let text = String::from_utf8_lossy(&out.stdout);
         assert!(
             out.status.success(),

@@ -156,6 +156,15 @@ fn mutate_tree(base: &Value, rng: &mut Rng) -> String {
     text
 }
 
+/// Mutant `i` of a JSON text: byte-level for even i, tree-level for odd i.
+fn mutant(i: usize, text: &str, tree: &Value, rng: &mut Rng) -> String {
+    if i.is_multiple_of(2) {
+        mutate_text(text, rng)
+    } else {
+        mutate_tree(tree, rng)
+    }
+}
+
 /// Runs `f` on a mutated input; a panic is recorded as a failure, an error must be one line.
 fn run_case(
     label: &str,
@@ -210,11 +219,7 @@ fn mutated_paths_plans_and_settings_are_accepted_or_refused_in_one_line() {
             std::fs::read_to_string(common::root().join(format!("paths/{name}.json"))).unwrap();
         let tree: Value = serde_json::from_str(&text).unwrap();
         for i in 0..20_000 {
-            let m = if i % 2 == 0 {
-                mutate_text(&text, &mut rng)
-            } else {
-                mutate_tree(&tree, &mut rng)
-            };
+            let m = mutant(i, &text, &tree, &mut rng);
             count += 1;
             run_case(
                 name,
@@ -252,11 +257,7 @@ fn mutated_paths_plans_and_settings_are_accepted_or_refused_in_one_line() {
     let model = common::model_path();
     let mut checked = 0usize;
     for i in 0..12_000 {
-        let m = if i % 2 == 0 {
-            mutate_text(&text, &mut rng)
-        } else {
-            mutate_tree(&tree, &mut rng)
-        };
+        let m = mutant(i, &text, &tree, &mut rng);
         count += 1;
         run_case(
             "plan",
@@ -314,11 +315,7 @@ fn mutated_files_through_the_binaries_exit_2_in_one_line_or_run_whole() {
         std::fs::create_dir_all(&case).unwrap();
         let (input, args): (String, Vec<String>) = match i % 3 {
             0 => (
-                if i % 2 == 0 {
-                    mutate_text(common::LINE_PATH, &mut rng)
-                } else {
-                    mutate_tree(&path_tree, &mut rng)
-                },
+                mutant(i / 3, common::LINE_PATH, &path_tree, &mut rng),
                 vec![
                     "plan".into(),
                     "in.txt".into(),
@@ -328,11 +325,7 @@ fn mutated_files_through_the_binaries_exit_2_in_one_line_or_run_whole() {
                 ],
             ),
             1 => (
-                if i % 2 == 0 {
-                    mutate_text(&plan_text, &mut rng)
-                } else {
-                    mutate_tree(&plan_tree, &mut rng)
-                },
+                mutant(i / 3, &plan_text, &plan_tree, &mut rng),
                 vec!["sim".into(), "in.txt".into(), "--out".into(), "out".into()],
             ),
             _ => {

@@ -15,7 +15,13 @@ fn temp(name: &str) -> PathBuf {
     dir
 }
 
-use common::LINE_PATH as LINE;
+/// A fresh folder holding the short path `line.json`, and that file.
+fn with_line(name: &str) -> (PathBuf, PathBuf) {
+    let dir = temp(name);
+    let path = dir.join("line.json");
+    std::fs::write(&path, common::LINE_PATH).unwrap();
+    (dir, path)
+}
 
 fn s(p: &Path) -> &str {
     p.to_str().unwrap()
@@ -37,9 +43,7 @@ fn refused(r: &Run, want: &str) {
 
 #[test]
 fn a_destination_that_is_not_a_regular_file_is_refused_before_any_work() {
-    let dir = temp("kinds");
-    let path = dir.join("line.json");
-    std::fs::write(&path, LINE).unwrap();
+    let (dir, path) = with_line("kinds");
     let fifo = dir.join("fifo.json");
     assert!(std::process::Command::new("mkfifo")
         .arg(&fifo)
@@ -116,9 +120,7 @@ fn a_destination_that_is_not_a_regular_file_is_refused_before_any_work() {
 
 #[test]
 fn a_symbolic_link_is_written_through_and_stays_a_link() {
-    let dir = temp("links");
-    let path = dir.join("line.json");
-    std::fs::write(&path, LINE).unwrap();
+    let (dir, path) = with_line("links");
     // a link to an existing file, and a dangling one (its target is created)
     std::fs::write(dir.join("old.json"), "old").unwrap();
     std::os::unix::fs::symlink("old.json", dir.join("to_old.json")).unwrap();
@@ -170,9 +172,7 @@ fn a_symbolic_link_is_written_through_and_stays_a_link() {
 
 #[test]
 fn temporary_files_are_unique_never_left_and_never_consumed() {
-    let dir = temp("tmpfiles");
-    let path = dir.join("line.json");
-    std::fs::write(&path, LINE).unwrap();
+    let (dir, path) = with_line("tmpfiles");
     // the user's own X.json.partial is theirs
     std::fs::write(dir.join("x.json.partial"), "mine").unwrap();
     let r = run_bin(

@@ -190,14 +190,13 @@ pub fn write_viability(
         ],
         limits: vec![],
     };
-    let svg = plots::svg(
-        &out[1].path,
-        "Viable sets along the path",
-        2,
-        1,
-        "s [m]",
-        &[shares, rv],
-    )?;
+    let svg = plots::Figure {
+        title: "Viable sets along the path",
+        grid: (2, 1),
+        x_label: "s [m]",
+        panels: &[shares, rv],
+    }
+    .svg(&out[1].path)?;
     write_all(out, &[&csv, &svg])
 }
 
@@ -226,13 +225,12 @@ pub fn write_bound(
         series: vec![series],
         limits: vec![min],
     };
-    let svg = plots::svg(
-        &out[1].path,
-        "Pointwise physical upper bound",
-        1,
-        1,
-        "s [m]",
-        &[panel],
-    )?;
+    let svg = plots::Figure {
+        title: "Pointwise physical upper bound",
+        grid: (1, 1),
+        x_label: "s [m]",
+        panels: &[panel],
+    }
+    .svg(&out[1].path)?;
     write_all(out, &[&csv, &svg])
 }

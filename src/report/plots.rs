@@ -58,54 +58,49 @@ fn range(panel: &Panel) -> ((f64, f64), (f64, f64)) {
     ((x0, x1), (y0 - pad, y1 + pad))
 }
 
-/// Draws `panels` in a rows x cols grid into an SVG file (written directly: for files inside a
-/// staging folder, see [`crate::output`]); x is time in seconds unless `x_label` says otherwise.
-pub fn panels(
-    path: &Path,
-    title: &str,
-    rows: usize,
-    cols: usize,
-    x_label: &str,
-    panels: &[Panel],
-) -> Result<()> {
-    let text = svg(path, title, rows, cols, x_label, panels)?;
-    std::fs::write(path, text).map_err(|source| Error::Io {
-        path: path.to_path_buf(),
-        source,
-    })
+/// A figure: `panels` in a rows x cols grid under a title; x is time in seconds unless
+/// `x_label` (or a panel's own) says otherwise.
+pub struct Figure<'a> {
+    /// The title above the grid.
+    pub title: &'a str,
+    /// Grid rows and columns.
+    pub grid: (usize, usize),
+    /// The common x axis label.
+    pub x_label: &'a str,
+    /// The panels, row by row.
+    pub panels: &'a [Panel],
 }
 
-/// The SVG text of [`panels`]; `path` only names the figure in errors.
-pub fn svg(
-    path: &Path,
-    title: &str,
-    rows: usize,
-    cols: usize,
-    x_label: &str,
-    panels: &[Panel],
-) -> Result<String> {
-    let size = (420 * cols as u32, 300 * rows as u32 + 40);
-    let mut text = String::new();
-    draw(&mut text, path, title, (rows, cols), size, x_label, panels)?;
-    Ok(text)
+impl Figure<'_> {
+    /// Writes the SVG file directly (for files inside a staging folder, see
+    /// [`crate::output`]).
+    pub fn write(&self, path: &Path) -> Result<()> {
+        let text = self.svg(path)?;
+        std::fs::write(path, text).map_err(|source| Error::Io {
+            path: path.to_path_buf(),
+            source,
+        })
+    }
+
+    /// The SVG text; `path` only names the figure in errors.
+    pub fn svg(&self, path: &Path) -> Result<String> {
+        let (rows, cols) = self.grid;
+        let size = (420 * cols as u32, 300 * rows as u32 + 40);
+        let mut text = String::new();
+        draw(&mut text, path, self, size)?;
+        Ok(text)
+    }
 }
 
-/// Draws the grid into `text`.
-fn draw(
-    text: &mut String,
-    path: &Path,
-    title: &str,
-    (rows, cols): (usize, usize),
-    size: (u32, u32),
-    x_label: &str,
-    panels: &[Panel],
-) -> Result<()> {
+/// Draws the figure into `text`.
+fn draw(text: &mut String, path: &Path, fig: &Figure, size: (u32, u32)) -> Result<()> {
+    let (title, x_label, panels) = (fig.title, fig.x_label, fig.panels);
     let root = SVGBackend::with_string(text, size).into_drawing_area();
     root.fill(&WHITE).map_err(|e| plot_error(path, e))?;
     let root = root
         .titled(title, ("sans-serif", 22))
         .map_err(|e| plot_error(path, e))?;
-    let areas = root.split_evenly((rows, cols));
+    let areas = root.split_evenly(fig.grid);
     let colours = [BLUE, GREEN, MAGENTA, CYAN, BLACK];
     for (area, panel) in areas.iter().zip(panels) {
         let ((x0, x1), (y0, y1)) = range(panel);

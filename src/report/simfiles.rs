@@ -2,7 +2,7 @@
 //! SVG plots of the same, written into the staging folder of a [`crate::output::OutDir`] (which
 //! swaps it in whole, so a failed run leaves no partial output).
 
-use super::plots::{panels, Panel, Series};
+use super::plots::{Figure, Panel, Series};
 use crate::arm::Arm;
 use crate::error::{Error, Result};
 use crate::plan::Plan;
@@ -235,7 +235,13 @@ fn fig8_svg(dir: &Path, arm: &Arm, plan: &Plan, out: &Outcome) -> Result<()> {
         "Fig. 8: {} plan at {:.4} m/s, margin {}",
         plan.method, plan.hand_speed, plan.torque_margin
     );
-    panels(&dir.join("fig8.svg"), &title, 3, 3, "t [s]", &ps)
+    let fig = Figure {
+        title: &title,
+        grid: (3, 3),
+        x_label: "t [s]",
+        panels: &ps,
+    };
+    fig.write(&dir.join("fig8.svg"))
 }
 
 fn hand_svg(dir: &Path, arm: &Arm, plan: &Plan, out: &Outcome) -> Result<()> {
@@ -289,7 +295,13 @@ fn hand_svg(dir: &Path, arm: &Arm, plan: &Plan, out: &Outcome) -> Result<()> {
         limits: vec![],
     };
     let title = format!("Fig. 9: hand trajectory at {:.4} m/s", plan.hand_speed);
-    panels(&dir.join("hand.svg"), &title, 1, 2, "t [s]", &[path, sp])
+    let fig = Figure {
+        title: &title,
+        grid: (1, 2),
+        x_label: "t [s]",
+        panels: &[path, sp],
+    };
+    fig.write(&dir.join("hand.svg"))
 }
 
 /// fig6.csv, summary.json and fig6.svg of the self-motion verification.
@@ -338,12 +350,11 @@ pub fn write_fig6(
             limits: vec![],
         })
         .collect();
-    panels(
-        &dir.join("fig6.svg"),
-        "Fig. 6: redundant state, reference and estimate",
-        3,
-        1,
-        "t [s]",
-        &ps,
-    )
+    let fig = Figure {
+        title: "Fig. 6: redundant state, reference and estimate",
+        grid: (3, 1),
+        x_label: "t [s]",
+        panels: &ps,
+    };
+    fig.write(&dir.join("fig6.svg"))
 }
