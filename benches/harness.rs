@@ -5,8 +5,7 @@
 use redundant_plan::arm::Arm;
 use redundant_plan::mujoco::Data;
 use redundant_plan::path::HandPath;
-use redundant_plan::plan::Plan;
-use redundant_plan::planner::search::Quiet;
+use redundant_plan::planner::Quiet;
 use redundant_plan::planner::{plan, PlannerConfig};
 use redundant_plan::sim::config::HarnessConfig;
 use redundant_plan::sim::harness::{run, Reference};
@@ -25,7 +24,9 @@ fn main() {
     let path = HandPath::from_file(&root.join("paths/frame.json")).expect("path loads");
     let config = PlannerConfig::default();
     let planned = plan(&arm, &path, &config, &Quiet).expect("plans");
-    let p = Plan::from_planned(&planned, &config, &model_file, &path).expect("plan file");
+    let p = planned
+        .plan_file(&config, &model_file, &path)
+        .expect("plan file");
     let reference = Reference::from_plan(&p);
     let harness = HarnessConfig::default();
     let per_tick = (harness.host_period / model.timestep()).round() as usize;

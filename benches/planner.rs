@@ -4,7 +4,7 @@
 
 use redundant_plan::arm::Arm;
 use redundant_plan::path::HandPath;
-use redundant_plan::planner::search::Quiet;
+use redundant_plan::planner::Quiet;
 use redundant_plan::planner::{plan, Method, PlannerConfig};
 use std::path::Path;
 use std::time::Instant;

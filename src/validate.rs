@@ -8,7 +8,7 @@ use crate::error::{Error, Result};
 use crate::mujoco::Model;
 use crate::path::HandPath;
 use crate::plan::Plan;
-use crate::planner::search::Quiet;
+use crate::planner::Quiet;
 use crate::planner::{plan, PlannerConfig};
 use crate::sim::config::HarnessConfig;
 use crate::sim::harness::Outcome;
@@ -83,13 +83,8 @@ impl Trials<'_> {
             Err(Error::Infeasible { .. }) => return Ok(None),
             Err(e) => return Err(e),
         };
-        let (p, _) = crate::plan::check::checked_plan(
-            &planned,
-            &config,
-            self.arm,
-            self.model_file,
-            self.path,
-        )?;
+        let (p, _) =
+            crate::planner::checked_plan(&planned, &config, self.arm, self.model_file, self.path)?;
         let (out, summary) = fig8(self.model, self.arm, &p, self.harness)?;
         Ok(Some((p, out, summary)))
     }

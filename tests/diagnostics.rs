@@ -5,8 +5,8 @@
 mod common;
 
 use redundant_plan::path::HandPath;
-use redundant_plan::planner::search::{Quiet, SearchConfig};
 use redundant_plan::planner::{plan, PlannerConfig};
+use redundant_plan::planner::{Quiet, SearchConfig};
 use redundant_plan::Error;
 
 /// The planner's error on the default path for an arm changed by `cut`, refusing speeds below

@@ -193,16 +193,11 @@ fn small_plan(arm: &Arm) -> Plan {
     let mut config = redundant_plan::planner::PlannerConfig::default();
     config.search.ramp.acceleration = 20.0;
     let planned =
-        redundant_plan::planner::plan(arm, &path, &config, &redundant_plan::planner::search::Quiet)
+        redundant_plan::planner::plan(arm, &path, &config, &redundant_plan::planner::Quiet)
             .unwrap();
-    let (plan, _) = redundant_plan::plan::check::checked_plan(
-        &planned,
-        &config,
-        arm,
-        &common::model_path(),
-        &path,
-    )
-    .unwrap();
+    let (plan, _) =
+        redundant_plan::planner::checked_plan(&planned, &config, arm, &common::model_path(), &path)
+            .unwrap();
     plan
 }
 

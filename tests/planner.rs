@@ -5,10 +5,11 @@ mod common;
 
 use redundant_plan::arm::Arm;
 use redundant_plan::path::HandPath;
+use redundant_plan::plan::Phase;
+use redundant_plan::plan::SectionKind;
 use redundant_plan::plan::{check::check, Plan};
-use redundant_plan::planner::motion::Phase;
-use redundant_plan::planner::search::Quiet;
-use redundant_plan::planner::sections::{partition, SectionKind};
+use redundant_plan::planner::sections::partition;
+use redundant_plan::planner::Quiet;
 use redundant_plan::planner::{plan, Method, PlannerConfig};
 use std::sync::OnceLock;
 
@@ -25,7 +26,9 @@ fn make(method: Method) -> Plan {
         ..PlannerConfig::default()
     };
     let planned = plan(&arm, &path, &config, &Quiet).unwrap();
-    Plan::from_planned(&planned, &config, &common::model_path(), &path).unwrap()
+    planned
+        .plan_file(&config, &common::model_path(), &path)
+        .unwrap()
 }
 
 /// Each method planned once for the whole file.
@@ -96,9 +99,10 @@ fn proposed_and_previous_reach_the_same_speed() {
 #[test]
 fn a_start_at_rest_in_rv_is_not_always_reachable_by_a_ramp() {
     use redundant_plan::arm::{Elbow, Vec3};
-    use redundant_plan::planner::motion::{ramp_in_feasible, RampConfig};
+    use redundant_plan::planner::motion::ramp_in_feasible;
     use redundant_plan::planner::step::{Limits, State, Stepper};
     use redundant_plan::planner::track::Track;
+    use redundant_plan::planner::RampConfig;
     let (arm, path) = setup();
     let sd = 0.24;
     let track = Track::constant_speed(&path, sd, 1e-3);
@@ -286,7 +290,7 @@ fn automatic_sections_cover_the_corners_of_the_frame() {
     let sections = redundant_plan::planner::auto::partition(
         &arm,
         &path,
-        &redundant_plan::planner::search::SearchConfig::default(),
+        &redundant_plan::planner::SearchConfig::default(),
     );
     assert_eq!(sections[0].s0, 0.0);
     assert_eq!(sections.last().unwrap().s1, path.length);
@@ -378,7 +382,7 @@ fn diagnostics_name_the_binding_joint_and_limit() {
 
 #[test]
 fn settings_out_of_range_are_errors_before_any_planning() {
-    use redundant_plan::planner::search::SearchConfig;
+    use redundant_plan::planner::SearchConfig;
     let (arm, path) = setup();
     let with = |f: &dyn Fn(&mut SearchConfig)| {
         let mut config = PlannerConfig::default();

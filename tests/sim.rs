@@ -9,8 +9,8 @@ use redundant_plan::arm::Arm;
 use redundant_plan::mujoco::Model;
 use redundant_plan::path::HandPath;
 use redundant_plan::plan::Plan;
-use redundant_plan::planner::search::{Quiet, SearchConfig};
 use redundant_plan::planner::{plan, PlannerConfig};
+use redundant_plan::planner::{Quiet, SearchConfig};
 use redundant_plan::report::simfiles::write_fig8;
 use redundant_plan::report::simfiles::FIG8_FILES;
 use redundant_plan::sim::config::HarnessConfig;
@@ -29,7 +29,9 @@ fn make(margin: f64) -> Plan {
         ..PlannerConfig::default()
     };
     let planned = plan(&arm, &path, &config, &Quiet).unwrap();
-    Plan::from_planned(&planned, &config, &common::model_path(), &path).unwrap()
+    planned
+        .plan_file(&config, &common::model_path(), &path)
+        .unwrap()
 }
 
 fn default_plan() -> &'static Plan {
@@ -341,7 +343,9 @@ fn the_optimal_plan_on_the_frame_passes_the_gate_at_the_default_margin() {
         ..PlannerConfig::default()
     };
     let planned = plan(&arm, &path, &config, &Quiet).unwrap();
-    let p = Plan::from_planned(&planned, &config, &common::model_path(), &path).unwrap();
+    let p = planned
+        .plan_file(&config, &common::model_path(), &path)
+        .unwrap();
     let (_, s) = fig8(&m, &arm, &p, &HarnessConfig::default()).unwrap();
     assert!(
         s.pass,

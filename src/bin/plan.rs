@@ -4,13 +4,10 @@ use clap::Parser;
 use redundant_plan::arm::Arm;
 use redundant_plan::output::OutFile;
 use redundant_plan::path::HandPath;
-use redundant_plan::plan::{
-    check::{check, checked_plan},
-    Plan,
-};
-use redundant_plan::planner::motion::RampConfig;
-use redundant_plan::planner::search::{Failure, Progress, SearchConfig};
+use redundant_plan::plan::{check::check, Plan};
+use redundant_plan::planner::RampConfig;
 use redundant_plan::planner::{self, Method, PlannerConfig};
+use redundant_plan::planner::{Failure, Progress, SearchConfig};
 use redundant_plan::{report, Error};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -172,7 +169,7 @@ fn plan_one(
     if progress.tty && !cli.quiet {
         eprintln!();
     }
-    let (plan, report) = checked_plan(&planned, &config, arm, &model_of(cli), path)?;
+    let (plan, report) = planner::checked_plan(&planned, &config, arm, &model_of(cli), path)?;
     Ok((plan, secs, report))
 }
 
@@ -198,7 +195,7 @@ fn print_summary(
             plan.sections.len(),
             plan.sections
                 .iter()
-                .filter(|s| s.kind == planner::sections::SectionKind::Difficult)
+                .filter(|s| s.kind == redundant_plan::plan::SectionKind::Difficult)
                 .count(),
             stats["speeds"],
             stats["edge_states"],
@@ -241,7 +238,7 @@ fn write_sets(
     let first = plan
         .phase
         .iter()
-        .position(|&p| p == planner::motion::Phase::Path)
+        .position(|&p| p == redundant_plan::plan::Phase::Path)
         .unwrap_or(0);
     let points = planner::optimal::profile::profile(
         arm,

@@ -71,8 +71,8 @@ fn checked_speed(
     config: &PlannerConfig,
 ) -> Result<f64, Error> {
     let planned =
-        redundant_plan::planner::plan(arm, path, config, &redundant_plan::planner::search::Quiet)?;
-    redundant_plan::plan::check::checked_plan(&planned, config, arm, model_file, path)?;
+        redundant_plan::planner::plan(arm, path, config, &redundant_plan::planner::Quiet)?;
+    redundant_plan::planner::checked_plan(&planned, config, arm, model_file, path)?;
     Ok(planned.speed)
 }
 

@@ -4,12 +4,11 @@
 //! Coulomb rows off) plus c sign(qd), and the redundant acceleration over an interval is
 //! re-solved here from [J; U^T] qdd = [rdd - Jdot qd; Ra].
 
-use super::Plan;
+use super::{Phase, Plan};
 use crate::arm::{Arm, Vec2, Vec3};
 use crate::error::{Error, Result};
 use crate::mujoco::{Data, Model};
 use crate::path::HandPath;
-use crate::planner::motion::Phase;
 use nalgebra::Matrix3;
 
 /// Tolerances of the check.
@@ -206,20 +205,6 @@ fn within(x: f64, tol: f64) -> bool {
 
 fn v3(a: &[f64; 3]) -> Vec3 {
     Vec3::new(a[0], a[1], a[2])
-}
-
-/// The plan file of a planned motion ([`Plan::from_planned`]) once it has passed [`check`],
-/// with the check's report: what every command writes or simulates.
-pub fn checked_plan(
-    planned: &crate::planner::Planned,
-    config: &crate::planner::PlannerConfig,
-    arm: &Arm,
-    model_file: &std::path::Path,
-    path: &HandPath,
-) -> Result<(Plan, CheckReport)> {
-    let plan = Plan::from_planned(planned, config, model_file, path)?;
-    let report = check(&plan, arm, model_file)?;
-    Ok((plan, report))
 }
 
 /// Checks `plan` against the arm, the model and its own path; the report of what was

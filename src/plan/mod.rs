@@ -6,14 +6,45 @@ pub mod check;
 use crate::error::{Error, Result};
 use crate::output::OutFile;
 use crate::path::PathSpec;
-use crate::planner::motion::Phase;
-use crate::planner::sections::Section;
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 use std::path::{Path, PathBuf};
 
 /// The format tag.
 pub const FORMAT: &str = "redundant-plan/1";
+
+/// Which part of the motion a sample belongs to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Phase {
+    /// At rest before the lead-in, or accelerating along it.
+    RampIn,
+    /// The constant-speed part on the path.
+    Path,
+    /// Decelerating along the lead-out, or at rest after it.
+    RampOut,
+}
+
+/// Kind of a section.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum SectionKind {
+    /// Easy to move fast: connected by the switching-surface method (Fig. 3, Fig. 4).
+    Easy,
+    /// Difficult: searched from a grid of edge states with the evaluation function (15).
+    Difficult,
+}
+
+/// A section [s0, s1] of the path, m.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Section {
+    /// Easy or difficult.
+    pub kind: SectionKind,
+    /// Start arc length, m.
+    pub s0: f64,
+    /// End arc length, m.
+    pub s1: f64,
+}
 
 /// The model a plan was made for.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -256,49 +287,5 @@ impl Plan {
             source,
         })?;
         out.write(text.as_bytes())
-    }
-}
-
-impl Plan {
-    /// The plan file of a planned motion (samples every dt from t = 0).
-    pub fn from_planned(
-        planned: &crate::planner::Planned,
-        config: &crate::planner::PlannerConfig,
-        model_file: &Path,
-        path: &crate::path::HandPath,
-    ) -> Result<Plan> {
-        let samples = &planned.motion.samples;
-        let dt = config.search.dt;
-        let arr = |v: &crate::arm::Vec3| [v[0], v[1], v[2]];
-        Ok(Plan {
-            format: FORMAT.to_string(),
-            model: ModelRef {
-                file: model_file.display().to_string(),
-                sha256: sha256_file(model_file)?,
-            },
-            method: config.method.name().to_string(),
-            hand_speed: planned.speed,
-            torque_margin: config.search.margin,
-            sigma: config.search.sigma,
-            elbow: planned.elbow,
-            dt,
-            path: path.spec.clone(),
-            sections: planned.sections.clone(),
-            ramp_acceleration: [
-                planned.motion.ramp_in_acceleration,
-                planned.motion.ramp_out_acceleration,
-            ],
-            stats: serde_json::to_value(planned.stats).unwrap_or(serde_json::Value::Null),
-            t: (0..samples.len()).map(|k| k as f64 * dt).collect(),
-            s: samples.iter().map(|m| m.s).collect(),
-            phase: samples.iter().map(|m| m.phase).collect(),
-            q: samples.iter().map(|m| arr(&m.q)).collect(),
-            qd: samples.iter().map(|m| arr(&m.qd)).collect(),
-            qdd: samples.iter().map(|m| arr(&m.qdd)).collect(),
-            tau: samples.iter().map(|m| arr(&m.tau)).collect(),
-            rx: samples.iter().map(|m| m.rx).collect(),
-            rv: samples.iter().map(|m| m.rv).collect(),
-            ra: samples.iter().map(|m| m.ra).collect(),
-        })
     }
 }

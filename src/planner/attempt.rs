@@ -6,55 +6,20 @@
 //! section), each with its difficult path (15) and its connection back (Fig. 3, Fig. 4), until
 //! `keep` of them join the motion: only those seed the next speed, so the rest need no search.
 
+use super::chain::{sample_of, Chain, EdgeState, Failure, Stats};
+use super::config::SearchConfig;
 use super::difficult::find_path_or_natural;
 use super::easy::{
     connect, follow_path, forward_reference, run_in, run_out, BackPath, Surface, Tried,
 };
 use super::motion::{first_with_ramps, ramp_in_feasible, Generated};
-use super::search::{EdgeState, SearchConfig};
-use super::sections::{Section, SectionKind};
+use super::progress::Progress;
 use super::step::{Limits, Node, State, Step, Stepper};
 use super::track::Track;
 use crate::arm::{Arm, Elbow, Vec3};
 use crate::path::HandPath;
+use crate::plan::{Section, SectionKind};
 use rayon::prelude::*;
-
-/// Counters over a whole search.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize)]
-pub struct Stats {
-    /// Speeds tried.
-    pub speeds: usize,
-    /// Edge states from which a difficult-section path was searched.
-    pub edge_states: usize,
-    /// Of those, paths that reached the section's end.
-    pub survivors: usize,
-    /// Easy-section connections attempted.
-    pub connections: usize,
-    /// Switching surfaces built.
-    pub surfaces: usize,
-}
-
-/// A complete motion at one speed: the state at s = 0 and the Ra held on every interval.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Chain {
-    /// Elbow branch.
-    pub elbow: Elbow,
-    /// Hand speed, m/s.
-    pub speed: f64,
-    /// State at sample 0.
-    pub start: State,
-    /// Ra per interval 0..n, rad/s^2.
-    pub ras: Vec<f64>,
-}
-
-/// Where the deepest failed attempt stopped.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Failure {
-    /// Arc length, m.
-    pub s: f64,
-    /// What bound.
-    pub cause: String,
-}
 
 /// The outcome at one speed.
 #[derive(Debug, Clone)]
@@ -76,11 +41,6 @@ struct Piece {
     ras: Vec<f64>,
     end: Node,
     edge: EdgeState,
-}
-
-/// The sample index of arc length s (m) at speed sd (m/s) and period dt (s), at most n.
-pub fn sample_of(s: f64, sd: f64, dt: f64, n: usize) -> usize {
-    ((s / (sd * dt)).round() as usize).min(n)
 }
 
 /// How a difficult section is entered.
@@ -254,7 +214,7 @@ pub fn attempt(
     sd: f64,
     config: &SearchConfig,
     stats: &mut Stats,
-    progress: &dyn super::search::Progress,
+    progress: &dyn Progress,
 ) -> Attempt {
     let track = Track::constant_speed(path, sd, config.dt);
     let n = track.intervals();

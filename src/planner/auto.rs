@@ -7,11 +7,12 @@
 //! than MIN_GAP apart merge.
 
 use super::baselines::reach_on;
-use super::search::SearchConfig;
-use super::sections::{from_difficult, Section};
+use super::config::SearchConfig;
+use super::sections::from_difficult;
 use super::track::{ConstantSpeed, Track};
 use crate::arm::{Arm, Elbow};
 use crate::path::HandPath;
+use crate::plan::Section;
 
 /// Speeds tried: initial speed x (1 + STEP i), i = 0..RUNGS.
 pub const RUNGS: usize = 6;

@@ -5,9 +5,10 @@
 //! The previous method [3] is the search of Fig. 2 with the whole path one difficult section
 //! (`sections::whole`).
 
-use super::attempt::Chain;
+use super::chain::Chain;
+use super::config::SearchConfig;
 use super::motion::{first_with_ramps, Generated, RAMP_TRIES};
-use super::search::{Progress, SearchConfig};
+use super::progress::Progress;
 use super::step::{Choice, Limits, State, Stepper};
 use super::track::Track;
 use crate::arm::{Arm, Elbow, Vec3};

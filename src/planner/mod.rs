@@ -10,85 +10,30 @@ pub mod attempt;
 pub mod auto;
 pub mod baselines;
 pub mod bound;
+pub mod chain;
+pub mod config;
 pub mod difficult;
 pub mod easy;
 pub mod motion;
 pub mod optimal;
+pub mod progress;
 pub mod search;
 pub mod sections;
 pub mod step;
 pub mod track;
 
 use crate::arm::Arm;
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::path::HandPath;
+use crate::plan::check::{check, CheckReport};
+use crate::plan::{self, Plan, Section};
+pub use chain::{Chain, EdgeState, Failure, Stats};
+pub use config::{
+    check_config, Method, PlannerConfig, RampConfig, SearchConfig, SectionMode, MIN_BINS,
+};
 use motion::Motion;
-use search::{Progress, SearchConfig, Stats};
-use sections::Section;
-
-/// Which planner.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, clap::ValueEnum)]
-#[serde(rename_all = "lowercase")]
-pub enum Method {
-    /// The paper's method: partitioned into easy and difficult sections.
-    Proposed,
-    /// The method of [3]: the whole path one difficult section.
-    Previous,
-    /// The general method: Ra = 0 with the best initial Rx.
-    Ra0,
-    /// Beyond the paper: the viable set over (Rx, Rv) backwards from the free end, bisection
-    /// on the speed, the motion extracted through it.
-    Optimal,
-}
-
-impl Method {
-    /// The name written in plans and tables.
-    pub fn name(self) -> &'static str {
-        match self {
-            Method::Proposed => "proposed",
-            Method::Previous => "previous",
-            Method::Ra0 => "ra0",
-            Method::Optimal => "optimal",
-        }
-    }
-}
-
-/// Everything a planning run needs besides the arm and the path.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct PlannerConfig {
-    /// The method.
-    pub method: Method,
-    /// Search settings (speed schedule, grid, margin, dt).
-    pub search: SearchConfig,
-    /// Lead before and after each arc in a difficult section, m (manual sections).
-    pub lead: f64,
-    /// How the proposed method's sections are chosen.
-    pub sections: SectionMode,
-    /// Rx bins per branch of the optimal method's viable sets.
-    pub bins: usize,
-}
-
-/// How the proposed method partitions the path.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, clap::ValueEnum)]
-#[serde(rename_all = "lowercase")]
-pub enum SectionMode {
-    /// Each arc plus a lead before and after it.
-    Manual,
-    /// Where the natural (Ra = 0) motion breaks a limit, measured (`auto`).
-    Auto,
-}
-
-impl Default for PlannerConfig {
-    fn default() -> Self {
-        PlannerConfig {
-            method: Method::Proposed,
-            search: SearchConfig::default(),
-            lead: 0.01,
-            sections: SectionMode::Manual,
-            bins: 64,
-        }
-    }
-}
+pub use progress::{Progress, Quiet};
+use std::path::Path;
 
 /// A planned motion and how it was found.
 #[derive(Debug, Clone)]
@@ -103,96 +48,6 @@ pub struct Planned {
     pub sections: Vec<Section>,
     /// Search counters.
     pub stats: Stats,
-}
-
-/// Fewest Rx bins per branch the optimal method accepts.
-pub const MIN_BINS: usize = 8;
-
-/// Every setting of `c` in its range (an [`Error::Setting`] naming the first that is not).
-pub fn check_config(c: &PlannerConfig) -> Result<()> {
-    let s = &c.search;
-    let positive = |x: f64| x > 0.0 && x.is_finite();
-    let checks: [(&'static str, f64, bool, &'static str); 14] = [
-        ("dt", s.dt, positive(s.dt), "> 0 s"),
-        (
-            "resolution",
-            s.resolution,
-            positive(s.resolution),
-            "> 0 m/s",
-        ),
-        ("grid Rx spacing", s.grid[0], positive(s.grid[0]), "> 0 rad"),
-        (
-            "grid Rv spacing",
-            s.grid[1],
-            positive(s.grid[1]),
-            "> 0 rad/s",
-        ),
-        ("keep", s.keep as f64, s.keep >= 1, ">= 1 edge state"),
-        (
-            "tries per terminal",
-            s.tries_per_terminal as f64,
-            s.tries_per_terminal >= 1,
-            ">= 1",
-        ),
-        (
-            "ramp hold",
-            s.ramp.hold,
-            s.ramp.hold >= 0.0 && s.ramp.hold.is_finite(),
-            ">= 0 s",
-        ),
-        (
-            "margin",
-            s.margin,
-            (0.0..1.0).contains(&s.margin),
-            "0 <= margin < 1",
-        ),
-        (
-            "initial speed",
-            s.initial_speed,
-            s.initial_speed > 0.0 && s.initial_speed.is_finite(),
-            "> 0 m/s",
-        ),
-        (
-            "lowest speed",
-            s.lowest_speed,
-            s.lowest_speed > 0.0 && s.lowest_speed.is_finite(),
-            "> 0 m/s",
-        ),
-        (
-            "speed step",
-            s.speed_step,
-            s.speed_step > 0.0 && s.speed_step.is_finite(),
-            "> 0 m/s",
-        ),
-        (
-            "lead",
-            c.lead,
-            c.lead >= 0.0 && c.lead.is_finite(),
-            ">= 0 m",
-        ),
-        (
-            "ramp acceleration",
-            s.ramp.acceleration,
-            s.ramp.acceleration > 0.0 && s.ramp.acceleration.is_finite(),
-            "> 0 m/s^2",
-        ),
-        (
-            "bins",
-            c.bins as f64,
-            c.bins >= MIN_BINS,
-            ">= 8 Rx bins per branch (0.8 rad apart at most)",
-        ),
-    ];
-    for (name, value, ok, reason) in checks {
-        if !ok {
-            return Err(Error::Setting {
-                name,
-                value,
-                reason,
-            });
-        }
-    }
-    Ok(())
 }
 
 /// Plans the fastest constant-hand-speed motion along `path` with the chosen method.
@@ -240,4 +95,64 @@ pub fn plan(
         sections,
         stats,
     })
+}
+
+impl Planned {
+    /// The plan file of this motion (samples every dt from t = 0), for `config`, the model
+    /// file it was planned on and its path.
+    pub fn plan_file(
+        &self,
+        config: &PlannerConfig,
+        model_file: &Path,
+        path: &HandPath,
+    ) -> Result<Plan> {
+        let planned = self;
+        let samples = &planned.motion.samples;
+        let dt = config.search.dt;
+        let arr = |v: &crate::arm::Vec3| [v[0], v[1], v[2]];
+        Ok(Plan {
+            format: plan::FORMAT.to_string(),
+            model: plan::ModelRef {
+                file: model_file.display().to_string(),
+                sha256: plan::sha256_file(model_file)?,
+            },
+            method: config.method.name().to_string(),
+            hand_speed: planned.speed,
+            torque_margin: config.search.margin,
+            sigma: config.search.sigma,
+            elbow: planned.elbow,
+            dt,
+            path: path.spec.clone(),
+            sections: planned.sections.clone(),
+            ramp_acceleration: [
+                planned.motion.ramp_in_acceleration,
+                planned.motion.ramp_out_acceleration,
+            ],
+            stats: serde_json::to_value(planned.stats).unwrap_or(serde_json::Value::Null),
+            t: (0..samples.len()).map(|k| k as f64 * dt).collect(),
+            s: samples.iter().map(|m| m.s).collect(),
+            phase: samples.iter().map(|m| m.phase).collect(),
+            q: samples.iter().map(|m| arr(&m.q)).collect(),
+            qd: samples.iter().map(|m| arr(&m.qd)).collect(),
+            qdd: samples.iter().map(|m| arr(&m.qdd)).collect(),
+            tau: samples.iter().map(|m| arr(&m.tau)).collect(),
+            rx: samples.iter().map(|m| m.rx).collect(),
+            rv: samples.iter().map(|m| m.rv).collect(),
+            ra: samples.iter().map(|m| m.ra).collect(),
+        })
+    }
+}
+
+/// The plan file of a planned motion ([`Planned::plan_file`]) once it has passed the
+/// independent [`check`], with the check's report: what every command writes or simulates.
+pub fn checked_plan(
+    planned: &Planned,
+    config: &PlannerConfig,
+    arm: &Arm,
+    model_file: &Path,
+    path: &HandPath,
+) -> Result<(Plan, CheckReport)> {
+    let plan = planned.plan_file(config, model_file, path)?;
+    let report = check(&plan, arm, model_file)?;
+    Ok((plan, report))
 }

@@ -3,24 +3,14 @@
 //! at rest and whose redundancy is steered to meet the planned (Rx, Rv) at s0 and leave from
 //! the final state at s1.
 
-use super::attempt::Chain;
+use super::chain::Chain;
+use super::config::RampConfig;
 use super::step::{Choice, Limits, Node, Stepper};
 use super::track::{Profile, Track};
 use crate::arm::{Arm, Vec3};
 use crate::error::{Error, Result};
 use crate::path::HandPath;
-
-/// Which part of the motion a sample belongs to.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Phase {
-    /// At rest before the lead-in, or accelerating along it.
-    RampIn,
-    /// The constant-speed part on the path.
-    Path,
-    /// Decelerating along the lead-out, or at rest after it.
-    RampOut,
-}
+use crate::plan::Phase;
 
 /// One sample of the planned motion (sample k at t = k dt).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -43,24 +33,6 @@ pub struct MotionSample {
     pub rv: f64,
     /// Ra, rad/s^2.
     pub ra: f64,
-}
-
-/// Ramp settings.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RampConfig {
-    /// Hand acceleration of the trapezoid, m/s^2 (lowered automatically when the limits need).
-    pub acceleration: f64,
-    /// Time at rest before and after, s.
-    pub hold: f64,
-}
-
-impl Default for RampConfig {
-    fn default() -> Self {
-        RampConfig {
-            acceleration: 2.0,
-            hold: 0.05,
-        }
-    }
 }
 
 /// Accelerating (in) or decelerating (out) at a along the straight extension.

@@ -6,69 +6,17 @@
 //! until feasible), up by the speed step while a complete motion exists, then bisection between
 //! the last success and the first failure down to the resolution (the paper stops at sd - dsd).
 
-use super::attempt::sample_of;
-pub use super::attempt::{attempt, Attempt, Chain, Failure, Stats};
-use super::sections::{Section, SectionKind};
+use super::attempt::attempt;
+use super::chain::{sample_of, Chain, EdgeState, Failure, Stats};
+use super::config::SearchConfig;
+use super::progress::Progress;
 use super::step::{Limits, State, Stepper};
 use super::track::Track;
 use crate::arm::{Arm, Elbow, Vec3};
 use crate::error::{Error, Result};
 use crate::path::HandPath;
+use crate::plan::{Section, SectionKind};
 use std::collections::BTreeSet;
-
-/// Settings of the search (defaults in [`SearchConfig::default`]).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SearchConfig {
-    /// Sample period, s.
-    pub dt: f64,
-    /// Fraction of tau_lim held back while planning.
-    pub margin: f64,
-    /// First constant hand speed tried, m/s (the paper's 0.15).
-    pub initial_speed: f64,
-    /// Speed step, m/s (the paper's 0.01).
-    pub speed_step: f64,
-    /// Bisection resolution on the speed, m/s.
-    pub resolution: f64,
-    /// Lowest speed tried before giving up, m/s.
-    pub lowest_speed: f64,
-    /// Initial edge-state spacing w = [w_Rx rad, w_Rv rad/s].
-    pub grid: [f64; 2],
-    /// Edge states with a path kept per section for the 8-neighbour expansion.
-    pub keep: usize,
-    /// x0 candidates tried per terminal edge state on an easy section.
-    pub tries_per_terminal: usize,
-    /// Sigma (1x3).
-    pub sigma: [f64; 3],
-    /// Ramps in and out (a motion counts only when its ramps keep the limits).
-    pub ramp: super::motion::RampConfig,
-}
-
-impl Default for SearchConfig {
-    fn default() -> Self {
-        SearchConfig {
-            dt: 1e-3,
-            margin: 0.1,
-            initial_speed: 0.15,
-            speed_step: 0.01,
-            resolution: 0.001,
-            lowest_speed: 0.002,
-            grid: [0.4, 2.0],
-            keep: 24,
-            tries_per_terminal: 6,
-            sigma: crate::redundancy::SIGMA_HAND_ANGLE,
-            ramp: super::motion::RampConfig::default(),
-        }
-    }
-}
-
-/// An edge state: (Rx, Rv) at a section switching point, on one elbow branch.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct EdgeState {
-    /// Elbow branch.
-    pub elbow: Elbow,
-    /// The state.
-    pub x: State,
-}
 
 /// The initial grid of edge states with spacing w = [w_Rx rad, w_Rv rad/s] over the
 /// operational area at sample k.
@@ -153,23 +101,6 @@ pub fn expand(alive: &[EdgeState], w: [f64; 2], keep: usize) -> Vec<EdgeState> {
         }
     }
     out
-}
-
-/// Progress of a search, for a progress line.
-pub trait Progress: Sync {
-    /// Called before each speed is tried.
-    fn speed(&self, sd: f64, edge_states: usize);
-    /// Called after each speed with its outcome.
-    fn outcome(&self, _sd: f64, _found: bool, _failure: Option<&Failure>) {}
-    /// Called after each difficult section of an attempt: sections done of `total`, and how
-    /// many edge states there joined the motion.
-    fn section(&self, _sd: f64, _done: usize, _total: usize, _alive: usize) {}
-}
-
-/// No progress output.
-pub struct Quiet;
-impl Progress for Quiet {
-    fn speed(&self, _: f64, _: usize) {}
 }
 
 /// The result of a search.

@@ -3,28 +3,7 @@
 //! gap; sections are ordered along s and cover [0, L].
 
 use crate::path::HandPath;
-use serde::{Deserialize, Serialize};
-
-/// Kind of a section.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum SectionKind {
-    /// Easy to move fast: connected by the switching-surface method (Fig. 3, Fig. 4).
-    Easy,
-    /// Difficult: searched from a grid of edge states with the evaluation function (15).
-    Difficult,
-}
-
-/// A section [s0, s1] of the path, m.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct Section {
-    /// Easy or difficult.
-    pub kind: SectionKind,
-    /// Start arc length, m.
-    pub s0: f64,
-    /// End arc length, m.
-    pub s1: f64,
-}
+use crate::plan::{Section, SectionKind};
 
 /// Easy sections shorter than this (m) are merged into the difficult sections around them.
 pub const MIN_EASY: f64 = 1e-3;

@@ -9,8 +9,8 @@ use crate::arm::{Arm, Elbow, Vec2, Vec3};
 use crate::error::Result;
 use crate::mujoco::Model;
 use crate::path::HandPath;
+use crate::plan::Phase;
 use crate::plan::Plan;
-use crate::planner::motion::Phase;
 use crate::redundancy::{null_vector, RedundantPoint, TaskPoint, SIGMA_HAND_ANGLE};
 use serde::Serialize;
 

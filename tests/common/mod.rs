@@ -51,9 +51,8 @@ pub fn checked_speed(
 ) -> f64 {
     let (_, arm) = load();
     let planned =
-        redundant_plan::planner::plan(&arm, path, config, &redundant_plan::planner::search::Quiet)
-            .unwrap();
-    redundant_plan::plan::check::checked_plan(&planned, config, &arm, &model_path(), path).unwrap();
+        redundant_plan::planner::plan(&arm, path, config, &redundant_plan::planner::Quiet).unwrap();
+    redundant_plan::planner::checked_plan(&planned, config, &arm, &model_path(), path).unwrap();
     planned.speed
 }
 

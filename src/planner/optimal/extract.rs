@@ -6,7 +6,7 @@
 use super::viability::{bin_rx, lookup};
 use super::Viability;
 use crate::arm::{Arm, Elbow, Vec3};
-use crate::planner::attempt::Chain;
+use crate::planner::chain::Chain;
 use crate::planner::motion::{Generated, Motion};
 use crate::planner::step::{Choice, Limits, Node, State, Stepper};
 use crate::planner::track::Track;

@@ -13,7 +13,7 @@ pub mod profile;
 mod reach;
 pub mod viability;
 
-use super::attempt::Chain;
+use super::chain::Chain;
 use super::motion::Generated;
 use super::step::{Limits, Stepper};
 use super::track::Track;
@@ -70,7 +70,7 @@ type Miss = (f64, &'static str);
 fn at_speed(
     arm: &Arm,
     path: &crate::path::HandPath,
-    config: &super::search::SearchConfig,
+    config: &super::config::SearchConfig,
     sd: f64,
     bins: usize,
 ) -> std::result::Result<Generated, Miss> {
@@ -106,9 +106,9 @@ const SHRINK: f64 = 0.85;
 pub fn optimal(
     arm: &Arm,
     path: &crate::path::HandPath,
-    config: &super::search::SearchConfig,
+    config: &super::config::SearchConfig,
     bins: usize,
-    progress: &dyn super::search::Progress,
+    progress: &dyn super::progress::Progress,
 ) -> crate::Result<(Generated, OptimalStats)> {
     let mut stats = OptimalStats { speeds: 0 };
     let mut last_miss: Miss = (0.0, "no speed tried");
@@ -116,7 +116,7 @@ pub fn optimal(
         stats.speeds += 1;
         progress.speed(sd, 0);
         let r = at_speed(arm, path, config, sd, bins);
-        let failure = r.as_ref().err().map(|&(s, cause)| super::search::Failure {
+        let failure = r.as_ref().err().map(|&(s, cause)| super::chain::Failure {
             s,
             cause: cause.into(),
         });

@@ -1,0 +1,222 @@
+//! Every setting of a planning run, with its default and its range: the method, the search
+//! (speed schedule, edge-state grid, margin, dt), the ramps. A leaf: it depends on nothing else
+//! of the planner.
+
+use crate::error::{Error, Result};
+
+/// Which planner.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum Method {
+    /// The paper's method: partitioned into easy and difficult sections.
+    Proposed,
+    /// The method of [3]: the whole path one difficult section.
+    Previous,
+    /// The general method: Ra = 0 with the best initial Rx.
+    Ra0,
+    /// Beyond the paper: the viable set over (Rx, Rv) backwards from the free end, bisection
+    /// on the speed, the motion extracted through it.
+    Optimal,
+}
+
+impl Method {
+    /// The name written in plans and tables.
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Proposed => "proposed",
+            Method::Previous => "previous",
+            Method::Ra0 => "ra0",
+            Method::Optimal => "optimal",
+        }
+    }
+}
+
+/// Everything a planning run needs besides the arm and the path.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlannerConfig {
+    /// The method.
+    pub method: Method,
+    /// Search settings (speed schedule, grid, margin, dt).
+    pub search: SearchConfig,
+    /// Lead before and after each arc in a difficult section, m (manual sections).
+    pub lead: f64,
+    /// How the proposed method's sections are chosen.
+    pub sections: SectionMode,
+    /// Rx bins per branch of the optimal method's viable sets.
+    pub bins: usize,
+}
+
+/// How the proposed method partitions the path.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum SectionMode {
+    /// Each arc plus a lead before and after it.
+    Manual,
+    /// Where the natural (Ra = 0) motion breaks a limit, measured (`auto`).
+    Auto,
+}
+
+impl Default for PlannerConfig {
+    fn default() -> Self {
+        PlannerConfig {
+            method: Method::Proposed,
+            search: SearchConfig::default(),
+            lead: 0.01,
+            sections: SectionMode::Manual,
+            bins: 64,
+        }
+    }
+}
+
+/// Settings of the search (defaults in [`SearchConfig::default`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SearchConfig {
+    /// Sample period, s.
+    pub dt: f64,
+    /// Fraction of tau_lim held back while planning.
+    pub margin: f64,
+    /// First constant hand speed tried, m/s (the paper's 0.15).
+    pub initial_speed: f64,
+    /// Speed step, m/s (the paper's 0.01).
+    pub speed_step: f64,
+    /// Bisection resolution on the speed, m/s.
+    pub resolution: f64,
+    /// Lowest speed tried before giving up, m/s.
+    pub lowest_speed: f64,
+    /// Initial edge-state spacing w = [w_Rx rad, w_Rv rad/s].
+    pub grid: [f64; 2],
+    /// Edge states with a path kept per section for the 8-neighbour expansion.
+    pub keep: usize,
+    /// x0 candidates tried per terminal edge state on an easy section.
+    pub tries_per_terminal: usize,
+    /// Sigma (1x3).
+    pub sigma: [f64; 3],
+    /// Ramps in and out (a motion counts only when its ramps keep the limits).
+    pub ramp: RampConfig,
+}
+
+impl Default for SearchConfig {
+    fn default() -> Self {
+        SearchConfig {
+            dt: 1e-3,
+            margin: 0.1,
+            initial_speed: 0.15,
+            speed_step: 0.01,
+            resolution: 0.001,
+            lowest_speed: 0.002,
+            grid: [0.4, 2.0],
+            keep: 24,
+            tries_per_terminal: 6,
+            sigma: crate::redundancy::SIGMA_HAND_ANGLE,
+            ramp: RampConfig::default(),
+        }
+    }
+}
+
+/// Ramp settings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RampConfig {
+    /// Hand acceleration of the trapezoid, m/s^2 (lowered automatically when the limits need).
+    pub acceleration: f64,
+    /// Time at rest before and after, s.
+    pub hold: f64,
+}
+
+impl Default for RampConfig {
+    fn default() -> Self {
+        RampConfig {
+            acceleration: 2.0,
+            hold: 0.05,
+        }
+    }
+}
+
+/// Fewest Rx bins per branch the optimal method accepts.
+pub const MIN_BINS: usize = 8;
+
+/// Every setting of `c` in its range (an [`Error::Setting`] naming the first that is not).
+pub fn check_config(c: &PlannerConfig) -> Result<()> {
+    let s = &c.search;
+    let positive = |x: f64| x > 0.0 && x.is_finite();
+    let checks: [(&'static str, f64, bool, &'static str); 14] = [
+        ("dt", s.dt, positive(s.dt), "> 0 s"),
+        (
+            "resolution",
+            s.resolution,
+            positive(s.resolution),
+            "> 0 m/s",
+        ),
+        ("grid Rx spacing", s.grid[0], positive(s.grid[0]), "> 0 rad"),
+        (
+            "grid Rv spacing",
+            s.grid[1],
+            positive(s.grid[1]),
+            "> 0 rad/s",
+        ),
+        ("keep", s.keep as f64, s.keep >= 1, ">= 1 edge state"),
+        (
+            "tries per terminal",
+            s.tries_per_terminal as f64,
+            s.tries_per_terminal >= 1,
+            ">= 1",
+        ),
+        (
+            "ramp hold",
+            s.ramp.hold,
+            s.ramp.hold >= 0.0 && s.ramp.hold.is_finite(),
+            ">= 0 s",
+        ),
+        (
+            "margin",
+            s.margin,
+            (0.0..1.0).contains(&s.margin),
+            "0 <= margin < 1",
+        ),
+        (
+            "initial speed",
+            s.initial_speed,
+            s.initial_speed > 0.0 && s.initial_speed.is_finite(),
+            "> 0 m/s",
+        ),
+        (
+            "lowest speed",
+            s.lowest_speed,
+            s.lowest_speed > 0.0 && s.lowest_speed.is_finite(),
+            "> 0 m/s",
+        ),
+        (
+            "speed step",
+            s.speed_step,
+            s.speed_step > 0.0 && s.speed_step.is_finite(),
+            "> 0 m/s",
+        ),
+        (
+            "lead",
+            c.lead,
+            c.lead >= 0.0 && c.lead.is_finite(),
+            ">= 0 m",
+        ),
+        (
+            "ramp acceleration",
+            s.ramp.acceleration,
+            s.ramp.acceleration > 0.0 && s.ramp.acceleration.is_finite(),
+            "> 0 m/s^2",
+        ),
+        (
+            "bins",
+            c.bins as f64,
+            c.bins >= MIN_BINS,
+            ">= 8 Rx bins per branch (0.8 rad apart at most)",
+        ),
+    ];
+    for (name, value, ok, reason) in checks {
+        if !ok {
+            return Err(Error::Setting {
+                name,
+                value,
+                reason,
+            });
+        }
+    }
+    Ok(())
+}
