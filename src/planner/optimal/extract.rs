@@ -3,8 +3,7 @@
 //! preferred first), backtracking within a budget where the sets promised more than the stepper
 //! grants — they are an approximation on a grid.
 
-use super::viability::{bin_rx, lookup};
-use super::Viability;
+use super::grid::{bin_rx, lookup, Viability};
 use crate::arm::{Arm, Elbow, Vec3};
 use crate::planner::chain::Chain;
 use crate::planner::motion::{Generated, Motion};

@@ -5,43 +5,10 @@
 //! against the drift and lost a bin of Rx every few samples at a corner. A bin where no Rv keeps
 //! the limits at all (a static limit of the arm there) holds its neighbour's front at half a bin.
 
-use super::reach::{successor, Side};
-use super::viability::{bin_rx, is_limit, spacing, Cell};
+use super::grid::{bin_rx, spacing, Cell, Front, STATIC_FRONT};
+use super::reach::{is_limit, successor, Side};
 use crate::planner::step::Stepper;
 use crate::redundancy::Configuration;
-
-/// How far a cell's interval reaches towards an empty neighbour, in bin spacings, for each Rv:
-/// at0 + slope Rv. It depends on Rv because each Rv drifts in Rx at its own rate.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Front {
-    /// Reach at Rv = 0, bin spacings.
-    pub at0: f64,
-    /// Change of the reach per unit Rv, bin spacings per rad/s.
-    pub slope: f64,
-}
-
-impl Front {
-    pub(super) const fn fixed(at0: f64) -> Front {
-        Front { at0, slope: 0.0 }
-    }
-
-    /// The part of [lo, hi] where the reach is at least `w` (empty when none).
-    pub(super) fn cut(&self, lo: f64, hi: f64, w: f64) -> (f64, f64) {
-        // at0 + slope v >= w
-        if self.slope.abs() < 1e-12 {
-            return if self.at0 >= w { (lo, hi) } else { (1.0, 0.0) };
-        }
-        let v = (w - self.at0) / self.slope;
-        if self.slope > 0.0 {
-            (lo.max(v), hi)
-        } else {
-            (lo, hi.min(v))
-        }
-    }
-}
-
-/// How far a front reaches towards a bin where no Rv keeps the limits, bin spacings.
-pub(super) const STATIC_FRONT: f64 = 0.5;
 
 /// The front of `next` beyond bin i towards `dir` (+1 higher Rx, -1 lower), bin spacings from
 /// bin i's centre, with the Rv interval of the cell it belongs to: 1 when bin i and the

@@ -9,6 +9,7 @@
 
 pub mod extract;
 mod fronts;
+pub mod grid;
 pub mod profile;
 mod reach;
 pub mod viability;
@@ -19,15 +20,9 @@ use super::step::{Limits, Stepper};
 use super::track::Track;
 use crate::arm::{Arm, Elbow, Vec3};
 use extract::extract;
-use viability::{sample_cells, Cell};
-
-/// The viable sets at every sample: `sets[k][elbow][bin]`.
-pub struct Viability {
-    /// Rx bin count over [-pi, pi).
-    pub bins: usize,
-    /// Per sample, per branch (positive, negative), per bin.
-    pub sets: Vec<[Vec<Cell>; 2]>,
-}
+use grid::Cell;
+pub use grid::Viability;
+use viability::sample_cells;
 
 /// The viable sets at the track's speed, backwards from the free end.
 pub fn viability(arm: &Arm, track: &Track, limits: Limits, sigma: Vec3, bins: usize) -> Viability {

@@ -2,7 +2,7 @@
 //! the share of Rx bins with a viable Rv on each elbow branch, and the viable Rv interval at the
 //! plan's own (Rx, Rv) beside its Rv (how closely it rides the set's edge).
 
-use super::viability::lookup;
+use super::grid::lookup;
 use crate::arm::{Arm, Elbow, Vec3};
 use crate::path::HandPath;
 use crate::planner::step::Limits;

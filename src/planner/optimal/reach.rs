@@ -3,7 +3,7 @@
 //! the Rv where the reachable Rv just touch the next viable interval (secant) or where the
 //! admissible Ra closes (regula falsi).
 
-use super::viability::{lookup, Cell};
+use super::grid::{lookup, Cell};
 use crate::planner::step::{Node, State, Stepper};
 use crate::redundancy::{Bounds, Configuration, RedundantPoint};
 
@@ -286,4 +286,21 @@ pub(super) fn torque_end(
         }
     }
     Some(a)
+}
+
+/// Whether no sampled Rv keeps the limits at all at (sample k, Rx): a limit of the arm there.
+pub(super) fn is_limit(st: &Stepper, k: usize, rx: f64) -> bool {
+    let task = st.track.samples[k].task;
+    let Ok(config) = Configuration::new(st.arm, &st.sigma, &task.r, rx, st.elbow) else {
+        return true;
+    };
+    let vb = config.velocity_bounds(&task.rd, &st.limits.velocity);
+    !vb.feasible() || keeping_limits(st, k, rx, &vb).is_none()
+}
+
+/// The first and last sampled Rv within the velocity bounds `vb` where (Rx, Rv) at sample k
+/// keeps the limits itself (rad/s); `None` when none does.
+pub(super) fn keeping_limits(st: &Stepper, k: usize, rx: f64, vb: &Bounds) -> Option<(f64, f64)> {
+    let keeps = |rv: f64| st.node(k, State { rx, rv }).is_some();
+    sampled(vb.lo, vb.hi, &keeps)
 }

@@ -9,111 +9,16 @@
 //! Between two non-empty bins the interval ends are interpolated linearly; where the set ends
 //! between two bins, the non-empty one's front (`fronts`) says how far it reaches.
 
-use super::fronts::{with_fronts, Front, STATIC_FRONT};
-use super::reach::{bisect, sampled, torque_end, touching_ends, viable, WARM};
-use crate::planner::step::{State, Stepper};
+use super::fronts::with_fronts;
+use super::grid::{bin_rx, lookup, Cell};
+use super::reach::{bisect, keeping_limits, sampled, torque_end, touching_ends, viable, WARM};
+use crate::planner::step::Stepper;
 use crate::redundancy::{state_rate, Bounds, Configuration};
 
 /// Bisection steps for an end set by the state's own limits (when regula falsi fails).
 const END_REFINE: usize = 10;
 /// The solved ends are tested this far inside, rad/s.
 const END_NUDGE: f64 = 1e-6;
-
-/// The viable Rv of one bin and how far they reach towards empty neighbours.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Cell {
-    /// Lowest viable Rv, rad/s (empty when lo > hi).
-    pub lo: f64,
-    /// Highest viable Rv, rad/s.
-    pub hi: f64,
-    /// Reach towards the lower-Rx neighbour when that one is empty.
-    pub left: Front,
-    /// Reach towards the higher-Rx neighbour when that one is empty.
-    pub right: Front,
-    /// The arm cannot be at this Rx here at all (unreachable, or no Rv within the velocity
-    /// limits); a bin where the torque limits exclude every Rv is found by `is_limit`.
-    pub limit: bool,
-}
-
-impl Cell {
-    /// No viable Rv.
-    pub const EMPTY: Cell = Cell {
-        lo: f64::INFINITY,
-        hi: f64::NEG_INFINITY,
-        left: Front::fixed(0.0),
-        right: Front::fixed(0.0),
-        limit: false,
-    };
-    const LIMIT: Cell = Cell {
-        limit: true,
-        ..Cell::EMPTY
-    };
-
-    /// Whether no Rv is viable.
-    pub fn is_empty(&self) -> bool {
-        self.lo > self.hi
-    }
-
-    fn interval(lo: f64, hi: f64) -> Cell {
-        Cell {
-            lo,
-            hi,
-            left: Front::fixed(STATIC_FRONT),
-            right: Front::fixed(STATIC_FRONT),
-            limit: false,
-        }
-    }
-}
-
-/// Centre of bin i of `bins` over [-pi, pi), rad.
-pub fn bin_rx(i: usize, bins: usize) -> f64 {
-    -std::f64::consts::PI + (i as f64 + 0.5) * 2.0 * std::f64::consts::PI / bins as f64
-}
-
-/// Bin spacing, rad.
-pub(super) fn spacing(bins: usize) -> f64 {
-    2.0 * std::f64::consts::PI / bins as f64
-}
-
-/// The viable Rv interval at Rx (rad): interpolated between the two nearest bins (wrapping)
-/// when both are non-empty (the nearer one's when their intervals are disjoint: different
-/// pieces of the set), the non-empty one's within its front, else empty.
-pub fn lookup(set: &[Cell], rx: f64) -> Cell {
-    let bins = set.len();
-    if bins == 0 || !rx.is_finite() {
-        return Cell::EMPTY;
-    }
-    let two_pi = 2.0 * std::f64::consts::PI;
-    let x = ((rx + std::f64::consts::PI).rem_euclid(two_pi)) / two_pi * bins as f64 - 0.5;
-    let i0 = x.floor();
-    let w = x - i0;
-    let a = set[(i0 as i64).rem_euclid(bins as i64) as usize];
-    let b = set[((i0 as i64) + 1).rem_euclid(bins as i64) as usize];
-    match (a.is_empty(), b.is_empty()) {
-        // disjoint intervals are different pieces of the set: the nearer one holds
-        (false, false) if a.hi < b.lo || b.hi < a.lo => {
-            if w < 0.5 {
-                a
-            } else {
-                b
-            }
-        }
-        (false, false) => Cell::interval(a.lo + w * (b.lo - a.lo), a.hi + w * (b.hi - a.hi)),
-        (false, true) => within(&a, &a.right, w),
-        (true, false) => within(&b, &b.left, 1.0 - w),
-        _ => Cell::EMPTY,
-    }
-}
-
-/// The Rv of `cell` whose front reaches `w` bin spacings away from its centre.
-fn within(cell: &Cell, front: &Front, w: f64) -> Cell {
-    let (lo, hi) = front.cut(cell.lo, cell.hi, w);
-    if lo > hi {
-        Cell::EMPTY
-    } else {
-        Cell { lo, hi, ..*cell }
-    }
-}
 
 /// The viable interval of one bin at sample k (`next` = None: the last sample, where every
 /// state that keeps the limits is viable).
@@ -193,23 +98,6 @@ fn out_of_reach(
     [a, 0.5 * (a + b), b]
         .iter()
         .all(|&x| lookup(next, x).is_empty())
-}
-
-/// Whether no sampled Rv keeps the limits at all at (sample k, Rx): a limit of the arm there.
-pub(super) fn is_limit(st: &Stepper, k: usize, rx: f64) -> bool {
-    let task = st.track.samples[k].task;
-    let Ok(config) = Configuration::new(st.arm, &st.sigma, &task.r, rx, st.elbow) else {
-        return true;
-    };
-    let vb = config.velocity_bounds(&task.rd, &st.limits.velocity);
-    !vb.feasible() || keeping_limits(st, k, rx, &vb).is_none()
-}
-
-/// The first and last sampled Rv within the velocity bounds `vb` where (Rx, Rv) at sample k
-/// keeps the limits itself (rad/s); `None` when none does.
-fn keeping_limits(st: &Stepper, k: usize, rx: f64, vb: &Bounds) -> Option<(f64, f64)> {
-    let keeps = |rv: f64| st.node(k, State { rx, rv }).is_some();
-    sampled(vb.lo, vb.hi, &keeps)
 }
 
 /// The cells of sample k on both branches (`steppers`: positive and negative elbow; `next`:

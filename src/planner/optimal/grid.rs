@@ -1,0 +1,140 @@
+//! The grid the viable sets live on: Rx bins over a full turn, per bin a cell (an interval of
+//! Rv) with its fronts towards empty neighbours, and the interpolated lookup between bins. A
+//! leaf of `optimal`: every other part depends on it, it on none of them.
+
+/// How far a cell's interval reaches towards an empty neighbour, in bin spacings, for each Rv:
+/// at0 + slope Rv. It depends on Rv because each Rv drifts in Rx at its own rate.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Front {
+    /// Reach at Rv = 0, bin spacings.
+    pub at0: f64,
+    /// Change of the reach per unit Rv, bin spacings per rad/s.
+    pub slope: f64,
+}
+
+impl Front {
+    pub(super) const fn fixed(at0: f64) -> Front {
+        Front { at0, slope: 0.0 }
+    }
+
+    /// The part of [lo, hi] where the reach is at least `w` (empty when none).
+    pub(super) fn cut(&self, lo: f64, hi: f64, w: f64) -> (f64, f64) {
+        // at0 + slope v >= w
+        if self.slope.abs() < 1e-12 {
+            return if self.at0 >= w { (lo, hi) } else { (1.0, 0.0) };
+        }
+        let v = (w - self.at0) / self.slope;
+        if self.slope > 0.0 {
+            (lo.max(v), hi)
+        } else {
+            (lo, hi.min(v))
+        }
+    }
+}
+
+/// How far a front reaches towards a bin where no Rv keeps the limits, bin spacings.
+pub(super) const STATIC_FRONT: f64 = 0.5;
+
+/// The viable Rv of one bin and how far they reach towards empty neighbours.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Cell {
+    /// Lowest viable Rv, rad/s (empty when lo > hi).
+    pub lo: f64,
+    /// Highest viable Rv, rad/s.
+    pub hi: f64,
+    /// Reach towards the lower-Rx neighbour when that one is empty.
+    pub left: Front,
+    /// Reach towards the higher-Rx neighbour when that one is empty.
+    pub right: Front,
+    /// The arm cannot be at this Rx here at all (unreachable, or no Rv within the velocity
+    /// limits); a bin where the torque limits exclude every Rv is found by `is_limit`.
+    pub limit: bool,
+}
+
+impl Cell {
+    /// No viable Rv.
+    pub const EMPTY: Cell = Cell {
+        lo: f64::INFINITY,
+        hi: f64::NEG_INFINITY,
+        left: Front::fixed(0.0),
+        right: Front::fixed(0.0),
+        limit: false,
+    };
+    pub(super) const LIMIT: Cell = Cell {
+        limit: true,
+        ..Cell::EMPTY
+    };
+
+    /// Whether no Rv is viable.
+    pub fn is_empty(&self) -> bool {
+        self.lo > self.hi
+    }
+
+    pub(super) fn interval(lo: f64, hi: f64) -> Cell {
+        Cell {
+            lo,
+            hi,
+            left: Front::fixed(STATIC_FRONT),
+            right: Front::fixed(STATIC_FRONT),
+            limit: false,
+        }
+    }
+}
+
+/// Centre of bin i of `bins` over [-pi, pi), rad.
+pub fn bin_rx(i: usize, bins: usize) -> f64 {
+    -std::f64::consts::PI + (i as f64 + 0.5) * 2.0 * std::f64::consts::PI / bins as f64
+}
+
+/// Bin spacing, rad.
+pub(super) fn spacing(bins: usize) -> f64 {
+    2.0 * std::f64::consts::PI / bins as f64
+}
+
+/// The viable Rv interval at Rx (rad): interpolated between the two nearest bins (wrapping)
+/// when both are non-empty (the nearer one's when their intervals are disjoint: different
+/// pieces of the set), the non-empty one's within its front, else empty.
+pub fn lookup(set: &[Cell], rx: f64) -> Cell {
+    let bins = set.len();
+    if bins == 0 || !rx.is_finite() {
+        return Cell::EMPTY;
+    }
+    let two_pi = 2.0 * std::f64::consts::PI;
+    let x = ((rx + std::f64::consts::PI).rem_euclid(two_pi)) / two_pi * bins as f64 - 0.5;
+    let i0 = x.floor();
+    let w = x - i0;
+    let a = set[(i0 as i64).rem_euclid(bins as i64) as usize];
+    let b = set[((i0 as i64) + 1).rem_euclid(bins as i64) as usize];
+    match (a.is_empty(), b.is_empty()) {
+        // disjoint intervals are different pieces of the set: the nearer one holds
+        (false, false) if a.hi < b.lo || b.hi < a.lo => {
+            if w < 0.5 {
+                a
+            } else {
+                b
+            }
+        }
+        (false, false) => Cell::interval(a.lo + w * (b.lo - a.lo), a.hi + w * (b.hi - a.hi)),
+        (false, true) => within(&a, &a.right, w),
+        (true, false) => within(&b, &b.left, 1.0 - w),
+        _ => Cell::EMPTY,
+    }
+}
+
+/// The Rv of `cell` whose front reaches `w` bin spacings away from its centre.
+fn within(cell: &Cell, front: &Front, w: f64) -> Cell {
+    let (lo, hi) = front.cut(cell.lo, cell.hi, w);
+    if lo > hi {
+        Cell::EMPTY
+    } else {
+        Cell { lo, hi, ..*cell }
+    }
+}
+
+/// The viable sets at every sample: `sets[k][elbow][bin]`.
+pub struct Viability {
+    /// Rx bin count over [-pi, pi).
+    pub bins: usize,
+    /// Per sample, per branch (positive, negative), per bin.
+    pub sets: Vec<[Vec<Cell>; 2]>,
+}

@@ -1,0 +1,280 @@
+//! The code's layering, checked on the source: no module cycles in `src/` (each file depends only
+//! on files below it), the planner never reaches the simulator, and only `src/mujoco/` holds
+//! `unsafe`.
+//!
+//! A file's dependencies are the modules its paths name: `crate::a::b`, `super::x` (also inside
+//! `use` groups and in code), and, in a `mod.rs`, the child modules it names directly (`child::`).
+//! A path is resolved to the longest prefix that is a module file; naming an item of a parent
+//! module (`super::Plan`) is a dependency on the parent's file. `pub mod x;` declarations are
+//! not dependencies.
+
+use std::collections::{BTreeMap, BTreeSet};
+use std::path::{Path, PathBuf};
+
+/// Module path (e.g. ["planner", "optimal", "viability"]) of a file under src/.
+fn module_of(src: &Path, file: &Path) -> Vec<String> {
+    let rel = file.strip_prefix(src).unwrap().with_extension("");
+    let mut segs: Vec<String> = rel
+        .iter()
+        .map(|s| s.to_string_lossy().into_owned())
+        .collect();
+    if segs.last().is_some_and(|s| s == "mod" || s == "lib") {
+        segs.pop();
+    }
+    segs
+}
+
+fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {
+    for e in std::fs::read_dir(dir).unwrap() {
+        let p = e.unwrap().path();
+        if p.is_dir() {
+            // the binaries are crates of their own
+            if p.file_name().is_some_and(|n| n != "bin") {
+                rust_files(&p, out);
+            }
+        } else if p.extension().is_some_and(|x| x == "rs") {
+            out.push(p);
+        }
+    }
+}
+
+/// The source without comments (line comments and doc comments; block comments are not used).
+fn code_of(text: &str) -> String {
+    text.lines()
+        .map(|l| match l.find("//") {
+            Some(i) => &l[..i],
+            None => l,
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+/// Every path `root::a::b...` (root "crate", "super" or a child module's name) in the code, as
+/// its segments after the root, following `{` groups one level (`super::{a, b::c}`).
+fn paths_from(code: &str, root: &str) -> Vec<Vec<String>> {
+    let mut out = Vec::new();
+    let pat = format!("{root}::");
+    let bytes = code.as_bytes();
+    let mut from = 0;
+    while let Some(i) = code[from..].find(&pat) {
+        let at = from + i;
+        from = at + pat.len();
+        let before_ok = at == 0
+            || !(bytes[at - 1].is_ascii_alphanumeric()
+                || bytes[at - 1] == b'_'
+                || bytes[at - 1] == b':');
+        if !before_ok {
+            continue;
+        }
+        let rest = &code[from..];
+        if let Some(group) = rest.strip_prefix('{') {
+            let end = group.find('}').unwrap_or(group.len());
+            for item in group[..end].split(',') {
+                let segs: Vec<String> = item
+                    .trim()
+                    .split("::")
+                    .map(|s| s.trim().to_string())
+                    .filter(|s| !s.is_empty())
+                    .collect();
+                if !segs.is_empty() {
+                    out.push(segs);
+                }
+            }
+            continue;
+        }
+        let segs: Vec<String> = rest
+            .split("::")
+            .map_while(|s| {
+                let id: String = s
+                    .chars()
+                    .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
+                    .collect();
+                (!id.is_empty() && id.len() == s.len().min(id.len())).then_some(id)
+            })
+            .collect();
+        // stop at the first segment that is followed by something other than "::"
+        let mut kept = Vec::new();
+        let mut tail = rest;
+        for s in segs {
+            kept.push(s.clone());
+            tail = &tail[s.len()..];
+            if !tail.starts_with("::") {
+                break;
+            }
+            tail = &tail[2..];
+        }
+        if !kept.is_empty() {
+            out.push(kept);
+        }
+    }
+    out
+}
+
+/// The module file a path names: the longest prefix of `module` + `segs` that is a module.
+fn resolve(
+    modules: &BTreeSet<Vec<String>>,
+    base: &[String],
+    segs: &[String],
+) -> Option<Vec<String>> {
+    let mut full: Vec<String> = base.to_vec();
+    full.extend(segs.iter().cloned());
+    (0..=full.len())
+        .rev()
+        .map(|n| full[..n].to_vec())
+        .find(|m| modules.contains(m))
+}
+
+fn dependencies() -> BTreeMap<Vec<String>, BTreeSet<Vec<String>>> {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let mut files = Vec::new();
+    rust_files(&src, &mut files);
+    let modules: BTreeSet<Vec<String>> = files.iter().map(|f| module_of(&src, f)).collect();
+    let mut deps = BTreeMap::new();
+    for f in &files {
+        let m = module_of(&src, f);
+        if m.is_empty() {
+            continue; // lib.rs declares every module
+        }
+        let code = code_of(&std::fs::read_to_string(f).unwrap());
+        let is_mod_file = f.file_name().is_some_and(|n| n == "mod.rs");
+        let parent = m[..m.len() - 1].to_vec();
+        let mut set = BTreeSet::new();
+        for segs in paths_from(&code, "crate") {
+            set.extend(resolve(&modules, &[], &segs));
+        }
+        // super:: in a.rs or a/mod.rs both name a's parent
+        for segs in paths_from(&code, "super") {
+            set.extend(resolve(&modules, &parent, &segs));
+        }
+        if is_mod_file {
+            let children: Vec<String> = modules
+                .iter()
+                .filter(|c| c.len() == m.len() + 1 && c.starts_with(&m))
+                .map(|c| c[m.len()].clone())
+                .collect();
+            for child in children {
+                for segs in paths_from(&code, &child) {
+                    let mut s = vec![child.clone()];
+                    s.extend(segs);
+                    set.extend(resolve(&modules, &m, &s));
+                }
+            }
+        }
+        set.remove(&m);
+        set.remove(&Vec::new());
+        deps.insert(m, set);
+    }
+    deps
+}
+
+/// The cycles (strongly connected components of more than one module).
+fn cycles(deps: &BTreeMap<Vec<String>, BTreeSet<Vec<String>>>) -> Vec<Vec<String>> {
+    let reach = |from: &Vec<String>| {
+        let mut seen = BTreeSet::new();
+        let mut stack = vec![from.clone()];
+        while let Some(m) = stack.pop() {
+            for d in deps.get(&m).into_iter().flatten() {
+                if seen.insert(d.clone()) {
+                    stack.push(d.clone());
+                }
+            }
+        }
+        seen
+    };
+    let closure: BTreeMap<_, _> = deps.keys().map(|m| (m.clone(), reach(m))).collect();
+    let mut out: Vec<Vec<String>> = Vec::new();
+    let mut done = BTreeSet::new();
+    for m in deps.keys() {
+        if done.contains(m) || !closure[m].contains(m) {
+            continue;
+        }
+        let scc: Vec<String> = deps
+            .keys()
+            .filter(|o| closure[m].contains(*o) && closure[*o].contains(m))
+            .inspect(|o| {
+                done.insert((*o).clone());
+            })
+            .map(|o| o.join("::"))
+            .collect();
+        out.push(scc);
+    }
+    out
+}
+
+#[test]
+fn the_dependency_reader_sees_a_cycle_when_there_is_one() {
+    // the reader itself can fail: a made-up graph with a cycle, and paths as the files write them
+    let code =
+        "use super::{step::Stepper, track::Track};\nlet x = crate::planner::chain::sample_of(1);\n";
+    let p = paths_from(code, "super");
+    assert_eq!(
+        p,
+        vec![
+            vec!["step".to_string(), "Stepper".into()],
+            vec!["track".into(), "Track".into()]
+        ]
+    );
+    assert_eq!(
+        paths_from(code, "crate"),
+        vec![vec![
+            "planner".to_string(),
+            "chain".into(),
+            "sample_of".into()
+        ]]
+    );
+    let m = |s: &str| s.split("::").map(String::from).collect::<Vec<_>>();
+    let mut deps = BTreeMap::new();
+    deps.insert(m("a"), [m("b")].into_iter().collect());
+    deps.insert(m("b"), [m("c")].into_iter().collect());
+    deps.insert(m("c"), [m("a")].into_iter().collect());
+    deps.insert(m("d"), [m("a")].into_iter().collect());
+    assert_eq!(
+        cycles(&deps),
+        vec![vec!["a".to_string(), "b".into(), "c".into()]]
+    );
+}
+
+#[test]
+fn no_module_depends_on_itself_through_others() {
+    let deps = dependencies();
+    assert!(deps.len() > 30, "{} modules read", deps.len());
+    let found = cycles(&deps);
+    assert!(found.is_empty(), "module cycles: {found:?}");
+}
+
+#[test]
+fn the_planner_never_reaches_the_simulator() {
+    let deps = dependencies();
+    let mut seen = BTreeSet::new();
+    let mut stack: Vec<Vec<String>> = deps.keys().filter(|m| m[0] == "planner").cloned().collect();
+    while let Some(m) = stack.pop() {
+        assert!(
+            m[0] != "sim" && m[0] != "validate",
+            "the planner reaches {}",
+            m.join("::")
+        );
+        for d in deps.get(&m).into_iter().flatten() {
+            if seen.insert(d.clone()) {
+                stack.push(d.clone());
+            }
+        }
+    }
+}
+
+#[test]
+fn unsafe_code_is_only_in_the_mujoco_binding() {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let mut files = Vec::new();
+    rust_files(&src, &mut files);
+    for f in files {
+        let code = code_of(&std::fs::read_to_string(&f).unwrap());
+        let has_unsafe = code
+            .split(|c: char| !(c.is_alphanumeric() || c == '_'))
+            .any(|w| w == "unsafe");
+        assert!(
+            !has_unsafe || f.starts_with(src.join("mujoco")),
+            "unsafe in {}",
+            f.display()
+        );
+    }
+}
