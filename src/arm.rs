@@ -146,6 +146,9 @@ fn inertia_zz(diag: &[f64], quat: &[f64]) -> f64 {
     (0..3).map(|k| diag[k] * r[(2, k)] * r[(2, k)]).sum()
 }
 
+/// The model file used when none is named: the Table I arm.
+pub const DEFAULT_MODEL: &str = "models/arm3.xml";
+
 impl Arm {
     /// Loads the MJCF file and reads the arm from it. Returns the model too (the simulator
     /// and the tests use it).

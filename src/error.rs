@@ -21,6 +21,18 @@ pub enum Error {
         /// serde_json's reason, with line and column.
         source: serde_json::Error,
     },
+    /// A JSON file holds an array where an object with named fields stands.
+    #[error(
+        "{}: {} must be an object with named fields, not an array",
+        one_line(what),
+        at
+    )]
+    NotAnObject {
+        /// The file.
+        what: String,
+        /// Where (dotted field names and indices).
+        at: String,
+    },
     /// MuJoCo refused the model file; `message` is MuJoCo's own text.
     #[error("MuJoCo could not load {path}: {message}")]
     ModelLoad {
@@ -28,6 +40,16 @@ pub enum Error {
         path: PathBuf,
         /// MuJoCo's error text.
         message: String,
+    },
+    /// The model file named does not exist, or is not a file.
+    #[error("model {}: {what} (looked for {})", path.display(), looked.display())]
+    NoModelFile {
+        /// The file as given.
+        path: PathBuf,
+        /// Where it was looked for (absolute).
+        looked: PathBuf,
+        /// What was found there: "no such model file" or "a folder, not an MJCF file".
+        what: &'static str,
     },
     /// A plan's model was not found (with its recorded hash) where it was looked for.
     #[error("the plan's model {file} (with the plan's SHA-256) was not found; looked for {}; name it with --model", looked.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", "))]
@@ -146,6 +168,14 @@ pub enum Error {
         /// What is wrong.
         reason: String,
     },
+    /// An error about the content of a file, with the file named.
+    #[error("{}: {source}", path.display())]
+    InFile {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong in it.
+        source: Box<Error>,
+    },
     /// A plan fails the independent check.
     #[error("plan check failed: {what} at sample {k} (t = {t:.3} s): {detail}")]
     Check {
@@ -228,6 +258,9 @@ pub enum Refusal {
         /// The operating system's reason.
         reason: String,
     },
+    /// `.`, `..`, `/` (or, for a file, a name ending in `/`): nothing of its own to write.
+    #[error("names no file or folder of its own (., .., /, or a file name ending in /)")]
+    NoName,
     /// Symbolic links that lead to each other.
     #[error("a loop of symbolic links")]
     LinkLoop,
@@ -264,6 +297,27 @@ fn at_s(s: f64) -> String {
         format!(" at s = {s:.4} m")
     } else {
         String::new()
+    }
+}
+
+/// The first setting whose range check failed, as an [`Error::Setting`]; each check is
+/// (name, value, within its range, the range in words).
+pub fn check_settings(checks: &[(&'static str, f64, bool, &'static str)]) -> Result<()> {
+    match checks.iter().find(|c| !c.2) {
+        Some(&(name, value, _, reason)) => Err(Error::Setting {
+            name,
+            value,
+            reason,
+        }),
+        None => Ok(()),
+    }
+}
+
+/// The [`Error::Io`] of a failed operation on `path`, for `map_err`.
+pub fn io(path: &std::path::Path) -> impl FnOnce(std::io::Error) -> Error + '_ {
+    move |source| Error::Io {
+        path: path.to_path_buf(),
+        source,
     }
 }
 

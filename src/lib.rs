@@ -7,6 +7,7 @@
 
 pub mod arm;
 pub mod error;
+pub mod json;
 pub mod mujoco;
 pub mod output;
 pub mod path;

@@ -3,8 +3,10 @@
 //! - Every destination is checked when a command starts, before any planning or simulation:
 //!   [`OutFile::new`] and [`OutDir::new`] refuse what they would not replace (a device, FIFO,
 //!   socket or folder where a file goes; a file, or a folder holding files a run does not write,
-//!   where a results folder goes; a folder that cannot be written; a dangling symbolic link).
-//! - A symbolic link is written through: its target is written (or replaced), the link stays.
+//!   where a results folder goes; a name that is no file of its own: `.`, `..`, `/`, or one
+//!   ending in `/`; a folder that cannot be written; a loop of symbolic links).
+//! - A symbolic link is written through: its target is written (created when missing, or
+//!   replaced), the link stays.
 //! - A file is written to a uniquely named temporary file created exclusively in the
 //!   destination's folder, flushed to disk, then renamed over the destination; the temporary
 //!   file is removed on every error path. A reader sees the old file or the new one, whole.
@@ -18,8 +20,10 @@ use std::io::Write;
 use std::os::unix::fs::{FileTypeExt, PermissionsExt};
 use std::path::{Path, PathBuf};
 
-/// Mode of a new output file (before the umask): rw-r--r--.
-const NEW_FILE_MODE: u32 = 0o644;
+/// Mode of a new output file before the umask (rw-rw-rw-, as any program creates files).
+const NEW_FILE_MODE: u32 = 0o666;
+/// Mode of a new results folder before the umask.
+const NEW_FOLDER_MODE: u32 = 0o777;
 
 fn refuse(path: &Path, why: Refusal) -> Error {
     Error::Output {
@@ -28,11 +32,18 @@ fn refuse(path: &Path, why: Refusal) -> Error {
     }
 }
 
-fn io(path: &Path) -> impl FnOnce(std::io::Error) -> Error + '_ {
-    move |source| Error::Io {
-        path: path.to_path_buf(),
-        source,
+use crate::error::io;
+
+/// `path` names a file (`folder` false: not ending in `/`) or folder of its own: not `.`, `..`
+/// or `/`.
+fn check_named(path: &Path, folder: bool) -> Result<()> {
+    let bytes = path.as_os_str().as_encoded_bytes();
+    let dot = bytes == b"." || bytes.ends_with(b"/.") || bytes.ends_with(b"/./");
+    let slash = !folder && bytes.ends_with(b"/");
+    if dot || slash || path.file_name().is_none() {
+        return Err(refuse(path, Refusal::NoName));
     }
+    Ok(())
 }
 
 /// What kind of thing `meta` describes, for a refusal ("a folder", "a FIFO", ...).
@@ -126,6 +137,7 @@ impl OutFile {
     /// Checks that `path` may be written: absent or a regular file (through a symbolic link),
     /// in a folder that exists or can be created, and that the process may write.
     pub fn new(path: &Path) -> Result<OutFile> {
+        check_named(path, false)?;
         let target = through_links(path)?;
         if let Ok(meta) = fs::metadata(&target) {
             if !meta.is_file() {
@@ -147,26 +159,62 @@ impl OutFile {
 
     /// Writes `bytes`: a temporary file in the destination's folder, flushed, renamed over it.
     pub fn write(&self, bytes: &[u8]) -> Result<()> {
+        self.stage(bytes)?.commit()
+    }
+
+    /// Writes `bytes` into a flushed temporary file beside the destination, for
+    /// [`Staged::commit`] to rename over it later (a command with two outputs stages the one,
+    /// writes the other, then commits: a failure in between leaves neither).
+    pub fn stage(&self, bytes: &[u8]) -> Result<Staged> {
         // checked again: the destination may have changed since the command started
         let now = OutFile::new(&self.path)?;
-        let dir = folder_of(&now.target);
-        fs::create_dir_all(&dir).map_err(io(&dir))?;
-        let mode = fs::metadata(&now.target)
-            .map(|m| m.permissions().mode())
-            .unwrap_or(NEW_FILE_MODE);
-        let mut tmp = tempfile::Builder::new()
-            .prefix(&hidden_prefix(&now.target))
-            .suffix(".tmp")
-            .permissions(Permissions::from_mode(mode))
-            .tempfile_in(&dir)
-            .map_err(io(&dir))?;
-        tmp.write_all(bytes).map_err(io(tmp.path()))?;
-        tmp.as_file().sync_all().map_err(io(&now.target))?;
-        // on failure the temporary file is dropped with the error, which removes it
-        tmp.persist(&now.target)
-            .map_err(|e| io(&self.path)(e.error))?;
-        Ok(())
+        staged_file(&now.target, &self.path, bytes)
     }
+}
+
+/// A complete, flushed temporary file waiting to be renamed over its destination; removed
+/// when dropped uncommitted.
+pub struct Staged {
+    tmp: tempfile::NamedTempFile,
+    target: PathBuf,
+    path: PathBuf,
+}
+
+impl Staged {
+    /// Renames the temporary file over the destination (on failure it is removed).
+    pub fn commit(self) -> Result<()> {
+        self.tmp
+            .persist(&self.target)
+            .map(|_| ())
+            .map_err(|e| io(&self.path)(e.error))
+    }
+}
+
+/// The staged temporary of `bytes` for `target` (`path`: the name given, for messages), with
+/// the mode of the file it replaces, or the usual one for a new file.
+fn staged_file(target: &Path, path: &Path, bytes: &[u8]) -> Result<Staged> {
+    let dir = folder_of(target);
+    fs::create_dir_all(&dir).map_err(io(&dir))?;
+    let existing = fs::metadata(target).ok().map(|m| m.permissions());
+    let mut tmp = tempfile::Builder::new()
+        .prefix(&hidden_prefix(target))
+        .suffix(".tmp")
+        .permissions(Permissions::from_mode(NEW_FILE_MODE))
+        .tempfile_in(&dir)
+        .map_err(io(&dir))?;
+    // from here on an error drops `tmp`, which removes it
+    if let Some(mode) = existing {
+        tmp.as_file()
+            .set_permissions(mode)
+            .map_err(io(tmp.path()))?;
+    }
+    tmp.write_all(bytes).map_err(io(tmp.path()))?;
+    tmp.as_file().sync_all().map_err(io(path))?;
+    Ok(Staged {
+        tmp,
+        target: target.to_path_buf(),
+        path: path.to_path_buf(),
+    })
 }
 
 /// ".<name>." : temporary files and staging folders are hidden and name what they are for.
@@ -193,6 +241,7 @@ impl OutDir {
     /// Checks that `path` may be replaced by a run's output: absent, or a folder holding
     /// nothing but files named in `ours`, in a folder the process may write.
     pub fn new(path: &Path, ours: &[&'static str]) -> Result<OutDir> {
+        check_named(path, true)?;
         let target = through_links(path)?;
         let dir = OutDir {
             path: path.to_path_buf(),
@@ -233,10 +282,9 @@ impl OutDir {
         fs::create_dir_all(&parent).map_err(io(&parent))?;
         let staging = tempfile::Builder::new()
             .prefix(&hidden_prefix(&now.target))
+            .permissions(Permissions::from_mode(NEW_FOLDER_MODE))
             .tempdir_in(&parent)
             .map_err(io(&parent))?;
-        fs::set_permissions(staging.path(), Permissions::from_mode(0o755))
-            .map_err(io(staging.path()))?;
         write(staging.path())?;
         sync_files(staging.path())?;
         now.swap_in(staging.path())?;
@@ -261,34 +309,46 @@ impl OutDir {
                 Ok(()) => {
                     if let Err(e) = self.only_ours(staging) {
                         // someone put their own file there meanwhile: give it back
-                        let _ =
-                            renameat_with(CWD, staging, CWD, &self.target, RenameFlags::EXCHANGE);
+                        let back = RenameFlags::EXCHANGE;
+                        let _ = renameat_with(CWD, staging, CWD, &self.target, back);
                         return Err(e);
                     }
                     return Ok(());
                 }
                 // the destination went away between the two calls: rename again
                 Err(rustix::io::Errno::NOENT) => continue,
+                Err(rustix::io::Errno::INVAL | rustix::io::Errno::NOSYS) => {
+                    return self.swap_in_by_renames(staging)
+                }
                 Err(e) => return Err(io(&self.path)(e.into())),
             }
         }
         Err(refuse(&self.path, Refusal::KeptChanging))
     }
 
-    /// The fallback where the file system has no renameat2 flags: the old folder renamed into
-    /// a second staging folder, the new one renamed into place (the destination is absent in
-    /// between).
+    /// The fallback where the file system has no renameat2 flags: the old folder (checked to
+    /// hold only a run's files) renamed aside, the new one renamed into place, the old one
+    /// removed; when the second rename fails the old one is put back. The destination is absent
+    /// for a moment in between.
     fn swap_in_by_renames(&self, staging: &Path) -> Result<()> {
         let parent = folder_of(&self.target);
-        let old = tempfile::Builder::new()
+        let aside = tempfile::Builder::new()
             .prefix(&hidden_prefix(&self.target))
             .tempdir_in(&parent)
             .map_err(io(&parent))?;
-        let old_path = old.path().join("old");
-        if self.target.exists() {
-            fs::rename(&self.target, &old_path).map_err(io(&self.path))?;
+        let old = aside.path().join("old");
+        let had_old = self.target.exists();
+        if had_old {
+            self.only_ours(&self.target)?;
+            fs::rename(&self.target, &old).map_err(io(&self.path))?;
         }
-        fs::rename(staging, &self.target).map_err(io(&self.path))
+        if let Err(e) = fs::rename(staging, &self.target) {
+            if had_old {
+                let _ = fs::rename(&old, &self.target);
+            }
+            return Err(io(&self.path)(e));
+        }
+        Ok(())
     }
 }
 
@@ -305,4 +365,112 @@ fn sync_files(dir: &Path) -> Result<()> {
     fs::File::open(dir)
         .and_then(|f| f.sync_all())
         .map_err(io(dir))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A fresh folder for one test.
+    fn scratch(name: &str) -> PathBuf {
+        let d = std::env::temp_dir().join(format!("rp-output-{}-{name}", std::process::id()));
+        let _ = fs::remove_dir_all(&d);
+        fs::create_dir_all(&d).unwrap_or_else(|e| panic!("{e}"));
+        d
+    }
+
+    fn names(dir: &Path) -> Vec<String> {
+        let mut v: Vec<String> = fs::read_dir(dir)
+            .map(|r| {
+                r.filter_map(|e| e.ok())
+                    .map(|e| e.file_name().to_string_lossy().into_owned())
+                    .collect()
+            })
+            .unwrap_or_default();
+        v.sort();
+        v
+    }
+
+    #[test]
+    fn a_failed_rename_removes_its_temporary_file() {
+        let d = scratch("persist");
+        // the destination became a folder with content after the check: the rename fails
+        let target = d.join("x.json");
+        fs::create_dir_all(target.join("inside")).unwrap_or_else(|e| panic!("{e}"));
+        let staged = staged_file(&target, &target, b"plan").unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(
+            names(&d).len(),
+            2,
+            "the staged temporary exists: {:?}",
+            names(&d)
+        );
+        assert!(staged.commit().is_err());
+        assert_eq!(names(&d), ["x.json"], "no temporary left");
+        // and a staged file dropped uncommitted leaves nothing either
+        let other = d.join("y.json");
+        drop(staged_file(&other, &other, b"plan").unwrap_or_else(|e| panic!("{e}")));
+        assert_eq!(names(&d), ["x.json"]);
+    }
+
+    #[test]
+    fn the_rename_fallback_replaces_the_old_output_or_keeps_it() {
+        let d = scratch("fallback");
+        let out = OutDir::new(&d.join("run"), &["a.csv"]).unwrap_or_else(|e| panic!("{e}"));
+        for (i, text) in ["first", "second"].iter().enumerate() {
+            let staging = d.join(format!("staging{i}"));
+            fs::create_dir_all(&staging).unwrap_or_else(|e| panic!("{e}"));
+            fs::write(staging.join("a.csv"), text).unwrap_or_else(|e| panic!("{e}"));
+            out.swap_in_by_renames(&staging)
+                .unwrap_or_else(|e| panic!("{e}"));
+            let got = fs::read_to_string(d.join("run/a.csv")).unwrap_or_default();
+            assert_eq!(got, *text);
+        }
+        // a staging folder that cannot be renamed into place: the old output is put back
+        let missing = d.join("no-such-staging");
+        assert!(out.swap_in_by_renames(&missing).is_err());
+        assert_eq!(
+            fs::read_to_string(d.join("run/a.csv")).unwrap_or_default(),
+            "second"
+        );
+        // an old output holding a foreign file is not moved aside
+        fs::write(d.join("run/mine.txt"), "mine").unwrap_or_else(|e| panic!("{e}"));
+        let staging = d.join("staging3");
+        fs::create_dir_all(&staging).unwrap_or_else(|e| panic!("{e}"));
+        assert!(out.swap_in_by_renames(&staging).is_err());
+        assert!(d.join("run/mine.txt").is_file());
+        let hidden: Vec<String> = names(&d)
+            .into_iter()
+            .filter(|n| n.starts_with('.'))
+            .collect();
+        assert!(hidden.is_empty(), "left aside: {hidden:?}");
+    }
+
+    #[test]
+    fn an_exchange_that_meets_a_foreign_file_gives_the_folder_back() {
+        let d = scratch("swapback");
+        let out = OutDir::new(&d.join("run"), &["a.csv"]).unwrap_or_else(|e| panic!("{e}"));
+        // a foreign file appears in the destination after the check
+        fs::create_dir_all(d.join("run")).unwrap_or_else(|e| panic!("{e}"));
+        fs::write(d.join("run/mine.txt"), "mine").unwrap_or_else(|e| panic!("{e}"));
+        let staging = d.join("staging");
+        fs::create_dir_all(&staging).unwrap_or_else(|e| panic!("{e}"));
+        fs::write(staging.join("a.csv"), "new").unwrap_or_else(|e| panic!("{e}"));
+        let r = out.swap_in(&staging);
+        assert!(
+            matches!(
+                r,
+                Err(Error::Output {
+                    why: Refusal::ForeignEntry { .. },
+                    ..
+                })
+            ),
+            "{r:?}"
+        );
+        assert_eq!(
+            names(&d.join("run")),
+            ["mine.txt"],
+            "the user's folder is back"
+        );
+        assert_eq!(names(&staging), ["a.csv"]);
+    }
 }

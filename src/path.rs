@@ -90,6 +90,9 @@ pub struct HandPath {
     pub length: f64,
 }
 
+/// Where the path file holds objects (read by named fields only, [`crate::json`]).
+pub const PATH_OBJECTS: [&str; 3] = ["", "segments[]", "segments[].arc"];
+
 /// Largest arc radius accepted, m: beyond it the arc's closed form loses its precision
 /// ((sin th - sin th0) / kappa cancels) and the arc is a line for any arm.
 pub const MAX_RADIUS: f64 = 1e3;
@@ -174,18 +177,7 @@ impl HandPath {
 
     /// Parses and validates a path from JSON text; `what` names the source in errors.
     pub fn from_json(text: &str, what: &str) -> Result<HandPath> {
-        // serde would also take the fields as a positional array
-        if text.trim_start().starts_with('[') {
-            return Err(Error::Path {
-                reason: format!(
-                    "{what}: a path file is one JSON object with named fields (\"start\", \"heading_deg\", \"segments\"), not an array"
-                ),
-            });
-        }
-        let spec: PathSpec = serde_json::from_str(text).map_err(|source| Error::Json {
-            what: what.to_string(),
-            source,
-        })?;
+        let spec: PathSpec = crate::json::from_named(text, what, &PATH_OBJECTS)?;
         HandPath::from_spec(spec)
     }
 

@@ -16,6 +16,8 @@ struct Case {
     files: &'static [(&'static str, &'static str)],
     code: i32,
     want: &'static str,
+    /// For an exit-1 run (judged, not refused): the results folder it writes whole.
+    writes: Option<&'static str>,
 }
 
 const fn case(
@@ -32,12 +34,35 @@ const fn case(
         files,
         code: 2,
         want,
+        writes: None,
+    }
+}
+
+/// A case judged (exit 1) rather than refused: its message, and the results folder it writes
+/// whole (None: nothing written).
+const fn judged(
+    name: &'static str,
+    bin: &'static str,
+    args: &'static [&'static str],
+    files: &'static [(&'static str, &'static str)],
+    want: &'static str,
+    writes: Option<&'static str>,
+) -> Case {
+    Case {
+        name,
+        bin,
+        args,
+        files,
+        code: 1,
+        want,
+        writes,
     }
 }
 
 /// Paths and settings used by the cases (beside the fixtures every case folder has:
 /// line.json, plan.json, m.xml, a model copy).
 const ARRAY_PATH: &str = r#"[[0.25, 0.0], 0, [{"line": 0.1}]]"#;
+const NESTED_ARRAY: &str = r#"{"start": [0.25, 0.0], "heading_deg": 0, "segments": [{"line": 0.01}, {"arc": [0.005, 90]}]}"#;
 const NEG_LINE: &str = r#"{"start": [0.25, 0.0], "heading_deg": 0, "segments": [{"line": -0.01}]}"#;
 const ZERO_R: &str = r#"{"start": [0.25, 0.0], "heading_deg": 0, "segments": [{"line": 0.01}, {"arc": {"radius": 0, "angle_deg": 90}}]}"#;
 const BIG_ANGLE: &str = r#"{"start": [0.25, 0.0], "heading_deg": 0, "segments": [{"arc": {"radius": 0.01, "angle_deg": 400}}]}"#;
@@ -75,7 +100,66 @@ fn catalogue() -> Vec<Case> {
             "plan",
             &["p.json", "--model", M],
             &[("p.json", ARRAY_PATH)],
-            "one JSON object with named fields",
+            "p.json: the file must be an object with named fields, not an array",
+        ),
+        case(
+            "arc as a positional array",
+            "plan",
+            &["p.json", "--model", M],
+            &[("p.json", NESTED_ARRAY)],
+            "p.json: segments[1].arc must be an object with named fields, not an array",
+        ),
+        case(
+            "output name ending in /",
+            "plan",
+            &["line.json", "--model", M, "-o", "out/"],
+            &[],
+            "names no file or folder of its own",
+        ),
+        case(
+            "model is a folder",
+            "plan",
+            &["line.json", "--model", "dir.xml"],
+            &[("dir.xml/", "")],
+            "model dir.xml: a folder, not an MJCF file",
+        ),
+        case(
+            "check: model field as an array",
+            "plan",
+            &["--check", "e.json", "--model", M],
+            &[("e.json", "EDIT_MODEL_ARRAY")],
+            "e.json: model must be an object with named fields, not an array",
+        ),
+        judged(
+            "check: a consistent plan over its limits",
+            "plan",
+            &["--check", "e.json", "--model", M],
+            &[("e.json", "EDIT_MARGIN")],
+            "plan check failed: torque limit",
+            None,
+        ),
+        judged(
+            "sim: a slow current loop trips the gate",
+            "sim",
+            &[
+                "plan.json",
+                "--model",
+                M,
+                "--config",
+                "s.toml",
+                "--out",
+                "run",
+            ],
+            &[("s.toml", "current_lag = 0.02\n")],
+            "FAIL: joint",
+            Some("run"),
+        ),
+        case(
+            "sim: --out .",
+            "sim",
+            &["plan.json", "--model", M, "--out", "."],
+            &[],
+            "names no file or folder of its own",
         ),
         case(
             "negative line",
@@ -292,7 +376,7 @@ fn catalogue() -> Vec<Case> {
             "plan",
             &["--check", "a.json", "--model", M],
             &[("a.json", "[1, 2]")],
-            "must be one JSON object with named fields, not an array",
+            "a.json: the file must be an object with named fields, not an array",
         ),
         case(
             "check: plan truncated",
@@ -493,6 +577,11 @@ fn fixture(content: &str, plan: &str, model: &str) -> String {
         "EDIT_SIGMA" => edit(&|v| v["sigma"] = serde_json::json!([1.0, 2.0, 1.0])),
         "EDIT_HASH" => edit(&|v| v["model"]["sha256"] = serde_json::json!("0".repeat(64))),
         "EDIT_NULL" => edit(&|v| v["qd"][3][1] = serde_json::Value::Null),
+        "EDIT_MODEL_ARRAY" => edit(&|v| {
+            let m = v["model"].clone();
+            v["model"] = serde_json::json!([m["file"], m["sha256"]]);
+        }),
+        "EDIT_MARGIN" => edit(&|v| v["torque_margin"] = serde_json::json!(0.5)),
         other => other.to_string(),
     }
 }
@@ -528,15 +617,29 @@ fn every_named_bad_input_is_refused_with_its_message_and_nothing_written() {
         }
         let before = snapshot(&dir);
         let r = run_bin(c.bin, c.args, &dir);
-        let after = snapshot(&dir);
+        let mut after = snapshot(&dir);
+        // a judged run's results folder, whole, is the only change allowed
+        let wrote_whole = c.writes.is_none_or(|w| {
+            let files = [
+                "fig8.csv",
+                "hand.csv",
+                "summary.json",
+                "fig8.svg",
+                "hand.svg",
+            ];
+            let whole = files.iter().all(|f| dir.join(w).join(f).is_file());
+            after.retain(|p, _| !p.starts_with(w));
+            whole
+        });
         // clap's own usage errors carry a usage block; every other error is one line
         let clap = c.want.starts_with("invalid value")
             || c.want.starts_with("unexpected")
             || c.want.starts_with("expected two");
         let one_line = r.stderr.lines().count() == 1 && r.stderr.ends_with('\n');
         let ok = r.code == Some(c.code)
-            && r.stderr.starts_with("error: ")
+            && (c.code == 1 || r.stderr.starts_with("error: "))
             && (clap || one_line)
+            && wrote_whole
             && r.stderr.contains(c.want)
             && before == after;
         if !ok {

@@ -43,7 +43,7 @@ fn bad_input_exits_2_with_one_clear_line() {
         (vec!["--info", "no/such/path.json"], "no/such/path.json"),
         (
             vec!["--info", "--model", "no/such/model.xml"],
-            "MuJoCo could not load no/such/model.xml",
+            "model no/such/model.xml: no such model file (looked for",
         ),
         (
             vec![

@@ -383,7 +383,15 @@ fn mutated_files_through_the_binaries_exit_2_in_one_line_or_run_whole() {
                 let whole = if args[0] == "plan" {
                     case.join("out/plan.json").is_file()
                 } else {
-                    case.join("out/summary.json").is_file() && case.join("out/fig8.csv").is_file()
+                    [
+                        "fig8.csv",
+                        "hand.csv",
+                        "summary.json",
+                        "fig8.svg",
+                        "hand.svg",
+                    ]
+                    .iter()
+                    .all(|f| case.join("out").join(f).is_file())
                 };
                 if !whole {
                     bad.push(format!(

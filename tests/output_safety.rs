@@ -112,6 +112,10 @@ fn a_destination_that_is_not_a_regular_file_is_refused_before_any_work() {
         &common::root(),
     );
     refused(&r, "must end in .json");
+    // a name ending in '/' is no file: refused before the search, not after it
+    let slash = format!("{}/", s(&dir.join("v.json")));
+    let r = run_bin("validate", &[s(&path), "-o", &slash], &common::root());
+    refused(&r, "names no file or folder of its own");
     let mut after_expected = before.clone();
     after_expected.insert(PathBuf::from("file"), b"mine".to_vec());
     after_expected.insert(PathBuf::from("r/"), Vec::new());
@@ -363,6 +367,15 @@ fn the_model_is_found_from_the_plan_not_the_working_folder() {
     assert!(r.code == Some(0) || r.code == Some(1), "{}", r.stderr);
     let r = run_bin("plan", &["--check", s(&plan)], &elsewhere);
     assert_eq!(r.code, Some(0), "{}", r.stderr);
+    // named by its bare file name from its own folder
+    let r = run_bin("plan", &["--check", "plan.json"], &inside);
+    assert_eq!(r.code, Some(0), "{}", r.stderr);
+    let r = run_bin(
+        "sim",
+        &["plan.json", "--out", s(&elsewhere.join("bare"))],
+        &inside,
+    );
+    assert!(r.code == Some(0) || r.code == Some(1), "{}", r.stderr);
     // the same plan outside the project: the error says where it looked, on one line
     let lost = elsewhere.join("lost.json");
     std::fs::copy(&plan, &lost).unwrap();
@@ -426,6 +439,11 @@ fn a_model_with_impossible_physics_is_refused_naming_the_joint() {
             r#"<joint name="j3" damping="0.02""#,
             r#"<joint name="j3" damping="0.02" armature="-0.001""#,
             "joint 3 armature: must be finite and not negative",
+        ),
+        (
+            r#"<joint name="j2" damping="0.10""#,
+            r#"<joint name="j2" damping="inf""#,
+            "joint 2 damping: must be finite and not negative, got inf",
         ),
     ];
     for (i, (from, to, want)) in cases.into_iter().enumerate() {

@@ -141,7 +141,7 @@ fn malformed_paths_are_refused_with_their_message() {
         // the fields as a positional array (serde alone would take it)
         (
             r#"[[0.25, 0.0], 0, [{"line": 0.1}]]"#.to_string(),
-            "a path file is one JSON object with named fields",
+            "inline: the file must be an object with named fields, not an array",
         ),
         (seg(r#"{"line": 1e-9}"#), "1.000e-9 m long: too short"),
         (

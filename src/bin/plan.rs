@@ -266,11 +266,10 @@ fn results_dir(cli: &Cli) -> PathBuf {
 
 /// The model file of a planning run.
 fn model_of(cli: &Cli) -> PathBuf {
-    cli.model.clone().unwrap_or_else(|| DEFAULT_MODEL.into())
+    cli.model
+        .clone()
+        .unwrap_or_else(|| redundant_plan::arm::DEFAULT_MODEL.into())
 }
-
-/// The model used when none is named.
-const DEFAULT_MODEL: &str = "models/arm3.xml";
 
 /// `--check`: the independent check of an existing plan (exit 1 when it fails).
 fn run_check(cli: &Cli, file: &Path) -> Result<ExitCode, Error> {

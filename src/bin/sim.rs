@@ -1,7 +1,7 @@
 //! `sim`: the simulation-in-the-loop harness's command-line front end.
 
 use clap::{Parser, ValueEnum};
-use redundant_plan::arm::Arm;
+use redundant_plan::arm::{Arm, DEFAULT_MODEL};
 use redundant_plan::output::{OutDir, OutFile};
 use redundant_plan::path::HandPath;
 use redundant_plan::plan::check::check_consistency;
@@ -50,8 +50,6 @@ struct Cli {
     model: Option<PathBuf>,
 }
 
-/// The model when no plan names one.
-const DEFAULT_MODEL: &str = "models/arm3.xml";
 /// Where `sim` without a plan writes the plan it makes.
 const DEFAULT_PLAN: &str = "results/plan.json";
 
@@ -117,7 +115,10 @@ fn run(cli: &Cli) -> Result<ExitCode, Error> {
     }
     let plan = Plan::read(&plan_file)?;
     // an inconsistent plan is refused (exit 2); its limits are what the simulation judges
-    check_consistency(&plan, &arm, &model_file)?;
+    check_consistency(&plan, &arm, &model_file).map_err(|e| Error::InFile {
+        path: plan_file.clone(),
+        source: Box::new(e),
+    })?;
     let (out, summary) = fig8(&model, &arm, &plan, &config)?;
     let dir = out_dir.write(|tmp| write_fig8(tmp, &arm, &plan, &out, &summary))?;
     print_fig8(&plan, &summary, &dir);

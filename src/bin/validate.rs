@@ -35,7 +35,7 @@ struct Cli {
     #[arg(short, long, default_value = "results/validated.json")]
     output: PathBuf,
     /// Arm model (MJCF).
-    #[arg(long, default_value = "models/arm3.xml")]
+    #[arg(long, default_value = redundant_plan::arm::DEFAULT_MODEL)]
     model: PathBuf,
     /// Planner whose margin is searched.
     #[arg(long, value_enum, default_value = "proposed")]
@@ -272,8 +272,10 @@ fn run(cli: &Cli) -> Result<(), Error> {
         cli.resolution,
         &show,
     )?;
+    // the plan staged, the folder swapped in, then the plan renamed: a failure leaves neither
+    let staged = out.stage(v.plan.to_json()?.as_bytes())?;
     let dir = dir.write(|tmp| write_fig8(tmp, &arm, &v.plan, &v.outcome, &v.summary))?;
-    v.plan.write_to(&out)?;
+    staged.commit()?;
     let r: Vec<f64> = v
         .summary
         .joints

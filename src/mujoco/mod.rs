@@ -188,8 +188,16 @@ impl Model {
         };
         if !path.is_file() {
             let looked = std::path::absolute(path).unwrap_or_else(|_| path.to_path_buf());
-            let message = format!("no such model file (looked for {})", looked.display());
-            return Err(load_err(message));
+            let what = if path.is_dir() {
+                "a folder, not an MJCF file"
+            } else {
+                "no such model file"
+            };
+            return Err(Error::NoModelFile {
+                path: path.to_path_buf(),
+                looked,
+                what,
+            });
         }
         let cpath = CString::new(path.to_string_lossy().as_bytes())
             .map_err(|_| load_err("path contains a NUL byte".into()))?;

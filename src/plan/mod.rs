@@ -10,6 +10,16 @@ use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 use std::path::{Path, PathBuf};
 
+/// Where the plan file holds objects (read by named fields only, [`crate::json`]).
+const PLAN_OBJECTS: [&str; 6] = [
+    "",
+    "model",
+    "path",
+    "path.segments[]",
+    "path.segments[].arc",
+    "sections[]",
+];
+
 /// The format tag.
 pub const FORMAT: &str = "redundant-plan/1";
 
@@ -146,14 +156,7 @@ impl Plan {
     /// Parses a plan from JSON text and checks its structure; `what` names the source in
     /// errors. The text must be one JSON object (serde would also take a positional array).
     pub fn from_json(text: &str, what: &str) -> Result<Plan> {
-        if text.trim_start().starts_with('[') {
-            let why = "must be one JSON object with named fields, not an array";
-            return Err(bad(what, why.into()));
-        }
-        let plan: Plan = serde_json::from_str(text).map_err(|source| Error::Json {
-            what: what.to_string(),
-            source,
-        })?;
+        let plan: Plan = crate::json::from_named(text, what, &PLAN_OBJECTS)?;
         plan.validate_structure()?;
         Ok(plan)
     }
@@ -188,10 +191,17 @@ impl Plan {
         if recorded.is_absolute() {
             looked.push(recorded.to_path_buf());
         } else {
-            let folder = plan_file.parent().unwrap_or(Path::new(""));
+            // a bare file name's folder is the working folder
+            let folder = match plan_file.parent() {
+                Some(p) if !p.as_os_str().is_empty() => p,
+                _ => Path::new("."),
+            };
             let folder = std::path::absolute(folder).unwrap_or_else(|_| folder.to_path_buf());
             looked.extend(folder.ancestors().map(|a| a.join(recorded)));
-            looked.push(recorded.to_path_buf());
+            let here = std::path::absolute(recorded).unwrap_or_else(|_| recorded.to_path_buf());
+            if !looked.contains(&here) {
+                looked.push(here);
+            }
         }
         let matches = |c: &&PathBuf| sha256_file(c).is_ok_and(|h| h == self.model.sha256);
         if let Some(found) = looked.iter().filter(|c| c.is_file()).find(matches) {
@@ -282,10 +292,14 @@ impl Plan {
 
     /// Writes the plan as JSON, atomically: no half-written plan is ever seen.
     pub fn write_to(&self, out: &OutFile) -> Result<()> {
-        let text = serde_json::to_string(self).map_err(|source| Error::Json {
-            what: out.path.display().to_string(),
+        out.write(self.to_json()?.as_bytes())
+    }
+
+    /// The plan file's text (compact JSON).
+    pub fn to_json(&self) -> Result<String> {
+        serde_json::to_string(self).map_err(|source| Error::Json {
+            what: "plan".into(),
             source,
-        })?;
-        out.write(text.as_bytes())
+        })
     }
 }

@@ -2,7 +2,7 @@
 //! (speed schedule, edge-state grid, margin, dt), the ramps. A leaf: it depends on nothing else
 //! of the planner.
 
-use crate::error::{Error, Result};
+use crate::error::Result;
 
 /// Which planner.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, clap::ValueEnum)]
@@ -209,14 +209,5 @@ pub fn check_config(c: &PlannerConfig) -> Result<()> {
             ">= 8 Rx bins per branch (0.8 rad apart at most)",
         ),
     ];
-    for (name, value, ok, reason) in checks {
-        if !ok {
-            return Err(Error::Setting {
-                name,
-                value,
-                reason,
-            });
-        }
-    }
-    Ok(())
+    crate::error::check_settings(&checks)
 }

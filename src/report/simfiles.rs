@@ -4,18 +4,11 @@
 
 use super::plots::{Figure, Panel, Series};
 use crate::arm::Arm;
-use crate::error::{Error, Result};
+use crate::error::{io, Error, Result};
 use crate::plan::Plan;
 use crate::sim::harness::Outcome;
 use crate::sim::scenario::{Fig6Reference, Fig6Summary, Fig8Summary};
 use std::path::Path;
-
-fn io(path: &Path) -> impl FnOnce(std::io::Error) -> Error + '_ {
-    move |source| Error::Io {
-        path: path.to_path_buf(),
-        source,
-    }
-}
 
 /// Writes a CSV file from a header and rows of numbers (shortest round-trip formatting).
 fn write_csv(

@@ -126,15 +126,7 @@ impl HarnessConfig {
                 "must be positive and finite",
             ),
         ];
-        for (name, value, ok, reason) in checks {
-            if !ok {
-                return Err(Error::Setting {
-                    name,
-                    value,
-                    reason,
-                });
-            }
-        }
+        crate::error::check_settings(&checks)?;
         for (name, gains) in [
             ("velocity_kp", self.velocity_kp),
             ("velocity_ki", self.velocity_ki),
