@@ -240,18 +240,16 @@ fn write_sets(
         .iter()
         .position(|&p| p == redundant_plan::plan::Phase::Path)
         .unwrap_or(0);
-    let points = planner::optimal::profile::profile(
-        arm,
-        path,
-        plan.hand_speed,
-        plan.torque_margin,
-        redundant_plan::arm::Vec3::from(plan.sigma),
-        plan.dt,
-        cli.bins,
-        plan.elbow,
-        &plan.rx[first..],
-        &plan.rv[first..],
-    );
+    let search = SearchConfig {
+        margin: plan.torque_margin,
+        sigma: plan.sigma,
+        dt: plan.dt,
+        ..SearchConfig::default()
+    };
+    let problem = planner::Problem::new(arm, path, &search);
+    let states = (&plan.rx[first..], &plan.rv[first..]);
+    let points =
+        planner::optimal::profile::profile(&problem, plan.hand_speed, cli.bins, plan.elbow, states);
     print_written(&report::write_viability(&points, out)?);
     Ok(())
 }

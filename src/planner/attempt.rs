@@ -13,11 +13,11 @@ use super::easy::{
     connect, follow_path, forward_reference, run_in, run_out, BackPath, Surface, Tried,
 };
 use super::motion::{first_with_ramps, ramp_in_feasible, Generated};
+use super::problem::{start_grid, Problem};
 use super::progress::Progress;
-use super::step::{Limits, Node, State, Step, Stepper};
+use super::step::{Node, State, Step, Stepper};
 use super::track::Track;
-use crate::arm::{Arm, Elbow, Vec3};
-use crate::path::HandPath;
+use crate::arm::Elbow;
 use crate::plan::{Section, SectionKind};
 use rayon::prelude::*;
 
@@ -47,20 +47,29 @@ struct Piece {
 enum Entry<'p> {
     /// From rest-free s0 through an easy section (`true`) or directly at s0 (`false`).
     Start { through_easy: bool },
-    /// From these pieces (arena indices) through the easy section before it.
-    From {
-        arena: &'p [Piece],
-        ids: &'p [usize],
-        refs: Vec<Option<BackPath>>,
-    },
+    /// From these pieces through the easy section before it.
+    From(Pieces<'p>),
+}
+
+/// The pieces that reach the end of the previous difficult section: arena indices and each
+/// one's natural path (forward reference) over the easy section.
+struct Pieces<'p> {
+    arena: &'p [Piece],
+    ids: &'p [usize],
+    refs: Vec<Option<BackPath>>,
+}
+
+/// One difficult section as an attempt runs it: samples k0..k1 and how it is entered.
+#[derive(Clone, Copy)]
+struct Span<'e> {
+    k0: usize,
+    k1: usize,
+    entry: &'e Entry<'e>,
 }
 
 struct Ctx<'a> {
-    arm: &'a Arm,
-    path: &'a HandPath,
+    problem: &'a Problem<'a>,
     track: &'a Track,
-    limits: Limits,
-    sigma: Vec3,
     config: &'a SearchConfig,
 }
 
@@ -68,27 +77,19 @@ type Failed = (usize, String);
 
 impl Ctx<'_> {
     fn stepper(&self, elbow: Elbow) -> Stepper<'_> {
-        Stepper {
-            arm: self.arm,
-            sigma: self.sigma,
-            limits: self.limits,
-            elbow,
-            track: self.track,
-        }
+        self.problem.stepper(self.track, elbow)
     }
 
     /// One edge state: its difficult path from k0 to k1, then its connection back to s0.
-    #[allow(clippy::too_many_arguments)]
     fn try_edge(
         &self,
         edge: &EdgeState,
         arrival: Option<&Arrival>,
-        k0: usize,
-        k1: usize,
-        entry: &Entry,
+        span: Span,
         order: &[usize],
         surface_ok: bool,
     ) -> (Result<Piece, Failed>, bool, Tried) {
+        let Span { k0, k1, entry } = span;
         let mut tried = Tried::default();
         let st = self.stepper(edge.elbow);
         let Some(node) = st.node(k0, edge.x) else {
@@ -117,14 +118,15 @@ impl Ctx<'_> {
             (Entry::Start { through_easy: true }, _) => {
                 run_in(&st, &node, 0).map(|bp| (None, Some(bp.states[0]), bp.ras))
             }
-            (Entry::From { ids, refs, .. }, Some(Arrival::FromPiece(j))) => refs[*j]
+            (Entry::From(Pieces { ids, refs, .. }), Some(Arrival::FromPiece(j))) => refs[*j]
                 .as_ref()
                 .map(|r| (Some(ids[*j]), None, r.ras.clone())),
-            (Entry::From { arena, ids, refs }, _) => self
-                .connect_back(
-                    arena, ids, refs, order, &node, edge.elbow, surface_ok, &mut tried,
-                )
-                .map(|(j, conn)| (Some(ids[j]), None, conn.iter().map(|s| s.ra).collect())),
+            (Entry::From(pieces), _) => self
+                .connect_back(pieces, order, &node, edge.elbow, surface_ok, &mut tried)
+                .map(|(j, conn)| {
+                    let ras = conn.iter().map(|s| s.ra).collect();
+                    (Some(pieces.ids[j]), None, ras)
+                }),
         };
         let piece = link.map(|(prev, start, mut ras)| {
             ras.extend(steps.iter().map(|s| s.ra));
@@ -145,7 +147,7 @@ impl Ctx<'_> {
         let reachable = piece.start.is_none_or(|start| {
             st.node(0, start).is_some_and(|n| {
                 ramp_in_feasible(
-                    self.path,
+                    self.problem.path,
                     &st,
                     &n,
                     self.track.samples[0].sd,
@@ -162,18 +164,16 @@ impl Ctx<'_> {
 
     /// Connects the nearest pieces to x1: first by following their own (18)-paths steered onto
     /// x1, then (when allowed) through the switching surface of x1.
-    #[allow(clippy::too_many_arguments)]
     fn connect_back(
         &self,
-        arena: &[Piece],
-        ids: &[usize],
-        refs: &[Option<BackPath>],
+        pieces: &Pieces,
         order: &[usize],
         x1: &Node,
         elbow: Elbow,
         surface_ok: bool,
         tried: &mut Tried,
     ) -> Option<(usize, Vec<Step>)> {
+        let Pieces { arena, ids, refs } = pieces;
         let st = self.stepper(elbow);
         let order = &order[..order.len().min(self.config.tries_per_terminal)];
         for &j in order {
@@ -205,10 +205,8 @@ fn dist(a: &State, b: &State) -> f64 {
 
 /// One speed sd (m/s): every section in order, chaining pieces from s0; `edges` holds the
 /// edge states of each difficult section (Rx rad, Rv rad/s).
-#[allow(clippy::too_many_arguments)]
 pub fn attempt(
-    arm: &Arm,
-    path: &HandPath,
+    problem: &Problem,
     sections: &[Section],
     edges: &[Vec<EdgeState>],
     sd: f64,
@@ -216,14 +214,11 @@ pub fn attempt(
     stats: &mut Stats,
     progress: &dyn Progress,
 ) -> Attempt {
-    let track = Track::constant_speed(path, sd, config.dt);
+    let track = problem.track(sd);
     let n = track.intervals();
     let ctx = Ctx {
-        arm,
-        path,
+        problem,
         track: &track,
-        limits: Limits::new(arm, config.margin),
-        sigma: Vec3::from(config.sigma),
         config,
     };
     let mut arena: Vec<Piece> = Vec::new();
@@ -253,17 +248,20 @@ pub fn attempt(
                 .par_iter()
                 .map(|&p| forward_reference(&ctx.stepper(arena[p].edge.elbow), &arena[p].end, k0))
                 .collect();
-            Entry::From {
+            Entry::From(Pieces {
                 arena: &arena,
                 ids: &layer,
                 refs,
-            }
+            })
         };
         // edge states where the motion so far arrives on its own, beside the grid
         let arrivals = natural_arrivals(&ctx, &entry, k0);
-        let (pieces, f) = run_layer(
-            &ctx, &arrivals, edges_here, k0, k1, &entry, stats, &mut tried,
-        );
+        let span = Span {
+            k0,
+            k1,
+            entry: &entry,
+        };
+        let (pieces, f) = run_layer(&ctx, &arrivals, edges_here, span, stats, &mut tried);
         if let Some(f) = f.filter(|f| failure.as_ref().is_none_or(|g| f.0 > g.0)) {
             failure = Some(f);
         }
@@ -300,15 +298,7 @@ pub fn attempt(
             .collect()
     };
     // a motion counts only when its ramps from and to rest keep the limits too
-    let chain = first_with_ramps(
-        arm,
-        path,
-        &complete,
-        ctx.sigma,
-        ctx.limits,
-        config.dt,
-        &config.ramp,
-    );
+    let chain = first_with_ramps(problem, &complete);
     if chain.is_none() && (!layer.is_empty() || difficult.is_empty()) {
         failure = Some(if complete.is_empty() && difficult.is_empty() {
             (
@@ -352,7 +342,7 @@ enum Arrival {
 /// start: see `try_edge`).
 fn natural_arrivals(ctx: &Ctx, entry: &Entry, k0: usize) -> Vec<(EdgeState, Arrival)> {
     match entry {
-        Entry::From { arena, ids, refs } => (0..ids.len())
+        Entry::From(Pieces { arena, ids, refs }) => (0..ids.len())
             .filter_map(|j| {
                 let x = *refs[j].as_ref()?.states.last()?;
                 Some((
@@ -365,14 +355,7 @@ fn natural_arrivals(ctx: &Ctx, entry: &Entry, k0: usize) -> Vec<(EdgeState, Arri
             })
             .collect(),
         Entry::Start { .. } => {
-            let pi = std::f64::consts::PI;
-            let starts: Vec<(Elbow, f64)> = Elbow::BOTH
-                .iter()
-                .flat_map(|&e| {
-                    (0..ARRIVAL_GRID)
-                        .map(move |i| (e, -pi + (i as f64 + 0.5) * 2.0 * pi / ARRIVAL_GRID as f64))
-                })
-                .collect();
+            let starts = start_grid(ARRIVAL_GRID);
             starts
                 .par_iter()
                 .filter_map(|&(elbow, rx)| {
@@ -396,17 +379,15 @@ fn natural_arrivals(ctx: &Ctx, entry: &Entry, k0: usize) -> Vec<(EdgeState, Arri
 
 /// Tries the edge states of one difficult section, nearest first, in parallel chunks, until
 /// `keep` of them join the motion. Returns the new pieces and the deepest failure.
-#[allow(clippy::too_many_arguments)]
 fn run_layer(
     ctx: &Ctx,
     arrivals: &[(EdgeState, Arrival)],
     grid: &[EdgeState],
-    k0: usize,
-    k1: usize,
-    entry: &Entry,
+    span: Span,
     stats: &mut Stats,
     tried: &mut Tried,
 ) -> (Vec<Piece>, Option<Failed>) {
+    let entry = span.entry;
     // natural arrivals first, then the grid
     let edges: Vec<EdgeState> = arrivals
         .iter()
@@ -419,7 +400,7 @@ fn run_layer(
     let nearest: Vec<Vec<usize>> = edges
         .iter()
         .map(|e| match entry {
-            Entry::From { arena, ids, refs } => {
+            Entry::From(Pieces { arena, ids, refs }) => {
                 let mut c: Vec<(f64, usize)> = (0..ids.len())
                     .filter(|&j| arena[ids[j]].edge.elbow == e.elbow)
                     .filter_map(|j| {
@@ -436,7 +417,7 @@ fn run_layer(
         })
         .collect();
     let rank = |i: usize| match entry {
-        Entry::From { refs, .. } => nearest[i]
+        Entry::From(Pieces { refs, .. }) => nearest[i]
             .first()
             .and_then(|&j| refs[j].as_ref())
             .and_then(|r| r.states.last())
@@ -455,17 +436,7 @@ fn run_layer(
         let surface_ok = tried.surfaces < ctx.config.keep;
         let results: Vec<_> = group
             .par_iter()
-            .map(|&(_, i)| {
-                ctx.try_edge(
-                    &edges[i],
-                    arrival_of(i),
-                    k0,
-                    k1,
-                    entry,
-                    &nearest[i],
-                    surface_ok,
-                )
-            })
+            .map(|&(_, i)| ctx.try_edge(&edges[i], arrival_of(i), span, &nearest[i], surface_ok))
             .collect();
         for (r, survived, t) in results {
             stats.edge_states += 1;

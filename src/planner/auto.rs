@@ -8,9 +8,10 @@
 
 use super::baselines::reach_on;
 use super::config::SearchConfig;
+use super::problem::{start_grid, Problem};
 use super::sections::from_difficult;
 use super::track::{ConstantSpeed, Track};
-use crate::arm::{Arm, Elbow};
+use crate::arm::Arm;
 use crate::path::HandPath;
 use crate::plan::Section;
 
@@ -38,13 +39,8 @@ pub const SHARE: f64 = 0.05;
 
 /// Where the Ra = 0 probes stop (arc lengths, m), over the speed ladder.
 pub fn stopping_points(arm: &Arm, path: &HandPath, config: &SearchConfig) -> Vec<f64> {
-    let pi = std::f64::consts::PI;
-    let starts: Vec<(Elbow, f64)> = Elbow::BOTH
-        .iter()
-        .flat_map(|&e| {
-            (0..PROBE_RX).map(move |i| (e, -pi + (i as f64 + 0.5) * 2.0 * pi / PROBE_RX as f64))
-        })
-        .collect();
+    let problem = Problem::new(arm, path, config);
+    let starts = start_grid(PROBE_RX);
     let probes = (path.length / PROBE_SPACING).ceil() as usize;
     let mut points = Vec::new();
     for i in 0..RUNGS {
@@ -53,7 +49,7 @@ pub fn stopping_points(arm: &Arm, path: &HandPath, config: &SearchConfig) -> Vec
         for p in 0..probes {
             let s0 = p as f64 * PROBE_SPACING;
             let track = Track::new(path, &ConstantSpeed { s0, sd }, samples, config.dt);
-            let (reached, n) = reach_on(arm, &track, config, &starts);
+            let (reached, n) = reach_on(&problem, &track, &starts);
             // runs that got somewhere (started inside the operational area), stopped on the path
             let stops: Vec<f64> = reached
                 .iter()

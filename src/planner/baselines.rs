@@ -8,10 +8,11 @@
 use super::chain::Chain;
 use super::config::SearchConfig;
 use super::motion::{first_with_ramps, Generated, RAMP_TRIES};
+use super::problem::{start_grid, Problem};
 use super::progress::Progress;
-use super::step::{Choice, Limits, State, Stepper};
+use super::step::{Choice, State};
 use super::track::Track;
-use crate::arm::{Arm, Elbow, Vec3};
+use crate::arm::{Arm, Elbow};
 use crate::error::{Error, Result};
 use crate::path::HandPath;
 use rayon::prelude::*;
@@ -21,18 +22,7 @@ pub const RX_GRID: usize = 360;
 
 /// Initial states of the Ra = 0 search: both branches, RX_GRID values of Rx, Rv = 0.
 pub fn starts() -> Vec<(Elbow, f64)> {
-    Elbow::BOTH
-        .iter()
-        .flat_map(|&e| {
-            (0..RX_GRID).map(move |i| {
-                (
-                    e,
-                    -std::f64::consts::PI
-                        + (i as f64 + 0.5) * 2.0 * std::f64::consts::PI / RX_GRID as f64,
-                )
-            })
-        })
-        .collect()
+    start_grid(RX_GRID)
 }
 
 /// Intervals the Ra = 0 motion completes from each start (elbow, Rx rad) in `starts` at speed
@@ -44,29 +34,17 @@ pub fn reach(
     config: &SearchConfig,
     starts: &[(Elbow, f64)],
 ) -> (Vec<usize>, usize) {
-    let track = Track::constant_speed(path, sd, config.dt);
-    reach_on(arm, &track, config, starts)
+    let problem = Problem::new(arm, path, config);
+    reach_on(&problem, &problem.track(sd), starts)
 }
 
 /// As [`reach`] on any track (starting at its sample 0 with Rv = 0).
-pub fn reach_on(
-    arm: &Arm,
-    track: &Track,
-    config: &SearchConfig,
-    starts: &[(Elbow, f64)],
-) -> (Vec<usize>, usize) {
+pub fn reach_on(problem: &Problem, track: &Track, starts: &[(Elbow, f64)]) -> (Vec<usize>, usize) {
     let n = track.intervals();
-    let limits = Limits::new(arm, config.margin);
     let reached = starts
         .par_iter()
         .map(|&(elbow, rx)| {
-            let st = Stepper {
-                arm,
-                sigma: Vec3::from(config.sigma),
-                limits,
-                elbow,
-                track,
-            };
+            let st = problem.stepper(track, elbow);
             let Some(mut node) = st.node(0, State { rx, rv: 0.0 }) else {
                 return 0;
             };
@@ -108,10 +86,9 @@ fn best_start(
             ras: vec![0.0; n],
         })
         .collect();
-    let limits = Limits::new(arm, config.margin);
-    let sigma = Vec3::from(config.sigma);
+    let problem = Problem::new(arm, path, config);
     let ramps_failed = !chains.is_empty();
-    first_with_ramps(arm, path, &chains, sigma, limits, config.dt, &config.ramp)
+    first_with_ramps(&problem, &chains)
         .ok_or((reached.iter().copied().max().unwrap_or(0), ramps_failed))
 }
 

@@ -84,9 +84,7 @@ fn best_margin(
         0.0,
     );
     for elbow in Elbow::BOTH {
-        for i in 0..RX_GRID {
-            let rx = -std::f64::consts::PI
-                + (i as f64 + 0.5) * 2.0 * std::f64::consts::PI / RX_GRID as f64;
+        for rx in super::problem::rx_grid(RX_GRID) {
             let Ok(c) = Configuration::new(arm, &sigma, &task.r, rx, elbow) else {
                 continue;
             };

@@ -16,6 +16,7 @@ pub mod difficult;
 pub mod easy;
 pub mod motion;
 pub mod optimal;
+pub mod problem;
 pub mod progress;
 pub mod search;
 pub mod sections;
@@ -32,6 +33,7 @@ pub use config::{
     check_config, Method, PlannerConfig, RampConfig, SearchConfig, SectionMode, MIN_BINS,
 };
 use motion::Motion;
+pub use problem::Problem;
 pub use progress::{Progress, Quiet};
 use std::path::Path;
 

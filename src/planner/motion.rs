@@ -5,9 +5,10 @@
 
 use super::chain::Chain;
 use super::config::RampConfig;
-use super::step::{Choice, Limits, Node, Stepper};
+use super::problem::Problem;
+use super::step::{Choice, Node, Stepper};
 use super::track::{Profile, Track};
-use crate::arm::{Arm, Vec3};
+use crate::arm::Vec3;
 use crate::error::{Error, Result};
 use crate::path::HandPath;
 use crate::plan::Phase;
@@ -128,10 +129,7 @@ fn ramp_in(
     let dt = stepper.track.dt;
     let (n, a) = ramp_samples(sd, a, dt);
     let track = ramp_track(path, -0.5 * sd * n as f64 * dt, 0.0, a, n, dt);
-    let st = Stepper {
-        track: &track,
-        ..*stepper
-    };
+    let st = stepper.on(&track);
     let mut node = st.node(n, first.x)?;
     let mut ras = Vec::with_capacity(n);
     let mut jacobian = None;
@@ -165,10 +163,7 @@ fn ramp_out(
     let dt = stepper.track.dt;
     let (n, a) = ramp_samples(sd, a, dt);
     let track = ramp_track(path, s, sd, -a, n, dt);
-    let st = Stepper {
-        track: &track,
-        ..*stepper
-    };
+    let st = stepper.on(&track);
     let mut nodes = vec![st.node(0, last.x)?];
     let mut ras = Vec::with_capacity(n);
     for k in 0..n - 1 {
@@ -197,20 +192,12 @@ pub type Generated = (Chain, Motion);
 /// The first of (at most [`RAMP_TRIES`] of) `chains` whose motion, ramps included, keeps the
 /// limits ([`generate`] succeeds), with that motion; the candidates generated in parallel;
 /// samples every dt (s).
-pub fn first_with_ramps(
-    arm: &Arm,
-    path: &HandPath,
-    chains: &[Chain],
-    sigma: Vec3,
-    limits: Limits,
-    dt: f64,
-    ramp: &RampConfig,
-) -> Option<Generated> {
+pub fn first_with_ramps(problem: &Problem, chains: &[Chain]) -> Option<Generated> {
     use rayon::prelude::*;
     let motions: Vec<Option<Motion>> = chains
         .par_iter()
         .take(RAMP_TRIES)
-        .map(|c| generate(arm, path, c, sigma, limits, dt, ramp).ok())
+        .map(|c| generate(problem, c).ok())
         .collect();
     chains
         .iter()
@@ -274,24 +261,11 @@ pub struct Motion {
 }
 
 /// Replays the chain on the path and adds the ramps; a ramp's acceleration is halved (up to
-/// five times) until its motion keeps the limits. Samples every dt (s); Sigma (3).
-pub fn generate(
-    arm: &Arm,
-    path: &HandPath,
-    chain: &Chain,
-    sigma: Vec3,
-    limits: Limits,
-    dt: f64,
-    ramp: &RampConfig,
-) -> Result<Motion> {
-    let track = Track::constant_speed(path, chain.speed, dt);
-    let st = Stepper {
-        arm,
-        sigma,
-        limits,
-        elbow: chain.elbow,
-        track: &track,
-    };
+/// five times) until its motion keeps the limits. Samples every dt (s) of the problem.
+pub fn generate(problem: &Problem, chain: &Chain) -> Result<Motion> {
+    let (path, dt, ramp) = (problem.path, problem.dt, &problem.ramp);
+    let track = problem.track(chain.speed);
+    let st = problem.stepper(&track, chain.elbow);
     let fail = |s: f64, why: &str| Error::Infeasible {
         speed: chain.speed,
         s,

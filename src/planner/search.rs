@@ -9,29 +9,24 @@
 use super::attempt::attempt;
 use super::chain::{sample_of, Chain, EdgeState, Failure, Stats};
 use super::config::SearchConfig;
+use super::problem::{rx_grid, Problem};
 use super::progress::Progress;
-use super::step::{Limits, State, Stepper};
+use super::step::State;
 use super::track::Track;
-use crate::arm::{Arm, Elbow, Vec3};
+use crate::arm::{Arm, Elbow};
 use crate::error::{Error, Result};
 use crate::path::HandPath;
 use crate::plan::{Section, SectionKind};
 use std::collections::BTreeSet;
 
 /// The initial grid of edge states with spacing w = [w_Rx rad, w_Rv rad/s] over the
-/// operational area at sample k.
-pub fn initial_edges<'a>(
-    stepper_of: &dyn Fn(Elbow) -> Stepper<'a>,
-    k: usize,
-    w: [f64; 2],
-) -> Vec<EdgeState> {
+/// operational area at sample k of `track`.
+pub fn initial_edges(problem: &Problem, track: &Track, k: usize, w: [f64; 2]) -> Vec<EdgeState> {
     let mut out = Vec::new();
-    let pi = std::f64::consts::PI;
-    let n_rx = (2.0 * pi / w[0]).round() as usize;
+    let n_rx = (2.0 * std::f64::consts::PI / w[0]).round() as usize;
     for elbow in Elbow::BOTH {
-        let st = stepper_of(elbow);
-        for i in 0..n_rx {
-            let rx = -pi + (i as f64 + 0.5) * (2.0 * pi / n_rx as f64);
+        let st = problem.stepper(track, elbow);
+        for rx in rx_grid(n_rx) {
             let Some(probe) = st
                 .node(k, State { rx, rv: 0.0 })
                 .map(|n| n.point.config)
@@ -123,32 +118,27 @@ pub fn search(
     progress: &dyn Progress,
 ) -> Result<SearchResult> {
     let mut stats = Stats::default();
-    let limits = Limits::new(arm, config.margin);
-    let sigma = Vec3::from(config.sigma);
+    let problem = Problem::new(arm, path, config);
     let n_difficult = sections
         .iter()
         .filter(|s| s.kind == SectionKind::Difficult)
         .count();
     let grid_at = |sd: f64| -> Vec<Vec<EdgeState>> {
-        let track = Track::constant_speed(path, sd, config.dt);
+        let track = problem.track(sd);
         let n = track.intervals();
-        let stepper_of = |elbow| Stepper {
-            arm,
-            sigma,
-            limits,
-            elbow,
-            track: &track,
-        };
         sections
             .iter()
             .filter(|s| s.kind == SectionKind::Difficult)
-            .map(|s| initial_edges(&stepper_of, sample_of(s.s0, sd, config.dt, n), config.grid))
+            .map(|s| {
+                let k = sample_of(s.s0, sd, config.dt, n);
+                initial_edges(&problem, &track, k, config.grid)
+            })
             .collect()
     };
     let run = |sd: f64, edges: &[Vec<EdgeState>], stats: &mut Stats| {
         stats.speeds += 1;
         progress.speed(sd, edges.iter().map(Vec::len).sum());
-        let a = attempt(arm, path, sections, edges, sd, config, stats, progress);
+        let a = attempt(&problem, sections, edges, sd, config, stats, progress);
         progress.outcome(sd, a.chain.is_some(), a.failure.as_ref());
         a
     };

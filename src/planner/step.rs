@@ -94,6 +94,14 @@ pub struct Stepper<'a> {
 }
 
 impl<'a> Stepper<'a> {
+    /// The same stepper (arm, Sigma, limits, branch) along another track.
+    pub fn on<'t>(&self, track: &'t Track) -> Stepper<'t>
+    where
+        'a: 't,
+    {
+        Stepper { track, ..*self }
+    }
+
     fn config(&self, task: &TaskPoint, rx: f64) -> Option<Configuration> {
         Configuration::new(self.arm, &self.sigma, &task.r, rx, self.elbow).ok()
     }

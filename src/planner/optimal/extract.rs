@@ -4,10 +4,11 @@
 //! grants — they are an approximation on a grid.
 
 use super::grid::{bin_rx, lookup, Viability};
-use crate::arm::{Arm, Elbow, Vec3};
+use crate::arm::Elbow;
 use crate::planner::chain::Chain;
 use crate::planner::motion::{Generated, Motion};
-use crate::planner::step::{Choice, Limits, Node, State, Stepper};
+use crate::planner::problem::Problem;
+use crate::planner::step::{Choice, Node, State, Stepper};
 use crate::planner::track::Track;
 
 /// Start states tried, best first.
@@ -120,23 +121,15 @@ fn search(st: &Stepper, v: &Viability, e: usize, start: State) -> Option<Vec<f64
 /// reaches s1 and that `accept` takes (the motion generated with its ramps, when they keep the
 /// limits) wins, with that motion.
 pub fn extract(
-    arm: &Arm,
+    problem: &Problem,
     track: &Track,
-    limits: Limits,
-    sigma: Vec3,
     v: &Viability,
     accept: &dyn Fn(&Chain) -> Option<Motion>,
 ) -> Option<Generated> {
     let speed = track.samples.first().map_or(0.0, |s| s.sd);
     starts(v).into_iter().take(STARTS).find_map(|(e, start)| {
         let elbow = Elbow::BOTH[e];
-        let st = Stepper {
-            arm,
-            sigma,
-            limits,
-            elbow,
-            track,
-        };
+        let st = problem.stepper(track, elbow);
         let ras = search(&st, v, e, start)?;
         let chain = Chain {
             elbow,

@@ -16,25 +16,19 @@ pub mod viability;
 
 use super::chain::Chain;
 use super::motion::Generated;
-use super::step::{Limits, Stepper};
+use super::problem::Problem;
 use super::track::Track;
-use crate::arm::{Arm, Elbow, Vec3};
+use crate::arm::{Arm, Elbow};
 use extract::extract;
 use grid::Cell;
 pub use grid::Viability;
 use viability::sample_cells;
 
 /// The viable sets at the track's speed, backwards from the free end.
-pub fn viability(arm: &Arm, track: &Track, limits: Limits, sigma: Vec3, bins: usize) -> Viability {
+pub fn viability(problem: &Problem, track: &Track, bins: usize) -> Viability {
     let n = track.intervals();
     let mut sets: Vec<[Vec<Cell>; 2]> = vec![[Vec::new(), Vec::new()]; n + 1];
-    let steppers = Elbow::BOTH.map(|elbow| Stepper {
-        arm,
-        sigma,
-        limits,
-        elbow,
-        track,
-    });
+    let steppers = Elbow::BOTH.map(|elbow| problem.stepper(track, elbow));
     for k in (0..=n).rev() {
         // the last sample has no next one: every state keeping the limits is viable there
         sets[k] = sample_cells(&steppers, k, bins, sets.get(k + 1));
@@ -69,10 +63,9 @@ fn at_speed(
     sd: f64,
     bins: usize,
 ) -> std::result::Result<Generated, Miss> {
-    let track = Track::constant_speed(path, sd, config.dt);
-    let limits = Limits::new(arm, config.margin);
-    let sigma = Vec3::from(config.sigma);
-    let v = viability(arm, &track, limits, sigma, bins);
+    let problem = Problem::new(arm, path, config);
+    let track = problem.track(sd);
+    let v = viability(&problem, &track, bins);
     if let Some(k) = (0..v.sets.len())
         .rev()
         .find(|&k| v.sets[k].iter().flatten().all(Cell::is_empty))
@@ -82,10 +75,8 @@ fn at_speed(
             "the viable set over (Rx, Rv) is empty there",
         ));
     }
-    let with_ramps = |chain: &Chain| {
-        super::motion::generate(arm, path, chain, sigma, limits, config.dt, &config.ramp).ok()
-    };
-    extract(arm, &track, limits, sigma, &v, &with_ramps).ok_or((
+    let with_ramps = |chain: &Chain| super::motion::generate(&problem, chain).ok();
+    extract(&problem, &track, &v, &with_ramps).ok_or((
         0.0,
         "the viable set reaches s0, but no motion with ramps within the limits was extracted",
     ))

@@ -3,10 +3,8 @@
 //! plan's own (Rx, Rv) beside its Rv (how closely it rides the set's edge).
 
 use super::grid::lookup;
-use crate::arm::{Arm, Elbow, Vec3};
-use crate::path::HandPath;
-use crate::planner::step::Limits;
-use crate::planner::track::Track;
+use crate::arm::Elbow;
+use crate::planner::problem::Problem;
 
 /// The viable sets at one sample of a plan.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -21,24 +19,18 @@ pub struct ProfilePoint {
     pub rv: f64,
 }
 
-/// The profile of a constant-speed motion at `speed` (m/s) with torque `margin`, sampled every
-/// `dt` (s) with `bins` Rx bins: `rx`, `rv` are the motion's redundant states at the track's
-/// samples (rad, rad/s; as many as the track has, extra ones are ignored) on branch `elbow`.
-#[allow(clippy::too_many_arguments)]
+/// The profile of a constant-speed motion at `speed` (m/s) on `problem` (its limits, Sigma and
+/// dt) with `bins` Rx bins: `rx`, `rv` are the motion's redundant states at the track's samples
+/// (rad, rad/s; as many as the track has, extra ones are ignored) on branch `elbow`.
 pub fn profile(
-    arm: &Arm,
-    path: &HandPath,
+    problem: &Problem,
     speed: f64,
-    margin: f64,
-    sigma: Vec3,
-    dt: f64,
     bins: usize,
     elbow: Elbow,
-    rx: &[f64],
-    rv: &[f64],
+    (rx, rv): (&[f64], &[f64]),
 ) -> Vec<ProfilePoint> {
-    let track = Track::constant_speed(path, speed, dt);
-    let v = super::viability(arm, &track, Limits::new(arm, margin), sigma, bins);
+    let track = problem.track(speed);
+    let v = super::viability(problem, &track, bins);
     let e = (elbow == Elbow::Negative) as usize;
     let share = |k: usize, b: usize| {
         v.sets[k][b].iter().filter(|c| !c.is_empty()).count() as f64 / bins.max(1) as f64

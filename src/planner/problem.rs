@@ -1,0 +1,76 @@
+//! The planning problem every method works on: the arm, the hand path, the limits (torque
+//! scaled by the margin), Sigma, the sample period and the ramp settings, with the stepper of
+//! one elbow branch along a sampled track and the grid of Rx values the searches start from
+//! (the problem object of toppra's `algorithm/`: path, constraints and grid in one place).
+
+use super::config::{RampConfig, SearchConfig};
+use super::step::{Limits, Stepper};
+use super::track::Track;
+use crate::arm::{Arm, Elbow, Vec3};
+use crate::path::HandPath;
+
+/// Everything a method needs besides its own settings.
+#[derive(Debug, Clone, Copy)]
+pub struct Problem<'a> {
+    /// The arm.
+    pub arm: &'a Arm,
+    /// The hand path.
+    pub path: &'a HandPath,
+    /// Planning limits: tau_lim (1 - margin) N m, qd_lim rad/s.
+    pub limits: Limits,
+    /// Sigma (1x3): Rx = Sigma q.
+    pub sigma: Vec3,
+    /// Sample period, s.
+    pub dt: f64,
+    /// Ramps in and out.
+    pub ramp: RampConfig,
+}
+
+impl<'a> Problem<'a> {
+    /// The problem of `path` on `arm` under the search settings (margin, Sigma, dt, ramps).
+    pub fn new(arm: &'a Arm, path: &'a HandPath, config: &SearchConfig) -> Problem<'a> {
+        Problem {
+            arm,
+            path,
+            limits: Limits::new(arm, config.margin),
+            sigma: Vec3::from(config.sigma),
+            dt: config.dt,
+            ramp: config.ramp,
+        }
+    }
+
+    /// The hand moving along the path at constant speed `sd` (m/s), sampled every dt.
+    pub fn track(&self, sd: f64) -> Track {
+        Track::constant_speed(self.path, sd, self.dt)
+    }
+
+    /// The stepper of (10) on branch `elbow` along `track`.
+    pub fn stepper<'t>(&self, track: &'t Track, elbow: Elbow) -> Stepper<'t>
+    where
+        'a: 't,
+    {
+        Stepper {
+            arm: self.arm,
+            sigma: self.sigma,
+            limits: self.limits,
+            elbow,
+            track,
+        }
+    }
+}
+
+/// Start states of a search over the redundancy: both elbow branches (positive first), each
+/// with the `n` values of [`rx_grid`].
+pub fn start_grid(n: usize) -> Vec<(Elbow, f64)> {
+    Elbow::BOTH
+        .iter()
+        .flat_map(|&e| rx_grid(n).map(move |rx| (e, rx)))
+        .collect()
+}
+
+/// The centres of `n` equal bins of Rx over [-pi, pi), rad: -pi + (i + 1/2) 2 pi / n.
+pub fn rx_grid(n: usize) -> impl Iterator<Item = f64> + Clone {
+    let pi = std::f64::consts::PI;
+    // -pi + (i + 1/2) 2 pi / n, in this order of operations (the grids were written so)
+    (0..n).map(move |i| -pi + (i as f64 + 0.5) * 2.0 * pi / n as f64)
+}
