@@ -8,6 +8,7 @@ use crate::error::{Error, Result};
 use crate::mujoco::Model;
 use crate::path::HandPath;
 use crate::plan::Plan;
+use crate::planner::speed::{fastest, Schedule};
 use crate::planner::Quiet;
 use crate::planner::{plan, PlannerConfig};
 use crate::sim::config::HarnessConfig;
@@ -45,14 +46,28 @@ pub struct Validated {
 /// A plan, its simulated run and the run's summary.
 type Run = (Plan, Outcome, Fig8Summary);
 
+/// What a margin search plans and simulates: the model (and its file, recorded in the plans),
+/// the arm read from it, the path, the planner settings whose margin is searched, and the
+/// harness.
+#[derive(Clone, Copy)]
+pub struct Setup<'a> {
+    /// The MuJoCo model the harness simulates.
+    pub model: &'a Model,
+    /// The arm read from it.
+    pub arm: &'a Arm,
+    /// The model's file.
+    pub model_file: &'a Path,
+    /// The hand path.
+    pub path: &'a HandPath,
+    /// Planner settings (their margin is the one searched).
+    pub base: &'a PlannerConfig,
+    /// Harness settings.
+    pub harness: &'a HarnessConfig,
+}
+
 /// What every margin trial shares, and the trials so far.
 struct Trials<'a> {
-    model: &'a Model,
-    arm: &'a Arm,
-    model_file: &'a Path,
-    path: &'a HandPath,
-    base: &'a PlannerConfig,
-    harness: &'a HarnessConfig,
+    setup: Setup<'a>,
     progress: &'a dyn Fn(&Trial),
     done: Vec<Trial>,
 }
@@ -76,16 +91,23 @@ impl Trials<'_> {
     }
 
     fn run(&self, margin: f64) -> Result<Option<Run>> {
-        let mut config = *self.base;
+        let Setup {
+            model,
+            arm,
+            model_file,
+            path,
+            base,
+            harness,
+        } = self.setup;
+        let mut config = *base;
         config.search.margin = margin;
-        let planned = match plan(self.arm, self.path, &config, &Quiet) {
+        let planned = match plan(arm, path, &config, &Quiet) {
             Ok(p) => p,
             Err(Error::Infeasible { .. }) => return Ok(None),
             Err(e) => return Err(e),
         };
-        let (p, _) =
-            crate::planner::checked_plan(&planned, &config, self.arm, self.model_file, self.path)?;
-        let (out, summary) = fig8(self.model, self.arm, &p, self.harness)?;
+        let (p, _) = crate::planner::checked_plan(&planned, &config, arm, model_file, path)?;
+        let (out, summary) = fig8(model, arm, &p, harness)?;
         Ok(Some((p, out, summary)))
     }
 
@@ -97,20 +119,96 @@ impl Trials<'_> {
 
 /// Bisection on the margin in [lo, hi] down to `resolution` for the smallest margin whose plan
 /// passes the harness gate (a larger margin plans slower and overshoots less, though the
-/// planner's speed is not strictly monotone in the margin), then the base config's margin if
-/// not tried yet; returns the fastest passing plan.
-#[allow(clippy::too_many_arguments)]
+/// planner's speed is not strictly monotone in the margin), by the planner's speed driver,
+/// then the base config's margin if not tried yet; returns the fastest passing plan seen.
 pub fn validate(
-    model: &Model,
-    arm: &Arm,
-    model_file: &Path,
-    path: &HandPath,
-    base: &PlannerConfig,
-    harness: &HarnessConfig,
+    setup: &Setup,
     range: [f64; 2],
     resolution: f64,
     progress: &dyn Fn(&Trial),
 ) -> Result<Validated> {
+    check_range(range, resolution)?;
+    let mut trials = Trials {
+        setup: *setup,
+        progress,
+        done: Vec::new(),
+    };
+    let mut best: Option<Run> = None;
+    let (mut error, mut at_hi) = (None, None);
+    let mut probe = |margin: f64| {
+        if error.is_some() {
+            return None;
+        }
+        match trials.at(margin) {
+            Err(e) => error = Some(e),
+            Ok(Some(b)) if b.2.pass => {
+                keep(&mut best, b);
+                return Some(());
+            }
+            // the largest margin, tried first: why nothing passes
+            Ok(other) if best.is_none() => at_hi = Some(other),
+            Ok(_) => {}
+        }
+        None
+    };
+    let (hi, lo) = (range[1], range[0]);
+    let found = fastest(
+        &Schedule::Between { good: hi, bad: lo },
+        resolution,
+        &mut probe,
+    );
+    if let Some(e) = error {
+        return Err(e);
+    }
+    if found.is_err() {
+        return Err(Error::Unvalidated {
+            margin: hi,
+            reason: why_not(at_hi.flatten()),
+        });
+    }
+    // the base margin too, inside the range and not tried yet: a larger margin can plan faster
+    let m = setup.base.search.margin;
+    if (range[0]..=range[1]).contains(&m) && !trials.tried(m) {
+        // best effort: an error here leaves the passing plan already found
+        if let Some(b) = trials.at(m).unwrap_or(None).filter(|b| b.2.pass) {
+            keep(&mut best, b);
+        }
+    }
+    let (plan, outcome, summary) = best.ok_or(Error::Unvalidated {
+        margin: hi,
+        reason: "no plan passed".into(),
+    })?;
+    Ok(Validated {
+        plan,
+        outcome,
+        summary,
+        trials: trials.done,
+    })
+}
+
+/// Keeps the faster of the plan so far and `b` (the planner is not monotone in the margin).
+fn keep(best: &mut Option<Run>, b: Run) {
+    if best
+        .as_ref()
+        .is_none_or(|x| b.0.hand_speed > x.0.hand_speed)
+    {
+        *best = Some(b);
+    }
+}
+
+/// Why the largest margin's run failed the gate (or that no motion is feasible there).
+fn why_not(run: Option<Run>) -> String {
+    match run.as_ref().and_then(|b| b.2.failure.map(|f| (b, f))) {
+        Some((b, (j, t, tau))) => format!(
+            "its plan at {:.4} m/s drives joint {j} to {tau:.4} N m at t = {t:.3} s",
+            b.0.hand_speed
+        ),
+        None => "no motion is feasible there".into(),
+    }
+}
+
+/// The margin range and resolution are usable: resolution > 0, margins in [0, 1), lo < hi.
+fn check_range(range: [f64; 2], resolution: f64) -> Result<()> {
     if !(resolution > 0.0 && resolution.is_finite()) {
         return Err(Error::Setting {
             name: "margin resolution",
@@ -134,63 +232,5 @@ pub fn validate(
             reason: "the first (smallest) margin must be below the second (--margins LO HI)",
         });
     }
-    let mut trials = Trials {
-        model,
-        arm,
-        model_file,
-        path,
-        base,
-        harness,
-        progress,
-        done: Vec::new(),
-    };
-    let (mut lo, mut hi) = (range[0], range[1]);
-    let mut best = match trials.at(hi)? {
-        Some(b) if b.2.pass => b,
-        other => {
-            let reason = match other.as_ref().and_then(|b| b.2.failure.map(|f| (b, f))) {
-                Some((b, (j, t, tau))) => format!(
-                    "its plan at {:.4} m/s drives joint {j} to {tau:.4} N m at t = {t:.3} s",
-                    b.0.hand_speed
-                ),
-                None => "no motion is feasible there".into(),
-            };
-            return Err(Error::Unvalidated { margin: hi, reason });
-        }
-    };
-    // the planner is not monotone in the margin: keep the fastest passing plan seen
-    let keep = |best: &mut Run, b: Run| {
-        if b.0.hand_speed > best.0.hand_speed {
-            *best = b;
-        }
-    };
-    if let Some(b) = trials.at(lo)?.filter(|b| b.2.pass) {
-        keep(&mut best, b);
-        hi = lo;
-    }
-    while hi - lo > resolution + 1e-12 {
-        let mid = 0.5 * (lo + hi);
-        match trials.at(mid)? {
-            Some(b) if b.2.pass => {
-                keep(&mut best, b);
-                hi = mid;
-            }
-            _ => lo = mid,
-        }
-    }
-    // the base margin too, inside the range and not tried yet: a larger margin can plan faster
-    let m = base.search.margin;
-    if (range[0]..=range[1]).contains(&m) && !trials.tried(m) {
-        // best effort: an error here leaves the passing plan already found
-        if let Some(b) = trials.at(m).unwrap_or(None).filter(|b| b.2.pass) {
-            keep(&mut best, b);
-        }
-    }
-    let (plan, outcome, summary) = best;
-    Ok(Validated {
-        plan,
-        outcome,
-        summary,
-        trials: trials.done,
-    })
+    Ok(())
 }

@@ -6,23 +6,21 @@ mod common;
 use redundant_plan::path::HandPath;
 use redundant_plan::planner::PlannerConfig;
 use redundant_plan::sim::config::HarnessConfig;
-use redundant_plan::validate::{validate, Validated};
+use redundant_plan::validate::{validate, Setup, Validated};
 
 /// The margin search on the default path with the default planner and harness.
 fn validate_frame(range: [f64; 2], resolution: f64) -> redundant_plan::Result<Validated> {
     let (model, arm) = common::load();
     let path = HandPath::from_file(&common::root().join("paths/frame.json")).unwrap();
-    validate(
-        &model,
-        &arm,
-        &common::model_path(),
-        &path,
-        &PlannerConfig::default(),
-        &HarnessConfig::default(),
-        range,
-        resolution,
-        &|_| {},
-    )
+    let setup = Setup {
+        model: &model,
+        arm: &arm,
+        model_file: &common::model_path(),
+        path: &path,
+        base: &PlannerConfig::default(),
+        harness: &HarnessConfig::default(),
+    };
+    validate(&setup, range, resolution, &|_| {})
 }
 
 #[test]

@@ -7,7 +7,7 @@ use redundant_plan::path::HandPath;
 use redundant_plan::planner::{Method, PlannerConfig};
 use redundant_plan::report::simfiles::{write_fig8, RUN_FILES};
 use redundant_plan::sim::config::HarnessConfig;
-use redundant_plan::validate::{validate, Trial};
+use redundant_plan::validate::{validate, Setup, Trial};
 use redundant_plan::Error;
 use redundant_plan::Refusal;
 use std::path::PathBuf;
@@ -152,13 +152,16 @@ fn methods_table(
                 method,
                 ..PlannerConfig::default()
             };
-            let v = validate(
+            let setup = Setup {
                 model,
                 arm,
-                &cli.model,
-                &path,
-                &base,
+                model_file: &cli.model,
+                path: &path,
+                base: &base,
                 harness,
+            };
+            let v = validate(
+                &setup,
                 [cli.margins[0], cli.margins[1]],
                 cli.resolution,
                 &|_| {},
@@ -261,17 +264,15 @@ fn run(cli: &Cli) -> Result<(), Error> {
     };
     // every destination is checked now, not after the search
     let (out, dir) = destinations(&cli.output)?;
-    let v = validate(
-        &model,
-        &arm,
-        &cli.model,
-        &path,
-        &base,
-        &harness,
-        range,
-        cli.resolution,
-        &show,
-    )?;
+    let setup = Setup {
+        model: &model,
+        arm: &arm,
+        model_file: &cli.model,
+        path: &path,
+        base: &base,
+        harness: &harness,
+    };
+    let v = validate(&setup, range, cli.resolution, &show)?;
     // the plan staged, the folder swapped in, then the plan renamed: a failure leaves neither
     let staged = out.stage(v.plan.to_json()?.as_bytes())?;
     let dir = dir.write(|tmp| write_fig8(tmp, &arm, &v.plan, &v.outcome, &v.summary))?;

@@ -10,6 +10,7 @@ use super::config::SearchConfig;
 use super::motion::{first_with_ramps, Generated, RAMP_TRIES};
 use super::problem::{start_grid, Problem};
 use super::progress::Progress;
+use super::speed::{fastest, Schedule};
 use super::step::{Choice, State};
 use super::track::Track;
 use crate::arm::{Arm, Elbow};
@@ -100,51 +101,37 @@ pub fn ra0(
     config: &SearchConfig,
     progress: &dyn Progress,
 ) -> Result<Generated> {
-    let feasible = |sd: f64| {
+    let schedule = Schedule::Stepped {
+        initial: config.initial_speed,
+        step: config.speed_step,
+        lowest: config.lowest_speed,
+        halving_bounds: true,
+    };
+    let mut last_miss = (0, false);
+    let found = fastest(&schedule, config.resolution, &mut |sd| {
         progress.speed(sd, 2 * RX_GRID);
         best_start(arm, path, sd, config)
-    };
-    let mut sd = config.initial_speed;
-    let mut ok = loop {
-        match feasible(sd) {
-            Ok(generated) => break generated,
-            Err((k, ramps)) if sd / 2.0 < config.lowest_speed => {
-                let (s, cause) = if ramps {
-                    (
-                        0.0,
-                        "no ramp from rest to s0, or back to rest from the end, meets an Ra = 0 \
-                         motion within the limits",
-                    )
-                } else {
-                    (
-                        k as f64 * sd * config.dt,
-                        "Ra = 0 from every initial Rx breaks a limit",
-                    )
-                };
-                return Err(Error::Infeasible {
-                    speed: sd,
-                    s,
-                    cause: cause.into(),
-                });
-            }
-            Err(_) => sd /= 2.0,
-        }
-    };
-    let mut hi = if ok.0.speed < config.initial_speed {
-        2.0 * ok.0.speed
-    } else {
-        f64::INFINITY
-    };
-    while hi - ok.0.speed > config.resolution + 1e-12 {
-        let next = if hi.is_finite() {
-            0.5 * (ok.0.speed + hi)
+            .map_err(|miss| last_miss = miss)
+            .ok()
+    });
+    found.map(|(_, generated)| generated).map_err(|sd| {
+        let (k, ramps) = last_miss;
+        let (s, cause) = if ramps {
+            (
+                0.0,
+                "no ramp from rest to s0, or back to rest from the end, meets an Ra = 0 \
+                 motion within the limits",
+            )
         } else {
-            ok.0.speed + config.speed_step
+            (
+                k as f64 * sd * config.dt,
+                "Ra = 0 from every initial Rx breaks a limit",
+            )
         };
-        match feasible(next) {
-            Ok(generated) => ok = generated,
-            Err(_) => hi = next,
+        Error::Infeasible {
+            speed: sd,
+            s,
+            cause: cause.into(),
         }
-    }
-    Ok(ok)
+    })
 }

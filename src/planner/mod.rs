@@ -20,6 +20,7 @@ pub mod problem;
 pub mod progress;
 pub mod search;
 pub mod sections;
+pub mod speed;
 pub mod step;
 pub mod track;
 

@@ -11,6 +11,7 @@ use super::chain::{sample_of, Chain, EdgeState, Failure, Stats};
 use super::config::SearchConfig;
 use super::problem::{rx_grid, Problem};
 use super::progress::Progress;
+use super::speed::{fastest, Schedule};
 use super::step::State;
 use super::track::Track;
 use crate::arm::{Arm, Elbow};
@@ -142,54 +143,48 @@ pub fn search(
         progress.outcome(sd, a.chain.is_some(), a.failure.as_ref());
         a
     };
-    // a proper slow initial speed: halve until a motion exists
-    let mut sd = config.initial_speed;
-    let (mut best, mut alive) = loop {
-        let edges = grid_at(sd);
-        let a = run(sd, &edges, &mut stats);
-        if let Some(generated) = a.chain {
-            break (generated, a.alive);
-        }
-        if sd / 2.0 < config.lowest_speed {
-            let f = a.failure.unwrap_or(Failure {
-                s: 0.0,
-                cause: "no edge state in the operational area".into(),
-            });
-            return Err(Error::Infeasible {
-                speed: sd,
-                s: f.s,
-                cause: f.cause,
-            });
-        }
-        sd /= 2.0;
+    // the paper's schedule: halve until a motion exists, then up by the speed step, then
+    // bisection; after the first success each speed starts from the edge states of the last
+    // success and their neighbours at half the spacing
+    let schedule = Schedule::Stepped {
+        initial: config.initial_speed,
+        step: config.speed_step,
+        lowest: config.lowest_speed,
+        halving_bounds: false,
     };
     let mut w = config.grid;
-    let (mut lo, mut hi) = (sd, f64::INFINITY);
-    let mut step = config.speed_step;
-    while hi - lo > config.resolution + 1e-12 {
-        w = [w[0] / 2.0, w[1] / 2.0];
-        let edges: Vec<Vec<EdgeState>> = (0..n_difficult)
-            .map(|d| expand(&alive[d], w, config.keep))
-            .collect();
-        let next = if hi.is_finite() {
-            0.5 * (lo + hi)
-        } else {
-            lo + step
+    let mut alive: Option<Vec<Vec<EdgeState>>> = None;
+    let mut last_failure = None;
+    let found = fastest(&schedule, config.resolution, &mut |sd| {
+        let edges = match &alive {
+            None => grid_at(sd),
+            Some(a) => {
+                w = [w[0] / 2.0, w[1] / 2.0];
+                (0..n_difficult)
+                    .map(|d| expand(&a[d], w, config.keep))
+                    .collect()
+            }
         };
-        let a = run(next, &edges, &mut stats);
-        match a.chain {
-            Some(generated) => {
-                best = generated;
-                lo = next;
-                alive = a.alive;
-            }
-            None => {
-                hi = next;
-                step = 0.0;
-            }
+        let a = run(sd, &edges, &mut stats);
+        if a.chain.is_some() {
+            alive = Some(a.alive);
+        } else {
+            last_failure = a.failure;
         }
-    }
-    let (chain, motion) = best;
+        a.chain
+    });
+    let best = found.map_err(|sd| {
+        let f = last_failure.take().unwrap_or(Failure {
+            s: 0.0,
+            cause: "no edge state in the operational area".into(),
+        });
+        Error::Infeasible {
+            speed: sd,
+            s: f.s,
+            cause: f.cause,
+        }
+    })?;
+    let (_, (chain, motion)) = best;
     Ok(SearchResult {
         chain,
         motion,

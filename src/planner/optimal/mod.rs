@@ -17,6 +17,7 @@ pub mod viability;
 use super::chain::Chain;
 use super::motion::Generated;
 use super::problem::Problem;
+use super::speed::{fastest, Schedule};
 use super::track::Track;
 use crate::arm::{Arm, Elbow};
 use extract::extract;
@@ -112,42 +113,17 @@ pub fn optimal(
     // a first probe at twice the initial speed, then geometric steps up (after a success) or
     // down (after a failure) until the other outcome brackets the optimum; infeasible speeds
     // cost little (the backward pass stops where the viable set empties)
-    let probe = 2.0 * config.initial_speed;
-    let (mut best, mut lo, mut hi) = match try_at(probe) {
-        Some(c) => {
-            let (mut best, mut lo) = (c, probe);
-            loop {
-                let next = lo * GROWTH;
-                match try_at(next) {
-                    Some(c) => (best, lo) = (c, next),
-                    None => break (best, lo, next),
-                }
-            }
-        }
-        None => {
-            let mut hi = probe;
-            loop {
-                let next = hi * SHRINK;
-                if next < config.lowest_speed {
-                    return Err(crate::Error::Infeasible {
-                        speed: hi,
-                        s: last_miss.0,
-                        cause: last_miss.1.into(),
-                    });
-                }
-                match try_at(next) {
-                    Some(c) => break (c, next, hi),
-                    None => hi = next,
-                }
-            }
-        }
+    let schedule = Schedule::Geometric {
+        first: 2.0 * config.initial_speed,
+        up: GROWTH,
+        down: SHRINK,
+        lowest: config.lowest_speed,
     };
-    while hi - lo > config.resolution + 1e-12 {
-        let next = 0.5 * (lo + hi);
-        match try_at(next) {
-            Some(c) => (best, lo) = (c, next),
-            None => hi = next,
-        }
-    }
-    Ok((best, stats))
+    let found = fastest(&schedule, config.resolution, &mut try_at);
+    let best = found.map_err(|speed| crate::Error::Infeasible {
+        speed,
+        s: last_miss.0,
+        cause: last_miss.1.into(),
+    })?;
+    Ok((best.1, stats))
 }

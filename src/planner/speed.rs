@@ -1,0 +1,245 @@
+//! The one speed driver every method shares: bracket the fastest feasible speed by a schedule,
+//! then bisect between the last feasible and the first infeasible speed down to a resolution.
+//! The probe is the method's own attempt at one speed (it may carry state from probe to probe:
+//! the partitioned search seeds its next edge states from the last success). A leaf module.
+
+/// How the bracket is found.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Schedule {
+    /// The paper's Fig. 2: from `initial`, halved while infeasible (giving up below `lowest`),
+    /// then raised by `step` while feasible. With `halving_bounds`, a speed that failed while
+    /// halving bounds the search from above (the bisection starts at once).
+    Stepped {
+        /// First speed, m/s.
+        initial: f64,
+        /// Step up, m/s.
+        step: f64,
+        /// Lowest speed tried, m/s.
+        lowest: f64,
+        /// Whether the last failed halving bounds the search.
+        halving_bounds: bool,
+    },
+    /// A probe at `first`, then geometric steps up by `up` while feasible, or down by `down`
+    /// while not (giving up below `lowest`).
+    Geometric {
+        /// First speed, m/s.
+        first: f64,
+        /// Factor up (> 1).
+        up: f64,
+        /// Factor down (< 1).
+        down: f64,
+        /// Lowest speed tried, m/s.
+        lowest: f64,
+    },
+    /// A quantity known feasible at `good` (tried first: when it fails, nothing is) and bisected
+    /// towards `bad` (tried second: when it is feasible too, it is the answer). `good` may lie
+    /// above `bad` (the smallest passing margin).
+    Between {
+        /// The end that must be feasible.
+        good: f64,
+        /// The end sought towards.
+        bad: f64,
+    },
+}
+
+/// The feasible value nearest the bracket's infeasible end (the fastest speed) and what the
+/// probe returned there, after bisecting until the bracket is at most `resolution` wide. `Err`
+/// with the last value tried when nothing down to the schedule's lowest is feasible.
+pub fn fastest<T>(
+    schedule: &Schedule,
+    resolution: f64,
+    probe: &mut dyn FnMut(f64) -> Option<T>,
+) -> Result<(f64, T), f64> {
+    let (mut good, mut best, mut bad) = bracket(schedule, probe)?;
+    while (bad - good).abs() > resolution + 1e-12 {
+        let next = 0.5 * (good + bad);
+        match probe(next) {
+            Some(t) => (good, best) = (next, t),
+            None => bad = next,
+        }
+    }
+    Ok((good, best))
+}
+
+/// (feasible value, its result, infeasible value) by the schedule.
+fn bracket<T>(
+    schedule: &Schedule,
+    probe: &mut dyn FnMut(f64) -> Option<T>,
+) -> Result<(f64, T, f64), f64> {
+    match *schedule {
+        Schedule::Stepped {
+            initial,
+            step,
+            lowest,
+            halving_bounds,
+        } => {
+            let mut sd = initial;
+            let mut best = loop {
+                if let Some(t) = probe(sd) {
+                    break t;
+                }
+                if sd / 2.0 < lowest {
+                    return Err(sd);
+                }
+                sd /= 2.0;
+            };
+            if halving_bounds && sd < initial {
+                return Ok((sd, best, 2.0 * sd));
+            }
+            let mut good = sd;
+            loop {
+                let next = good + step;
+                match probe(next) {
+                    Some(t) => (good, best) = (next, t),
+                    None => return Ok((good, best, next)),
+                }
+            }
+        }
+        Schedule::Geometric {
+            first,
+            up,
+            down,
+            lowest,
+        } => match probe(first) {
+            Some(mut best) => {
+                let mut good = first;
+                loop {
+                    let next = good * up;
+                    match probe(next) {
+                        Some(t) => (good, best) = (next, t),
+                        None => return Ok((good, best, next)),
+                    }
+                }
+            }
+            None => {
+                let mut bad = first;
+                loop {
+                    let next = bad * down;
+                    if next < lowest {
+                        return Err(bad);
+                    }
+                    match probe(next) {
+                        Some(t) => return Ok((next, t, bad)),
+                        None => bad = next,
+                    }
+                }
+            }
+        },
+        Schedule::Between { good, bad } => {
+            let best = probe(good).ok_or(good)?;
+            match probe(bad) {
+                Some(t) => Ok((bad, t, bad)),
+                None => Ok((good, best, bad)),
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The speeds a schedule tries against a threshold: feasible below `v_max`.
+    fn tried(schedule: Schedule, v_max: f64) -> (Result<f64, f64>, Vec<f64>) {
+        let mut seen = Vec::new();
+        let r = fastest(&schedule, 0.001, &mut |v| {
+            seen.push(v);
+            (v <= v_max).then_some(v)
+        });
+        (r.map(|x| x.0), seen)
+    }
+
+    #[test]
+    fn each_schedule_brackets_and_bisects_to_the_threshold() {
+        let stepped = Schedule::Stepped {
+            initial: 0.15,
+            step: 0.01,
+            lowest: 0.002,
+            halving_bounds: false,
+        };
+        let geometric = Schedule::Geometric {
+            first: 0.3,
+            up: 1.5,
+            down: 0.85,
+            lowest: 0.002,
+        };
+        for v_max in [0.013, 0.2444, 0.9] {
+            for s in [stepped, geometric] {
+                let (r, seen) = tried(s, v_max);
+                let v = r.unwrap_or(f64::NAN);
+                assert!(
+                    v <= v_max && v_max - v <= 0.001 + 1e-12,
+                    "{s:?} at {v_max}: {v}"
+                );
+                assert!(seen.len() < 200, "{s:?}: {} probes", seen.len());
+            }
+        }
+        // the paper's schedule: 0.15, then up by 0.01: 0.16 ... 0.25 fails, then bisection
+        let (_, seen) = tried(stepped, 0.2444);
+        assert_eq!(seen[..3], [0.15, 0.16, 0.17]);
+        let near = |x: f64| seen.iter().any(|v| (v - x).abs() < 1e-9);
+        assert!(near(0.25) && near(0.245) && near(0.2425), "{seen:?}");
+        // halving: 0.15 and 0.075 fail; with halving_bounds the bisection is in [0.0375, 0.075]
+        let bounded = Schedule::Stepped {
+            initial: 0.15,
+            step: 0.01,
+            lowest: 0.002,
+            halving_bounds: true,
+        };
+        let (_, seen) = tried(bounded, 0.05);
+        assert_eq!(seen[..3], [0.15, 0.075, 0.0375]);
+        assert!((seen[3] - 0.05625).abs() < 1e-12, "{seen:?}");
+    }
+
+    #[test]
+    fn nothing_feasible_is_an_error_with_the_last_value_tried() {
+        let s = Schedule::Stepped {
+            initial: 0.15,
+            step: 0.01,
+            lowest: 0.002,
+            halving_bounds: false,
+        };
+        let (r, seen) = tried(s, 0.0);
+        assert_eq!(r, Err(*seen.last().unwrap_or(&0.0)));
+        assert!(seen.iter().all(|&v| v >= 0.002));
+        // the good end of a Between that fails is the error
+        let (r, seen) = tried(
+            Schedule::Between {
+                good: 0.3,
+                bad: 0.0,
+            },
+            -1.0,
+        );
+        assert_eq!((r, seen), (Err(0.3), vec![0.3]));
+    }
+
+    #[test]
+    fn between_bisects_towards_the_bad_end_in_either_direction() {
+        // the smallest margin that passes: feasible at and above 0.07 (x = margin, good = 0.3)
+        let mut seen = Vec::new();
+        let r = fastest(
+            &Schedule::Between {
+                good: 0.3,
+                bad: 0.0,
+            },
+            0.005,
+            &mut |m| {
+                seen.push(m);
+                (m >= 0.07).then_some(m)
+            },
+        );
+        let m = r.map(|x| x.0).unwrap_or(f64::NAN);
+        assert!((0.07..0.075 + 1e-12).contains(&m), "{m}");
+        assert_eq!(seen[..3], [0.3, 0.0, 0.15]);
+        // both ends feasible: the bad end is the answer after two probes
+        let r = fastest(
+            &Schedule::Between {
+                good: 0.3,
+                bad: 0.1,
+            },
+            0.005,
+            &mut Some,
+        );
+        assert_eq!(r.map(|x| x.0), Ok(0.1));
+    }
+}
