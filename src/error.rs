@@ -151,14 +151,14 @@ pub enum Error {
     },
     /// No motion at any speed down to `speed` keeps the limits; `s` is where the deepest attempt
     /// stopped and `cause` what bound there.
-    #[error("no feasible motion at {speed:.4} m/s or faster: the best attempt stopped at s = {s:.4} m ({cause})")]
+    #[error("no feasible motion at {speed:.4} m/s or faster: the best attempt stopped at s = {s:.4} m ({stop})")]
     Infeasible {
         /// The lowest speed tried, m/s.
         speed: f64,
         /// Arc length where the deepest attempt stopped, m.
         s: f64,
-        /// What bound there (joint and limit).
-        cause: String,
+        /// Why it stopped there (which limit of which joint, or what was missing).
+        stop: crate::planner::stop::Stop,
     },
     /// A plan file is malformed.
     #[error("plan {what}: {reason}")]

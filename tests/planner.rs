@@ -274,8 +274,12 @@ fn every_plan_stays_below_the_pointwise_bound() {
         .iter()
         .filter(|b| b.speed < redundant_plan::planner::bound::SPEED_CAP)
     {
+        use redundant_plan::planner::Binding;
         assert!(
-            b.binding.starts_with("torque j") || b.binding.starts_with("velocity j"),
+            matches!(
+                b.binding,
+                Binding::Torque { .. } | Binding::Velocity { joint: Some(_) }
+            ),
             "{b:?}"
         );
     }
@@ -350,11 +354,11 @@ fn diagnostics_name_the_binding_joint_and_limit() {
             rv: vb.hi - 1e-3 * vb.width(),
         };
         if let Some(node) = st.node(k, x) {
-            let msg = st.diagnose(&node);
-            assert_eq!(
-                msg,
-                format!("joint {} velocity limit", vb.hi_joint.unwrap() + 1),
-                "rx {rx}"
+            let binding = st.diagnose(&node);
+            let want = redundant_plan::planner::Binding::Velocity { joint: vb.hi_joint };
+            assert!(
+                vb.hi_joint.is_some() && binding == want,
+                "rx {rx}: {binding:?}"
             );
             checked += 1;
         }
@@ -368,11 +372,11 @@ fn diagnostics_name_the_binding_joint_and_limit() {
             },
         ) {
             let b = node.point.torque_bounds(&limits.torque);
-            let msg = st.diagnose(&node);
+            let binding = st.diagnose(&node);
             assert!(
-                msg.contains(&format!("joint {} sets F_tau", b.lo_joint.unwrap() + 1))
-                    && msg.contains(&format!("joint {} sets G_tau", b.hi_joint.unwrap() + 1)),
-                "{msg}"
+                matches!(binding, redundant_plan::planner::Binding::Torque { lower, upper, .. }
+                    if lower == b.lo_joint && upper == b.hi_joint && lower.is_some() && upper.is_some()),
+                "{binding:?}"
             );
             checked += 1;
         }

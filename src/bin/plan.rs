@@ -124,7 +124,7 @@ impl Progress for Line {
             (true, _) => eprintln!("           {sd:.4} m/s: motion found"),
             (false, Some(f)) => eprintln!(
                 "           {sd:.4} m/s: none (stopped at s = {:.4} m: {})",
-                f.s, f.cause
+                f.s, f.stop
             ),
             (false, None) => eprintln!("           {sd:.4} m/s: none"),
         }
@@ -301,7 +301,7 @@ fn run_bound(cli: &Cli, arm: &Arm, path: &HandPath) -> Result<ExitCode, Error> {
     let written = report::write_bound(&points, &out)?;
     let worst = points.iter().min_by(|a, b| a.speed.total_cmp(&b.speed));
     if let Some(w) = worst {
-        println!("pointwise bound (margin {}): minimum {:.4} m/s at s = {:.4} m ({}), {} points in {:.1} s", cli.margin, w.speed, w.s, w.binding, points.len(), t0.elapsed().as_secs_f64());
+        println!("pointwise bound (margin {}): minimum {:.4} m/s at s = {:.4} m ({}), {} points in {:.1} s", cli.margin, w.speed, w.s, w.binding.short(), points.len(), t0.elapsed().as_secs_f64());
     }
     print_written(&written);
     Ok(ExitCode::SUCCESS)

@@ -6,7 +6,7 @@
 //! section), each with its difficult path (15) and its connection back (Fig. 3, Fig. 4), until
 //! `keep` of them join the motion: only those seed the next speed, so the rest need no search.
 
-use super::chain::{sample_of, Chain, EdgeState, Failure, Stats};
+use super::chain::{sample_of, Chain, EdgeState, Stats};
 use super::config::SearchConfig;
 use super::difficult::find_path_or_natural;
 use super::easy::{
@@ -16,6 +16,7 @@ use super::motion::{first_with_ramps, ramp_in_feasible, Generated};
 use super::problem::{start_grid, Problem};
 use super::progress::Progress;
 use super::step::{Node, State, Step, Stepper};
+use super::stop::{Failure, Stop};
 use super::track::Track;
 use crate::arm::Elbow;
 use crate::plan::{Section, SectionKind};
@@ -73,9 +74,16 @@ struct Ctx<'a> {
     config: &'a SearchConfig,
 }
 
-type Failed = (usize, String);
-
 impl Ctx<'_> {
+    /// A failure at sample k of the track.
+    fn at(&self, k: usize, stop: Stop) -> Failure {
+        let n = self.track.intervals();
+        Failure {
+            s: self.track.samples[k.min(n)].s,
+            stop,
+        }
+    }
+
     fn stepper(&self, elbow: Elbow) -> Stepper<'_> {
         self.problem.stepper(self.track, elbow)
     }
@@ -88,20 +96,16 @@ impl Ctx<'_> {
         span: Span,
         order: &[usize],
         surface_ok: bool,
-    ) -> (Result<Piece, Failed>, bool, Tried) {
+    ) -> (Result<Piece, Failure>, bool, Tried) {
         let Span { k0, k1, entry } = span;
         let mut tried = Tried::default();
         let st = self.stepper(edge.elbow);
         let Some(node) = st.node(k0, edge.x) else {
-            return (
-                Err((k0, "edge state outside the operational area".into())),
-                false,
-                tried,
-            );
+            return (Err(self.at(k0, Stop::OutsideOperationalArea)), false, tried);
         };
         let steps = match find_path_or_natural(&st, node, k1) {
             Ok(s) => s,
-            Err(d) => return (Err((d.k, d.cause)), false, tried),
+            Err(f) => return (Err(f), false, tried),
         };
         let end = steps.last().map_or(node, |s| s.next);
         // how the motion reaches this edge state: (previous piece, start state, Ra before k0)
@@ -139,8 +143,7 @@ impl Ctx<'_> {
             }
         });
         let Some(piece) = piece else {
-            let why = "no connection over the easy section reaches this edge state";
-            return (Err((k0, why.into())), true, tried);
+            return (Err(self.at(k0, Stop::NoConnection)), true, tried);
         };
         // a start the ramp from rest cannot reach is no start (not even one at Rv = 0: at speed
         // the limits may force Rv to change at s0 faster than a ramp can follow)
@@ -156,8 +159,7 @@ impl Ctx<'_> {
             })
         });
         if !reachable {
-            let why = "no ramp from rest reaches the start this edge state's motion needs";
-            return (Err((0, why.into())), true, tried);
+            return (Err(self.at(0, Stop::NoRampToStart)), true, tried);
         }
         (Ok(piece), true, tried)
     }
@@ -224,7 +226,7 @@ pub fn attempt(
     let mut arena: Vec<Piece> = Vec::new();
     let mut layer: Vec<usize> = Vec::new();
     let mut alive_out: Vec<Vec<EdgeState>> = Vec::new();
-    let mut failure: Option<Failed> = None;
+    let mut failure: Option<Failure> = None;
     let mut tried = Tried::default();
     let difficult: Vec<usize> = (0..sections.len())
         .filter(|&i| sections[i].kind == SectionKind::Difficult)
@@ -262,7 +264,7 @@ pub fn attempt(
             entry: &entry,
         };
         let (pieces, f) = run_layer(&ctx, &arrivals, edges_here, span, stats, &mut tried);
-        if let Some(f) = f.filter(|f| failure.as_ref().is_none_or(|g| f.0 > g.0)) {
+        if let Some(f) = f.filter(|f| failure.as_ref().is_none_or(|g| f.s > g.s)) {
             failure = Some(f);
         }
         progress.section(sd, d + 1, difficult.len(), pieces.len());
@@ -301,26 +303,17 @@ pub fn attempt(
     let chain = first_with_ramps(problem, &complete);
     if chain.is_none() && (!layer.is_empty() || difficult.is_empty()) {
         failure = Some(if complete.is_empty() && difficult.is_empty() {
-            (
-                n,
-                "no natural path from a start at rest in Rv follows the easy path".into(),
-            )
+            ctx.at(n, Stop::NoNaturalPath)
         } else if complete.is_empty() {
-            (n, "no free end from the last difficult section".into())
+            ctx.at(n, Stop::NoFreeEnd)
         } else {
-            (
-                0,
-                "no ramp from or to rest meets the motion within the limits".into(),
-            )
+            ctx.at(0, Stop::NoRamps)
         });
     }
     Attempt {
         chain,
         alive: alive_out,
-        failure: failure.map(|(k, cause)| Failure {
-            s: track.samples[k.min(n)].s,
-            cause,
-        }),
+        failure,
     }
 }
 
@@ -386,7 +379,7 @@ fn run_layer(
     span: Span,
     stats: &mut Stats,
     tried: &mut Tried,
-) -> (Vec<Piece>, Option<Failed>) {
+) -> (Vec<Piece>, Option<Failure>) {
     let entry = span.entry;
     // natural arrivals first, then the grid
     let edges: Vec<EdgeState> = arrivals
@@ -427,7 +420,7 @@ fn run_layer(
     let mut order: Vec<(f64, usize)> = (0..edges.len()).map(|i| (rank(i), i)).collect();
     order.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
     let mut pieces = Vec::new();
-    let mut failure: Option<Failed> = None;
+    let mut failure: Option<Failure> = None;
     let chunk = 2 * rayon::current_num_threads().max(1);
     for group in order.chunks(chunk) {
         if pieces.len() >= ctx.config.keep {
@@ -445,7 +438,7 @@ fn run_layer(
             tried.surfaces += t.surfaces;
             match r {
                 Ok(p) => pieces.push(p),
-                Err(f) if failure.as_ref().is_none_or(|g| f.0 > g.0) => failure = Some(f),
+                Err(f) if failure.as_ref().is_none_or(|g| f.s > g.s) => failure = Some(f),
                 Err(_) => {}
             }
         }

@@ -12,6 +12,7 @@ use super::problem::{start_grid, Problem};
 use super::progress::Progress;
 use super::speed::{fastest, Schedule};
 use super::step::{Choice, State};
+use super::stop::{Failure, Stop};
 use super::track::Track;
 use crate::arm::{Arm, Elbow};
 use crate::error::{Error, Result};
@@ -65,14 +66,14 @@ pub fn reach_on(problem: &Problem, track: &Track, starts: &[(Elbow, f64)]) -> (V
 
 /// The Ra = 0 motion at speed sd from the first start (in [`starts`] order) that completes the
 /// path and whose ramps from and to rest keep the limits (of the first
-/// [`RAMP_TRIES`] that complete); otherwise how far the best start
-/// got (intervals) and whether it was the ramps that failed.
+/// [`RAMP_TRIES`] that complete); otherwise how far the best start got, or that the ramps
+/// failed.
 fn best_start(
     arm: &Arm,
     path: &HandPath,
     sd: f64,
     config: &SearchConfig,
-) -> std::result::Result<Generated, (usize, bool)> {
+) -> std::result::Result<Generated, Failure> {
     let starts = starts();
     let (reached, n) = reach(arm, path, sd, config, &starts);
     let chains: Vec<Chain> = starts
@@ -89,8 +90,18 @@ fn best_start(
         .collect();
     let problem = Problem::new(arm, path, config);
     let ramps_failed = !chains.is_empty();
-    first_with_ramps(&problem, &chains)
-        .ok_or((reached.iter().copied().max().unwrap_or(0), ramps_failed))
+    let deepest = reached.iter().copied().max().unwrap_or(0);
+    first_with_ramps(&problem, &chains).ok_or(if ramps_failed {
+        Failure {
+            s: 0.0,
+            stop: Stop::NaturalWithoutRamps,
+        }
+    } else {
+        Failure {
+            s: deepest as f64 * sd * config.dt,
+            stop: Stop::NaturalBreaksLimit,
+        }
+    })
 }
 
 /// The fastest Ra = 0 motion (its chain and generated motion): halve the speed until some start completes the path (ramps
@@ -107,31 +118,21 @@ pub fn ra0(
         lowest: config.lowest_speed,
         halving_bounds: true,
     };
-    let mut last_miss = (0, false);
+    let mut last_miss = Failure {
+        s: 0.0,
+        stop: Stop::NothingTried,
+    };
     let found = fastest(&schedule, config.resolution, &mut |sd| {
         progress.speed(sd, 2 * RX_GRID);
         best_start(arm, path, sd, config)
             .map_err(|miss| last_miss = miss)
             .ok()
     });
-    found.map(|(_, generated)| generated).map_err(|sd| {
-        let (k, ramps) = last_miss;
-        let (s, cause) = if ramps {
-            (
-                0.0,
-                "no ramp from rest to s0, or back to rest from the end, meets an Ra = 0 \
-                 motion within the limits",
-            )
-        } else {
-            (
-                k as f64 * sd * config.dt,
-                "Ra = 0 from every initial Rx breaks a limit",
-            )
-        };
-        Error::Infeasible {
-            speed: sd,
-            s,
-            cause: cause.into(),
-        }
-    })
+    found
+        .map(|(_, generated)| generated)
+        .map_err(|speed| Error::Infeasible {
+            speed,
+            s: last_miss.s,
+            stop: last_miss.stop,
+        })
 }

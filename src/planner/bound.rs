@@ -6,6 +6,7 @@
 //! the best point, so it is a numerical estimate of the bound, not a proof.
 
 use super::step::Limits;
+use super::stop::Binding;
 use crate::arm::{Arm, Elbow, Vec3};
 use crate::path::HandPath;
 use crate::redundancy::{Configuration, RedundantPoint, TaskPoint, SIGMA_HAND_ANGLE};
@@ -26,8 +27,9 @@ pub struct BoundPoint {
     pub s: f64,
     /// Highest feasible constant hand speed there, m/s.
     pub speed: f64,
-    /// What binds just above it: "torque j<lo>/j<hi>" or "velocity j<i>".
-    pub binding: String,
+    /// What binds just above it (written "torque j<lo>/j<hi>" or "velocity j<i>" in
+    /// bound.csv, [`Binding::short`]).
+    pub binding: Binding,
 }
 
 /// Feasibility margin of a state at speed sd on the path point (side `left`): the torque
@@ -39,20 +41,21 @@ fn margin(
     elbow: Elbow,
     rx: f64,
     rv: f64,
-) -> (f64, String) {
+) -> (f64, Binding) {
     let sigma = Vec3::from(SIGMA_HAND_ANGLE);
     let Ok(p) = RedundantPoint::new(arm, &sigma, task, rx, rv, elbow) else {
-        return (f64::NEG_INFINITY, "workspace".into());
+        return (f64::NEG_INFINITY, Binding::Workspace);
     };
     if let Some(j) = (0..3).find(|&i| p.qd[i].abs() > limits.velocity[i]) {
-        return (f64::NEG_INFINITY, format!("velocity j{}", j + 1));
+        return (f64::NEG_INFINITY, Binding::Velocity { joint: Some(j) });
     }
     let b = p.torque_bounds(&limits.torque);
-    let name = |j: Option<usize>| j.map_or("-".into(), |j| (j + 1).to_string());
-    (
-        b.width(),
-        format!("torque j{}/j{}", name(b.lo_joint), name(b.hi_joint)),
-    )
+    let binding = Binding::Torque {
+        lower: b.lo_joint,
+        upper: b.hi_joint,
+        width: b.width(),
+    };
+    (b.width(), binding)
 }
 
 /// The best (largest margin) state at speed sd: grid over both branches, then a local
@@ -64,7 +67,7 @@ fn best_margin(
     s: f64,
     left: bool,
     sd: f64,
-) -> (f64, String) {
+) -> (f64, Binding) {
     let pt = if left {
         path.point_left(s)
     } else {
@@ -78,7 +81,7 @@ fn best_margin(
     let sigma = Vec3::from(SIGMA_HAND_ANGLE);
     let mut best = (
         f64::NEG_INFINITY,
-        String::from("workspace"),
+        Binding::Workspace,
         Elbow::Positive,
         0.0,
         0.0,
@@ -141,7 +144,7 @@ fn bound_at(arm: &Arm, limits: &Limits, path: &HandPath, s: f64) -> BoundPoint {
         return BoundPoint {
             s,
             speed: hi,
-            binding: "none below the cap".into(),
+            binding: Binding::None,
         };
     }
     for _ in 0..14 {
@@ -156,7 +159,7 @@ fn bound_at(arm: &Arm, limits: &Limits, path: &HandPath, s: f64) -> BoundPoint {
         .iter()
         .map(|&left| best_margin(arm, limits, path, s, left, hi))
         .find(|m| m.0 < 0.0)
-        .map_or(String::new(), |m| m.1);
+        .map_or(Binding::None, |m| m.1);
     BoundPoint {
         s,
         speed: lo,

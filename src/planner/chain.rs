@@ -32,15 +32,6 @@ pub struct Chain {
     pub ras: Vec<f64>,
 }
 
-/// Where the deepest failed attempt stopped.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Failure {
-    /// Arc length, m.
-    pub s: f64,
-    /// What bound.
-    pub cause: String,
-}
-
 /// An edge state: (Rx, Rv) at a section switching point, on one elbow branch.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EdgeState {

@@ -2,6 +2,7 @@
 //! sample among admissible values by the evaluation function (15); the path does not branch.
 
 use super::step::{Choice, Node, Step, Stepper};
+use super::stop::{Failure, Stop};
 
 /// Values of E closer than this are ties. E saturates far from the limits (both terms tend to
 /// 1 once the margins exceed a few units), and there its differences carry no information.
@@ -28,15 +29,6 @@ pub fn evaluation(stepper: &Stepper, node: &Node) -> f64 {
     e_tau + e_v
 }
 
-/// Why a path stopped early.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Dead {
-    /// The sample at which no admissible Ra remained.
-    pub k: usize,
-    /// What bound there.
-    pub cause: String,
-}
-
 /// [`find_path`], and where it dies the natural path from the same edge state (Ra = 0 where
 /// admissible, the nearest admissible value elsewhere) as a second chance; still one path per
 /// edge state, neither branching nor joining.
@@ -44,7 +36,7 @@ pub fn find_path_or_natural(
     stepper: &Stepper,
     start: Node,
     k_end: usize,
-) -> Result<Vec<Step>, Dead> {
+) -> Result<Vec<Step>, Failure> {
     find_path(stepper, start, k_end).or_else(|dead| {
         let mut steps = Vec::new();
         let mut node = start;
@@ -62,7 +54,7 @@ pub fn find_path_or_natural(
 /// Greedy path from `start` to sample `k_end` (inclusive): at each sample the candidate with the
 /// highest E at the next sample; ties (within [`TIE`]) go to the smallest |Ra|, the minimum
 /// joint-acceleration motion, which keeps the self-motion smooth while the limits are far.
-pub fn find_path(stepper: &Stepper, start: Node, k_end: usize) -> Result<Vec<Step>, Dead> {
+pub fn find_path(stepper: &Stepper, start: Node, k_end: usize) -> Result<Vec<Step>, Failure> {
     let mut steps = Vec::with_capacity(k_end.saturating_sub(start.k));
     let mut node = start;
     while node.k < k_end {
@@ -98,9 +90,9 @@ pub fn find_path(stepper: &Stepper, start: Node, k_end: usize) -> Result<Vec<Ste
             }
         }
         let Some((_, _, step)) = best else {
-            return Err(Dead {
-                k: node.k,
-                cause: stepper.diagnose(&node),
+            return Err(Failure {
+                s: stepper.track.samples[node.k].s,
+                stop: Stop::Limit(stepper.diagnose(&node)),
             });
         };
         node = step.next;

@@ -22,6 +22,7 @@ pub mod search;
 pub mod sections;
 pub mod speed;
 pub mod step;
+pub mod stop;
 pub mod track;
 
 use crate::arm::Arm;
@@ -29,7 +30,7 @@ use crate::error::Result;
 use crate::path::HandPath;
 use crate::plan::check::{check, CheckReport};
 use crate::plan::{self, Plan, Section};
-pub use chain::{Chain, EdgeState, Failure, Stats};
+pub use chain::{Chain, EdgeState, Stats};
 pub use config::{
     check_config, Method, PlannerConfig, RampConfig, SearchConfig, SectionMode, MIN_BINS,
 };
@@ -37,6 +38,7 @@ use motion::Motion;
 pub use problem::Problem;
 pub use progress::{Progress, Quiet};
 use std::path::Path;
+pub use stop::{Binding, Failure, Stop};
 
 /// A planned motion and how it was found.
 #[derive(Debug, Clone)]

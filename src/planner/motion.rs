@@ -7,6 +7,7 @@ use super::chain::Chain;
 use super::config::RampConfig;
 use super::problem::Problem;
 use super::step::{Choice, Node, Stepper};
+use super::stop::Stop;
 use super::track::{Profile, Track};
 use crate::arm::Vec3;
 use crate::error::{Error, Result};
@@ -266,38 +267,25 @@ pub fn generate(problem: &Problem, chain: &Chain) -> Result<Motion> {
     let (path, dt, ramp) = (problem.path, problem.dt, &problem.ramp);
     let track = problem.track(chain.speed);
     let st = problem.stepper(&track, chain.elbow);
-    let fail = |s: f64, why: &str| Error::Infeasible {
+    let fail = |s: f64, stop: Stop| Error::Infeasible {
         speed: chain.speed,
         s,
-        cause: why.to_string(),
+        stop,
     };
-    let start = st.node(0, chain.start).ok_or_else(|| {
-        fail(
-            0.0,
-            "the planned start state is outside the operational area",
-        )
-    })?;
-    let nodes = replay(&st, start, &chain.ras)
-        .ok_or_else(|| fail(0.0, "the planned motion does not replay within the limits"))?;
+    let start = st
+        .node(0, chain.start)
+        .ok_or_else(|| fail(0.0, Stop::StartOutside))?;
+    let nodes = replay(&st, start, &chain.ras).ok_or_else(|| fail(0.0, Stop::NoReplay))?;
     let n = track.intervals();
     let tries = |f: &dyn Fn(f64) -> Option<RampMotion>| {
         (0..6).find_map(|i| f(ramp.acceleration / 2f64.powi(i)))
     };
     let (in_nodes, in_ras, a_in) = tries(&|a| ramp_in(path, &st, &nodes[0], chain.speed, a))
-        .ok_or_else(|| {
-            fail(
-                0.0,
-                "no ramp-in from rest meets the planned start state within the limits",
-            )
-        })?;
+        .ok_or_else(|| fail(0.0, Stop::NoRampIn))?;
     let s_n = track.samples[n].s;
     let (out_nodes, out_ras, a_out) =
-        tries(&|a| ramp_out(path, &st, &nodes[n], s_n, chain.speed, a)).ok_or_else(|| {
-            fail(
-                s_n,
-                "no ramp-out to rest from the planned final state within the limits",
-            )
-        })?;
+        tries(&|a| ramp_out(path, &st, &nodes[n], s_n, chain.speed, a))
+            .ok_or_else(|| fail(s_n, Stop::NoRampOut))?;
     let hold = (ramp.hold / dt).round() as usize;
     let mut out = Vec::new();
     let in_s0 = -0.5 * chain.speed * (in_ras.len() as f64 * dt);

@@ -7,12 +7,13 @@
 //! the last success and the first failure down to the resolution (the paper stops at sd - dsd).
 
 use super::attempt::attempt;
-use super::chain::{sample_of, Chain, EdgeState, Failure, Stats};
+use super::chain::{sample_of, Chain, EdgeState, Stats};
 use super::config::SearchConfig;
 use super::problem::{rx_grid, Problem};
 use super::progress::Progress;
 use super::speed::{fastest, Schedule};
 use super::step::State;
+use super::stop::{Failure, Stop};
 use super::track::Track;
 use crate::arm::{Arm, Elbow};
 use crate::error::{Error, Result};
@@ -176,12 +177,12 @@ pub fn search(
     let best = found.map_err(|sd| {
         let f = last_failure.take().unwrap_or(Failure {
             s: 0.0,
-            cause: "no edge state in the operational area".into(),
+            stop: Stop::NoEdgeState,
         });
         Error::Infeasible {
             speed: sd,
             s: f.s,
-            cause: f.cause,
+            stop: f.stop,
         }
     })?;
     let (_, (chain, motion)) = best;

@@ -5,6 +5,7 @@
 //! ([`Choice`]) that keeps |tau| <= tau_lim at the interval's start, at its end (Ra still held),
 //! on both sides of every acceleration jump inside it, and |qd| <= qd_lim at its end.
 
+use super::stop::Binding;
 use super::track::Track;
 use crate::arm::{Arm, Elbow, Vec3};
 use crate::redundancy::{state_rate, Bounds, Configuration, RedundantPoint, TaskPoint};
@@ -396,27 +397,25 @@ struct Trial {
 impl Stepper<'_> {
     /// Which limits bind at `node` when no step can be taken from it: the joints whose torque
     /// limits set F_tau and G_tau over the interval, or the velocity limit.
-    pub fn diagnose(&self, node: &Node) -> String {
+    pub fn diagnose(&self, node: &Node) -> Binding {
         let b0 = node.point.torque_bounds(&self.limits.torque);
-        let joint = |j: Option<usize>| j.map_or("-".to_string(), |j| (j + 1).to_string());
         let vb = node
             .point
             .config
             .velocity_bounds(&self.track.samples[node.k].task.rd, &self.limits.velocity);
         let v_margin = (vb.hi - node.x.rv).min(node.x.rv - vb.lo);
         if v_margin < 0.05 * vb.width().max(1e-9) {
-            let j = if vb.hi - node.x.rv < node.x.rv - vb.lo {
+            let joint = if vb.hi - node.x.rv < node.x.rv - vb.lo {
                 vb.hi_joint
             } else {
                 vb.lo_joint
             };
-            return format!("joint {} velocity limit", joint(j));
+            return Binding::Velocity { joint };
         }
-        format!(
-            "torque limits: joint {} sets F_tau, joint {} sets G_tau, width {:.1} rad/s^2",
-            joint(b0.lo_joint),
-            joint(b0.hi_joint),
-            b0.width()
-        )
+        Binding::Torque {
+            lower: b0.lo_joint,
+            upper: b0.hi_joint,
+            width: b0.width(),
+        }
     }
 }

@@ -211,7 +211,7 @@ pub fn write_bound(
 ) -> crate::Result<Vec<PathBuf>> {
     let mut csv = String::from("s_m,bound_m_s,binding\n");
     for p in points {
-        let _ = writeln!(csv, "{},{},{}", p.s, p.speed, p.binding);
+        let _ = writeln!(csv, "{},{},{}", p.s, p.speed, p.binding.short());
     }
     let series = plots::Series {
         name: "pointwise bound".into(),

@@ -18,6 +18,7 @@ use super::chain::Chain;
 use super::motion::Generated;
 use super::problem::Problem;
 use super::speed::{fastest, Schedule};
+use super::stop::{Failure, Stop};
 use super::track::Track;
 use crate::arm::{Arm, Elbow};
 use extract::extract;
@@ -51,9 +52,6 @@ pub struct OptimalStats {
     pub speeds: usize,
 }
 
-/// Why no motion was found at a speed: the arc length (m) and what happened there.
-type Miss = (f64, &'static str);
-
 /// A complete motion at speed sd through the viable sets, with ramps that keep the limits;
 /// otherwise where the viable set emptied (the last sample, going back from the end, whose set
 /// is empty) or that the extraction failed.
@@ -63,7 +61,7 @@ fn at_speed(
     config: &super::config::SearchConfig,
     sd: f64,
     bins: usize,
-) -> std::result::Result<Generated, Miss> {
+) -> std::result::Result<Generated, Failure> {
     let problem = Problem::new(arm, path, config);
     let track = problem.track(sd);
     let v = viability(&problem, &track, bins);
@@ -71,16 +69,16 @@ fn at_speed(
         .rev()
         .find(|&k| v.sets[k].iter().flatten().all(Cell::is_empty))
     {
-        return Err((
-            track.samples[k].s,
-            "the viable set over (Rx, Rv) is empty there",
-        ));
+        return Err(Failure {
+            s: track.samples[k].s,
+            stop: Stop::ViableSetEmpty,
+        });
     }
     let with_ramps = |chain: &Chain| super::motion::generate(&problem, chain).ok();
-    extract(&problem, &track, &v, &with_ramps).ok_or((
-        0.0,
-        "the viable set reaches s0, but no motion with ramps within the limits was extracted",
-    ))
+    extract(&problem, &track, &v, &with_ramps).ok_or(Failure {
+        s: 0.0,
+        stop: Stop::NotExtracted,
+    })
 }
 
 /// Speed factor of the steps up from a feasible probe.
@@ -98,16 +96,15 @@ pub fn optimal(
     progress: &dyn super::progress::Progress,
 ) -> crate::Result<(Generated, OptimalStats)> {
     let mut stats = OptimalStats { speeds: 0 };
-    let mut last_miss: Miss = (0.0, "no speed tried");
+    let mut last_miss = Failure {
+        s: 0.0,
+        stop: Stop::NothingTried,
+    };
     let mut try_at = |sd: f64| {
         stats.speeds += 1;
         progress.speed(sd, 0);
         let r = at_speed(arm, path, config, sd, bins);
-        let failure = r.as_ref().err().map(|&(s, cause)| super::chain::Failure {
-            s,
-            cause: cause.into(),
-        });
-        progress.outcome(sd, r.is_ok(), failure.as_ref());
+        progress.outcome(sd, r.is_ok(), r.as_ref().err());
         r.map_err(|m| last_miss = m).ok()
     };
     // a first probe at twice the initial speed, then geometric steps up (after a success) or
@@ -122,8 +119,8 @@ pub fn optimal(
     let found = fastest(&schedule, config.resolution, &mut try_at);
     let best = found.map_err(|speed| crate::Error::Infeasible {
         speed,
-        s: last_miss.0,
-        cause: last_miss.1.into(),
+        s: last_miss.s,
+        stop: last_miss.stop,
     })?;
     Ok((best.1, stats))
 }
