@@ -231,38 +231,66 @@ fn run(plan: &Plan, arm: &Arm, model_file: &std::path::Path, limits: bool) -> Re
     let path = HandPath::from_spec(plan.path.clone())?;
     let mut model = Model::from_xml(model_file)?;
     model.disable_frictionloss();
-    let mut torque = Torque {
-        data: Data::new(&model),
-        coulomb: arm.coulomb,
-    };
     let judged = |v: f64| if limits { v } else { f64::INFINITY };
-    let lim = arm
-        .torque_limit
-        .map(|t| judged(t * (1.0 - plan.torque_margin)));
-    let vlim = arm.velocity_limit.map(judged);
-    let mut r = CheckReport::default();
-    shape(plan, &path)?;
+    let mut c = Checker {
+        plan,
+        arm,
+        torque: Torque {
+            data: Data::new(&model),
+            coulomb: arm.coulomb,
+        },
+        lim: arm
+            .torque_limit
+            .map(|t| judged(t * (1.0 - plan.torque_margin))),
+        vlim: arm.velocity_limit.map(judged),
+        qdd_max: plan
+            .qdd
+            .iter()
+            .flat_map(|v| v.iter())
+            .fold(1.0f64, |m, x| m.max(x.abs())),
+        r: CheckReport::default(),
+        path,
+    };
+    shape(plan, &c.path)?;
     let n = plan.len();
-    let qdd_max = plan
-        .qdd
-        .iter()
-        .flat_map(|v| v.iter())
-        .fold(1.0f64, |m, x| m.max(x.abs()));
     for k in 0..n {
+        c.sample(k)?;
+        if k + 1 < n {
+            c.interval(k)?;
+        }
+    }
+    Ok(c.r)
+}
+
+/// What the check works with while it walks the plan, and what it measured so far.
+struct Checker<'p, 'm> {
+    plan: &'p Plan,
+    arm: &'p Arm,
+    path: HandPath,
+    torque: Torque<'m>,
+    /// Torque limits judged, N m (infinite: not judged).
+    lim: [f64; 3],
+    /// Velocity limits judged, rad/s (infinite: not judged).
+    vlim: [f64; 3],
+    /// max |qdd| over the plan (at least 1), rad/s^2: the scale of the qdd residuals.
+    qdd_max: f64,
+    r: CheckReport,
+}
+
+impl Checker<'_, '_> {
+    /// Sample k: the hand on the path (its straight extensions on the ramps), Rx and Rv from q
+    /// and qd, the hand speed in the path phase, tau against MuJoCo and the limits.
+    fn sample(&mut self, k: usize) -> Result<()> {
+        let plan = self.plan;
         let (q, qd, qdd) = (v3(&plan.q[k]), v3(&plan.qd[k]), v3(&plan.qdd[k]));
-        // hand on the path (its straight extensions on the ramps)
-        let dev = (arm.forward_kinematics(&q) - path.point(plan.s[k]).f).norm();
-        r.path_deviation_m = r.path_deviation_m.max(dev);
+        let dev = (self.arm.forward_kinematics(&q) - self.path.point(plan.s[k]).f).norm();
+        self.r.path_deviation_m = self.r.path_deviation_m.max(dev);
         if dev > tol::PATH {
-            return Err(fail(
-                "hand off the path",
-                plan,
-                k,
-                format!("{:.3e} m from f(s = {:.5} m)", dev, plan.s[k]),
-            ));
+            let detail = format!("{:.3e} m from f(s = {:.5} m)", dev, plan.s[k]);
+            return Err(fail("hand off the path", plan, k, detail));
         }
         // (7) and (19): Rx = Sigma q, Rv = U^T qd
-        let j = arm.jacobian(&q);
+        let j = self.arm.jacobian(&q);
         let (rx, rv) = (q.sum(), null_u(&j).dot(&qd));
         if !(within(rx - plan.rx[k], 1e-9) && within(rv - plan.rv[k], 1e-9)) {
             let detail = format!(
@@ -274,129 +302,107 @@ fn run(plan: &Plan, arm: &Arm, model_file: &std::path::Path, limits: bool) -> Re
         if plan.phase[k] == Phase::Path {
             let speed = (j * qd).norm();
             let e = (speed - plan.hand_speed).abs() / plan.hand_speed;
-            r.speed_error = r.speed_error.max(e);
+            self.r.speed_error = self.r.speed_error.max(e);
             if e > tol::SPEED {
-                return Err(fail(
-                    "hand speed not constant",
-                    plan,
-                    k,
-                    format!("{speed:.6} m/s vs {:.6} m/s", plan.hand_speed),
-                ));
+                let detail = format!("{speed:.6} m/s vs {:.6} m/s", plan.hand_speed);
+                return Err(fail("hand speed not constant", plan, k, detail));
             }
         }
-        let tau = torque.at(&q, &qd, &qdd)?;
+        let tau = self.torque.at(&q, &qd, &qdd)?;
         for i in 0..3 {
             let e = (tau[i] - plan.tau[k][i]).abs();
-            r.tau_error = r.tau_error.max(e);
+            self.r.tau_error = self.r.tau_error.max(e);
             if e > tol::TAU {
+                let detail = format!(
+                    "joint {}: plan {:.6} vs MuJoCo {:.6} N m",
+                    i + 1,
+                    plan.tau[k][i],
+                    tau[i]
+                );
                 return Err(fail(
                     "planned torque differs from inverse dynamics",
                     plan,
                     k,
-                    format!(
-                        "joint {}: plan {:.6} vs MuJoCo {:.6} N m",
-                        i + 1,
-                        plan.tau[k][i],
-                        tau[i]
-                    ),
+                    detail,
                 ));
             }
-            r.torque_ratio[i] = r.torque_ratio[i].max(tau[i].abs() / lim[i]);
-            r.velocity_ratio[i] = r.velocity_ratio[i].max(qd[i].abs() / vlim[i]);
-            if tau[i].abs() > lim[i] * (1.0 + 1e-9) {
-                return Err(fail(
-                    "torque limit",
-                    plan,
-                    k,
-                    format!(
-                        "joint {}: |tau| = {:.6} > {:.6} N m",
-                        i + 1,
-                        tau[i].abs(),
-                        lim[i]
-                    ),
-                ));
-            }
-            if qd[i].abs() > vlim[i] * (1.0 + 1e-9) {
-                return Err(fail(
-                    "velocity limit",
-                    plan,
-                    k,
-                    format!(
-                        "joint {}: |qd| = {:.4} > {:.4} rad/s",
-                        i + 1,
-                        qd[i].abs(),
-                        vlim[i]
-                    ),
-                ));
-            }
+            self.limits_at(k, i, tau[i], qd[i])?;
         }
-        if k + 1 < n {
-            check_interval(plan, arm, &path, &mut torque, k, &lim, qdd_max, &mut r)?;
-        }
+        Ok(())
     }
-    Ok(r)
-}
 
-/// One interval k -> k+1: finite differences; the torque at its end with Ra held, and in the
-/// path phase on both sides of every curvature jump inside it; on the ramps the hand speed
-/// against the recorded trapezoid.
-#[allow(clippy::too_many_arguments)]
-fn check_interval(
-    plan: &Plan,
-    arm: &Arm,
-    path: &HandPath,
-    torque: &mut Torque,
-    k: usize,
-    lim: &[f64; 3],
-    qdd_max: f64,
-    r: &mut CheckReport,
-) -> Result<()> {
-    let dt = plan.dt;
-    let (q0, q1) = (v3(&plan.q[k]), v3(&plan.q[k + 1]));
-    let (qd0, qd1) = (v3(&plan.qd[k]), v3(&plan.qd[k + 1]));
-    let jumps: Vec<f64> = path
-        .curvature_jumps()
-        .into_iter()
-        .filter(|&sj| sj > plan.s[k] && sj < plan.s[k + 1])
-        .collect();
-    // trapezoid rule on q
-    let e_q = ((q1 - q0) / dt - 0.5 * (qd0 + qd1)).amax();
-    let limit = if jumps.is_empty() {
-        tol::Q_FD
-    } else {
-        tol::Q_FD_JUMP
-    };
-    if jumps.is_empty() {
-        r.q_fd_error = r.q_fd_error.max(e_q);
-    } else {
-        r.q_fd_error_at_jumps = r.q_fd_error_at_jumps.max(e_q);
-    }
-    if e_q > limit {
-        return Err(fail(
-            "qd inconsistent with q",
-            plan,
-            k,
-            format!(
-                "trapezoid residual {e_q:.3e} rad/s{}",
-                short_arc_hint(path, plan, k)
-            ),
-        ));
-    }
-    let both_path = plan.phase[k] == Phase::Path && plan.phase[k + 1] == Phase::Path;
-    if !both_path {
-        // ramps: no end-of-interval acceleration to average with; first order in dt
-        let e = ((qd1 - qd0) / dt - v3(&plan.qdd[k])).amax() / qdd_max;
-        r.ramp_qd_fd_error = r.ramp_qd_fd_error.max(e);
-        if e > tol::RAMP_QD_FD {
-            return Err(fail(
-                "qdd inconsistent with qd on a ramp",
-                plan,
-                k,
-                format!("relative residual {e:.3e}"),
-            ));
+    /// Joint i's torque (N m) and speed (rad/s) at sample k against the limits judged.
+    fn limits_at(&mut self, k: usize, i: usize, tau: f64, qd: f64) -> Result<()> {
+        let (lim, vlim) = (self.lim[i], self.vlim[i]);
+        self.r.torque_ratio[i] = self.r.torque_ratio[i].max(tau.abs() / lim);
+        self.r.velocity_ratio[i] = self.r.velocity_ratio[i].max(qd.abs() / vlim);
+        if tau.abs() > lim * (1.0 + 1e-9) {
+            let detail = format!("joint {}: |tau| = {:.6} > {:.6} N m", i + 1, tau.abs(), lim);
+            return Err(fail("torque limit", self.plan, k, detail));
         }
-        // the torque at the interval's end with Ra held, under the ramp's hand acceleration
-        // (straight extensions: rdd = f' sdd)
+        if qd.abs() > vlim * (1.0 + 1e-9) {
+            let detail = format!(
+                "joint {}: |qd| = {:.4} > {:.4} rad/s",
+                i + 1,
+                qd.abs(),
+                vlim
+            );
+            return Err(fail("velocity limit", self.plan, k, detail));
+        }
+        Ok(())
+    }
+
+    /// One interval k -> k+1: the trapezoid rule on q, then the ramp's or the path's own
+    /// checks.
+    fn interval(&mut self, k: usize) -> Result<()> {
+        let plan = self.plan;
+        let dt = plan.dt;
+        let (q0, q1) = (v3(&plan.q[k]), v3(&plan.q[k + 1]));
+        let (qd0, qd1) = (v3(&plan.qd[k]), v3(&plan.qd[k + 1]));
+        let jumps: Vec<f64> = self
+            .path
+            .curvature_jumps()
+            .into_iter()
+            .filter(|&sj| sj > plan.s[k] && sj < plan.s[k + 1])
+            .collect();
+        // trapezoid rule on q
+        let e_q = ((q1 - q0) / dt - 0.5 * (qd0 + qd1)).amax();
+        let limit = if jumps.is_empty() {
+            tol::Q_FD
+        } else {
+            tol::Q_FD_JUMP
+        };
+        if jumps.is_empty() {
+            self.r.q_fd_error = self.r.q_fd_error.max(e_q);
+        } else {
+            self.r.q_fd_error_at_jumps = self.r.q_fd_error_at_jumps.max(e_q);
+        }
+        if e_q > limit {
+            let hint = short_arc_hint(&self.path, plan, k);
+            let detail = format!("trapezoid residual {e_q:.3e} rad/s{hint}");
+            return Err(fail("qd inconsistent with q", plan, k, detail));
+        }
+        let both_path = plan.phase[k] == Phase::Path && plan.phase[k + 1] == Phase::Path;
+        if both_path {
+            self.path_interval(k, &jumps)
+        } else {
+            self.ramp_interval(k)
+        }
+    }
+
+    /// A ramp interval: qdd against qd (first order: no end-of-interval acceleration to average
+    /// with), the hand speed against the recorded trapezoid, the torque at its end with Ra held
+    /// under the ramp's hand acceleration (straight extensions: rdd = f' sdd).
+    fn ramp_interval(&mut self, k: usize) -> Result<()> {
+        let (plan, arm, dt) = (self.plan, self.arm, self.plan.dt);
+        let (q0, q1) = (v3(&plan.q[k]), v3(&plan.q[k + 1]));
+        let (qd0, qd1) = (v3(&plan.qd[k]), v3(&plan.qd[k + 1]));
+        let e = ((qd1 - qd0) / dt - v3(&plan.qdd[k])).amax() / self.qdd_max;
+        self.r.ramp_qd_fd_error = self.r.ramp_qd_fd_error.max(e);
+        if e > tol::RAMP_QD_FD {
+            let detail = format!("relative residual {e:.3e}");
+            return Err(fail("qdd inconsistent with qd on a ramp", plan, k, detail));
+        }
         let Some(sdd) = ramp_sdd(plan, k) else {
             return Ok(());
         };
@@ -411,51 +417,90 @@ fn check_interval(
             );
             return Err(fail("hand speed off the ramp's trapezoid", plan, k, detail));
         }
-        let rdd = path.point_left(plan.s[k + 1]).f1 * sdd;
+        let rdd = self.path.point_left(plan.s[k + 1]).f1 * sdd;
         let qdd_end = end_qdd(arm, plan, k, &rdd)?;
-        return interval_torques(plan, arm, torque, k, lim, &[(q1, qd1, qdd_end, 1.0)], r);
+        self.interval_torques(k, &[(q1, qd1, qdd_end, 1.0)])
     }
-    let sd = plan.hand_speed;
-    let ra = plan.ra[k];
-    let qdd_end = end_qdd(arm, plan, k, &(path.point_left(plan.s[k + 1]).f2 * sd * sd))?;
-    let mut points = vec![(q1, qd1, qdd_end, 1.0)];
-    // mean qdd over the interval, piecewise where the curvature jumps inside it
-    let (mut mean, mut phi0, mut qdd0) = (Vec3::zeros(), 0.0, v3(&plan.qdd[k]));
-    for sj in jumps {
-        let phi = (sj - plan.s[k]) / (plan.s[k + 1] - plan.s[k]);
-        // state at the jump by Taylor expansion from the interval's start (qdd_k holds there)
-        let h = phi * dt;
-        let q = q0 + h * qd0 + 0.5 * h * h * v3(&plan.qdd[k]);
-        let qd = qd0 + h * v3(&plan.qdd[k]);
-        let solve = |rdd: Vec2| {
-            redundant_qdd(arm, &q, &qd, &rdd, ra).ok_or_else(|| {
-                fail(
-                    "singular configuration",
-                    plan,
-                    k,
-                    "[J; U] not invertible".into(),
-                )
-            })
-        };
-        let before = solve(path.point_left(sj).f2 * sd * sd)?;
-        let after = solve(path.point(sj).f2 * sd * sd)?;
-        mean += (phi - phi0) * 0.5 * (qdd0 + before);
-        (phi0, qdd0) = (phi, after);
-        points.push((q, qd, before, phi));
-        points.push((q, qd, after, phi));
+
+    /// A path interval: qdd against qd by the mean qdd over it (piecewise where the curvature
+    /// jumps inside it), the torque at its end with Ra held and on both sides of every jump.
+    fn path_interval(&mut self, k: usize, jumps: &[f64]) -> Result<()> {
+        let (plan, arm, dt) = (self.plan, self.arm, self.plan.dt);
+        let (q0, q1) = (v3(&plan.q[k]), v3(&plan.q[k + 1]));
+        let (qd0, qd1) = (v3(&plan.qd[k]), v3(&plan.qd[k + 1]));
+        let (sd, ra) = (plan.hand_speed, plan.ra[k]);
+        let end_rdd = self.path.point_left(plan.s[k + 1]).f2 * sd * sd;
+        let qdd_end = end_qdd(arm, plan, k, &end_rdd)?;
+        let mut points = vec![(q1, qd1, qdd_end, 1.0)];
+        let (mut mean, mut phi0, mut qdd0) = (Vec3::zeros(), 0.0, v3(&plan.qdd[k]));
+        for &sj in jumps {
+            let phi = (sj - plan.s[k]) / (plan.s[k + 1] - plan.s[k]);
+            // state at the jump by Taylor expansion from the interval's start (qdd_k holds there)
+            let h = phi * dt;
+            let q = q0 + h * qd0 + 0.5 * h * h * v3(&plan.qdd[k]);
+            let qd = qd0 + h * v3(&plan.qdd[k]);
+            let solve = |rdd: Vec2| {
+                redundant_qdd(arm, &q, &qd, &rdd, ra).ok_or_else(|| {
+                    let detail = "[J; U] not invertible".into();
+                    fail("singular configuration", plan, k, detail)
+                })
+            };
+            let before = solve(self.path.point_left(sj).f2 * sd * sd)?;
+            let after = solve(self.path.point(sj).f2 * sd * sd)?;
+            mean += (phi - phi0) * 0.5 * (qdd0 + before);
+            (phi0, qdd0) = (phi, after);
+            points.push((q, qd, before, phi));
+            points.push((q, qd, after, phi));
+        }
+        mean += (1.0 - phi0) * 0.5 * (qdd0 + qdd_end);
+        let e = ((qd1 - qd0) / dt - mean).amax() / self.qdd_max;
+        self.r.qd_fd_error = self.r.qd_fd_error.max(e);
+        if e > tol::QD_FD {
+            let hint = short_arc_hint(&self.path, plan, k);
+            let detail = format!("relative residual {e:.3e}{hint}");
+            return Err(fail("qdd inconsistent with qd", plan, k, detail));
+        }
+        self.interval_torques(k, &points)
     }
-    mean += (1.0 - phi0) * 0.5 * (qdd0 + qdd_end);
-    let e = ((qd1 - qd0) / dt - mean).amax() / qdd_max;
-    r.qd_fd_error = r.qd_fd_error.max(e);
-    if e > tol::QD_FD {
-        return Err(fail(
-            "qdd inconsistent with qd",
-            plan,
-            k,
-            format!("relative residual {e:.3e}{}", short_arc_hint(path, plan, k)),
-        ));
+
+    /// The torques (MuJoCo's inverse dynamics plus Coulomb) at the given points inside interval
+    /// k, each (q rad, qd rad/s, qdd rad/s^2, fraction of the interval), against the limits.
+    fn interval_torques(&mut self, k: usize, points: &[(Vec3, Vec3, Vec3, f64)]) -> Result<()> {
+        for &(q, qd, qdd, phi) in points {
+            let tau = self.torque.at(&q, &qd, &qdd)?;
+            // a joint this slow inside the interval may be reversing: both friction signs must fit
+            let slow = |i: usize| phi < 1.0 && qd[i].abs() < tol::REVERSAL_SPEED;
+            for i in 0..3 {
+                // max over both signs of |x + c sign| = |x| + c, x the torque without Coulomb
+                let c = self.arm.coulomb[i];
+                let without = tau[i] - c * crate::arm::sign(qd[i]);
+                let worst = if slow(i) {
+                    without.abs() + c
+                } else {
+                    tau[i].abs()
+                };
+                let lim = self.lim[i];
+                let ratio = &mut self.r.interval_torque_ratio[i];
+                *ratio = ratio.max(worst / lim);
+                if worst > lim + tol::INTERVAL {
+                    let detail = format!(
+                        "joint {} at {:.2} of the interval: |tau| = {:.6} > {:.6} N m",
+                        i + 1,
+                        phi,
+                        worst,
+                        lim
+                    );
+                    return Err(fail(
+                        "torque limit inside the interval",
+                        self.plan,
+                        k,
+                        detail,
+                    ));
+                }
+            }
+        }
+        Ok(())
     }
-    interval_torques(plan, arm, torque, k, lim, &points, r)
 }
 
 /// qdd (3, rad/s^2) at the end of interval k (the state of sample k + 1) with interval k's Ra
@@ -483,48 +528,4 @@ fn ramp_sdd(plan: &Plan, k: usize) -> Option<f64> {
         (_, Phase::RampOut) => Some(-plan.ramp_acceleration[1]),
         _ => None,
     }
-}
-
-/// The torques (MuJoCo's inverse dynamics plus Coulomb) at the given points inside interval k,
-/// each (q rad, qd rad/s, qdd rad/s^2, fraction of the interval), against the limits.
-fn interval_torques(
-    plan: &Plan,
-    arm: &Arm,
-    torque: &mut Torque,
-    k: usize,
-    lim: &[f64; 3],
-    points: &[(Vec3, Vec3, Vec3, f64)],
-    r: &mut CheckReport,
-) -> Result<()> {
-    for &(q, qd, qdd, phi) in points {
-        let tau = torque.at(&q, &qd, &qdd)?;
-        // a joint this slow inside the interval may be reversing: both friction signs must fit
-        let slow = |i: usize| phi < 1.0 && qd[i].abs() < tol::REVERSAL_SPEED;
-        for i in 0..3 {
-            // max over both signs of |x + c sign| = |x| + c, x the torque without Coulomb friction
-            let without = tau[i] - arm.coulomb[i] * crate::arm::sign(qd[i]);
-            let worst = if slow(i) {
-                without.abs() + arm.coulomb[i]
-            } else {
-                tau[i].abs()
-            };
-            let tau = Vec3::from_fn(|j, _| if j == i { worst } else { tau[j] });
-            r.interval_torque_ratio[i] = r.interval_torque_ratio[i].max(tau[i].abs() / lim[i]);
-            if tau[i].abs() > lim[i] + tol::INTERVAL {
-                return Err(fail(
-                    "torque limit inside the interval",
-                    plan,
-                    k,
-                    format!(
-                        "joint {} at {:.2} of the interval: |tau| = {:.6} > {:.6} N m",
-                        i + 1,
-                        phi,
-                        tau[i].abs(),
-                        lim[i]
-                    ),
-                ));
-            }
-        }
-    }
-    Ok(())
 }
