@@ -75,6 +75,37 @@ struct Ctx<'a> {
 }
 
 impl Ctx<'_> {
+    /// The pieces `ids` of `arena` that reach sample k0, with their natural paths over the
+    /// easy section before it (their forward references).
+    fn pieces<'p>(&self, arena: &'p [Piece], ids: &'p [usize], k0: usize) -> Pieces<'p> {
+        let refs = ids
+            .par_iter()
+            .map(|&p| forward_reference(&self.stepper(arena[p].edge.elbow), &arena[p].end, k0))
+            .collect();
+        Pieces { arena, ids, refs }
+    }
+
+    /// The complete chains at speed sd (m/s) of the pieces `ids` that end the last difficult
+    /// section: with the natural path to the free end when an easy section follows
+    /// (`last_easy`).
+    fn free_ends(&self, arena: &[Piece], ids: &[usize], last_easy: bool, sd: f64) -> Vec<Chain> {
+        let n = self.track.intervals();
+        ids.iter()
+            .filter_map(|&p| {
+                let tail = if last_easy {
+                    let st = self.stepper(arena[p].edge.elbow);
+                    run_out(&st, &arena[p].end, n)?
+                        .iter()
+                        .map(|s| s.ra)
+                        .collect()
+                } else {
+                    Vec::new()
+                };
+                Some(assemble(arena, p, tail, sd))
+            })
+            .collect()
+    }
+
     /// A failure at sample k of the track.
     fn at(&self, k: usize, stop: Stop) -> Failure {
         let n = self.track.intervals();
@@ -232,29 +263,20 @@ pub fn attempt(
         .filter(|&i| sections[i].kind == SectionKind::Difficult)
         .collect();
     for (d, &i) in difficult.iter().enumerate() {
-        let (k0, k1) = (
-            sample_of(sections[i].s0, sd, config.dt, n),
-            if i + 1 == sections.len() {
-                n
-            } else {
-                sample_of(sections[i].s1, sd, config.dt, n)
-            },
-        );
+        // the last section runs to the path's end
+        let k0 = sample_of(sections[i].s0, sd, config.dt, n);
+        let k1 = if i + 1 == sections.len() {
+            n
+        } else {
+            sample_of(sections[i].s1, sd, config.dt, n)
+        };
         let edges_here = edges.get(d).map(Vec::as_slice).unwrap_or(&[]);
         let entry = if d == 0 {
             Entry::Start {
                 through_easy: i > 0,
             }
         } else {
-            let refs = layer
-                .par_iter()
-                .map(|&p| forward_reference(&ctx.stepper(arena[p].edge.elbow), &arena[p].end, k0))
-                .collect();
-            Entry::From(Pieces {
-                arena: &arena,
-                ids: &layer,
-                refs,
-            })
+            Entry::From(ctx.pieces(&arena, &layer, k0))
         };
         // edge states where the motion so far arrives on its own, beside the grid
         let arrivals = natural_arrivals(&ctx, &entry, k0);
@@ -283,21 +305,7 @@ pub fn attempt(
     let complete: Vec<Chain> = if difficult.is_empty() {
         natural_chains(&ctx, sd, n)
     } else {
-        layer
-            .iter()
-            .filter_map(|&p| {
-                let tail = if last_easy {
-                    let st = ctx.stepper(arena[p].edge.elbow);
-                    run_out(&st, &arena[p].end, n)?
-                        .iter()
-                        .map(|s| s.ra)
-                        .collect()
-                } else {
-                    Vec::new()
-                };
-                Some(assemble(&arena, p, tail, sd))
-            })
-            .collect()
+        ctx.free_ends(&arena, &layer, last_easy, sd)
     };
     // a motion counts only when its ramps from and to rest keep the limits too
     let chain = first_with_ramps(problem, &complete);
