@@ -72,9 +72,26 @@ pub fn write_fig8(
     out: &Outcome,
     summary: &Fig8Summary,
 ) -> Result<()> {
+    fig8_csv(dir, plan, out, summary.config.smoother_half_window)?;
+    hand_csv(dir, arm, plan, out)?;
+    json(&dir.join("summary.json"), summary)?;
+    fig8_svg(dir, arm, plan, out)?;
+    hand_svg(dir, arm, plan, out)
+}
+
+/// The phase of sample k as written in the plan file ("ramp_in", "path", "ramp_out").
+fn phase_name(plan: &Plan, k: usize) -> String {
+    serde_json::to_value(plan.phase[k])
+        .ok()
+        .and_then(|v| v.as_str().map(String::from))
+        .unwrap_or_default()
+}
+
+/// fig8.csv: per joint q, qd and tau, reference against response, and with `half` > 0 the
+/// offline smoother's qd and qdd (half window in samples).
+fn fig8_csv(dir: &Path, plan: &Plan, out: &Outcome, half: usize) -> Result<()> {
     let rec = &out.record;
     let n = rec.t.len();
-    let half = summary.config.smoother_half_window;
     let smoothed: Vec<Vec<(f64, f64)>> = (0..3)
         .map(|j| {
             crate::sim::observer::smooth(
@@ -99,14 +116,8 @@ pub fn write_fig8(
         }
         header.extend(cols.iter().map(|c| c.replace("{j}", &j.to_string())));
     }
-    let phase = |k: usize| {
-        serde_json::to_value(plan.phase[k])
-            .ok()
-            .and_then(|v| v.as_str().map(String::from))
-            .unwrap_or_default()
-    };
     let rows = (0..n).map(|k| {
-        let mut r = vec![f(rec.t[k]), phase(k)];
+        let mut r = vec![f(rec.t[k]), phase_name(plan, k)];
         for (j, sm) in smoothed.iter().enumerate() {
             r.extend(
                 [
@@ -125,10 +136,15 @@ pub fn write_fig8(
         }
         r
     });
-    write_csv(&dir.join("fig8.csv"), &header, rows)?;
+    write_csv(&dir.join("fig8.csv"), &header, rows)
+}
+
+/// hand.csv (Fig. 9): the hand's position and speed, reference against response.
+fn hand_csv(dir: &Path, arm: &Arm, plan: &Plan, out: &Outcome) -> Result<()> {
+    let rec = &out.record;
     let q_ref = |k: usize| crate::arm::Vec3::from(plan.q[k]);
     let qd_ref = |k: usize| crate::arm::Vec3::from(plan.qd[k]);
-    let hand_header = [
+    let header = [
         "t_s",
         "phase",
         "x_ref_m",
@@ -139,7 +155,7 @@ pub fn write_fig8(
         "speed_m_s",
     ]
     .map(String::from);
-    let hand_rows = (0..n).map(|k| {
+    let rows = (0..rec.t.len()).map(|k| {
         let (r, p) = (
             arm.forward_kinematics(&q_ref(k)),
             arm.forward_kinematics(&rec.q[k]),
@@ -148,7 +164,7 @@ pub fn write_fig8(
         let v = (arm.jacobian(&rec.q[k]) * rec.qd[k]).norm();
         vec![
             f(rec.t[k]),
-            phase(k),
+            phase_name(plan, k),
             f(r.x),
             f(r.y),
             f(p.x),
@@ -157,10 +173,7 @@ pub fn write_fig8(
             f(v),
         ]
     });
-    write_csv(&dir.join("hand.csv"), &hand_header, hand_rows)?;
-    json(&dir.join("summary.json"), summary)?;
-    fig8_svg(dir, arm, plan, out)?;
-    hand_svg(dir, arm, plan, out)
+    write_csv(&dir.join("hand.csv"), &header, rows)
 }
 
 fn line(name: &str, reference: bool, points: Vec<(f64, f64)>) -> Series {

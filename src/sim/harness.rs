@@ -102,7 +102,7 @@ pub struct Outcome {
     pub steps: usize,
 }
 
-/// One joint's speed-mode servo.
+/// One joint's speed-mode servo: its own speed estimate, the PI integral, the torque applied.
 #[derive(Debug, Clone, Copy)]
 struct Servo {
     speed: Tracker2,
@@ -110,15 +110,41 @@ struct Servo {
     torque: f64,
 }
 
-/// Runs `reference` on the model with the harness `config`. The arm starts at rest at the
-/// reference's first pose.
-pub fn run(
-    model: &Model,
-    arm: &Arm,
-    config: &HarnessConfig,
-    reference: &Reference,
-) -> Result<Outcome> {
-    config.validate()?;
+/// One joint's servo settings.
+#[derive(Debug, Clone, Copy)]
+struct Loop {
+    /// Velocity-loop gains: kp N m s/rad, ki N m/rad.
+    kp: f64,
+    ki: f64,
+    /// Motor peak torque (saturation), N m.
+    peak: f64,
+    /// Current-loop factor per servo period: 1 - exp(-h / lag) (1: no lag).
+    lag: f64,
+    /// Servo period (the physics step), s.
+    h: f64,
+    /// Encoder counts per revolution (0: exact angles).
+    counts: u64,
+}
+
+impl Servo {
+    /// One servo period: the speed estimate from the encoder's angle of `q` (rad), the velocity
+    /// PI towards `v_cmd` (rad/s) plus the feed-forward `ff` (N m), saturated at the motor's
+    /// peak, then the current loop's first-order lag; the torque applied, N m.
+    fn update(&mut self, l: &Loop, q: f64, v_cmd: f64, ff: f64) -> f64 {
+        self.speed.update(quantise(q, l.counts), l.h);
+        // velocity PI on the servo's own speed estimate
+        let e = v_cmd - self.speed.v;
+        self.integral += l.ki * e * l.h;
+        let demand = (ff + l.kp * e + self.integral).clamp(-l.peak, l.peak);
+        // current loop: first-order lag towards the demand
+        self.torque += l.lag * (demand - self.torque);
+        self.torque
+    }
+}
+
+/// Physics steps per host tick: the host period must be a whole number of physics steps and
+/// equal the reference's sample period.
+fn steps_per_tick(model: &Model, config: &HarnessConfig, reference: &Reference) -> Result<usize> {
     let h = model.timestep();
     let per_tick = (config.host_period / h).round() as usize;
     if per_tick == 0 || ((per_tick as f64) * h - config.host_period).abs() > 1e-9 {
@@ -135,6 +161,20 @@ pub fn run(
             reason: "must equal the host period",
         });
     }
+    Ok(per_tick)
+}
+
+/// Runs `reference` on the model with the harness `config`. The arm starts at rest at the
+/// reference's first pose.
+pub fn run(
+    model: &Model,
+    arm: &Arm,
+    config: &HarnessConfig,
+    reference: &Reference,
+) -> Result<Outcome> {
+    config.validate()?;
+    let h = model.timestep();
+    let per_tick = steps_per_tick(model, config, reference)?;
     reference.check_lengths(model)?;
     let n = reference.q.len();
     let q0 = reference.q.first().copied().unwrap_or_else(Vec3::zeros);
@@ -147,6 +187,14 @@ pub fn run(
     } else {
         1.0
     };
+    let loops = [0, 1, 2].map(|j| Loop {
+        kp: config.velocity_kp[j],
+        ki: config.velocity_ki[j],
+        peak: arm.peak_torque[j],
+        lag,
+        h,
+        counts: config.encoder_counts,
+    });
     let mut servos = [0, 1, 2].map(|j| Servo {
         speed: Tracker2::new(config.servo_speed_bandwidth, q0[j]),
         integral: 0.0,
@@ -177,18 +225,10 @@ pub fn run(
         let (mut tick_peak, mut tick_sum) = (Vec3::zeros(), Vec3::zeros());
         for _ in 0..per_tick {
             for (j, s) in servos.iter_mut().enumerate() {
-                s.speed
-                    .update(quantise(data.qpos()[j], config.encoder_counts), h);
-                // velocity PI on the servo's own speed estimate
-                let e = v_cmd[j] - s.speed.v;
-                s.integral += config.velocity_ki[j] * e * h;
-                let demand = (ff[j] + config.velocity_kp[j] * e + s.integral)
-                    .clamp(-arm.peak_torque[j], arm.peak_torque[j]);
-                // current loop: first-order lag towards the demand
-                s.torque += lag * (demand - s.torque);
-                data.ctrl_mut()[j] = s.torque;
-                tick_peak[j] = tick_peak[j].max(s.torque.abs());
-                tick_sum[j] += s.torque;
+                let torque = s.update(&loops[j], data.qpos()[j], v_cmd[j], ff[j]);
+                data.ctrl_mut()[j] = torque;
+                tick_peak[j] = tick_peak[j].max(torque.abs());
+                tick_sum[j] += torque;
             }
             data.step()?;
         }
