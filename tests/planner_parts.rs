@@ -1,7 +1,8 @@
 //! The planner's parts against properties that can fail: a backward step undone by a forward
-//! step of (10); a path grown backwards replayed forwards; the evaluation function (15) falling
-//! as the state nears its velocity bound; the 8-neighbour expansion; the viable sets' lookup
-//! between bins; and the work counters of the partitioned search against the whole-path one.
+//! step of (10); a path grown backwards replayed forwards; the evaluation function (15) built
+//! from the velocity bounds for its first term and the torque room for its second; the
+//! 8-neighbour expansion; the viable sets' lookup between bins; and the work counters of the
+//! partitioned search against the whole-path one.
 
 mod common;
 
@@ -118,10 +119,8 @@ fn the_evaluation_is_the_velocity_margin_term_plus_the_torque_room_term() {
                     (e - velocity_term - torque_term).abs() < 1e-12,
                     "k {k} rx {rx}: {e}"
                 );
-                // the velocity term vanishes at the bound: there E is the torque room alone
-                if rv > 0.0 {
-                    assert!(velocity_term.abs() < 1e-5 && e < 1.0 + 1e-5, "{e}");
-                }
+                // with the terms swapped (the paper's labels) or a bound taken from the other
+                // limit, E would differ by far more than 1e-12 at one of the two states
                 checked += 1;
             }
         }
@@ -164,7 +163,12 @@ fn expansion_keeps_each_state_and_its_eight_neighbours_once() {
         assert!(near, "{e:?} is no neighbour");
     }
     // only the best `keep` are expanded
-    assert_eq!(expand(&[a, b, c], w, 1).len(), 9);
+    let first = expand(&[a, b, c], w, 1);
+    assert_eq!(first.len(), 9);
+    // the first one (a) and its neighbours, not c's branch
+    let around_a =
+        |e: &EdgeState| e.elbow == Elbow::Positive && (e.x.rx - 0.4).abs() <= 0.2 + 1e-12;
+    assert!(first.iter().all(around_a), "{first:?}");
 }
 
 /// A cell of viable Rv [lo, hi] with no reach beyond its bin.

@@ -124,11 +124,33 @@ fn resolve(
         .find(|m| modules.contains(m))
 }
 
+/// Items lib.rs re-exports at the crate root (`pub use error::{Error, ...}`), with the module
+/// each comes from: `crate::Error` is a dependency on `error`.
+fn root_reexports(src: &Path) -> BTreeMap<String, String> {
+    let lib = code_of(&std::fs::read_to_string(src.join("lib.rs")).unwrap());
+    let mut out = BTreeMap::new();
+    // pub use module::{A, B}; or pub use module::A;
+    for line in lib
+        .lines()
+        .filter_map(|l| l.trim().strip_prefix("pub use "))
+    {
+        let line = line.trim_end_matches(';');
+        let Some((module, items)) = line.split_once("::") else {
+            continue;
+        };
+        for item in items.trim_matches(|c| c == '{' || c == '}').split(',') {
+            out.insert(item.trim().to_string(), module.to_string());
+        }
+    }
+    out
+}
+
 fn dependencies() -> BTreeMap<Vec<String>, BTreeSet<Vec<String>>> {
     let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
     let mut files = Vec::new();
     rust_files(&src, &mut files);
     let modules: BTreeSet<Vec<String>> = files.iter().map(|f| module_of(&src, f)).collect();
+    let reexports = root_reexports(&src);
     let mut deps = BTreeMap::new();
     for f in &files {
         let m = module_of(&src, f);
@@ -140,11 +162,20 @@ fn dependencies() -> BTreeMap<Vec<String>, BTreeSet<Vec<String>>> {
         let parent = m[..m.len() - 1].to_vec();
         let mut set = BTreeSet::new();
         for segs in paths_from(&code, "crate") {
-            set.extend(resolve(&modules, &[], &segs));
+            match reexports.get(&segs[0]) {
+                Some(from) => set.extend(resolve(&modules, &[], std::slice::from_ref(from))),
+                None => set.extend(resolve(&modules, &[], &segs)),
+            }
         }
-        // super:: in a.rs or a/mod.rs both name a's parent
+        // super:: in a.rs or a/mod.rs both name a's parent; super::super:: its parent's parent
         for segs in paths_from(&code, "super") {
-            set.extend(resolve(&modules, &parent, &segs));
+            let ups = segs.iter().take_while(|s| *s == "super").count();
+            let base = &parent[..parent.len().saturating_sub(ups)];
+            set.extend(resolve(&modules, base, &segs[ups..]));
+        }
+        // self:: names the module's own children
+        for segs in paths_from(&code, "self") {
+            set.extend(resolve(&modules, &m, &segs));
         }
         if is_mod_file {
             let children: Vec<String> = modules
@@ -203,6 +234,7 @@ fn cycles(deps: &BTreeMap<Vec<String>, BTreeSet<Vec<String>>>) -> Vec<Vec<String
 
 #[test]
 fn the_dependency_reader_sees_a_cycle_when_there_is_one() {
+    let m = |s: &str| s.split("::").map(String::from).collect::<Vec<_>>();
     // the reader itself can fail: a made-up graph with a cycle, and paths as the files write them
     let code =
         "use super::{step::Stepper, track::Track};\nlet x = crate::planner::chain::sample_of(1);\n";
@@ -222,7 +254,20 @@ fn the_dependency_reader_sees_a_cycle_when_there_is_one() {
             "sample_of".into()
         ]]
     );
-    let m = |s: &str| s.split("::").map(String::from).collect::<Vec<_>>();
+    // the crate root's re-exports name their modules, and real dependencies are seen
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    assert_eq!(
+        root_reexports(&src).get("Error").map(String::as_str),
+        Some("error")
+    );
+    let deps = dependencies();
+    assert!(
+        deps[&m("error")].contains(&m("planner::stop")),
+        "{:?}",
+        deps[&m("error")]
+    );
+    assert!(deps[&m("planner::attempt")].contains(&m("planner::problem")));
+    assert!(deps[&m("output")].contains(&m("error")));
     let mut deps = BTreeMap::new();
     deps.insert(m("a"), [m("b")].into_iter().collect());
     deps.insert(m("b"), [m("c")].into_iter().collect());

@@ -55,16 +55,22 @@ enum Entry<'p> {
 /// The pieces that reach the end of the previous difficult section: arena indices and each
 /// one's natural path (forward reference) over the easy section.
 struct Pieces<'p> {
+    /// Every piece of the attempt so far.
     arena: &'p [Piece],
+    /// Indices into `arena` of the pieces that reach the section.
     ids: &'p [usize],
+    /// Per id, its natural path to the section's start (None where it breaks a limit).
     refs: Vec<Option<BackPath>>,
 }
 
 /// One difficult section as an attempt runs it: samples k0..k1 and how it is entered.
 #[derive(Clone, Copy)]
 struct Span<'e> {
+    /// First sample of the section.
     k0: usize,
+    /// Last sample of the section (n for the last one).
     k1: usize,
+    /// How the section is entered.
     entry: &'e Entry<'e>,
 }
 

@@ -159,7 +159,7 @@ fn bound_at(arm: &Arm, limits: &Limits, path: &HandPath, s: f64) -> BoundPoint {
         .iter()
         .map(|&left| best_margin(arm, limits, path, s, left, hi))
         .find(|m| m.0 < 0.0)
-        .map_or(Binding::None, |m| m.1);
+        .map_or(Binding::Unnamed, |m| m.1);
     BoundPoint {
         s,
         speed: lo,

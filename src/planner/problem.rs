@@ -71,6 +71,8 @@ pub fn start_grid(n: usize) -> Vec<(Elbow, f64)> {
 /// The centres of `n` equal bins of Rx over [-pi, pi), rad: -pi + (i + 1/2) 2 pi / n.
 pub fn rx_grid(n: usize) -> impl Iterator<Item = f64> + Clone {
     let pi = std::f64::consts::PI;
-    // -pi + (i + 1/2) 2 pi / n, in this order of operations (the grids were written so)
+    // -pi + (i + 1/2) 2 pi / n, in this order of operations: the start grids, the bound's
+    // and the viable sets' bins were written so (the edge-state grid of `search` rounds its
+    // own way and keeps it)
     (0..n).map(move |i| -pi + (i as f64 + 0.5) * 2.0 * pi / n as f64)
 }

@@ -9,7 +9,7 @@
 use super::attempt::attempt;
 use super::chain::{sample_of, Chain, EdgeState, Stats};
 use super::config::SearchConfig;
-use super::problem::{rx_grid, Problem};
+use super::problem::Problem;
 use super::progress::Progress;
 use super::speed::{fastest, Schedule};
 use super::step::State;
@@ -21,6 +21,16 @@ use crate::path::HandPath;
 use crate::plan::{Section, SectionKind};
 use std::collections::BTreeSet;
 
+/// The Rx values of the initial edge-state grid: the centres of `n` bins over [-pi, pi),
+/// computed as -pi + (i + 1/2) (2 pi / n). This rounds differently from [`rx_grid`]'s
+/// -pi + (i + 1/2) 2 pi / n when n is not a power of two (n = 16 at the default spacing), so it
+/// is kept as the paper's grid was first written: plans stay byte-identical for every spacing.
+fn edge_grid(n: usize) -> impl Iterator<Item = f64> {
+    let pi = std::f64::consts::PI;
+    // -pi + (i + 1/2) (2 pi / n)
+    (0..n).map(move |i| -pi + (i as f64 + 0.5) * (2.0 * pi / n as f64))
+}
+
 /// The initial grid of edge states with spacing w = [w_Rx rad, w_Rv rad/s] over the
 /// operational area at sample k of `track`.
 pub fn initial_edges(problem: &Problem, track: &Track, k: usize, w: [f64; 2]) -> Vec<EdgeState> {
@@ -28,7 +38,7 @@ pub fn initial_edges(problem: &Problem, track: &Track, k: usize, w: [f64; 2]) ->
     let n_rx = (2.0 * std::f64::consts::PI / w[0]).round() as usize;
     for elbow in Elbow::BOTH {
         let st = problem.stepper(track, elbow);
-        for rx in rx_grid(n_rx) {
+        for rx in edge_grid(n_rx) {
             let Some(probe) = st
                 .node(k, State { rx, rv: 0.0 })
                 .map(|n| n.point.config)

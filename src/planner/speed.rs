@@ -35,9 +35,9 @@ pub enum Schedule {
     /// towards `bad` (tried second: when it is feasible too, it is the answer). `good` may lie
     /// above `bad` (the smallest passing margin).
     Between {
-        /// The end that must be feasible.
+        /// The end that must be feasible (the searched quantity's unit: m/s, or a margin).
         good: f64,
-        /// The end sought towards.
+        /// The end sought towards (same unit).
         bad: f64,
     },
 }

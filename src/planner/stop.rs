@@ -26,6 +26,8 @@ pub enum Binding {
     Workspace,
     /// Nothing binds below the bound's cap.
     None,
+    /// No limit was found to bind (a NaN margin): written as an empty field.
+    Unnamed,
 }
 
 /// A joint index from 0 as shown (from 1), or "-".
@@ -44,6 +46,7 @@ impl Binding {
             Binding::Velocity { joint: j } => format!("velocity j{}", joint(*j)),
             Binding::Workspace => "workspace".into(),
             Binding::None => "none below the cap".into(),
+            Binding::Unnamed => String::new(),
         }
     }
 }
@@ -70,6 +73,7 @@ impl fmt::Display for Binding {
             Binding::Velocity { joint: j } => write!(f, "joint {} velocity limit", joint(*j)),
             Binding::Workspace => f.write_str("outside the workspace"),
             Binding::None => f.write_str("nothing binds"),
+            Binding::Unnamed => f.write_str("no limit named"),
         }
     }
 }

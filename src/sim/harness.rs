@@ -113,8 +113,9 @@ struct Servo {
 /// One joint's servo settings.
 #[derive(Debug, Clone, Copy)]
 struct Loop {
-    /// Velocity-loop gains: kp N m s/rad, ki N m/rad.
+    /// Velocity-loop proportional gain, N m s/rad.
     kp: f64,
+    /// Velocity-loop integral gain, N m/rad.
     ki: f64,
     /// Motor peak torque (saturation), N m.
     peak: f64,
