@@ -13,7 +13,8 @@ use redundant_plan::planner::easy::grow_back;
 use redundant_plan::planner::optimal::grid::{bin_rx, lookup, Cell, Front};
 use redundant_plan::planner::problem::rx_grid;
 use redundant_plan::planner::search::expand;
-use redundant_plan::planner::step::{Choice, State};
+use redundant_plan::planner::step::{Choice, State, Stepper};
+use redundant_plan::planner::track::Track;
 use redundant_plan::planner::{EdgeState, Problem, SearchConfig};
 
 fn frame() -> HandPath {
@@ -54,13 +55,23 @@ fn a_backward_step_is_undone_by_a_forward_step() {
     assert!(checked >= 40, "only {checked} backward steps checked");
 }
 
-#[test]
-fn a_path_grown_backwards_replays_forwards() {
+/// Runs `f` with the frame's problem (default settings), its track at 0.2 m/s and the stepper
+/// of the positive elbow branch.
+fn on_frame(f: impl FnOnce(&Problem, &Track, &Stepper)) {
     let (_, arm) = common::load();
     let path = frame();
     let problem = Problem::new(&arm, &path, &SearchConfig::default());
     let track = problem.track(0.2);
     let st = problem.stepper(&track, Elbow::Positive);
+    f(&problem, &track, &st);
+}
+
+#[test]
+fn a_path_grown_backwards_replays_forwards() {
+    on_frame(|_, _, st| replays(st));
+}
+
+fn replays(st: &Stepper) {
     let mut checked = 0;
     for rx in rx_grid(8) {
         let Some(origin) = st.node(600, State { rx, rv: 0.0 }) else {
@@ -89,11 +100,10 @@ fn a_path_grown_backwards_replays_forwards() {
 
 #[test]
 fn the_evaluation_is_the_velocity_margin_term_plus_the_torque_room_term() {
-    let (_, arm) = common::load();
-    let path = frame();
-    let problem = Problem::new(&arm, &path, &SearchConfig::default());
-    let track = problem.track(0.2);
-    let st = problem.stepper(&track, Elbow::Positive);
+    on_frame(evaluation_terms);
+}
+
+fn evaluation_terms(problem: &Problem, track: &Track, st: &Stepper) {
     let mut checked = 0;
     for k in (0..track.intervals()).step_by(113) {
         for rx in rx_grid(36) {
