@@ -78,7 +78,7 @@ fn replays(st: &Stepper) {
             continue;
         };
         for choice in [Choice::Value(0.0), Choice::MinTorque] {
-            let back = grow_back(&st, &origin, 400, choice);
+            let back = grow_back(st, &origin, 400, choice);
             assert_eq!(back.k_hi(), 600);
             assert!(back.k_lo >= 400 && back.states.len() == back.ras.len() + 1);
             let mut node = st.node(back.k_lo, back.states[0]).expect("its first state");
@@ -124,7 +124,7 @@ fn evaluation_terms(problem: &Problem, track: &Track, st: &Stepper) {
                 // (15): E = (1 - exp(-min(G_v - Rv, Rv - F_v))) + (1 - exp(-(G_tau - F_tau)))
                 let velocity_term = 1.0 - (-(vb.hi - rv).min(rv - vb.lo)).exp();
                 let torque_term = 1.0 - (-tb.width()).exp();
-                let e = evaluation(&st, &node);
+                let e = evaluation(st, &node);
                 assert!(
                     (e - velocity_term - torque_term).abs() < 1e-12,
                     "k {k} rx {rx}: {e}"
