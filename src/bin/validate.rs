@@ -5,6 +5,7 @@ use redundant_plan::arm::Arm;
 use redundant_plan::output::{OutDir, OutFile};
 use redundant_plan::path::HandPath;
 use redundant_plan::planner::{Method, PlannerConfig};
+use redundant_plan::report::methods::MethodRow;
 use redundant_plan::report::simfiles::{write_fig8, RUN_FILES};
 use redundant_plan::sim::config::HarnessConfig;
 use redundant_plan::validate::{validate, Setup, Trial};
@@ -46,23 +47,6 @@ struct Cli {
     methods: bool,
 }
 
-/// One row of the methods table: the speed, or why there is none.
-struct Row {
-    path: String,
-    method: String,
-    speed: Result<f64, String>,
-    seconds: f64,
-}
-
-/// One CSV field, quoted (and its quotes doubled) when it holds a comma, a quote or a newline.
-fn csv_field(f: &str) -> String {
-    if f.contains([',', '"', '\n']) {
-        format!("\"{}\"", f.replace('"', "\"\""))
-    } else {
-        f.to_string()
-    }
-}
-
 /// The speed of a plan that passed the independent check, m/s.
 fn checked_speed(
     arm: &Arm,
@@ -76,14 +60,14 @@ fn checked_speed(
     Ok(planned.speed)
 }
 
+/// `--methods`: every method on every path in paths/, with the pointwise bound and the
+/// validated speeds of proposed and optimal, into results/methods.md and .csv.
 fn methods_table(
     cli: &Cli,
     model: &redundant_plan::mujoco::Model,
     arm: &Arm,
     harness: &HarnessConfig,
 ) -> Result<(), Error> {
-    use redundant_plan::planner::SectionMode;
-    use std::fmt::Write;
     let out =
         redundant_plan::report::outputs(std::path::Path::new("results"), "methods", ["md", "csv"])?;
     let mut files: Vec<PathBuf> = std::fs::read_dir("paths")
@@ -95,58 +79,87 @@ fn methods_table(
         .filter(|p| p.extension().is_some_and(|x| x == "json"))
         .collect();
     files.sort();
-    let mut md = String::from(
-        "| path | method | speed [m/s] | ratio to bound | time [s] |\n|---|---|---|---|---|\n",
-    );
-    let mut csv = String::from("path,method,speed_m_per_s,ratio_to_bound,error,time_s\n");
+    let mut rows = Vec::new();
     for file in files {
         let path = HandPath::from_file(&file)?;
-        let name = path.name().to_string();
-        let t0 = std::time::Instant::now();
-        let bound = redundant_plan::planner::bound::pointwise_bound(
-            arm,
-            &path,
-            PlannerConfig::default().search.margin,
-            1e-3,
-        );
-        let bound_min = bound.iter().map(|b| b.speed).fold(f64::INFINITY, f64::min);
-        let mut rows = vec![Row {
-            path: name.clone(),
-            method: "pointwise bound".into(),
-            speed: Ok(bound_min),
-            seconds: t0.elapsed().as_secs_f64(),
-        }];
-        let variants = [
-            ("proposed", Method::Proposed, SectionMode::Manual),
-            (
-                "proposed, auto sections",
-                Method::Proposed,
-                SectionMode::Auto,
-            ),
-            ("previous", Method::Previous, SectionMode::Manual),
-            ("ra0", Method::Ra0, SectionMode::Manual),
-            (
-                "optimal (viable sets, 64 bins)",
-                Method::Optimal,
-                SectionMode::Manual,
-            ),
-        ];
-        for (label, method, sections) in variants {
+        let (bound, mut here) = bound_row(arm, &path);
+        here.extend(method_rows(cli, arm, &path));
+        here.extend(validated_rows(cli, model, arm, harness, &path));
+        for r in &here {
+            eprintln!("{}", r.line(bound));
+        }
+        rows.extend(here.into_iter().map(|r| (r, bound)));
+    }
+    let md = redundant_plan::report::methods::write_methods(&rows, &out)?;
+    print!("{md}");
+    println!("written: results/methods.md, results/methods.csv");
+    Ok(())
+}
+
+/// The path's pointwise bound (its minimum, m/s) and its row.
+fn bound_row(arm: &Arm, path: &HandPath) -> (f64, Vec<MethodRow>) {
+    let t0 = std::time::Instant::now();
+    let margin = PlannerConfig::default().search.margin;
+    let bound = redundant_plan::planner::bound::pointwise_bound(arm, path, margin, 1e-3);
+    let bound_min = bound.iter().map(|b| b.speed).fold(f64::INFINITY, f64::min);
+    let row = MethodRow {
+        path: path.name().to_string(),
+        method: "pointwise bound".into(),
+        speed: Ok(bound_min),
+        seconds: t0.elapsed().as_secs_f64(),
+    };
+    (bound_min, vec![row])
+}
+
+/// Each method's checked speed on the path (proposed with manual and automatic sections).
+fn method_rows(cli: &Cli, arm: &Arm, path: &HandPath) -> Vec<MethodRow> {
+    use redundant_plan::planner::SectionMode;
+    let variants = [
+        ("proposed", Method::Proposed, SectionMode::Manual),
+        (
+            "proposed, auto sections",
+            Method::Proposed,
+            SectionMode::Auto,
+        ),
+        ("previous", Method::Previous, SectionMode::Manual),
+        ("ra0", Method::Ra0, SectionMode::Manual),
+        (
+            "optimal (viable sets, 64 bins)",
+            Method::Optimal,
+            SectionMode::Manual,
+        ),
+    ];
+    variants
+        .into_iter()
+        .map(|(label, method, sections)| {
             let config = PlannerConfig {
                 method,
                 sections,
                 ..PlannerConfig::default()
             };
             let t0 = std::time::Instant::now();
-            let speed = checked_speed(arm, &cli.model, &path, &config).map_err(|e| e.to_string());
-            rows.push(Row {
-                path: name.clone(),
+            let speed = checked_speed(arm, &cli.model, path, &config).map_err(|e| e.to_string());
+            MethodRow {
+                path: path.name().to_string(),
                 method: label.into(),
                 speed,
                 seconds: t0.elapsed().as_secs_f64(),
-            });
-        }
-        for method in [Method::Proposed, Method::Optimal] {
+            }
+        })
+        .collect()
+}
+
+/// The validated speeds (margin search in the harness) of proposed and optimal on the path.
+fn validated_rows(
+    cli: &Cli,
+    model: &redundant_plan::mujoco::Model,
+    arm: &Arm,
+    harness: &HarnessConfig,
+    path: &HandPath,
+) -> Vec<MethodRow> {
+    [Method::Proposed, Method::Optimal]
+        .into_iter()
+        .map(|method| {
             let t0 = std::time::Instant::now();
             let base = PlannerConfig {
                 method,
@@ -156,7 +169,7 @@ fn methods_table(
                 model,
                 arm,
                 model_file: &cli.model,
-                path: &path,
+                path,
                 base: &base,
                 harness,
             };
@@ -166,7 +179,7 @@ fn methods_table(
                 cli.resolution,
                 &|_| {},
             );
-            let (method, speed) = match v {
+            let (label, speed) = match v {
                 Ok(v) => (
                     format!(
                         "validated ({}, margin {:.3})",
@@ -177,47 +190,14 @@ fn methods_table(
                 ),
                 Err(e) => (format!("validated ({})", method.name()), Err(e.to_string())),
             };
-            rows.push(Row {
-                path: name.clone(),
-                method,
+            MethodRow {
+                path: path.name().to_string(),
+                method: label,
                 speed,
                 seconds: t0.elapsed().as_secs_f64(),
-            });
-        }
-        for r in rows {
-            let (cells, fields) = match &r.speed {
-                Ok(v) => (
-                    format!("{v:.4} | {:.3}", v / bound_min),
-                    [
-                        format!("{v:.4}"),
-                        format!("{:.4}", v / bound_min),
-                        String::new(),
-                    ],
-                ),
-                // a '|' inside a cell would split the markdown row
-                Err(e) => (
-                    format!("failed: {} | -", e.replace('|', "\\|")),
-                    [String::new(), String::new(), e.clone()],
-                ),
-            };
-            eprintln!("{}: {} {} in {:.2} s", r.path, r.method, cells, r.seconds);
-            let _ = writeln!(
-                md,
-                "| {} | {} | {} | {:.2} |",
-                r.path, r.method, cells, r.seconds
-            );
-            let [speed, ratio, error] = fields;
-            let seconds = format!("{:.3}", r.seconds);
-            let record = [&r.path, &r.method, &speed, &ratio, &error, &seconds];
-            let _ = writeln!(csv, "{}", record.map(|f| csv_field(f)).join(","));
-        }
-    }
-    for (f, text) in out.iter().zip([&md, &csv]) {
-        f.write(text.as_bytes())?;
-    }
-    print!("{md}");
-    println!("written: results/methods.md, results/methods.csv");
-    Ok(())
+            }
+        })
+        .collect()
 }
 
 /// The validated plan's file and its results folder (the file's path without `.json`).

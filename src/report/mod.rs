@@ -200,6 +200,7 @@ pub fn write_viability(
     write_all(out, &[&csv, &svg])
 }
 
+pub mod methods;
 pub mod plots;
 pub mod simfiles;
 
