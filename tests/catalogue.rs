@@ -620,13 +620,7 @@ fn every_named_bad_input_is_refused_with_its_message_and_nothing_written() {
         let mut after = snapshot(&dir);
         // a judged run's results folder, whole, is the only change allowed
         let wrote_whole = c.writes.is_none_or(|w| {
-            let files = [
-                "fig8.csv",
-                "hand.csv",
-                "summary.json",
-                "fig8.svg",
-                "hand.svg",
-            ];
+            let files = redundant_plan::report::simfiles::FIG8_FILES;
             let whole = files.iter().all(|f| dir.join(w).join(f).is_file());
             after.retain(|p, _| !p.starts_with(w));
             whole

@@ -383,15 +383,9 @@ fn mutated_files_through_the_binaries_exit_2_in_one_line_or_run_whole() {
                 let whole = if args[0] == "plan" {
                     case.join("out/plan.json").is_file()
                 } else {
-                    [
-                        "fig8.csv",
-                        "hand.csv",
-                        "summary.json",
-                        "fig8.svg",
-                        "hand.svg",
-                    ]
-                    .iter()
-                    .all(|f| case.join("out").join(f).is_file())
+                    redundant_plan::report::simfiles::FIG8_FILES
+                        .iter()
+                        .all(|f| case.join("out").join(f).is_file())
                 };
                 if !whole {
                     bad.push(format!(

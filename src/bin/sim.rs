@@ -9,7 +9,7 @@ use redundant_plan::plan::Plan;
 use redundant_plan::planner::checked_plan;
 use redundant_plan::planner::Quiet;
 use redundant_plan::planner::{self, PlannerConfig};
-use redundant_plan::report::simfiles::{write_fig6, write_fig8, RUN_FILES};
+use redundant_plan::report::simfiles::{run_files, write_fig6, write_fig8};
 use redundant_plan::sim::config::HarnessConfig;
 use redundant_plan::sim::scenario::{fig6, fig8, Fig6Config, Fig8Summary};
 use redundant_plan::Error;
@@ -65,8 +65,8 @@ fn parse_point(text: &str) -> Result<[f64; 2], String> {
     }
 }
 
-/// Plans the default path into `out` (no plan given).
-fn plan_default(model: &Path, arm: &Arm, out: &OutFile) -> Result<(), Error> {
+/// Plans the default path into `out` (no plan given) and returns the plan written.
+fn plan_default(model: &Path, arm: &Arm, out: &OutFile) -> Result<Plan, Error> {
     let path_file = PathBuf::from("paths/frame.json");
     let path = HandPath::from_file(&path_file)?;
     eprintln!("no plan given: planning {} first", path_file.display());
@@ -79,7 +79,7 @@ fn plan_default(model: &Path, arm: &Arm, out: &OutFile) -> Result<(), Error> {
         plan.hand_speed,
         out.path.display()
     );
-    Ok(())
+    Ok(plan)
 }
 
 fn run(cli: &Cli) -> Result<ExitCode, Error> {
@@ -104,16 +104,21 @@ fn run(cli: &Cli) -> Result<ExitCode, Error> {
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("results").join(name));
-    let out_dir = OutDir::new(&out_dir, &RUN_FILES)?;
-    let model_file = match (&plan_out, &cli.model) {
-        (Some(_), m) => m.clone().unwrap_or_else(|| DEFAULT_MODEL.into()),
-        (None, m) => Plan::read(&plan_file)?.locate_model(&plan_file, m.as_deref())?,
+    let out_dir = OutDir::new(&out_dir, &run_files())?;
+    // the plan given is read once; the one planned here is used as made
+    let (model_file, (model, arm), plan) = match &plan_out {
+        Some(out) => {
+            let model_file = cli.model.clone().unwrap_or_else(|| DEFAULT_MODEL.into());
+            let loaded = Arm::from_file(&model_file)?;
+            let plan = plan_default(&model_file, &loaded.1, out)?;
+            (model_file, loaded, plan)
+        }
+        None => {
+            let plan = Plan::read(&plan_file)?;
+            let model_file = plan.locate_model(&plan_file, cli.model.as_deref())?;
+            (model_file.clone(), Arm::from_file(&model_file)?, plan)
+        }
     };
-    let (model, arm) = Arm::from_file(&model_file)?;
-    if let Some(out) = &plan_out {
-        plan_default(&model_file, &arm, out)?;
-    }
-    let plan = Plan::read(&plan_file)?;
     // an inconsistent plan is refused (exit 2); its limits are what the simulation judges
     check_consistency(&plan, &arm, &model_file).map_err(|e| Error::InFile {
         path: plan_file.clone(),
@@ -131,7 +136,7 @@ fn run_fig6(cli: &Cli, config: &HarnessConfig) -> Result<ExitCode, Error> {
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("results/fig6"));
-    let out_dir = OutDir::new(&dir, &RUN_FILES)?;
+    let out_dir = OutDir::new(&dir, &run_files())?;
     let model_file = cli.model.clone().unwrap_or_else(|| DEFAULT_MODEL.into());
     let (model, arm) = Arm::from_file(&model_file)?;
     let scenario = Fig6Config {

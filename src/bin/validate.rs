@@ -6,7 +6,7 @@ use redundant_plan::output::{OutDir, OutFile};
 use redundant_plan::path::HandPath;
 use redundant_plan::planner::{Method, PlannerConfig};
 use redundant_plan::report::methods::MethodRow;
-use redundant_plan::report::simfiles::{write_fig8, RUN_FILES};
+use redundant_plan::report::simfiles::{run_files, write_fig8};
 use redundant_plan::sim::config::HarnessConfig;
 use redundant_plan::validate::{validate, Setup, Trial};
 use redundant_plan::Error;
@@ -212,7 +212,7 @@ fn destinations(output: &std::path::Path) -> Result<(OutFile, OutDir), Error> {
             },
         });
     }
-    Ok((file, OutDir::new(&output.with_extension(""), &RUN_FILES)?))
+    Ok((file, OutDir::new(&output.with_extension(""), &run_files())?))
 }
 
 fn run(cli: &Cli) -> Result<(), Error> {

@@ -112,6 +112,17 @@ impl Ctx<'_> {
             .collect()
     }
 
+    /// Why an attempt that got to the end found no motion: no natural path (no difficult
+    /// section), no free end from the last one, or no ramps for the complete motions.
+    fn no_motion(&self, no_difficult: bool, none_complete: bool) -> Failure {
+        let n = self.track.intervals();
+        match (no_difficult, none_complete) {
+            (true, true) => self.at(n, Stop::NoNaturalPath),
+            (_, true) => self.at(n, Stop::NoFreeEnd),
+            _ => self.at(0, Stop::NoRamps),
+        }
+    }
+
     /// A failure at sample k of the track.
     fn at(&self, k: usize, stop: Stop) -> Failure {
         let n = self.track.intervals();
@@ -316,13 +327,7 @@ pub fn attempt(
     // a motion counts only when its ramps from and to rest keep the limits too
     let chain = first_with_ramps(problem, &complete);
     if chain.is_none() && (!layer.is_empty() || difficult.is_empty()) {
-        failure = Some(if complete.is_empty() && difficult.is_empty() {
-            ctx.at(n, Stop::NoNaturalPath)
-        } else if complete.is_empty() {
-            ctx.at(n, Stop::NoFreeEnd)
-        } else {
-            ctx.at(0, Stop::NoRamps)
-        });
+        failure = Some(ctx.no_motion(difficult.is_empty(), complete.is_empty()));
     }
     Attempt {
         chain,

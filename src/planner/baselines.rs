@@ -27,20 +27,8 @@ pub fn starts() -> Vec<(Elbow, f64)> {
     start_grid(RX_GRID)
 }
 
-/// Intervals the Ra = 0 motion completes from each start (elbow, Rx rad) in `starts` at speed
-/// sd (m/s), and the track's interval count.
-pub fn reach(
-    arm: &Arm,
-    path: &HandPath,
-    sd: f64,
-    config: &SearchConfig,
-    starts: &[(Elbow, f64)],
-) -> (Vec<usize>, usize) {
-    let problem = Problem::new(arm, path, config);
-    reach_on(&problem, &problem.track(sd), starts)
-}
-
-/// As [`reach`] on any track (starting at its sample 0 with Rv = 0).
+/// Intervals the Ra = 0 motion completes from each start (elbow, Rx rad) in `starts` on
+/// `track` (starting at its sample 0 with Rv = 0), and the track's interval count.
 pub fn reach_on(problem: &Problem, track: &Track, starts: &[(Elbow, f64)]) -> (Vec<usize>, usize) {
     let n = track.intervals();
     let reached = starts
@@ -75,7 +63,8 @@ fn best_start(
     config: &SearchConfig,
 ) -> std::result::Result<Generated, Failure> {
     let starts = starts();
-    let (reached, n) = reach(arm, path, sd, config, &starts);
+    let problem = Problem::new(arm, path, config);
+    let (reached, n) = reach_on(&problem, &problem.track(sd), &starts);
     let chains: Vec<Chain> = starts
         .iter()
         .zip(&reached)
@@ -88,7 +77,6 @@ fn best_start(
             ras: vec![0.0; n],
         })
         .collect();
-    let problem = Problem::new(arm, path, config);
     let ramps_failed = !chains.is_empty();
     let deepest = reached.iter().copied().max().unwrap_or(0);
     first_with_ramps(&problem, &chains).ok_or(if ramps_failed {

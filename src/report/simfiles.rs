@@ -48,17 +48,14 @@ pub const FIG8_FILES: [&str; 5] = [
 /// The files a fig6 run writes into its folder.
 pub const FIG6_FILES: [&str; 3] = ["fig6.csv", "summary.json", "fig6.svg"];
 
-/// Every file a results folder of either scenario may hold: a folder holding only these is
-/// replaced by the next run into it ([`crate::output::OutDir`]).
-pub const RUN_FILES: [&str; 7] = [
-    "fig8.csv",
-    "hand.csv",
-    "summary.json",
-    "fig8.svg",
-    "hand.svg",
-    "fig6.csv",
-    "fig6.svg",
-];
+/// Every file a results folder of either scenario may hold ([`FIG8_FILES`] and
+/// [`FIG6_FILES`]): a folder holding only these is replaced by the next run into it
+/// ([`crate::output::OutDir`]).
+pub fn run_files() -> Vec<&'static str> {
+    let mut all: Vec<&'static str> = FIG8_FILES.to_vec();
+    all.extend(FIG6_FILES.iter().filter(|f| !FIG8_FILES.contains(f)));
+    all
+}
 
 fn f(x: f64) -> String {
     format!("{x}")

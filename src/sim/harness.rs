@@ -127,6 +127,27 @@ struct Loop {
     counts: u64,
 }
 
+impl Loop {
+    /// The three joints' servo settings from the harness settings, the arm's motor peaks and
+    /// the physics step h (s).
+    fn per_joint(config: &HarnessConfig, arm: &Arm, h: f64) -> [Loop; 3] {
+        // 1 - exp(-h / lag): the share of the gap a first-order lag closes in one step
+        let lag = if config.current_lag > 0.0 {
+            1.0 - (-h / config.current_lag).exp()
+        } else {
+            1.0
+        };
+        [0, 1, 2].map(|j| Loop {
+            kp: config.velocity_kp[j],
+            ki: config.velocity_ki[j],
+            peak: arm.peak_torque[j],
+            lag,
+            h,
+            counts: config.encoder_counts,
+        })
+    }
+}
+
 impl Servo {
     /// One servo period: the speed estimate from the encoder's angle of `q` (rad), the velocity
     /// PI towards `v_cmd` (rad/s) plus the feed-forward `ff` (N m), saturated at the motor's
@@ -183,19 +204,7 @@ pub fn run(
     data.qpos_mut().copy_from_slice(q0.as_slice());
     data.qvel_mut().fill(0.0);
     data.forward()?;
-    let lag = if config.current_lag > 0.0 {
-        1.0 - (-h / config.current_lag).exp()
-    } else {
-        1.0
-    };
-    let loops = [0, 1, 2].map(|j| Loop {
-        kp: config.velocity_kp[j],
-        ki: config.velocity_ki[j],
-        peak: arm.peak_torque[j],
-        lag,
-        h,
-        counts: config.encoder_counts,
-    });
+    let loops = Loop::per_joint(config, arm, h);
     let mut servos = [0, 1, 2].map(|j| Servo {
         speed: Tracker2::new(config.servo_speed_bandwidth, q0[j]),
         integral: 0.0,
