@@ -4,7 +4,7 @@
 #   bash scripts/regress.sh save    run everything into target/regress/baseline
 #   bash scripts/regress.sh check   run everything into target/regress/now and compare
 # "Everything": plan for every method (and proposed with automatic sections) on every shipped
-# path, --table2, --bound, sim (fig8 and fig6) and validate (proposed and optimal) on the default
+# path, --table2, --bound, --sets, sim (fig8 and fig6) and validate (proposed and optimal) on the default
 # path. Calculation times in table2.md/.csv are the only fields masked (they are measured).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -27,6 +27,7 @@ for p in paths/*.json; do
   "$bin/plan" "$p" --sections auto -o "$out/$name-auto.json" --quiet > /dev/null
   "$bin/plan" "$p" --bound -o "$out/bound-$name/plan.json" > /dev/null
 done
+"$bin/plan" --method optimal --sets -o "$out/sets/plan.json" --quiet > /dev/null
 "$bin/plan" --table2 -o "$out/table2/plan.json" --quiet > /dev/null
 # the measured calculation times are the only fields that may differ
 sed -i -E 's/^(\| [a-z0-9]+ \| [0-9.]+ \| )[0-9.]+ /\1T /' "$out/table2/table2.md"

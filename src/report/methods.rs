@@ -2,10 +2,10 @@
 //! to the pointwise bound and its time, as markdown and CSV (the csv crate quotes what needs
 //! it).
 
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::output::OutFile;
 use std::fmt::Write;
-use std::path::PathBuf;
+use std::path::Path;
 
 /// One row of the methods table: the speed, or why there is none.
 #[derive(Debug, Clone, PartialEq)]
@@ -56,11 +56,6 @@ pub fn render(rows: &[(MethodRow, f64)]) -> Result<(String, String)> {
     let mut md = String::from(
         "| path | method | speed [m/s] | ratio to bound | time [s] |\n|---|---|---|---|---|\n",
     );
-    let mut csv = csv::Writer::from_writer(Vec::new());
-    let fail = |e: csv::Error| Error::File {
-        path: PathBuf::from("methods.csv"),
-        reason: e.to_string(),
-    };
     let header = [
         "path",
         "method",
@@ -69,7 +64,7 @@ pub fn render(rows: &[(MethodRow, f64)]) -> Result<(String, String)> {
         "error",
         "time_s",
     ];
-    csv.write_record(header).map_err(fail)?;
+    let mut records = Vec::new();
     for (r, bound) in rows {
         let (cells, [speed, ratio, error]) = r.cells(*bound);
         let _ = writeln!(
@@ -78,11 +73,17 @@ pub fn render(rows: &[(MethodRow, f64)]) -> Result<(String, String)> {
             r.path, r.method, cells, r.seconds
         );
         let seconds = format!("{:.3}", r.seconds);
-        let record = [&r.path, &r.method, &speed, &ratio, &error, &seconds];
-        csv.write_record(record).map_err(fail)?;
+        records.push([
+            r.path.clone(),
+            r.method.clone(),
+            speed,
+            ratio,
+            error,
+            seconds,
+        ]);
     }
-    let bytes = csv.into_inner().map_err(|e| fail(e.into_error().into()))?;
-    Ok((md, String::from_utf8_lossy(&bytes).into_owned()))
+    let csv = super::csv_text(Path::new("methods.csv"), &header, records)?;
+    Ok((md, csv))
 }
 
 /// Writes the table into `out` (methods.md, methods.csv, from [`super::outputs`]); returns the

@@ -108,6 +108,30 @@ pub fn outputs(dir: &Path, stem: &str, ext: [&str; 2]) -> crate::Result<[OutFile
     ])
 }
 
+/// CSV text (the `csv` crate: quoting where a field needs it) from a header and rows of
+/// already formatted fields; `name` is the file named in an error.
+pub fn csv_text<R, F>(
+    name: &Path,
+    header: &[&str],
+    rows: impl IntoIterator<Item = R>,
+) -> crate::Result<String>
+where
+    R: IntoIterator<Item = F>,
+    F: AsRef<[u8]>,
+{
+    let fail = |e: csv::Error| crate::Error::File {
+        path: name.to_path_buf(),
+        reason: e.to_string(),
+    };
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record(header).map_err(fail)?;
+    for r in rows {
+        w.write_record(r).map_err(fail)?;
+    }
+    let bytes = w.into_inner().map_err(|e| fail(e.into_error().into()))?;
+    Ok(String::from_utf8_lossy(&bytes).into_owned())
+}
+
 /// Writes each text to its file; returns the files' paths.
 fn write_all(files: &[OutFile], texts: &[&str]) -> crate::Result<Vec<PathBuf>> {
     for (f, t) in files.iter().zip(texts) {
@@ -120,25 +144,38 @@ fn write_all(files: &[OutFile], texts: &[&str]) -> crate::Result<Vec<PathBuf>> {
 /// first).
 pub fn write_table2(rows: &[Table2Row], out: &[OutFile; 2]) -> crate::Result<Vec<PathBuf>> {
     let mut md = String::from("| method | max constant hand speed [m/s] | calculation time [s] | edge states | connections | paper: speed [m/s] | paper: time |\n|---|---|---|---|---|---|---|\n");
-    let mut csv = String::from(
-        "method,speed_m_per_s,time_s,edge_states,connections,paper_speed_m_per_s,paper_time\n",
-    );
+    let mut records = Vec::new();
     for r in rows {
         let (ps, pt) = PAPER_TABLE2
             .iter()
             .find(|p| p.0 == r.method)
             .map_or((f64::NAN, "-"), |p| (p.1, p.2));
+        let (edges, connections) = (&r.stats["edge_states"], &r.stats["connections"]);
         let _ = writeln!(
             md,
-            "| {} | {:.4} | {:.2} | {} | {} | {:.2} | {} |",
-            r.method, r.speed, r.seconds, r.stats["edge_states"], r.stats["connections"], ps, pt
+            "| {} | {:.4} | {:.2} | {edges} | {connections} | {ps:.2} | {pt} |",
+            r.method, r.speed, r.seconds
         );
-        let _ = writeln!(
-            csv,
-            "{},{:.4},{:.3},{},{},{:.2},{}",
-            r.method, r.speed, r.seconds, r.stats["edge_states"], r.stats["connections"], ps, pt
-        );
+        records.push([
+            r.method.to_string(),
+            format!("{:.4}", r.speed),
+            format!("{:.3}", r.seconds),
+            edges.to_string(),
+            connections.to_string(),
+            format!("{ps:.2}"),
+            pt.to_string(),
+        ]);
     }
+    let header = [
+        "method",
+        "speed_m_per_s",
+        "time_s",
+        "edge_states",
+        "connections",
+        "paper_speed_m_per_s",
+        "paper_time",
+    ];
+    let csv = csv_text(&out[1].path, &header, records)?;
     write_all(out, &[&md, &csv])
 }
 
@@ -149,15 +186,26 @@ pub fn write_viability(
     points: &[crate::planner::optimal::profile::ProfilePoint],
     out: &[OutFile; 2],
 ) -> crate::Result<Vec<PathBuf>> {
-    let mut csv =
-        String::from("s_m,viable_share_positive,viable_share_negative,rv_lo,rv_hi,rv_plan\n");
-    for p in points {
-        let _ = writeln!(
-            csv,
-            "{},{},{},{},{},{}",
-            p.s, p.share[0], p.share[1], p.interval.0, p.interval.1, p.rv
-        );
-    }
+    let header = [
+        "s_m",
+        "viable_share_positive",
+        "viable_share_negative",
+        "rv_lo",
+        "rv_hi",
+        "rv_plan",
+    ];
+    let records = points.iter().map(|p| {
+        [
+            p.s,
+            p.share[0],
+            p.share[1],
+            p.interval.0,
+            p.interval.1,
+            p.rv,
+        ]
+        .map(|x| x.to_string())
+    });
+    let csv = csv_text(&out[0].path, &header, records)?;
     let line = |name: &str,
                 reference: bool,
                 f: &dyn Fn(&crate::planner::optimal::profile::ProfilePoint) -> f64| {
@@ -210,10 +258,10 @@ pub fn write_bound(
     points: &[crate::planner::bound::BoundPoint],
     out: &[OutFile; 2],
 ) -> crate::Result<Vec<PathBuf>> {
-    let mut csv = String::from("s_m,bound_m_s,binding\n");
-    for p in points {
-        let _ = writeln!(csv, "{},{},{}", p.s, p.speed, p.binding.short());
-    }
+    let records = points
+        .iter()
+        .map(|p| [p.s.to_string(), p.speed.to_string(), p.binding.short()]);
+    let csv = csv_text(&out[0].path, &["s_m", "bound_m_s", "binding"], records)?;
     let series = plots::Series {
         name: "pointwise bound".into(),
         points: points.iter().map(|p| (p.s, p.speed)).collect(),

@@ -16,16 +16,9 @@ fn write_csv(
     header: &[String],
     rows: impl Iterator<Item = Vec<String>>,
 ) -> Result<()> {
-    let fail = |e: csv::Error| Error::File {
-        path: path.to_path_buf(),
-        reason: e.to_string(),
-    };
-    let mut w = csv::Writer::from_path(path).map_err(fail)?;
-    w.write_record(header).map_err(fail)?;
-    for r in rows {
-        w.write_record(&r).map_err(fail)?;
-    }
-    w.flush().map_err(io(path))
+    let header: Vec<&str> = header.iter().map(String::as_str).collect();
+    let text = super::csv_text(path, &header, rows)?;
+    std::fs::write(path, text).map_err(io(path))
 }
 
 fn json(path: &Path, value: &impl serde::Serialize) -> Result<()> {
