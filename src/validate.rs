@@ -44,7 +44,11 @@ pub struct Validated {
 }
 
 /// A plan, its simulated run and the run's summary.
-type Run = (Plan, Outcome, Fig8Summary);
+struct Run {
+    plan: Plan,
+    outcome: Outcome,
+    summary: Fig8Summary,
+}
 
 /// What a margin search plans and simulates: the model (and its file, recorded in the plans),
 /// the arm read from it, the path, the planner settings whose margin is searched, and the
@@ -79,11 +83,11 @@ impl Trials<'_> {
         let r = self.run(margin)?;
         let t = Trial {
             margin,
-            speed: r.as_ref().map(|x| x.0.hand_speed),
+            speed: r.as_ref().map(|x| x.plan.hand_speed),
             peak_torque_ratio: r
                 .as_ref()
-                .map(|x| [0, 1, 2].map(|j| x.2.joints[j].peak_torque_ratio)),
-            pass: r.as_ref().is_some_and(|x| x.2.pass),
+                .map(|x| [0, 1, 2].map(|j| x.summary.joints[j].peak_torque_ratio)),
+            pass: r.as_ref().is_some_and(|x| x.summary.pass),
         };
         (self.progress)(&t);
         self.done.push(t);
@@ -107,8 +111,12 @@ impl Trials<'_> {
             Err(e) => return Err(e),
         };
         let (p, _) = crate::planner::checked_plan(&planned, &config, arm, model_file, path)?;
-        let (out, summary) = fig8(model, arm, &p, harness)?;
-        Ok(Some((p, out, summary)))
+        let (outcome, summary) = fig8(model, arm, &p, harness)?;
+        Ok(Some(Run {
+            plan: p,
+            outcome,
+            summary,
+        }))
     }
 
     /// Whether `margin` was tried already.
@@ -141,7 +149,7 @@ pub fn validate(
         }
         match trials.at(margin) {
             Err(e) => error = Some(e),
-            Ok(Some(b)) if b.2.pass => {
+            Ok(Some(b)) if b.summary.pass => {
                 keep(&mut best, b);
                 return Some(());
             }
@@ -170,11 +178,15 @@ pub fn validate(
     let m = setup.base.search.margin;
     if (range[0]..=range[1]).contains(&m) && !trials.tried(m) {
         // best effort: an error here leaves the passing plan already found
-        if let Some(b) = trials.at(m).unwrap_or(None).filter(|b| b.2.pass) {
+        if let Some(b) = trials.at(m).unwrap_or(None).filter(|b| b.summary.pass) {
             keep(&mut best, b);
         }
     }
-    let (plan, outcome, summary) = best.ok_or(Error::Unvalidated {
+    let Run {
+        plan,
+        outcome,
+        summary,
+    } = best.ok_or(Error::Unvalidated {
         margin: hi,
         reason: "no plan passed".into(),
     })?;
@@ -190,7 +202,7 @@ pub fn validate(
 fn keep(best: &mut Option<Run>, b: Run) {
     if best
         .as_ref()
-        .is_none_or(|x| b.0.hand_speed > x.0.hand_speed)
+        .is_none_or(|x| b.plan.hand_speed > x.plan.hand_speed)
     {
         *best = Some(b);
     }
@@ -198,10 +210,11 @@ fn keep(best: &mut Option<Run>, b: Run) {
 
 /// Why the largest margin's run failed the gate (or that no motion is feasible there).
 fn why_not(run: Option<Run>) -> String {
-    match run.as_ref().and_then(|b| b.2.failure.map(|f| (b, f))) {
-        Some((b, (j, t, tau))) => format!(
-            "its plan at {:.4} m/s drives joint {j} to {tau:.4} N m at t = {t:.3} s",
-            b.0.hand_speed
+    let failed = run.as_ref().and_then(|b| Some((b, b.summary.failure?)));
+    match failed {
+        Some((b, f)) => format!(
+            "its plan at {:.4} m/s drives joint {} to {:.4} N m at t = {:.3} s",
+            b.plan.hand_speed, f.joint, f.torque_nm, f.time_s
         ),
         None => "no motion is feasible there".into(),
     }

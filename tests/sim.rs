@@ -108,7 +108,11 @@ fn the_gate_passes_the_default_plan_and_trips_on_margin_zero_or_a_slow_current_l
         lag.joints
     );
     // the failure named is in the record: joint j's largest per-tick peak, at that tick
-    let (j, t, tau) = lag.failure.unwrap();
+    let redundant_plan::sim::scenario::OverLimit {
+        joint: j,
+        time_s: t,
+        torque_nm: tau,
+    } = lag.failure.unwrap();
     let (k, peak) = lag_out
         .record
         .tau_peak
@@ -387,7 +391,11 @@ fn fig6_gates_on_the_torque_limits_too() {
     };
     let (_, out, _, s) = fig6(&m, &arm, &hard, &HarnessConfig::default()).unwrap();
     assert!(!s.pass, "{s:?}");
-    let (j, t, tau) = s.failure.unwrap();
+    let redundant_plan::sim::scenario::OverLimit {
+        joint: j,
+        time_s: t,
+        torque_nm: tau,
+    } = s.failure.unwrap();
     assert!(tau > arm.torque_limit[j - 1] && (tau - out.peak_torque[j - 1]).abs() < 1e-12);
     assert!((t - out.peak_time[j - 1]).abs() < 1e-12);
 }

@@ -11,7 +11,7 @@ use redundant_plan::planner::Quiet;
 use redundant_plan::planner::{self, PlannerConfig};
 use redundant_plan::report::simfiles::{run_files, write_fig6, write_fig8};
 use redundant_plan::sim::config::HarnessConfig;
-use redundant_plan::sim::scenario::{fig6, fig8, Fig6Config, Fig8Summary};
+use redundant_plan::sim::scenario::{fig6, fig8, Fig6Config, Fig8Summary, OverLimit};
 use redundant_plan::Error;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -186,16 +186,20 @@ fn print_fig8(plan: &Plan, summary: &Fig8Summary, dir: &Path) {
 
 /// The torque gate: exit 0 with PASS when no joint left tau_lim, else exit 1 with one line
 /// naming the joint, its torque (N m) and the time (s).
-fn gate(arm: &Arm, failure: Option<(usize, f64, f64)>) -> ExitCode {
+fn gate(arm: &Arm, failure: Option<OverLimit>) -> ExitCode {
     match failure {
         None => {
             println!("PASS: every joint's torque stays within tau_lim");
             ExitCode::SUCCESS
         }
-        Some((j, t, tau)) => {
+        Some(OverLimit {
+            joint,
+            time_s,
+            torque_nm,
+        }) => {
             eprintln!(
-                "FAIL: joint {j} torque {tau:.4} N m exceeds tau_lim {:.3} N m at t = {t:.3} s",
-                arm.torque_limit[j - 1]
+                "FAIL: joint {joint} torque {torque_nm:.4} N m exceeds tau_lim {:.3} N m at t = {time_s:.3} s",
+                arm.torque_limit[joint - 1]
             );
             ExitCode::from(1)
         }

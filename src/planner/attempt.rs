@@ -44,6 +44,37 @@ struct Piece {
     edge: EdgeState,
 }
 
+/// How the motion reaches an edge state: the piece before it, or the start state at s0, and
+/// the Ra of every interval before the section.
+struct Link {
+    /// The arena index of the previous piece (None from s0).
+    prev: Option<usize>,
+    /// The state at s0, rad and rad/s (None when a previous piece is given).
+    start: Option<State>,
+    /// Ra per interval from `start` (or the previous piece's end) to the section, rad/s^2.
+    ras: Vec<f64>,
+}
+
+/// The outcome of one edge state ([`Ctx::try_edge`]).
+struct EdgeTry {
+    /// The piece through the section, or where and why it stopped.
+    piece: Result<Piece, Failure>,
+    /// Whether the difficult path got through the section (the paper's survivors).
+    survived: bool,
+    /// Connections and surfaces tried.
+    tried: Tried,
+}
+
+/// The pieces an edge state may connect back to, nearest first (indices into [`Pieces`]), and
+/// whether a switching surface may still be built for it.
+#[derive(Clone, Copy)]
+struct Nearest<'a> {
+    /// Indices into the entry's pieces, nearest first.
+    order: &'a [usize],
+    /// Whether the connection may go through a switching surface (Fig. 4).
+    surface_ok: bool,
+}
+
 /// How a difficult section is entered.
 enum Entry<'p> {
     /// From rest-free s0 through an easy section (`true`) or directly at s0 (`false`).
@@ -142,60 +173,43 @@ impl Ctx<'_> {
         edge: &EdgeState,
         arrival: Option<&Arrival>,
         span: Span,
-        order: &[usize],
-        surface_ok: bool,
-    ) -> (Result<Piece, Failure>, bool, Tried) {
+        nearest: Nearest,
+    ) -> EdgeTry {
         let Span { k0, k1, entry } = span;
         let mut tried = Tried::default();
         let st = self.stepper(edge.elbow);
+        let stopped = |k: usize, stop: Stop, survived: bool, tried: Tried| EdgeTry {
+            piece: Err(self.at(k, stop)),
+            survived,
+            tried,
+        };
         let Some(node) = st.node(k0, edge.x) else {
-            return (Err(self.at(k0, Stop::OutsideOperationalArea)), false, tried);
+            return stopped(k0, Stop::OutsideOperationalArea, false, tried);
         };
         let steps = match find_path_or_natural(&st, node, k1) {
             Ok(s) => s,
-            Err(f) => return (Err(f), false, tried),
+            Err(f) => {
+                return EdgeTry {
+                    piece: Err(f),
+                    survived: false,
+                    tried,
+                }
+            }
         };
         let end = steps.last().map_or(node, |s| s.next);
-        // how the motion reaches this edge state: (previous piece, start state, Ra before k0)
-        let link: Option<(Option<usize>, Option<State>, Vec<f64>)> = match (entry, arrival) {
-            (Entry::Start { .. }, Some(Arrival::FromStart { start, ras })) => {
-                Some((None, Some(*start), ras.clone()))
-            }
-            (
-                Entry::Start {
-                    through_easy: false,
-                },
-                _,
-            ) => Some((None, Some(node.x), Vec::new())),
-            (Entry::Start { through_easy: true }, _) => {
-                run_in(&st, &node, 0).map(|bp| (None, Some(bp.states[0]), bp.ras))
-            }
-            (Entry::From(Pieces { ids, refs, .. }), Some(Arrival::FromPiece(j))) => refs[*j]
-                .as_ref()
-                .map(|r| (Some(ids[*j]), None, r.ras.clone())),
-            (Entry::From(pieces), _) => self
-                .connect_back(pieces, order, &node, edge.elbow, surface_ok, &mut tried)
-                .map(|(j, conn)| {
-                    let ras = conn.iter().map(|s| s.ra).collect();
-                    (Some(pieces.ids[j]), None, ras)
-                }),
+        let link = self.link(&st, entry, arrival, &node, nearest, &mut tried);
+        let Some(Link {
+            prev,
+            start,
+            mut ras,
+        }) = link
+        else {
+            return stopped(k0, Stop::NoConnection, true, tried);
         };
-        let piece = link.map(|(prev, start, mut ras)| {
-            ras.extend(steps.iter().map(|s| s.ra));
-            Piece {
-                prev,
-                start,
-                ras,
-                end,
-                edge: *edge,
-            }
-        });
-        let Some(piece) = piece else {
-            return (Err(self.at(k0, Stop::NoConnection)), true, tried);
-        };
+        ras.extend(steps.iter().map(|s| s.ra));
         // a start the ramp from rest cannot reach is no start (not even one at Rv = 0: at speed
         // the limits may force Rv to change at s0 faster than a ramp can follow)
-        let reachable = piece.start.is_none_or(|start| {
+        let reachable = start.is_none_or(|start| {
             st.node(0, start).is_some_and(|n| {
                 ramp_in_feasible(
                     self.problem.path,
@@ -207,9 +221,64 @@ impl Ctx<'_> {
             })
         });
         if !reachable {
-            return (Err(self.at(0, Stop::NoRampToStart)), true, tried);
+            return stopped(0, Stop::NoRampToStart, true, tried);
         }
-        (Ok(piece), true, tried)
+        let piece = Piece {
+            prev,
+            start,
+            ras,
+            end,
+            edge: *edge,
+        };
+        EdgeTry {
+            piece: Ok(piece),
+            survived: true,
+            tried,
+        }
+    }
+
+    /// How the motion reaches `node` (an edge state at the section's first sample): from s0
+    /// directly, through the first easy section, along a piece's natural arrival, or by a
+    /// connection back to the nearest pieces (`order`).
+    fn link(
+        &self,
+        st: &Stepper,
+        entry: &Entry,
+        arrival: Option<&Arrival>,
+        node: &Node,
+        nearest: Nearest,
+        tried: &mut Tried,
+    ) -> Option<Link> {
+        let from_start = |start: State, ras: Vec<f64>| Link {
+            prev: None,
+            start: Some(start),
+            ras,
+        };
+        let from_piece = |id: usize, ras: Vec<f64>| Link {
+            prev: Some(id),
+            start: None,
+            ras,
+        };
+        match (entry, arrival) {
+            (Entry::Start { .. }, Some(Arrival::FromStart { start, ras })) => {
+                Some(from_start(*start, ras.clone()))
+            }
+            (
+                Entry::Start {
+                    through_easy: false,
+                },
+                _,
+            ) => Some(from_start(node.x, Vec::new())),
+            (Entry::Start { through_easy: true }, _) => {
+                run_in(st, node, 0).map(|bp| from_start(bp.states[0], bp.ras))
+            }
+            (Entry::From(Pieces { ids, refs, .. }), Some(Arrival::FromPiece(j))) => refs[*j]
+                .as_ref()
+                .map(|r| from_piece(ids[*j], r.ras.clone())),
+            (Entry::From(pieces), _) => self
+                .connect_back(pieces, nearest, node, st.elbow, tried)
+                .map(|(j, conn)| from_piece(pieces.ids[j], conn.iter().map(|s| s.ra).collect())),
+        }
     }
 
     /// Connects the nearest pieces to x1: first by following their own (18)-paths steered onto
@@ -217,14 +286,14 @@ impl Ctx<'_> {
     fn connect_back(
         &self,
         pieces: &Pieces,
-        order: &[usize],
+        nearest: Nearest,
         x1: &Node,
         elbow: Elbow,
-        surface_ok: bool,
         tried: &mut Tried,
     ) -> Option<(usize, Vec<Step>)> {
         let Pieces { arena, ids, refs } = pieces;
         let st = self.stepper(elbow);
+        let Nearest { order, surface_ok } = nearest;
         let order = &order[..order.len().min(self.config.tries_per_terminal)];
         for &j in order {
             tried.connections += 1;
@@ -280,13 +349,7 @@ pub fn attempt(
         .filter(|&i| sections[i].kind == SectionKind::Difficult)
         .collect();
     for (d, &i) in difficult.iter().enumerate() {
-        // the last section runs to the path's end
-        let k0 = sample_of(sections[i].s0, sd, config.dt, n);
-        let k1 = if i + 1 == sections.len() {
-            n
-        } else {
-            sample_of(sections[i].s1, sd, config.dt, n)
-        };
+        let (k0, k1) = section_samples(sections, i, sd, config.dt, n);
         let edges_here = edges.get(d).map(Vec::as_slice).unwrap_or(&[]);
         let entry = if d == 0 {
             Entry::Start {
@@ -333,6 +396,17 @@ pub fn attempt(
         chain,
         alive: alive_out,
         failure,
+    }
+}
+
+/// The first and last sample of section i at speed sd (m/s), time step dt (s), n intervals;
+/// the last section runs to the path's end.
+fn section_samples(sections: &[Section], i: usize, sd: f64, dt: f64, n: usize) -> (usize, usize) {
+    let k0 = sample_of(sections[i].s0, sd, dt, n);
+    if i + 1 == sections.len() {
+        (k0, n)
+    } else {
+        (k0, sample_of(sections[i].s1, sd, dt, n))
     }
 }
 
@@ -408,8 +482,50 @@ fn run_layer(
         .collect();
     let edges = &edges[..];
     let arrival_of = |i: usize| arrivals.get(i).map(|a| &a.1);
-    // for each edge state, the pieces nearest it (by the end of their natural path), and its rank
-    let nearest: Vec<Vec<usize>> = edges
+    let nearest = nearest_pieces(entry, edges);
+    let order = by_rank(entry, edges, &nearest);
+    let mut pieces = Vec::new();
+    let mut failure: Option<Failure> = None;
+    let chunk = 2 * rayon::current_num_threads().max(1);
+    for group in order.chunks(chunk) {
+        if pieces.len() >= ctx.config.keep {
+            break;
+        }
+        let surface_ok = tried.surfaces < ctx.config.keep;
+        let results: Vec<_> = group
+            .par_iter()
+            .map(|&(_, i)| {
+                let near = Nearest {
+                    order: &nearest[i],
+                    surface_ok,
+                };
+                ctx.try_edge(&edges[i], arrival_of(i), span, near)
+            })
+            .collect();
+        for EdgeTry {
+            piece,
+            survived,
+            tried: t,
+        } in results
+        {
+            stats.edge_states += 1;
+            stats.survivors += survived as usize;
+            tried.connections += t.connections;
+            tried.surfaces += t.surfaces;
+            match piece {
+                Ok(p) => pieces.push(p),
+                Err(f) if failure.as_ref().is_none_or(|g| f.s > g.s) => failure = Some(f),
+                Err(_) => {}
+            }
+        }
+    }
+    (pieces, failure)
+}
+
+/// For each edge state, the pieces of `entry` on its branch nearest it (by the end of their
+/// natural path), nearest first; none when the section is entered from s0.
+fn nearest_pieces(entry: &Entry, edges: &[EdgeState]) -> Vec<Vec<usize>> {
+    edges
         .iter()
         .map(|e| match entry {
             Entry::From(Pieces { arena, ids, refs }) => {
@@ -427,7 +543,12 @@ fn run_layer(
             }
             Entry::Start { .. } => Vec::new(),
         })
-        .collect();
+        .collect()
+}
+
+/// The edge states in the order they are tried: by the distance to their nearest piece
+/// (ties by index), as (distance, index); all at distance 0 from s0.
+fn by_rank(entry: &Entry, edges: &[EdgeState], nearest: &[Vec<usize>]) -> Vec<(f64, usize)> {
     let rank = |i: usize| match entry {
         Entry::From(Pieces { refs, .. }) => nearest[i]
             .first()
@@ -438,31 +559,7 @@ fn run_layer(
     };
     let mut order: Vec<(f64, usize)> = (0..edges.len()).map(|i| (rank(i), i)).collect();
     order.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-    let mut pieces = Vec::new();
-    let mut failure: Option<Failure> = None;
-    let chunk = 2 * rayon::current_num_threads().max(1);
-    for group in order.chunks(chunk) {
-        if pieces.len() >= ctx.config.keep {
-            break;
-        }
-        let surface_ok = tried.surfaces < ctx.config.keep;
-        let results: Vec<_> = group
-            .par_iter()
-            .map(|&(_, i)| ctx.try_edge(&edges[i], arrival_of(i), span, &nearest[i], surface_ok))
-            .collect();
-        for (r, survived, t) in results {
-            stats.edge_states += 1;
-            stats.survivors += survived as usize;
-            tried.connections += t.connections;
-            tried.surfaces += t.surfaces;
-            match r {
-                Ok(p) => pieces.push(p),
-                Err(f) if failure.as_ref().is_none_or(|g| f.s > g.s) => failure = Some(f),
-                Err(_) => {}
-            }
-        }
-    }
-    (pieces, failure)
+    order
 }
 
 /// A path without a difficult section is one easy section: the complete motions are the

@@ -5,18 +5,17 @@
 //! The previous method [3] is the search of Fig. 2 with the whole path one difficult section
 //! (`sections::whole`).
 
-use super::chain::Chain;
+use super::chain::{Chain, Stats};
 use super::config::SearchConfig;
-use super::motion::{first_with_ramps, Generated, RAMP_TRIES};
+use super::motion::{first_with_ramps, Found, Generated, RAMP_TRIES};
 use super::problem::{start_grid, Problem};
 use super::progress::Progress;
 use super::speed::{fastest, Schedule};
 use super::step::{Choice, State};
 use super::stop::{Failure, Stop};
 use super::track::Track;
-use crate::arm::{Arm, Elbow};
+use crate::arm::Elbow;
 use crate::error::{Error, Result};
-use crate::path::HandPath;
 use rayon::prelude::*;
 
 /// Initial Rx values tried per branch.
@@ -56,15 +55,9 @@ pub fn reach_on(problem: &Problem, track: &Track, starts: &[(Elbow, f64)]) -> (V
 /// path and whose ramps from and to rest keep the limits (of the first
 /// [`RAMP_TRIES`] that complete); otherwise how far the best start got, or that the ramps
 /// failed.
-fn best_start(
-    arm: &Arm,
-    path: &HandPath,
-    sd: f64,
-    config: &SearchConfig,
-) -> std::result::Result<Generated, Failure> {
+fn best_start(problem: &Problem, sd: f64) -> std::result::Result<Generated, Failure> {
     let starts = starts();
-    let problem = Problem::new(arm, path, config);
-    let (reached, n) = reach_on(&problem, &problem.track(sd), &starts);
+    let (reached, n) = reach_on(problem, &problem.track(sd), &starts);
     let chains: Vec<Chain> = starts
         .iter()
         .zip(&reached)
@@ -79,27 +72,23 @@ fn best_start(
         .collect();
     let ramps_failed = !chains.is_empty();
     let deepest = reached.iter().copied().max().unwrap_or(0);
-    first_with_ramps(&problem, &chains).ok_or(if ramps_failed {
+    first_with_ramps(problem, &chains).ok_or(if ramps_failed {
         Failure {
             s: 0.0,
             stop: Stop::NaturalWithoutRamps,
         }
     } else {
         Failure {
-            s: deepest as f64 * sd * config.dt,
+            s: deepest as f64 * sd * problem.dt,
             stop: Stop::NaturalBreaksLimit,
         }
     })
 }
 
-/// The fastest Ra = 0 motion (its chain and generated motion): halve the speed until some start completes the path (ramps
-/// included), then bisect.
-pub fn ra0(
-    arm: &Arm,
-    path: &HandPath,
-    config: &SearchConfig,
-    progress: &dyn Progress,
-) -> Result<Generated> {
+/// The fastest Ra = 0 motion (its chain and generated motion): halve the speed until some
+/// start completes the path (ramps included), then bisect. Counts no search (no edge states,
+/// no connections).
+pub fn ra0(problem: &Problem, config: &SearchConfig, progress: &dyn Progress) -> Result<Found> {
     let schedule = Schedule::Stepped {
         initial: config.initial_speed,
         step: config.speed_step,
@@ -112,12 +101,15 @@ pub fn ra0(
     };
     let found = fastest(&schedule, config.resolution, &mut |sd| {
         progress.speed(sd, 2 * RX_GRID);
-        best_start(arm, path, sd, config)
+        best_start(problem, sd)
             .map_err(|miss| last_miss = miss)
             .ok()
     });
     found
-        .map(|(_, generated)| generated)
+        .map(|(_, generated)| Found {
+            generated,
+            stats: Stats::default(),
+        })
         .map_err(|speed| Error::Infeasible {
             speed,
             s: last_miss.s,

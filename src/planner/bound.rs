@@ -58,6 +58,21 @@ fn margin(
     (b.width(), binding)
 }
 
+/// A state at one point of the path and how far it keeps the limits.
+#[derive(Debug, Clone, Copy)]
+struct Probe {
+    /// The smallest relative margin to a limit (negative: one is broken).
+    margin: f64,
+    /// The limit with that margin.
+    binding: Binding,
+    /// The elbow branch.
+    elbow: Elbow,
+    /// Rx, rad.
+    rx: f64,
+    /// Rv, rad/s.
+    rv: f64,
+}
+
 /// The best (largest margin) state at speed sd: grid over both branches, then a local
 /// pattern search around the best grid point.
 fn best_margin(
@@ -79,13 +94,13 @@ fn best_margin(
         rdd: pt.f2 * sd * sd,
     };
     let sigma = Vec3::from(SIGMA_HAND_ANGLE);
-    let mut best = (
-        f64::NEG_INFINITY,
-        Binding::Workspace,
-        Elbow::Positive,
-        0.0,
-        0.0,
-    );
+    let mut best = Probe {
+        margin: f64::NEG_INFINITY,
+        binding: Binding::Workspace,
+        elbow: Elbow::Positive,
+        rx: 0.0,
+        rv: 0.0,
+    };
     for elbow in Elbow::BOTH {
         for rx in super::problem::rx_grid(RX_GRID) {
             let Ok(c) = Configuration::new(arm, &sigma, &task.r, rx, elbow) else {
@@ -97,15 +112,27 @@ fn best_margin(
             }
             for j in 0..=RV_GRID {
                 let rv = vb.lo + vb.width() * j as f64 / RV_GRID as f64;
-                let (m, why) = margin(arm, limits, &task, elbow, rx, rv);
-                if m > best.0 {
-                    best = (m, why, elbow, rx, rv);
+                let (m, binding) = margin(arm, limits, &task, elbow, rx, rv);
+                if m > best.margin {
+                    best = Probe {
+                        margin: m,
+                        binding,
+                        elbow,
+                        rx,
+                        rv,
+                    };
                 }
             }
         }
     }
     // pattern search around the best grid point
-    let (mut m, mut why, elbow, mut rx, mut rv) = best;
+    let Probe {
+        margin: mut m,
+        binding: mut why,
+        elbow,
+        mut rx,
+        mut rv,
+    } = best;
     let (mut hx, mut hv) = (std::f64::consts::PI / RX_GRID as f64, 0.5);
     for _ in 0..30 {
         let mut moved = false;

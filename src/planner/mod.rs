@@ -34,7 +34,7 @@ pub use chain::{Chain, EdgeState, Stats};
 pub use config::{
     check_config, Method, PlannerConfig, RampConfig, SearchConfig, SectionMode, MIN_BINS,
 };
-use motion::Motion;
+use motion::{Found, Generated, Motion};
 pub use problem::Problem;
 pub use progress::{Progress, Quiet};
 use std::path::Path;
@@ -71,27 +71,18 @@ pub fn plan(
         Method::Proposed => sections::partition(path, config.lead),
         Method::Previous | Method::Ra0 | Method::Optimal => sections::whole(path),
     };
-    let ((chain, motion), stats) = match config.method {
-        Method::Ra0 => (
-            baselines::ra0(arm, path, &config.search, progress)?,
-            Stats::default(),
-        ),
-        Method::Optimal => {
-            let (generated, s) =
-                optimal::optimal(arm, path, &config.search, config.bins, progress)?;
-            (
-                generated,
-                Stats {
-                    speeds: s.speeds,
-                    ..Stats::default()
-                },
-            )
-        }
-        _ => {
-            let r = search::search(arm, path, &sections, &config.search, progress)?;
-            ((r.chain, r.motion), r.stats)
+    let problem = Problem::new(arm, path, &config.search);
+    let found = match config.method {
+        Method::Ra0 => baselines::ra0(&problem, &config.search, progress)?,
+        Method::Optimal => optimal::optimal(&problem, &config.search, config.bins, progress)?,
+        Method::Proposed | Method::Previous => {
+            search::search(&problem, &sections, &config.search, progress)?
         }
     };
+    let Found {
+        generated: Generated { chain, motion },
+        stats,
+    } = found;
     // every method generated its motion (ramps included) when it accepted the chain
     Ok(Planned {
         motion,

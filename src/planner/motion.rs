@@ -3,7 +3,7 @@
 //! at rest and whose redundancy is steered to meet the planned (Rx, Rv) at s0 and leave from
 //! the final state at s1.
 
-use super::chain::Chain;
+use super::chain::{Chain, Stats};
 use super::config::RampConfig;
 use super::problem::Problem;
 use super::step::{Choice, Node, Stepper};
@@ -74,8 +74,15 @@ fn replay<'a>(stepper: &Stepper<'a>, start: Node, ras: &[f64]) -> Option<Vec<Nod
     Some(nodes)
 }
 
-/// A ramp's nodes, its Ra per interval and the hand acceleration used (m/s^2).
-type RampMotion = (Vec<Node>, Vec<f64>, f64);
+/// A ramp from or to rest, as found.
+struct RampMotion {
+    /// Its nodes, one per sample (intervals + 1).
+    nodes: Vec<Node>,
+    /// Ra per interval, rad/s^2.
+    ras: Vec<f64>,
+    /// The hand acceleration used (its magnitude), m/s^2.
+    acceleration: f64,
+}
 
 /// Guidance over a ramp: the Ra that makes Rv fall linearly to 0 in the remaining time t (s):
 /// Rvdot = Ra + drift = -Rv / t, the drift Udot^T qd being (10) at Ra = 0.
@@ -149,7 +156,11 @@ fn ramp_in(
     ras.push(step.ra);
     ras.reverse();
     let nodes = replay(&st, st.node(0, start.x)?, &ras)?;
-    Some((nodes, ras, a))
+    Some(RampMotion {
+        nodes,
+        ras,
+        acceleration: a,
+    })
 }
 
 /// The ramp-out: nodes from `last` (the path's final sample) to rest, Rv guided to 0.
@@ -181,14 +192,33 @@ fn ramp_out(
     let step = st.step(&node, Choice::Value(ra))?;
     ras.push(step.ra);
     nodes.push(step.next);
-    Some((nodes, ras, a))
+    Some(RampMotion {
+        nodes,
+        ras,
+        acceleration: a,
+    })
 }
 
 /// Complete motions whose ramps are tried per speed.
 pub const RAMP_TRIES: usize = 8;
 
 /// A chain and the motion generated from it, ramps included.
-pub type Generated = (Chain, Motion);
+#[derive(Debug, Clone)]
+pub struct Generated {
+    /// The chain: branch, speed, start state and Ra per interval of the path.
+    pub chain: Chain,
+    /// Its motion with the ramps, every dt.
+    pub motion: Motion,
+}
+
+/// What a method found: the fastest motion and the search's counters.
+#[derive(Debug, Clone)]
+pub struct Found {
+    /// The fastest chain and its motion.
+    pub generated: Generated,
+    /// Counters of the search.
+    pub stats: Stats,
+}
 
 /// The first of (at most [`RAMP_TRIES`] of) `chains` whose motion, ramps included, keeps the
 /// limits ([`generate`] succeeds), with that motion; the candidates generated in parallel;
@@ -200,10 +230,12 @@ pub fn first_with_ramps(problem: &Problem, chains: &[Chain]) -> Option<Generated
         .take(RAMP_TRIES)
         .map(|c| generate(problem, c).ok())
         .collect();
-    chains
-        .iter()
-        .zip(motions)
-        .find_map(|(c, m)| m.map(|m| (c.clone(), m)))
+    chains.iter().zip(motions).find_map(|(c, m)| {
+        m.map(|motion| Generated {
+            chain: c.clone(),
+            motion,
+        })
+    })
 }
 
 /// Whether some ramp from rest (the configured acceleration, halved up to five times) reaches
@@ -264,7 +296,7 @@ pub struct Motion {
 /// Replays the chain on the path and adds the ramps; a ramp's acceleration is halved (up to
 /// five times) until its motion keeps the limits. Samples every dt (s) of the problem.
 pub fn generate(problem: &Problem, chain: &Chain) -> Result<Motion> {
-    let (path, dt, ramp) = (problem.path, problem.dt, &problem.ramp);
+    let (path, ramp) = (problem.path, &problem.ramp);
     let track = problem.track(chain.speed);
     let st = problem.stepper(&track, chain.elbow);
     let fail = |s: f64, stop: Stop| Error::Infeasible {
@@ -280,44 +312,69 @@ pub fn generate(problem: &Problem, chain: &Chain) -> Result<Motion> {
     let tries = |f: &dyn Fn(f64) -> Option<RampMotion>| {
         (0..6).find_map(|i| f(ramp.acceleration / 2f64.powi(i)))
     };
-    let (in_nodes, in_ras, a_in) = tries(&|a| ramp_in(path, &st, &nodes[0], chain.speed, a))
+    let ramp_in = tries(&|a| ramp_in(path, &st, &nodes[0], chain.speed, a))
         .ok_or_else(|| fail(0.0, Stop::NoRampIn))?;
     let s_n = track.samples[n].s;
-    let (out_nodes, out_ras, a_out) =
-        tries(&|a| ramp_out(path, &st, &nodes[n], s_n, chain.speed, a))
-            .ok_or_else(|| fail(s_n, Stop::NoRampOut))?;
-    let hold = (ramp.hold / dt).round() as usize;
-    let mut out = Vec::new();
-    let in_s0 = -0.5 * chain.speed * (in_ras.len() as f64 * dt);
-    let rest_in = rest(Phase::RampIn, in_s0, &in_nodes[0]);
-    out.extend(std::iter::repeat_n(rest_in, hold));
-    let in_track_s = |i: usize| in_s0 + 0.5 * a_in * (i as f64 * dt).powi(2);
-    for (i, ra) in in_ras.iter().enumerate() {
-        out.push(sample(Phase::RampIn, in_track_s(i), &in_nodes[i], *ra));
-    }
+    let ramp_out = tries(&|a| ramp_out(path, &st, &nodes[n], s_n, chain.speed, a))
+        .ok_or_else(|| fail(s_n, Stop::NoRampOut))?;
+    let hold = (ramp.hold / problem.dt).round() as usize;
+    let whole = Whole {
+        sd: chain.speed,
+        dt: problem.dt,
+        hold,
+    };
+    let mut out = whole.ramp_in(&ramp_in);
     for ((node, sample_k), ra) in nodes.iter().zip(&track.samples).zip(&chain.ras) {
         out.push(sample(Phase::Path, sample_k.s, node, *ra));
     }
-    for (i, ra) in out_ras.iter().enumerate() {
-        let t = i as f64 * dt;
-        let phase = if i == 0 { Phase::Path } else { Phase::RampOut };
-        out.push(sample(
-            phase,
-            s_n + chain.speed * t - 0.5 * a_out * t * t,
-            &out_nodes[i],
-            *ra,
-        ));
-    }
-    let t_out = out_ras.len() as f64 * dt;
-    let s_end = s_n + chain.speed * t_out - 0.5 * a_out * t_out * t_out;
-    let rest_out = rest(Phase::RampOut, s_end, &out_nodes[out_ras.len()]);
-    out.extend(std::iter::repeat_n(rest_out, hold + 1));
+    out.extend(whole.ramp_out(&ramp_out, s_n));
     unwrap_q1(&mut out);
     Ok(Motion {
         samples: out,
-        ramp_in_acceleration: a_in,
-        ramp_out_acceleration: a_out,
+        ramp_in_acceleration: ramp_in.acceleration,
+        ramp_out_acceleration: ramp_out.acceleration,
     })
+}
+
+/// How the ramps join the path's samples: the path's hand speed sd (m/s), the time step dt (s)
+/// and the samples held at rest before and after (`hold`).
+struct Whole {
+    sd: f64,
+    dt: f64,
+    hold: usize,
+}
+
+impl Whole {
+    /// The samples at rest, then the ramp-in's samples (s = s0 + a t^2 / 2 from s0 = -sd^2/(2a)
+    /// behind the path's start), up to the path's first sample.
+    fn ramp_in(&self, ramp: &RampMotion) -> Vec<MotionSample> {
+        let (dt, a) = (self.dt, ramp.acceleration);
+        let in_s0 = -0.5 * self.sd * (ramp.ras.len() as f64 * dt);
+        let mut out = vec![rest(Phase::RampIn, in_s0, &ramp.nodes[0]); self.hold];
+        // s = s0 + a t^2 / 2
+        let track_s = |i: usize| in_s0 + 0.5 * a * (i as f64 * dt).powi(2);
+        for (i, ra) in ramp.ras.iter().enumerate() {
+            out.push(sample(Phase::RampIn, track_s(i), &ramp.nodes[i], *ra));
+        }
+        out
+    }
+
+    /// The ramp-out's samples from the path's last sample at s_n (m) (s = s_n + sd t - a t^2 / 2),
+    /// then the samples at rest.
+    fn ramp_out(&self, ramp: &RampMotion, s_n: f64) -> Vec<MotionSample> {
+        let (dt, a, sd) = (self.dt, ramp.acceleration, self.sd);
+        // s = s_n + sd t - a t^2 / 2
+        let track_s = |t: f64| s_n + sd * t - 0.5 * a * t * t;
+        let mut out = Vec::with_capacity(ramp.ras.len() + self.hold + 1);
+        for (i, ra) in ramp.ras.iter().enumerate() {
+            let phase = if i == 0 { Phase::Path } else { Phase::RampOut };
+            out.push(sample(phase, track_s(i as f64 * dt), &ramp.nodes[i], *ra));
+        }
+        let t_out = ramp.ras.len() as f64 * dt;
+        let rest_out = rest(Phase::RampOut, track_s(t_out), &ramp.nodes[ramp.ras.len()]);
+        out.extend(std::iter::repeat_n(rest_out, self.hold + 1));
+        out
+    }
 }
 
 /// Makes q1 continuous along the motion (q3 = Rx - q1 - q2 follows).

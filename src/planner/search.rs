@@ -7,17 +7,17 @@
 //! the last success and the first failure down to the resolution (the paper stops at sd - dsd).
 
 use super::attempt::attempt;
-use super::chain::{sample_of, Chain, EdgeState, Stats};
+use super::chain::{sample_of, EdgeState, Stats};
 use super::config::SearchConfig;
+use super::motion::Found;
 use super::problem::Problem;
 use super::progress::Progress;
 use super::speed::{fastest, Schedule};
 use super::step::State;
 use super::stop::{Failure, Stop};
 use super::track::Track;
-use crate::arm::{Arm, Elbow};
+use crate::arm::Elbow;
 use crate::error::{Error, Result};
-use crate::path::HandPath;
 use crate::plan::{Section, SectionKind};
 use std::collections::BTreeSet;
 
@@ -110,27 +110,14 @@ pub fn expand(alive: &[EdgeState], w: [f64; 2], keep: usize) -> Vec<EdgeState> {
     out
 }
 
-/// The result of a search.
-#[derive(Debug, Clone)]
-pub struct SearchResult {
-    /// The fastest complete motion found.
-    pub chain: Chain,
-    /// Its motion, ramps included.
-    pub motion: super::motion::Motion,
-    /// Counters.
-    pub stats: Stats,
-}
-
 /// Fig. 2 over the given sections.
 pub fn search(
-    arm: &Arm,
-    path: &HandPath,
+    problem: &Problem,
     sections: &[Section],
     config: &SearchConfig,
     progress: &dyn Progress,
-) -> Result<SearchResult> {
+) -> Result<Found> {
     let mut stats = Stats::default();
-    let problem = Problem::new(arm, path, config);
     let n_difficult = sections
         .iter()
         .filter(|s| s.kind == SectionKind::Difficult)
@@ -143,14 +130,14 @@ pub fn search(
             .filter(|s| s.kind == SectionKind::Difficult)
             .map(|s| {
                 let k = sample_of(s.s0, sd, config.dt, n);
-                initial_edges(&problem, &track, k, config.grid)
+                initial_edges(problem, &track, k, config.grid)
             })
             .collect()
     };
     let run = |sd: f64, edges: &[Vec<EdgeState>], stats: &mut Stats| {
         stats.speeds += 1;
         progress.speed(sd, edges.iter().map(Vec::len).sum());
-        let a = attempt(&problem, sections, edges, sd, config, stats, progress);
+        let a = attempt(problem, sections, edges, sd, config, stats, progress);
         progress.outcome(sd, a.chain.is_some(), a.failure.as_ref());
         a
     };
@@ -195,10 +182,8 @@ pub fn search(
             stop: f.stop,
         }
     })?;
-    let (_, (chain, motion)) = best;
-    Ok(SearchResult {
-        chain,
-        motion,
+    Ok(Found {
+        generated: best.1,
         stats,
     })
 }

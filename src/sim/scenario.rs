@@ -53,20 +53,34 @@ pub struct Fig8Summary {
     pub hand_speed_error_max_pct: f64,
     /// Every joint's peak |tau| within tau_lim.
     pub pass: bool,
-    /// The first joint over its limit: (joint 1-based, time s, |tau| N m).
-    pub failure: Option<(usize, f64, f64)>,
+    /// The first joint over its limit.
+    pub failure: Option<OverLimit>,
     /// Physics steps simulated.
     pub steps: usize,
     /// The harness settings used.
     pub config: HarnessConfig,
 }
 
-/// The gate: the first joint whose peak |tau| exceeds tau_lim, as (joint 1-based, time of its
-/// peak s, peak |tau| N m).
-fn first_over_limit(arm: &Arm, out: &Outcome) -> Option<(usize, f64, f64)> {
+/// A joint whose simulated torque left its limit: the harness gate's failure.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct OverLimit {
+    /// The joint, counted from 1.
+    pub joint: usize,
+    /// When its |tau| peaked, s.
+    pub time_s: f64,
+    /// Its peak |tau|, N m.
+    pub torque_nm: f64,
+}
+
+/// The gate: the first joint whose peak |tau| exceeds tau_lim.
+fn first_over_limit(arm: &Arm, out: &Outcome) -> Option<OverLimit> {
     (0..3)
         .find(|&j| out.peak_torque[j] > arm.torque_limit[j])
-        .map(|j| (j + 1, out.peak_time[j], out.peak_torque[j]))
+        .map(|j| OverLimit {
+            joint: j + 1,
+            time_s: out.peak_time[j],
+            torque_nm: out.peak_torque[j],
+        })
 }
 
 /// Runs a plan and measures it against its reference and the limits.
@@ -242,8 +256,8 @@ pub struct Fig6Summary {
     pub peak_torque_ratio: [f64; 3],
     /// Every joint's peak |tau| within tau_lim.
     pub pass: bool,
-    /// The first joint over its limit: (joint 1-based, time of its peak s, peak |tau| N m).
-    pub failure: Option<(usize, f64, f64)>,
+    /// The first joint over its limit.
+    pub failure: Option<OverLimit>,
     /// Scenario settings.
     pub scenario: Fig6Config,
     /// Harness settings.

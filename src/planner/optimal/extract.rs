@@ -137,6 +137,6 @@ pub fn extract(
             start,
             ras,
         };
-        accept(&chain).map(|motion| (chain, motion))
+        accept(&chain).map(|motion| Generated { chain, motion })
     })
 }

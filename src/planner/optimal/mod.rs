@@ -14,13 +14,13 @@ pub mod profile;
 mod reach;
 pub mod viability;
 
-use super::chain::Chain;
-use super::motion::Generated;
+use super::chain::{Chain, Stats};
+use super::motion::{Found, Generated};
 use super::problem::Problem;
 use super::speed::{fastest, Schedule};
 use super::stop::{Failure, Stop};
 use super::track::Track;
-use crate::arm::{Arm, Elbow};
+use crate::arm::Elbow;
 use extract::extract;
 use grid::Cell;
 pub use grid::Viability;
@@ -45,26 +45,12 @@ pub fn viability(problem: &Problem, track: &Track, bins: usize) -> Viability {
     Viability { bins, sets }
 }
 
-/// Counters of an optimal search.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
-pub struct OptimalStats {
-    /// Speeds tried.
-    pub speeds: usize,
-}
-
 /// A complete motion at speed sd through the viable sets, with ramps that keep the limits;
 /// otherwise where the viable set emptied (the last sample, going back from the end, whose set
 /// is empty) or that the extraction failed.
-fn at_speed(
-    arm: &Arm,
-    path: &crate::path::HandPath,
-    config: &super::config::SearchConfig,
-    sd: f64,
-    bins: usize,
-) -> std::result::Result<Generated, Failure> {
-    let problem = Problem::new(arm, path, config);
+fn at_speed(problem: &Problem, sd: f64, bins: usize) -> std::result::Result<Generated, Failure> {
     let track = problem.track(sd);
-    let v = viability(&problem, &track, bins);
+    let v = viability(problem, &track, bins);
     if let Some(k) = (0..v.sets.len())
         .rev()
         .find(|&k| v.sets[k].iter().flatten().all(Cell::is_empty))
@@ -74,8 +60,8 @@ fn at_speed(
             stop: Stop::ViableSetEmpty,
         });
     }
-    let with_ramps = |chain: &Chain| super::motion::generate(&problem, chain).ok();
-    extract(&problem, &track, &v, &with_ramps).ok_or(Failure {
+    let with_ramps = |chain: &Chain| super::motion::generate(problem, chain).ok();
+    extract(problem, &track, &v, &with_ramps).ok_or(Failure {
         s: 0.0,
         stop: Stop::NotExtracted,
     })
@@ -89,13 +75,12 @@ const SHRINK: f64 = 0.85;
 /// The highest speed with a viable motion (and ramps): geometric steps from twice the initial
 /// speed until feasible and infeasible speeds bracket it, then bisection to the resolution.
 pub fn optimal(
-    arm: &Arm,
-    path: &crate::path::HandPath,
+    problem: &Problem,
     config: &super::config::SearchConfig,
     bins: usize,
     progress: &dyn super::progress::Progress,
-) -> crate::Result<(Generated, OptimalStats)> {
-    let mut stats = OptimalStats { speeds: 0 };
+) -> crate::Result<Found> {
+    let mut stats = Stats::default();
     let mut last_miss = Failure {
         s: 0.0,
         stop: Stop::NothingTried,
@@ -103,7 +88,7 @@ pub fn optimal(
     let mut try_at = |sd: f64| {
         stats.speeds += 1;
         progress.speed(sd, 0);
-        let r = at_speed(arm, path, config, sd, bins);
+        let r = at_speed(problem, sd, bins);
         progress.outcome(sd, r.is_ok(), r.as_ref().err());
         r.map_err(|m| last_miss = m).ok()
     };
@@ -122,5 +107,8 @@ pub fn optimal(
         s: last_miss.s,
         stop: last_miss.stop,
     })?;
-    Ok((best.1, stats))
+    Ok(Found {
+        generated: best.1,
+        stats,
+    })
 }
