@@ -259,3 +259,44 @@ fn optimal_sets_profile_is_written_beside_the_plan() {
     assert!(least < 0.5 * most, "shares {least}..{most}");
     assert!(dir.join("viability.svg").exists());
 }
+
+/// The modes (--check, --info, --bound, --table2) are one each: two together, or the optimal
+/// method's --sets and --convergence with another method, are refused before anything runs.
+#[test]
+fn modes_are_exclusive_and_optimal_flags_need_optimal() {
+    let dir = std::env::temp_dir().join(format!("rp-cli-modes-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("r").join("plan.json");
+    let o = out.to_str().unwrap();
+    let cases: [(&[&str], &str); 6] = [
+        (&["--check", "x.json", "--table2"], "cannot be used with"),
+        (&["--bound", "--info"], "cannot be used with"),
+        (&["--table2", "--bound"], "cannot be used with"),
+        (
+            &["--sets", "--bound", "--method", "optimal"],
+            "cannot be used with",
+        ),
+        (
+            &["--sets", "--method", "proposed"],
+            "--sets needs --method optimal",
+        ),
+        (
+            &["--convergence", "--method", "ra0"],
+            "--convergence needs --method optimal",
+        ),
+    ];
+    for (args, want) in cases {
+        let mut all = args.to_vec();
+        all.extend(["-o", o]);
+        let r = plan(&all);
+        let err = String::from_utf8_lossy(&r.stderr);
+        assert_eq!(r.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(want), "{args:?}: {err}");
+        assert!(
+            !dir.join("r").exists(),
+            "{args:?} wrote into {}",
+            dir.display()
+        );
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -1,6 +1,6 @@
 //! `plan`: the planner's command-line front end.
 
-use clap::Parser;
+use clap::{ArgGroup, CommandFactory, Parser};
 use redundant_plan::arm::Arm;
 use redundant_plan::output::OutFile;
 use redundant_plan::path::HandPath;
@@ -16,8 +16,12 @@ use std::time::Instant;
 
 /// Plans the fastest constant-hand-speed motion of the redundant 3-link arm along a hand path
 /// (Okabe & Aiyama), writes it as plan.json and checks it independently.
+///
+/// --check, --info, --bound and --table2 are modes of their own instead of planning: at most
+/// one of them.
 #[derive(Parser, Debug, Clone)]
 #[command(version, about)]
+#[command(group(ArgGroup::new("mode").args(["check", "table2", "bound", "info"]).multiple(false)))]
 struct Cli {
     /// Hand path file (JSON, see DESIGN.md).
     #[arg(default_value = "paths/frame.json")]
@@ -45,11 +49,11 @@ struct Cli {
     #[arg(long, default_value_t = PlannerConfig::default().bins)]
     bins: usize,
     /// With --method optimal: plan again at twice the bins and report both speeds.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "mode")]
     convergence: bool,
     /// With --method optimal: write viability.csv and .svg beside the plan (where the viable
     /// sets narrow along s, and the plan's Rv against the viable interval at its Rx).
-    #[arg(long)]
+    #[arg(long, conflicts_with = "mode")]
     sets: bool,
     /// Lead before and after each arc in its difficult section, m.
     #[arg(long, default_value_t = PlannerConfig::default().lead)]
@@ -127,6 +131,44 @@ impl Progress for Line {
                 f.s, f.stop
             ),
             (false, None) => eprintln!("           {sd:.4} m/s: none"),
+        }
+    }
+}
+
+/// What one run does: one mode, chosen by its flag (clap refuses two together), else planning.
+#[derive(Debug, Clone, PartialEq)]
+enum Mode {
+    /// `--check PLAN.json`: the independent check of a plan file.
+    Check(PathBuf),
+    /// `--info`: the model and the path, summarised.
+    Info,
+    /// `--bound`: the pointwise upper bound on the hand speed.
+    Bound,
+    /// `--table2`: the paper's three methods side by side.
+    Table2,
+    /// Plan with `--method` (and, for optimal, `--sets` and `--convergence`).
+    Plan,
+}
+
+impl Mode {
+    /// The mode of `cli`; exits with clap's usage error (status 2) when --sets or
+    /// --convergence is given without --method optimal.
+    fn of(cli: &Cli) -> Mode {
+        if (cli.sets || cli.convergence) && cli.method != Method::Optimal {
+            let flag = if cli.sets { "--sets" } else { "--convergence" };
+            Cli::command()
+                .error(
+                    clap::error::ErrorKind::ArgumentConflict,
+                    format!("{flag} needs --method optimal (the viable sets are its own)"),
+                )
+                .exit();
+        }
+        match (&cli.check, cli.info, cli.bound, cli.table2) {
+            (Some(file), ..) => Mode::Check(file.clone()),
+            (None, true, ..) => Mode::Info,
+            (None, false, true, _) => Mode::Bound,
+            (None, false, false, true) => Mode::Table2,
+            _ => Mode::Plan,
         }
     }
 }
@@ -329,13 +371,13 @@ fn run_table2(cli: &Cli, arm: &Arm, path: &HandPath) -> Result<ExitCode, Error> 
     Ok(ExitCode::SUCCESS)
 }
 
-fn run(cli: &Cli) -> Result<ExitCode, Error> {
-    if let Some(file) = &cli.check {
+fn run(cli: &Cli, mode: Mode) -> Result<ExitCode, Error> {
+    if let Mode::Check(file) = &mode {
         return run_check(cli, file);
     }
     let (_model, arm) = Arm::from_file(&model_of(cli))?;
     let path = HandPath::from_file(&cli.path)?;
-    if cli.info {
+    if mode == Mode::Info {
         print!(
             "{}",
             report::arm_summary(&arm, &model_of(cli).display().to_string())
@@ -345,15 +387,18 @@ fn run(cli: &Cli) -> Result<ExitCode, Error> {
     }
     // the settings are checked before any output or planning
     planner::check_config(&config_of(cli, cli.method))?;
-    if cli.bound {
-        return run_bound(cli, &arm, &path);
+    match mode {
+        Mode::Bound => run_bound(cli, &arm, &path),
+        Mode::Table2 => run_table2(cli, &arm, &path),
+        _ => run_plan(cli, &arm, &path),
     }
-    if cli.table2 {
-        return run_table2(cli, &arm, &path);
-    }
+}
+
+/// Plans with `--method`, writes the plan (and with optimal the sets and the convergence).
+fn run_plan(cli: &Cli, arm: &Arm, path: &HandPath) -> Result<ExitCode, Error> {
     // every destination is checked before planning
     let out = OutFile::new(&cli.output)?;
-    let sets = if cli.sets && cli.method == Method::Optimal {
+    let sets = if cli.sets {
         Some(report::outputs(
             &results_dir(cli),
             "viability",
@@ -362,14 +407,14 @@ fn run(cli: &Cli) -> Result<ExitCode, Error> {
     } else {
         None
     };
-    let (plan, secs, r) = plan_one(cli, &arm, &path, cli.method)?;
+    let (plan, secs, r) = plan_one(cli, arm, path, cli.method)?;
     plan.write_to(&out)?;
     print_summary(&plan, secs, &r, &cli.output);
     if let Some(files) = &sets {
-        write_sets(cli, &arm, &path, &plan, files)?;
+        write_sets(cli, arm, path, &plan, files)?;
     }
-    if cli.convergence && cli.method == Method::Optimal {
-        convergence(cli, &arm, &path, &plan)?;
+    if cli.convergence {
+        convergence(cli, arm, path, &plan)?;
     }
     Ok(ExitCode::SUCCESS)
 }
@@ -396,5 +441,6 @@ fn convergence(cli: &Cli, arm: &Arm, path: &HandPath, plan: &Plan) -> Result<(),
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    redundant_plan::exit_code(run(&cli))
+    let mode = Mode::of(&cli);
+    redundant_plan::exit_code(run(&cli, mode))
 }
