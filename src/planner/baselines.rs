@@ -10,12 +10,12 @@ use super::config::SearchConfig;
 use super::motion::{first_with_ramps, Found, Generated, RAMP_TRIES};
 use super::problem::{start_grid, Problem};
 use super::progress::Progress;
-use super::speed::{fastest, Schedule};
+use super::speed::{fastest_speed, Schedule};
 use super::step::{Choice, State};
 use super::stop::{Failure, Stop};
 use super::track::Track;
 use crate::arm::Elbow;
-use crate::error::{Error, Result};
+use crate::error::Result;
 use rayon::prelude::*;
 
 /// Initial Rx values tried per branch.
@@ -95,24 +95,12 @@ pub fn ra0(problem: &Problem, config: &SearchConfig, progress: &dyn Progress) ->
         lowest: config.lowest_speed,
         halving_bounds: true,
     };
-    let mut last_miss = Failure {
-        s: 0.0,
-        stop: Stop::NothingTried,
-    };
-    let found = fastest(&schedule, config.resolution, &mut |sd| {
+    let (_, generated) = fastest_speed(&schedule, config.resolution, progress, &mut |sd| {
         progress.speed(sd, 2 * RX_GRID);
         best_start(problem, sd)
-            .map_err(|miss| last_miss = miss)
-            .ok()
-    });
-    found
-        .map(|(_, generated)| Found {
-            generated,
-            stats: Stats::default(),
-        })
-        .map_err(|speed| Error::Infeasible {
-            speed,
-            s: last_miss.s,
-            stop: last_miss.stop,
-        })
+    })?;
+    Ok(Found {
+        generated,
+        stats: Stats::default(),
+    })
 }

@@ -12,12 +12,12 @@ use super::config::SearchConfig;
 use super::motion::Found;
 use super::problem::Problem;
 use super::progress::Progress;
-use super::speed::{fastest, Schedule};
+use super::speed::{fastest_speed, Schedule};
 use super::step::State;
 use super::stop::{Failure, Stop};
 use super::track::Track;
 use crate::arm::Elbow;
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::plan::{Section, SectionKind};
 use std::collections::BTreeSet;
 
@@ -137,9 +137,7 @@ pub fn search(
     let run = |sd: f64, edges: &[Vec<EdgeState>], stats: &mut Stats| {
         stats.speeds += 1;
         progress.speed(sd, edges.iter().map(Vec::len).sum());
-        let a = attempt(problem, sections, edges, sd, config, stats, progress);
-        progress.outcome(sd, a.chain.is_some(), a.failure.as_ref());
-        a
+        attempt(problem, sections, edges, sd, config, stats, progress)
     };
     // the paper's schedule: halve until a motion exists, then up by the speed step, then
     // bisection; after the first success each speed starts from the edge states of the last
@@ -152,8 +150,7 @@ pub fn search(
     };
     let mut w = config.grid;
     let mut alive: Option<Vec<Vec<EdgeState>>> = None;
-    let mut last_failure = None;
-    let found = fastest(&schedule, config.resolution, &mut |sd| {
+    let found = fastest_speed(&schedule, config.resolution, progress, &mut |sd| {
         let edges = match &alive {
             None => grid_at(sd),
             Some(a) => {
@@ -164,26 +161,17 @@ pub fn search(
             }
         };
         let a = run(sd, &edges, &mut stats);
-        if a.chain.is_some() {
-            alive = Some(a.alive);
-        } else {
-            last_failure = a.failure;
+        match a.chain {
+            Some(found) => {
+                alive = Some(a.alive);
+                Ok(found)
+            }
+            None => Err(a.failure.unwrap_or(Failure {
+                s: 0.0,
+                stop: Stop::NoEdgeState,
+            })),
         }
-        a.chain
     });
-    let best = found.map_err(|sd| {
-        let f = last_failure.take().unwrap_or(Failure {
-            s: 0.0,
-            stop: Stop::NoEdgeState,
-        });
-        Error::Infeasible {
-            speed: sd,
-            s: f.s,
-            stop: f.stop,
-        }
-    })?;
-    Ok(Found {
-        generated: best.1,
-        stats,
-    })
+    let (_, generated) = found?;
+    Ok(Found { generated, stats })
 }

@@ -1,7 +1,12 @@
 //! The one speed driver every method shares: bracket the fastest feasible speed by a schedule,
 //! then bisect between the last feasible and the first infeasible speed down to a resolution.
 //! The probe is the method's own attempt at one speed (it may carry state from probe to probe:
-//! the partitioned search seeds its next edge states from the last success). A leaf module.
+//! the partitioned search seeds its next edge states from the last success). Above the progress
+//! and stop modules only.
+
+use super::progress::Progress;
+use super::stop::{Failure, Stop};
+use crate::error::Error;
 
 /// How the bracket is found.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -59,6 +64,33 @@ pub fn fastest<T>(
         }
     }
     Ok((good, best))
+}
+
+/// The fastest feasible constant hand speed (m/s) by `schedule` and bisection to `resolution`,
+/// with `attempt` at each speed (`Ok`: the motion found; `Err`: where and why it stopped),
+/// every outcome reported to `progress` the same way for every method. When no speed down to
+/// the schedule's lowest is feasible, [`Error::Infeasible`] at the last speed tried, with the
+/// last failure.
+pub fn fastest_speed<T>(
+    schedule: &Schedule,
+    resolution: f64,
+    progress: &dyn Progress,
+    attempt: &mut dyn FnMut(f64) -> Result<T, Failure>,
+) -> crate::Result<(f64, T)> {
+    let mut last = Failure {
+        s: 0.0,
+        stop: Stop::NothingTried,
+    };
+    let found = fastest(schedule, resolution, &mut |sd| {
+        let r = attempt(sd);
+        progress.outcome(sd, r.is_ok(), r.as_ref().err());
+        r.map_err(|f| last = f).ok()
+    });
+    found.map_err(|speed| Error::Infeasible {
+        speed,
+        s: last.s,
+        stop: last.stop,
+    })
 }
 
 /// (feasible value, its result, infeasible value) by the schedule.

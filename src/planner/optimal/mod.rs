@@ -17,7 +17,7 @@ pub mod viability;
 use super::chain::{Chain, Stats};
 use super::motion::{Found, Generated};
 use super::problem::Problem;
-use super::speed::{fastest, Schedule};
+use super::speed::{fastest_speed, Schedule};
 use super::stop::{Failure, Stop};
 use super::track::Track;
 use crate::arm::Elbow;
@@ -81,16 +81,10 @@ pub fn optimal(
     progress: &dyn super::progress::Progress,
 ) -> crate::Result<Found> {
     let mut stats = Stats::default();
-    let mut last_miss = Failure {
-        s: 0.0,
-        stop: Stop::NothingTried,
-    };
     let mut try_at = |sd: f64| {
         stats.speeds += 1;
         progress.speed(sd, 0);
-        let r = at_speed(problem, sd, bins);
-        progress.outcome(sd, r.is_ok(), r.as_ref().err());
-        r.map_err(|m| last_miss = m).ok()
+        at_speed(problem, sd, bins)
     };
     // a first probe at twice the initial speed, then geometric steps up (after a success) or
     // down (after a failure) until the other outcome brackets the optimum; infeasible speeds
@@ -101,14 +95,6 @@ pub fn optimal(
         down: SHRINK,
         lowest: config.lowest_speed,
     };
-    let found = fastest(&schedule, config.resolution, &mut try_at);
-    let best = found.map_err(|speed| crate::Error::Infeasible {
-        speed,
-        s: last_miss.s,
-        stop: last_miss.stop,
-    })?;
-    Ok(Found {
-        generated: best.1,
-        stats,
-    })
+    let (_, generated) = fastest_speed(&schedule, config.resolution, progress, &mut try_at)?;
+    Ok(Found { generated, stats })
 }
