@@ -3,7 +3,8 @@
 //! `unsafe`.
 //!
 //! A file's dependencies are the modules its paths name: `crate::a::b`, `super::x` (also inside
-//! `use` groups and in code), and, in a `mod.rs`, the child modules it names directly (`child::`).
+//! `use` groups, nested ones too, globs, and in code), and, in a `mod.rs`, the child modules it
+//! names directly (`child::`). Inside an inline `mod tests { .. }`, `super::` is the file itself.
 //! A path is resolved to the longest prefix that is a module file; naming an item of a parent
 //! module (`super::Plan`) is a dependency on the parent's file. `pub mod x;` declarations are
 //! not dependencies.
@@ -68,18 +69,7 @@ fn paths_from(code: &str, root: &str) -> Vec<Vec<String>> {
         }
         let rest = &code[from..];
         if let Some(group) = rest.strip_prefix('{') {
-            let end = group.find('}').unwrap_or(group.len());
-            for item in group[..end].split(',') {
-                let segs: Vec<String> = item
-                    .trim()
-                    .split("::")
-                    .map(|s| s.trim().to_string())
-                    .filter(|s| !s.is_empty())
-                    .collect();
-                if !segs.is_empty() {
-                    out.push(segs);
-                }
-            }
+            out.extend(group_paths(&group[..matching(group)]));
             continue;
         }
         let segs: Vec<String> = rest
@@ -103,11 +93,99 @@ fn paths_from(code: &str, root: &str) -> Vec<Vec<String>> {
             }
             tail = &tail[2..];
         }
+        // a glob (`super::*`, `step::*`) names the module before it
+        if tail.starts_with('*') {
+            kept.push("*".into());
+        }
         if !kept.is_empty() {
             out.push(kept);
         }
     }
     out
+}
+
+/// The length of `text` up to the `}` that closes a group opened just before it.
+fn matching(text: &str) -> usize {
+    let mut depth = 0;
+    for (i, c) in text.char_indices() {
+        match c {
+            '{' => depth += 1,
+            '}' if depth == 0 => return i,
+            '}' => depth -= 1,
+            _ => {}
+        }
+    }
+    text.len()
+}
+
+/// The paths of a `use` group's inside (`a::B, c::{d, e::F}, self`), nested groups expanded:
+/// [a, B], [c, d], [c, e, F], [self].
+fn group_paths(group: &str) -> Vec<Vec<String>> {
+    let mut items = Vec::new();
+    let (mut depth, mut start) = (0, 0);
+    for (i, c) in group.char_indices() {
+        match c {
+            '{' => depth += 1,
+            '}' => depth -= 1,
+            ',' if depth == 0 => {
+                items.push(&group[start..i]);
+                start = i + 1;
+            }
+            _ => {}
+        }
+    }
+    items.push(&group[start..]);
+    let mut out = Vec::new();
+    for item in items.iter().map(|i| i.trim()).filter(|i| !i.is_empty()) {
+        match item.find("::{") {
+            Some(at) => {
+                let prefix: Vec<String> = item[..at].split("::").map(|s| s.trim().into()).collect();
+                let inner = &item[at + 3..];
+                for tail in group_paths(&inner[..matching(inner)]) {
+                    out.push([prefix.clone(), tail].concat());
+                }
+            }
+            None => out.push(item.split("::").map(|s| s.trim().to_string()).collect()),
+        }
+    }
+    out
+}
+
+/// The code outside inline `mod name { ... }` blocks (a file's `mod tests`), and the blocks'
+/// bodies: inside one, `super::` names the file's own module, not its parent.
+fn split_inline_mods(code: &str) -> (String, Vec<String>) {
+    let (mut outside, mut inside) = (String::new(), Vec::new());
+    let mut rest = code;
+    while let Some(at) = find_inline_mod(rest) {
+        outside.push_str(&rest[..at.0]);
+        let body = &rest[at.1..];
+        let end = matching(body);
+        inside.push(body[..end].to_string());
+        rest = body.get(end + 1..).unwrap_or("");
+    }
+    outside.push_str(rest);
+    (outside, inside)
+}
+
+/// Where the next `mod name {` starts, and where its body starts (after the `{`).
+fn find_inline_mod(code: &str) -> Option<(usize, usize)> {
+    let mut from = 0;
+    while let Some(i) = code[from..].find("mod ") {
+        let at = from + i;
+        from = at + 4;
+        let word_start = at == 0 || !code.as_bytes()[at - 1].is_ascii_alphanumeric();
+        let after = code[from..].trim_start();
+        let name_len = after
+            .chars()
+            .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
+            .count();
+        let tail = after[name_len..].trim_start();
+        if word_start && name_len > 0 && tail.starts_with('{') {
+            let body = code.len() - tail.len() + 1;
+            return Some((at, body));
+        }
+    }
+    None
 }
 
 /// The module file a path names: the longest prefix of `module` + `segs` that is a module.
@@ -159,7 +237,6 @@ fn dependencies() -> BTreeMap<Vec<String>, BTreeSet<Vec<String>>> {
         }
         let code = code_of(&std::fs::read_to_string(f).unwrap());
         let is_mod_file = f.file_name().is_some_and(|n| n == "mod.rs");
-        let parent = m[..m.len() - 1].to_vec();
         let mut set = BTreeSet::new();
         for segs in paths_from(&code, "crate") {
             match reexports.get(&segs[0]) {
@@ -167,10 +244,19 @@ fn dependencies() -> BTreeMap<Vec<String>, BTreeSet<Vec<String>>> {
                 None => set.extend(resolve(&modules, &[], &segs)),
             }
         }
-        // super:: in a.rs or a/mod.rs both name a's parent; super::super:: its parent's parent
-        for segs in paths_from(&code, "super") {
+        // super:: in a.rs or a/mod.rs both name a's parent; super::super:: its parent's parent;
+        // inside an inline `mod tests { .. }` one level less
+        let (outside, inline) = split_inline_mods(&code);
+        let supers = paths_from(&outside, "super").into_iter().map(|p| (p, 0));
+        let inner = inline
+            .iter()
+            .flat_map(|b| paths_from(b, "super"))
+            .map(|p| (p, 1));
+        for (segs, inset) in supers.chain(inner) {
             let ups = segs.iter().take_while(|s| *s == "super").count();
-            let base = &parent[..parent.len().saturating_sub(ups)];
+            // levels up from the file's module: one for super::, one more per super::
+            let up = (1 + ups).saturating_sub(inset);
+            let base = &m[..m.len().saturating_sub(up)];
             set.extend(resolve(&modules, base, &segs[ups..]));
         }
         // self:: names the module's own children
@@ -254,6 +340,20 @@ fn the_dependency_reader_sees_a_cycle_when_there_is_one() {
             "sample_of".into()
         ]]
     );
+    // nested groups, and super:: inside an inline test module (the file's own module)
+    let nested = "use super::{a::{b::C, d}, e};";
+    let want: Vec<Vec<String>> = vec![m("a::b::C"), m("a::d"), m("e")];
+    assert_eq!(paths_from(nested, "super"), want);
+    let (outside, inline) = split_inline_mods(
+        "use super::x;\n#[cfg(test)]\nmod tests {\n use super::*;\n fn f() { }\n}\nfn g() {}",
+    );
+    assert_eq!(paths_from(&outside, "super"), vec![m("x")]);
+    assert!(
+        outside.contains("fn g()") && !outside.contains("fn f()"),
+        "{outside}"
+    );
+    assert_eq!(inline.len(), 1);
+    assert_eq!(paths_from(&inline[0], "super"), vec![m("*")]);
     // the crate root's re-exports name their modules, and real dependencies are seen
     let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
     assert_eq!(
