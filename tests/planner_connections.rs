@@ -47,8 +47,12 @@ fn ends_on(st: &Stepper, x0: &Node, steps: &[Step], x1: &State) {
     for s in steps {
         let again = st.step(&node, Choice::Exact(s.ra)).expect("replays");
         assert_eq!(again.next.k, node.k + 1);
-        assert!((again.next.x.rx - s.next.x.rx).abs() < 1e-12);
-        node = s.next;
+        let (erx, erv) = (again.next.x.rx - s.next.x.rx, again.next.x.rv - s.next.x.rv);
+        assert!(
+            erx.abs() < 1e-12 && erv.abs() < 1e-9,
+            "{erx:e} rad, {erv:e} rad/s"
+        );
+        node = again.next;
     }
     assert_eq!(node.k, K1);
     let (erx, erv) = (node.x.rx - x1.rx, node.x.rv - x1.rv);
@@ -208,7 +212,7 @@ fn a_state_in_a_viable_cell_has_a_step_into_the_next_viable_set() {
     let mut next = last.clone();
     // [middles, ends] of the cells
     let (mut checked, mut held) = ([0; 2], [0; 2]);
-    // at the last sample every state in a cell keeps the limits
+    // at the last sample the middle of every cell keeps the limits
     for (e, st) in steppers.iter().enumerate() {
         for (j, c) in last[e].iter().enumerate().filter(|(_, c)| !c.is_empty()) {
             let mid = State {

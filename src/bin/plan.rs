@@ -5,6 +5,7 @@ use redundant_plan::arm::Arm;
 use redundant_plan::output::OutFile;
 use redundant_plan::path::HandPath;
 use redundant_plan::plan::{check::check, Plan};
+use redundant_plan::planner::rest_to_rest::RestToRest;
 use redundant_plan::planner::RampConfig;
 use redundant_plan::planner::{self, Method, PlannerConfig};
 use redundant_plan::planner::{Failure, Progress, SearchConfig};
@@ -155,7 +156,11 @@ impl Mode {
     /// --convergence is given without --method optimal.
     fn of(cli: &Cli) -> Mode {
         if (cli.sets || cli.convergence) && cli.method != Method::Optimal {
-            let flag = if cli.sets { "--sets" } else { "--convergence" };
+            let flag = match (cli.sets, cli.convergence) {
+                (true, true) => "--sets (and --convergence)",
+                (true, false) => "--sets",
+                _ => "--convergence",
+            };
             Cli::command()
                 .error(
                     clap::error::ErrorKind::ArgumentConflict,
@@ -192,13 +197,16 @@ fn config_of(cli: &Cli, method: Method) -> PlannerConfig {
     }
 }
 
-/// Plans, checks and returns the plan with the planning time in seconds.
-fn plan_one(
-    cli: &Cli,
-    arm: &Arm,
-    path: &HandPath,
-    method: Method,
-) -> Result<(Plan, f64, redundant_plan::plan::check::CheckReport), Error> {
+/// A checked plan, how long planning took and what the check measured.
+struct Planned {
+    plan: Plan,
+    /// Planning time, s.
+    secs: f64,
+    report: redundant_plan::plan::check::CheckReport,
+}
+
+/// Plans and checks.
+fn plan_one(cli: &Cli, arm: &Arm, path: &HandPath, method: Method) -> Result<Planned, Error> {
     let progress = Line {
         start: Instant::now(),
         tty: std::io::stderr().is_terminal(),
@@ -212,7 +220,7 @@ fn plan_one(
         eprintln!();
     }
     let (plan, report) = planner::checked_plan(&planned, &config, arm, &model_of(cli), path)?;
-    Ok((plan, secs, report))
+    Ok(Planned { plan, secs, report })
 }
 
 fn print_summary(
@@ -277,21 +285,19 @@ fn write_sets(
     plan: &Plan,
     out: &[OutFile; 2],
 ) -> Result<(), Error> {
-    let first = plan
-        .phase
-        .iter()
-        .position(|&p| p == redundant_plan::plan::Phase::Path)
-        .unwrap_or(0);
     let search = SearchConfig {
         margin: plan.torque_margin,
         sigma: plan.sigma,
         dt: plan.dt,
         ..SearchConfig::default()
     };
+    // the plan holds at rest this many samples before its ramp-in starts
+    let first = (search.ramp.hold / plan.dt).round() as usize;
     let problem = planner::Problem::new(arm, path, &search);
+    let [a_in, a_out] = plan.ramp_acceleration;
+    let whole = RestToRest::new(&problem, plan.hand_speed, a_in, a_out);
     let states = (&plan.rx[first..], &plan.rv[first..]);
-    let points =
-        planner::optimal::profile::profile(&problem, plan.hand_speed, cli.bins, plan.elbow, states);
+    let points = planner::optimal::profile::profile(&problem, &whole, cli.bins, plan.elbow, states);
     print_written(&report::write_viability(&points, out)?);
     Ok(())
 }
@@ -354,7 +360,7 @@ fn run_table2(cli: &Cli, arm: &Arm, path: &HandPath) -> Result<ExitCode, Error> 
     let out = report::outputs(&results_dir(cli), "table2", ["md", "csv"])?;
     let mut rows = Vec::new();
     for method in [Method::Proposed, Method::Previous, Method::Ra0] {
-        let (plan, secs, _) = plan_one(cli, arm, path, method)?;
+        let Planned { plan, secs, .. } = plan_one(cli, arm, path, method)?;
         rows.push(report::Table2Row {
             method: method.name(),
             speed: plan.hand_speed,
@@ -372,25 +378,37 @@ fn run_table2(cli: &Cli, arm: &Arm, path: &HandPath) -> Result<ExitCode, Error> 
 }
 
 fn run(cli: &Cli, mode: Mode) -> Result<ExitCode, Error> {
-    if let Mode::Check(file) = &mode {
-        return run_check(cli, file);
-    }
-    let (_model, arm) = Arm::from_file(&model_of(cli))?;
-    let path = HandPath::from_file(&cli.path)?;
-    if mode == Mode::Info {
-        print!(
-            "{}",
-            report::arm_summary(&arm, &model_of(cli).display().to_string())
-        );
-        print!("{}", report::path_summary(&path, &arm));
-        return Ok(ExitCode::SUCCESS);
-    }
-    // the settings are checked before any output or planning
-    planner::check_config(&config_of(cli, cli.method))?;
+    // the check reads its arm from the plan; every other mode reads the model and the path,
+    // and the planning modes check the settings before any output or planning
+    let setup = || -> Result<(Arm, HandPath), Error> {
+        let (_model, arm) = Arm::from_file(&model_of(cli))?;
+        Ok((arm, HandPath::from_file(&cli.path)?))
+    };
+    let planning = |(arm, path)| -> Result<(Arm, HandPath), Error> {
+        planner::check_config(&config_of(cli, cli.method))?;
+        Ok((arm, path))
+    };
     match mode {
-        Mode::Bound => run_bound(cli, &arm, &path),
-        Mode::Table2 => run_table2(cli, &arm, &path),
-        _ => run_plan(cli, &arm, &path),
+        Mode::Check(file) => run_check(cli, &file),
+        Mode::Info => {
+            let (arm, path) = setup()?;
+            let model = model_of(cli).display().to_string();
+            print!("{}", report::arm_summary(&arm, &model));
+            print!("{}", report::path_summary(&path, &arm));
+            Ok(ExitCode::SUCCESS)
+        }
+        Mode::Bound => {
+            let (arm, path) = planning(setup()?)?;
+            run_bound(cli, &arm, &path)
+        }
+        Mode::Table2 => {
+            let (arm, path) = planning(setup()?)?;
+            run_table2(cli, &arm, &path)
+        }
+        Mode::Plan => {
+            let (arm, path) = planning(setup()?)?;
+            run_plan(cli, &arm, &path)
+        }
     }
 }
 
@@ -407,7 +425,11 @@ fn run_plan(cli: &Cli, arm: &Arm, path: &HandPath) -> Result<ExitCode, Error> {
     } else {
         None
     };
-    let (plan, secs, r) = plan_one(cli, arm, path, cli.method)?;
+    let Planned {
+        plan,
+        secs,
+        report: r,
+    } = plan_one(cli, arm, path, cli.method)?;
     plan.write_to(&out)?;
     print_summary(&plan, secs, &r, &cli.output);
     if let Some(files) = &sets {
@@ -426,7 +448,9 @@ fn convergence(cli: &Cli, arm: &Arm, path: &HandPath, plan: &Plan) -> Result<(),
         quiet: true,
         ..cli.clone()
     };
-    let (p2, s2, _) = plan_one(&fine, arm, path, Method::Optimal)?;
+    let Planned {
+        plan: p2, secs: s2, ..
+    } = plan_one(&fine, arm, path, Method::Optimal)?;
     println!(
         "convergence: {:.4} m/s at {} bins, {:.4} m/s at {} bins ({:.2} s); change {:+.4} m/s",
         plan.hand_speed,

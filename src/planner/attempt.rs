@@ -26,7 +26,7 @@ use rayon::prelude::*;
 #[derive(Debug, Clone)]
 pub struct Attempt {
     /// A complete motion (its chain and the motion generated with ramps), when one was found.
-    pub chain: Option<Generated>,
+    pub generated: Option<Generated>,
     /// Per difficult section, the edge states whose path joined the motion from s0 (the
     /// previous ones where the search did not get that far).
     pub alive: Vec<Vec<EdgeState>>,
@@ -349,7 +349,7 @@ pub fn attempt(
         .filter(|&i| sections[i].kind == SectionKind::Difficult)
         .collect();
     for (d, &i) in difficult.iter().enumerate() {
-        let (k0, k1) = section_samples(sections, i, sd, config.dt, n);
+        let (k0, k1) = section_samples(sections, i, sd, problem.dt, n);
         let edges_here = edges.get(d).map(Vec::as_slice).unwrap_or(&[]);
         let entry = if d == 0 {
             Entry::Start {
@@ -393,7 +393,7 @@ pub fn attempt(
         failure = Some(ctx.no_motion(difficult.is_empty(), complete.is_empty()));
     }
     Attempt {
-        chain,
+        generated: chain,
         alive: alive_out,
         failure,
     }

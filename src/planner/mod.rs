@@ -18,6 +18,7 @@ pub mod motion;
 pub mod optimal;
 pub mod problem;
 pub mod progress;
+pub mod rest_to_rest;
 pub mod search;
 pub mod sections;
 pub mod speed;

@@ -91,7 +91,7 @@ fn to_rest(node: &Node, t: f64) -> f64 {
 }
 
 /// Secant on the Ra of one last interval so that `rv_of(ra)` is 0.
-fn last_interval(rv_of: impl Fn(f64) -> Option<f64>, guess: f64) -> Option<f64> {
+pub(super) fn last_interval(rv_of: impl Fn(f64) -> Option<f64>, guess: f64) -> Option<f64> {
     let (mut a, mut b) = (guess, guess + 1.0);
     let mut fa = rv_of(a)?;
     for _ in 0..30 {
@@ -110,8 +110,10 @@ fn last_interval(rv_of: impl Fn(f64) -> Option<f64>, guess: f64) -> Option<f64> 
 
 /// Intervals of a ramp from 0 to sd (m/s) at about `a` (m/s^2), and the acceleration that makes
 /// it a whole number of samples of dt.
-fn ramp_samples(sd: f64, a: f64, dt: f64) -> (usize, f64) {
-    let n = (sd / (a * dt)).ceil().max(2.0) as usize;
+pub(super) fn ramp_samples(sd: f64, a: f64, dt: f64) -> (usize, f64) {
+    // a ratio a rounding above a whole number counts as that number (so that an acceleration
+    // already made whole gives its own sample count back)
+    let n = (sd / (a * dt) * (1.0 - 1e-12)).ceil().max(2.0) as usize;
     (n, sd / (n as f64 * dt))
 }
 
@@ -216,7 +218,7 @@ pub struct Generated {
 pub struct Found {
     /// The fastest chain and its motion.
     pub generated: Generated,
-    /// Counters of the search.
+    /// Counters of the search (`ra0` counts nothing; `optimal` only the speeds tried).
     pub stats: Stats,
 }
 
@@ -252,7 +254,7 @@ pub fn ramp_in_feasible(
 }
 
 /// A motion sample from a node with the Ra held on its interval.
-fn sample(phase: Phase, s: f64, node: &Node, ra: f64) -> MotionSample {
+pub(super) fn sample(phase: Phase, s: f64, node: &Node, ra: f64) -> MotionSample {
     let p = &node.point;
     MotionSample {
         phase,
@@ -268,7 +270,7 @@ fn sample(phase: Phase, s: f64, node: &Node, ra: f64) -> MotionSample {
 }
 
 /// A sample at rest at `node`'s pose: qd = qdd = 0, tau = 0 (no motion, sign(0) = 0).
-fn rest(phase: Phase, s: f64, node: &Node) -> MotionSample {
+pub(super) fn rest(phase: Phase, s: f64, node: &Node) -> MotionSample {
     MotionSample {
         phase,
         s,
@@ -312,10 +314,10 @@ pub fn generate(problem: &Problem, chain: &Chain) -> Result<Motion> {
     let tries = |f: &dyn Fn(f64) -> Option<RampMotion>| {
         (0..6).find_map(|i| f(ramp.acceleration / 2f64.powi(i)))
     };
-    let ramp_in = tries(&|a| ramp_in(path, &st, &nodes[0], chain.speed, a))
+    let into = tries(&|a| ramp_in(path, &st, &nodes[0], chain.speed, a))
         .ok_or_else(|| fail(0.0, Stop::NoRampIn))?;
     let s_n = track.samples[n].s;
-    let ramp_out = tries(&|a| ramp_out(path, &st, &nodes[n], s_n, chain.speed, a))
+    let out_of = tries(&|a| ramp_out(path, &st, &nodes[n], s_n, chain.speed, a))
         .ok_or_else(|| fail(s_n, Stop::NoRampOut))?;
     let hold = (ramp.hold / problem.dt).round() as usize;
     let whole = Whole {
@@ -323,16 +325,16 @@ pub fn generate(problem: &Problem, chain: &Chain) -> Result<Motion> {
         dt: problem.dt,
         hold,
     };
-    let mut out = whole.ramp_in(&ramp_in);
+    let mut out = whole.ramp_in(&into);
     for ((node, sample_k), ra) in nodes.iter().zip(&track.samples).zip(&chain.ras) {
         out.push(sample(Phase::Path, sample_k.s, node, *ra));
     }
-    out.extend(whole.ramp_out(&ramp_out, s_n));
+    out.extend(whole.ramp_out(&out_of, s_n));
     unwrap_q1(&mut out);
     Ok(Motion {
         samples: out,
-        ramp_in_acceleration: ramp_in.acceleration,
-        ramp_out_acceleration: ramp_out.acceleration,
+        ramp_in_acceleration: into.acceleration,
+        ramp_out_acceleration: out_of.acceleration,
     })
 }
 
@@ -378,7 +380,7 @@ impl Whole {
 }
 
 /// Makes q1 continuous along the motion (q3 = Rx - q1 - q2 follows).
-fn unwrap_q1(samples: &mut [MotionSample]) {
+pub(super) fn unwrap_q1(samples: &mut [MotionSample]) {
     let two_pi = 2.0 * std::f64::consts::PI;
     let mut prev: Option<f64> = None;
     for s in samples {

@@ -68,11 +68,16 @@ pub fn start_grid(n: usize) -> Vec<(Elbow, f64)> {
         .collect()
 }
 
-/// The centres of `n` equal bins of Rx over [-pi, pi), rad: -pi + (i + 1/2) 2 pi / n.
+/// The centres of `n` equal bins of Rx over [-pi, pi), rad: [`bin_centre`] of 0..n.
 pub fn rx_grid(n: usize) -> impl Iterator<Item = f64> + Clone {
+    (0..n).map(move |i| bin_centre(i, n))
+}
+
+/// The centre of bin i of `n` equal bins of Rx over [-pi, pi), rad.
+pub fn bin_centre(i: usize, n: usize) -> f64 {
     let pi = std::f64::consts::PI;
     // -pi + (i + 1/2) 2 pi / n, in this order of operations: the start grids, the bound's
     // and the viable sets' bins were written so (the edge-state grid of `search` rounds its
     // own way and keeps it)
-    (0..n).map(move |i| -pi + (i as f64 + 0.5) * 2.0 * pi / n as f64)
+    -pi + (i as f64 + 0.5) * 2.0 * pi / n as f64
 }

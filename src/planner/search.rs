@@ -129,7 +129,7 @@ pub fn search(
             .iter()
             .filter(|s| s.kind == SectionKind::Difficult)
             .map(|s| {
-                let k = sample_of(s.s0, sd, config.dt, n);
+                let k = sample_of(s.s0, sd, problem.dt, n);
                 initial_edges(problem, &track, k, config.grid)
             })
             .collect()
@@ -161,7 +161,7 @@ pub fn search(
             }
         };
         let a = run(sd, &edges, &mut stats);
-        match a.chain {
+        match a.generated {
             Some(found) => {
                 alive = Some(a.alive);
                 Ok(found)

@@ -105,6 +105,8 @@ pub enum Stop {
     ViableSetEmpty,
     /// The viable set reaches s0, but no motion with ramps was extracted through it.
     NotExtracted,
+    /// The viable set reaches the ramp-in's start, but holds no state at rest there (Rv = 0).
+    NoViableRest,
     /// The planned start state is outside the operational area.
     StartOutside,
     /// The planned motion does not replay within the limits.
@@ -141,6 +143,9 @@ impl fmt::Display for Stop {
             Stop::NotExtracted => {
                 "the viable set reaches s0, but no motion with ramps within the limits was \
                  extracted"
+            }
+            Stop::NoViableRest => {
+                "the viable set reaches the ramp-in's start but holds no state at rest there"
             }
             Stop::StartOutside => "the planned start state is outside the operational area",
             Stop::NoReplay => "the planned motion does not replay within the limits",

@@ -1,91 +1,234 @@
-//! The motion extracted forwards with the full stepper, the viable sets aiming it: a depth-first
-//! search over a few Ra per sample (aimed inside the next sample's viable interval, the
-//! preferred first), backtracking within a budget where the sets promised more than the stepper
-//! grants — they are an approximation on a grid.
+//! The motion extracted forwards from rest with the full stepper, the viable sets aiming it: a
+//! depth-first search over a few Ra per sample (aimed inside the next sample's viable interval,
+//! the preferred first), backtracking within a budget where the sets promised more than the
+//! stepper grants — they are an approximation on a grid. The last interval is solved to end
+//! exactly at rest (Rv = 0).
 
 use super::grid::{bin_rx, lookup, Viability};
 use crate::arm::Elbow;
 use crate::planner::chain::Chain;
-use crate::planner::motion::{Generated, Motion};
+use crate::planner::motion::{last_interval, Generated};
 use crate::planner::problem::Problem;
-use crate::planner::step::{Choice, Node, State, Stepper};
-use crate::planner::track::Track;
+use crate::planner::rest_to_rest::RestToRest;
+use crate::planner::step::{Choice, Node, State, Step, Stepper};
 
-/// Start states tried, best first.
-const STARTS: usize = 24;
-/// Steps the search may take per sample of the track, per start, backtracking included.
-const BUDGET_PER_SAMPLE: usize = 8;
-/// Where inside the next viable interval the candidates aim after the preferred one, as
-/// fractions from its low end.
+/// States kept per sample (the beam), the ones with the most room inside their viable
+/// interval, at most one per Rx bin, branch and third of the interval.
+const BEAM: usize = 48;
+/// Parts of a viable interval the beam keeps a state in, per Rx bin and branch.
+const RV_SLOTS: usize = 3;
+/// Where inside the next viable interval the candidates aim, as fractions from its low end.
 const AIMS: [f64; 5] = [0.5, 0.25, 0.75, 0.1, 0.9];
-/// The preferred candidate keeps this fraction of the next interval's width to either end.
-const MARGIN: f64 = 0.1;
 
-/// Start states at s0 with their branch (the index into `Elbow::BOTH`): per non-empty bin,
-/// Rv = 0 where that is viable (else the middle of the interval), ordered by the room they
-/// leave (Rv = 0 first).
+/// Start states at rest (Rv = 0) with their branch (the index into `Elbow::BOTH`): per bin
+/// whose viable interval at the first sample holds Rv = 0, ordered by the room it leaves to
+/// the interval's ends.
 fn starts(v: &Viability) -> Vec<(usize, State)> {
     let mut starts: Vec<(f64, usize, State)> = Vec::new();
     for e in 0..Elbow::BOTH.len() {
         for (i, iv) in v.sets[0][e]
             .iter()
             .enumerate()
-            .filter(|(_, iv)| !iv.is_empty())
+            .filter(|(_, iv)| iv.lo <= 0.0 && 0.0 <= iv.hi)
         {
-            let rv = if iv.lo <= 0.0 && 0.0 <= iv.hi {
-                0.0
-            } else {
-                0.5 * (iv.lo + iv.hi)
-            };
-            let room = (rv - iv.lo).min(iv.hi - rv) + if rv == 0.0 { 10.0 } else { 0.0 };
+            let room = (-iv.lo).min(iv.hi);
             let rx = bin_rx(i, v.bins);
-            starts.push((room, e, State { rx, rv }));
+            starts.push((room, e, State { rx, rv: 0.0 }));
         }
     }
     starts.sort_by(|a, b| b.0.total_cmp(&a.0));
     starts.into_iter().map(|(_, e, s)| (e, s)).collect()
 }
 
-/// The Ra to try from `node`, preferred first: the natural motion (Ra = 0) clamped to keep the
-/// next state MARGIN inside the next viable interval, then the AIMS inside it, then the
-/// admissible extremes G_tau and F_tau (where the set is thin, only they reach it).
+/// The Ra to try from `node`: the AIMS inside the next viable interval at the Rx it reaches,
+/// the natural motion (Ra = 0) when it lands inside, and the admissible extremes G_tau and
+/// F_tau (where the set is thin, only they reach it). None when the next set is empty there.
 fn candidates(st: &Stepper, v: &Viability, e: usize, node: &Node) -> Vec<Choice> {
     let dt = st.track.dt;
     let r = node.point.state_derivative(0.0);
+    // Rx' = Rx + dt Sigma qd does not depend on Ra (10)
     let target = lookup(&v.sets[node.k + 1][e], node.x.rx + dt * r[0]);
     if target.is_empty() {
         return Vec::new();
     }
     let width = target.hi - target.lo;
-    let natural = node.x.rv + dt * r[1];
-    let want = natural.clamp(target.lo + MARGIN * width, target.hi - MARGIN * width);
     // Rv' = Rv + dt (r_v + Ra) by (10)
     let ra = |rv1: f64| (rv1 - node.x.rv) / dt - r[1];
-    let mut out = vec![Choice::Value(ra(want))];
-    out.extend(
-        AIMS.iter()
-            .map(|f| Choice::Value(ra(target.lo + f * width))),
-    );
+    let mut out: Vec<Choice> = AIMS
+        .iter()
+        .map(|f| Choice::Value(ra(target.lo + f * width)))
+        .collect();
+    let natural = node.x.rv + dt * r[1];
+    if (target.lo..=target.hi).contains(&natural) {
+        out.push(Choice::Value(0.0));
+    }
     out.extend([Choice::Fraction(1.0), Choice::Fraction(0.0)]);
     out
 }
 
-/// A depth-first search from one start; `None` when the budget runs out or every branch fails.
-/// A sample whose candidates all fail sends the search back one sample, then twice as far at
-/// every further failure short of the deepest sample reached (a bad choice is usually made well
-/// before the sample where it shows).
-fn search(st: &Stepper, v: &Viability, e: usize, start: State) -> Option<Vec<f64>> {
+/// The step of the last interval that ends at rest (Rv = 0 to 1e-12 rad/s), Ra by the secant
+/// method from the Ra that (10) predicts: Rv' = Rv + dt (r_v + Ra) = 0.
+fn to_rest(st: &Stepper, node: &Node) -> Option<Step> {
+    let r = node.point.state_derivative(0.0);
+    let guess = -node.x.rv / st.track.dt - r[1];
+    let rv_of = |ra: f64| st.step(node, Choice::Value(ra)).map(|s| s.next.x.rv);
+    let ra = last_interval(rv_of, guess)?;
+    st.step(node, Choice::Value(ra))
+}
+
+/// A motion found by the extraction: a node per sample and the Ra held on each interval.
+struct Extracted {
+    e: usize,
+    nodes: Vec<Node>,
+    ras: Vec<f64>,
+}
+
+/// One state of the beam: its branch (index into `Elbow::BOTH`), its node, the state of the
+/// previous sample it came from (index into the previous layer) and the Ra it came with.
+#[derive(Debug, Clone, Copy)]
+struct Kept {
+    e: usize,
+    node: Node,
+    parent: usize,
+    ra: f64,
+}
+
+/// How far `node` lies inside its own viable interval (rad/s; negative outside): the beam
+/// keeps the states with the most room, which the sets' approximation errs least about.
+fn room(v: &Viability, e: usize, node: &Node) -> f64 {
+    let c = lookup(&v.sets[node.k][e], node.x.rx);
+    if c.is_empty() {
+        f64::NEG_INFINITY
+    } else {
+        (node.x.rv - c.lo).min(c.hi - node.x.rv)
+    }
+}
+
+/// The children of one layer of the beam: every candidate step of every state (the last
+/// interval solved to end at rest), at most one per Rx bin and branch (the most room), the
+/// [`BEAM`] with the most room.
+fn next_layer(steppers: &[Stepper; 2], v: &Viability, layer: &[Kept]) -> Vec<Kept> {
+    use rayon::prelude::*;
+    let n = steppers[0].track.intervals();
+    let children: Vec<(f64, Kept)> = layer
+        .par_iter()
+        .enumerate()
+        .flat_map_iter(|(parent, kept)| {
+            let (st, node) = (&steppers[kept.e], &kept.node);
+            let steps: Vec<Step> = if node.k + 1 == n {
+                to_rest(st, node).into_iter().collect()
+            } else {
+                let choices = candidates(st, v, kept.e, node);
+                choices.iter().filter_map(|&c| st.step(node, c)).collect()
+            };
+            steps.into_iter().map(move |s| {
+                let child = Kept {
+                    e: kept.e,
+                    node: s.next,
+                    parent,
+                    ra: s.ra,
+                };
+                (room(v, kept.e, &s.next), child)
+            })
+        })
+        .collect();
+    let mut best: std::collections::BTreeMap<(usize, i64, i64), (f64, Kept)> = Default::default();
+    for (r, c) in children {
+        let key = (c.e, bin_of(c.node.x.rx, v.bins), rv_slot(v, c.e, &c.node));
+        if best.get(&key).is_none_or(|(b, _)| r > *b) {
+            best.insert(key, (r, c));
+        }
+    }
+    let mut out: Vec<(f64, Kept)> = best.into_values().collect();
+    out.sort_by(|a, b| b.0.total_cmp(&a.0));
+    out.into_iter().take(BEAM).map(|(_, c)| c).collect()
+}
+
+/// Which of RV_SLOTS equal parts of its own viable interval a node's Rv lies in (the beam
+/// keeps one state per part: states low and high in the interval go on apart).
+fn rv_slot(v: &Viability, e: usize, node: &Node) -> i64 {
+    let c = lookup(&v.sets[node.k][e], node.x.rx);
+    if c.is_empty() || c.hi <= c.lo {
+        return 0;
+    }
+    // (Rv - lo) / (hi - lo) RV_SLOTS, within 0..RV_SLOTS - 1
+    let f = (node.x.rv - c.lo) / (c.hi - c.lo) * RV_SLOTS as f64;
+    (f.floor() as i64).clamp(0, RV_SLOTS as i64 - 1)
+}
+
+/// The Rx bin (of `bins` over a turn) that `rx` (rad) falls in.
+fn bin_of(rx: f64, bins: usize) -> i64 {
+    let two_pi = 2.0 * std::f64::consts::PI;
+    // (rx + pi) / (2 pi / bins), wrapped
+    let x = (rx + std::f64::consts::PI).rem_euclid(two_pi) / two_pi * bins as f64;
+    x.floor() as i64
+}
+
+/// The beam search forwards from the rest starts to the end at rest; `None` when the beam
+/// empties (no kept state has a step into the next set).
+fn search(steppers: &[Stepper; 2], v: &Viability, starts: &[(usize, State)]) -> Option<Extracted> {
+    let n = steppers[0].track.intervals();
+    let first: Vec<Kept> = starts
+        .iter()
+        .filter_map(|&(e, x)| {
+            let node = steppers[e].node(0, x)?;
+            Some(Kept {
+                e,
+                node,
+                parent: 0,
+                ra: 0.0,
+            })
+        })
+        .take(BEAM)
+        .collect();
+    let mut layers = vec![first];
+    while layers.len() <= n {
+        let next = next_layer(steppers, v, layers.last()?);
+        if next.is_empty() {
+            return None;
+        }
+        layers.push(next);
+    }
+    // back from the end: the first state kept at the last sample
+    let mut at = 0;
+    let e = layers.last()?.first()?.e;
+    let mut nodes = Vec::with_capacity(n + 1);
+    let mut ras = Vec::with_capacity(n);
+    for layer in layers.iter().rev() {
+        let kept = layer.get(at)?;
+        nodes.push(kept.node);
+        ras.push(kept.ra);
+        at = kept.parent;
+    }
+    nodes.reverse();
+    ras.reverse();
+    // the first layer's Ra is no interval's
+    ras.remove(0);
+    Some(Extracted { e, nodes, ras })
+}
+
+/// Steps the depth-first search may take per sample of the track, per start, backtracking
+/// included.
+const BUDGET_PER_SAMPLE: usize = 8;
+/// Starts the depth-first search tries, most room first.
+const DEPTH_STARTS: usize = 12;
+
+/// A depth-first search from one start, the candidates in order; `None` when the budget runs
+/// out or every branch fails. A sample whose candidates all fail sends the search back one
+/// sample, then twice as far at every further failure short of the deepest sample reached (a
+/// bad choice is usually made well before the sample where it shows).
+fn depth_first(st: &Stepper, v: &Viability, e: usize, start: State) -> Option<Extracted> {
     let n = st.track.intervals();
     let mut budget = BUDGET_PER_SAMPLE * n;
     // per depth: the node, its candidates and the next one to try
-    let mut stack: Vec<(Node, Vec<Choice>, usize)> = Vec::with_capacity(n + 1);
     let first = st.node(0, start)?;
-    stack.push((first, candidates(st, v, e, &first), 0));
+    let mut stack: Vec<(Node, Vec<Choice>, usize)> = vec![(first, candidates(st, v, e, &first), 0)];
     let mut ras: Vec<f64> = Vec::with_capacity(n);
     let (mut deepest, mut jump) = (0, 1);
     while let Some((node, cands, next)) = stack.last_mut() {
         if node.k == n {
-            return Some(ras);
+            let nodes = stack.iter().map(|(node, _, _)| *node).collect();
+            return Some(Extracted { e, nodes, ras });
         }
         if node.k > deepest {
             (deepest, jump) = (node.k, 1);
@@ -99,12 +242,13 @@ fn search(st: &Stepper, v: &Viability, e: usize, start: State) -> Option<Vec<f64
         };
         *next += 1;
         budget = budget.checked_sub(1)?;
-        let Some(step) = st.step(node, choice) else {
-            continue;
+        // the last interval ends exactly at rest
+        let step = if node.k + 1 == n {
+            to_rest(st, node)
+        } else {
+            st.step(node, choice)
         };
-        // no test that the child lies in its own viable interval: the sets are pessimistic in
-        // places (a check within 0.02 rad/s cost 20 mm/s on the frame); a child that cannot go
-        // on has no candidates and sends the search back
+        let Some(step) = step else { continue };
         let child = step.next;
         let child_cands = if child.k < n {
             candidates(st, v, e, &child)
@@ -117,26 +261,28 @@ fn search(st: &Stepper, v: &Viability, e: usize, start: State) -> Option<Vec<f64
     None
 }
 
-/// Extracts a motion forwards through the viable sets from the best starts; the first that
-/// reaches s1 and that `accept` takes (the motion generated with its ramps, when they keep the
-/// limits) wins, with that motion.
-pub fn extract(
-    problem: &Problem,
-    track: &Track,
-    v: &Viability,
-    accept: &dyn Fn(&Chain) -> Option<Motion>,
-) -> Option<Generated> {
-    let speed = track.samples.first().map_or(0.0, |s| s.sd);
-    starts(v).into_iter().take(STARTS).find_map(|(e, start)| {
-        let elbow = Elbow::BOTH[e];
-        let st = problem.stepper(track, elbow);
-        let ras = search(&st, v, e, start)?;
-        let chain = Chain {
-            elbow,
-            speed,
-            start,
-            ras,
-        };
-        accept(&chain).map(|motion| Generated { chain, motion })
-    })
+/// Extracts a motion from rest to rest through the viable sets `v` of `whole`, by a beam search
+/// from the rest starts, else a depth-first search from the best of them (every step taken by
+/// the stepper, limits held over every interval), with its motion: the chain is its part on
+/// the path.
+pub fn extract(problem: &Problem, whole: &RestToRest, v: &Viability) -> Option<Generated> {
+    let track = &whole.track;
+    let hold = (problem.ramp.hold / problem.dt).round() as usize;
+    let steppers = Elbow::BOTH.map(|elbow| problem.stepper(track, elbow));
+    let starts = starts(v);
+    let Extracted { e, nodes, ras } = search(&steppers, v, &starts).or_else(|| {
+        starts
+            .iter()
+            .take(DEPTH_STARTS)
+            .find_map(|&(e, x)| depth_first(&steppers[e], v, e, x))
+    })?;
+    let on_path = whole.n_in..whole.n_in + whole.n_path;
+    let chain = Chain {
+        elbow: Elbow::BOTH[e],
+        speed: whole.sd,
+        start: nodes[whole.n_in].x,
+        ras: ras[on_path].to_vec(),
+    };
+    let motion = whole.motion(&nodes, &ras, hold);
+    Some(Generated { chain, motion })
 }

@@ -83,7 +83,7 @@ impl Cell {
 
 /// Centre of bin i of `bins` over [-pi, pi), rad.
 pub fn bin_rx(i: usize, bins: usize) -> f64 {
-    -std::f64::consts::PI + (i as f64 + 0.5) * 2.0 * std::f64::consts::PI / bins as f64
+    crate::planner::problem::bin_centre(i, bins)
 }
 
 /// Bin spacing, rad.

@@ -14,9 +14,10 @@ pub mod profile;
 mod reach;
 pub mod viability;
 
-use super::chain::{Chain, Stats};
-use super::motion::{Found, Generated};
+use super::chain::Stats;
+use super::motion::Found;
 use super::problem::Problem;
+use super::rest_to_rest::{Leg, RestToRest};
 use super::speed::{fastest_speed, Schedule};
 use super::stop::{Failure, Stop};
 use super::track::Track;
@@ -24,16 +25,29 @@ use crate::arm::Elbow;
 use extract::extract;
 use grid::Cell;
 pub use grid::Viability;
-use viability::sample_cells;
+use viability::{rest_cells, sample_cells};
 
-/// The viable sets at the track's speed, backwards from the free end.
-pub fn viability(problem: &Problem, track: &Track, bins: usize) -> Viability {
+/// What the last sample of a track asks of the state there.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum End {
+    /// Nothing: every state that keeps the limits is viable (a free end).
+    Free,
+    /// Rest: Rv = 0 (the last sample of a rest-to-rest track, where the hand is at rest).
+    Rest,
+}
+
+/// The viable sets along `track` (bins Rx bins per branch), backwards from its last sample.
+pub fn viability(problem: &Problem, track: &Track, bins: usize, end: End) -> Viability {
     let n = track.intervals();
     let mut sets: Vec<[Vec<Cell>; 2]> = vec![[Vec::new(), Vec::new()]; n + 1];
     let steppers = Elbow::BOTH.map(|elbow| problem.stepper(track, elbow));
     for k in (0..=n).rev() {
-        // the last sample has no next one: every state keeping the limits is viable there
-        sets[k] = sample_cells(&steppers, k, bins, sets.get(k + 1));
+        sets[k] = match (k == n, end) {
+            (true, End::Rest) => rest_cells(&steppers, k, bins),
+            // the last sample has no next one: with a free end every state keeping the
+            // limits is viable there
+            _ => sample_cells(&steppers, k, bins, sets.get(k + 1)),
+        };
         if sets[k].iter().flatten().all(Cell::is_empty) {
             // nothing before k can be viable either
             for set in sets.iter_mut().take(k) {
@@ -45,26 +59,56 @@ pub fn viability(problem: &Problem, track: &Track, bins: usize) -> Viability {
     Viability { bins, sets }
 }
 
-/// A complete motion at speed sd through the viable sets, with ramps that keep the limits;
-/// otherwise where the viable set emptied (the last sample, going back from the end, whose set
-/// is empty) or that the extraction failed.
-fn at_speed(problem: &Problem, sd: f64, bins: usize) -> std::result::Result<Generated, Failure> {
-    let track = problem.track(sd);
-    let v = viability(problem, &track, bins);
-    if let Some(k) = (0..v.sets.len())
-        .rev()
-        .find(|&k| v.sets[k].iter().flatten().all(Cell::is_empty))
-    {
-        return Err(Failure {
-            s: track.samples[k].s,
-            stop: Stop::ViableSetEmpty,
-        });
+/// Times a ramp's acceleration is halved when its leg empties the viable set.
+const RAMP_HALVINGS: usize = 5;
+/// Speeds below the fastest one with viable sets tried for the extraction, in steps of the
+/// resolution, when it fails there.
+const EXTRACTION_STEPS: usize = 8;
+
+/// The viable sets of a rest-to-rest track at one speed, with a state at rest at its start.
+struct Sets {
+    whole: RestToRest,
+    v: Viability,
+}
+
+/// The viable sets from rest to rest at speed sd: where the set empties on a ramp, that
+/// ramp's acceleration is halved (up to [`RAMP_HALVINGS`] times) and the sets computed again.
+/// Otherwise where the viable set emptied (the last sample, going back from the end, whose set
+/// is empty), or that it holds no state at rest at the start.
+fn sets_at(problem: &Problem, sd: f64, bins: usize) -> std::result::Result<Sets, Failure> {
+    let a = problem.ramp.acceleration;
+    let (mut a_in, mut a_out) = (a, a);
+    let floor = a / 2f64.powi(RAMP_HALVINGS as i32);
+    loop {
+        let whole = RestToRest::new(problem, sd, a_in, a_out);
+        let v = viability(problem, &whole.track, bins, End::Rest);
+        let emptied = (0..v.sets.len())
+            .rev()
+            .find(|&k| v.sets[k].iter().flatten().all(Cell::is_empty));
+        let Some(k) = emptied else {
+            let at_rest = v.sets[0]
+                .iter()
+                .flatten()
+                .any(|c| c.lo <= 0.0 && 0.0 <= c.hi);
+            if !at_rest {
+                return Err(Failure {
+                    s: whole.track.samples[0].s,
+                    stop: Stop::NoViableRest,
+                });
+            }
+            return Ok(Sets { whole, v });
+        };
+        match whole.leg(k) {
+            Leg::RampOut if a_out > floor * 1.5 => a_out /= 2.0,
+            Leg::RampIn if a_in > floor * 1.5 => a_in /= 2.0,
+            _ => {
+                return Err(Failure {
+                    s: whole.track.samples[k].s,
+                    stop: Stop::ViableSetEmpty,
+                })
+            }
+        }
     }
-    let with_ramps = |chain: &Chain| super::motion::generate(problem, chain).ok();
-    extract(problem, &track, &v, &with_ramps).ok_or(Failure {
-        s: 0.0,
-        stop: Stop::NotExtracted,
-    })
 }
 
 /// Speed factor of the steps up from a feasible probe.
@@ -72,8 +116,11 @@ const GROWTH: f64 = 1.5;
 /// Speed factor of the steps down from an infeasible probe.
 const SHRINK: f64 = 0.85;
 
-/// The highest speed with a viable motion (and ramps): geometric steps from twice the initial
-/// speed until feasible and infeasible speeds bracket it, then bisection to the resolution.
+/// The highest speed with viable sets from rest to rest (geometric steps from twice the
+/// initial speed until feasible and infeasible speeds bracket it, then bisection to the
+/// resolution), and the motion extracted through them; where the extraction fails (the sets
+/// are an approximation on a grid), the speed is lowered by the resolution up to
+/// [`EXTRACTION_STEPS`] times.
 pub fn optimal(
     problem: &Problem,
     config: &super::config::SearchConfig,
@@ -84,7 +131,7 @@ pub fn optimal(
     let mut try_at = |sd: f64| {
         stats.speeds += 1;
         progress.speed(sd, 0);
-        at_speed(problem, sd, bins)
+        sets_at(problem, sd, bins)
     };
     // a first probe at twice the initial speed, then geometric steps up (after a success) or
     // down (after a failure) until the other outcome brackets the optimum; infeasible speeds
@@ -95,6 +142,31 @@ pub fn optimal(
         down: SHRINK,
         lowest: config.lowest_speed,
     };
-    let (_, generated) = fastest_speed(&schedule, config.resolution, progress, &mut try_at)?;
-    Ok(Found { generated, stats })
+    let (top, sets) = fastest_speed(&schedule, config.resolution, progress, &mut try_at)?;
+    let mut sets = Ok(sets);
+    for i in 0..=EXTRACTION_STEPS {
+        let sd = top - i as f64 * config.resolution;
+        if i > 0 {
+            stats.speeds += 1;
+            progress.speed(sd, 0);
+            sets = sets_at(problem, sd, bins);
+        }
+        let found = sets
+            .as_ref()
+            .ok()
+            .and_then(|s| extract(problem, &s.whole, &s.v));
+        let failure = sets.as_ref().err().copied().unwrap_or(Failure {
+            s: 0.0,
+            stop: Stop::NotExtracted,
+        });
+        progress.outcome(sd, found.is_some(), Some(&failure));
+        if let Some(generated) = found {
+            return Ok(Found { generated, stats });
+        }
+    }
+    Err(crate::Error::Infeasible {
+        speed: top - EXTRACTION_STEPS as f64 * config.resolution,
+        s: 0.0,
+        stop: Stop::NotExtracted,
+    })
 }

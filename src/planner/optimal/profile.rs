@@ -5,6 +5,7 @@
 use super::grid::lookup;
 use crate::arm::Elbow;
 use crate::planner::problem::Problem;
+use crate::planner::rest_to_rest::RestToRest;
 
 /// The viable sets at one sample of a plan.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -19,18 +20,18 @@ pub struct ProfilePoint {
     pub rv: f64,
 }
 
-/// The profile of a constant-speed motion at `speed` (m/s) on `problem` (its limits, Sigma and
-/// dt) with `bins` Rx bins: `rx`, `rv` are the motion's redundant states at the track's samples
+/// The profile of a rest-to-rest motion along `whole` on `problem` (its limits, Sigma and dt)
+/// with `bins` Rx bins: `rx`, `rv` are the motion's redundant states at the track's samples
 /// (rad, rad/s; as many as the track has, extra ones are ignored) on branch `elbow`.
 pub fn profile(
     problem: &Problem,
-    speed: f64,
+    whole: &RestToRest,
     bins: usize,
     elbow: Elbow,
     (rx, rv): (&[f64], &[f64]),
 ) -> Vec<ProfilePoint> {
-    let track = problem.track(speed);
-    let v = super::viability(problem, &track, bins);
+    let track = &whole.track;
+    let v = super::viability(problem, track, bins, super::End::Rest);
     let e = (elbow == Elbow::Negative) as usize;
     let share = |k: usize, b: usize| {
         v.sets[k][b].iter().filter(|c| !c.is_empty()).count() as f64 / bins.max(1) as f64

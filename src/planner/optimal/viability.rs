@@ -100,6 +100,53 @@ fn out_of_reach(
         .all(|&x| lookup(next, x).is_empty())
 }
 
+/// How far each next interval is held back at either end when the cells before it are
+/// computed, rad/s (at most a quarter of its width).
+pub const SLACK: f64 = 1e-3;
+
+/// `set` with each interval narrowed by SLACK at both ends (a quarter of its width where it is
+/// narrower than 4 SLACK, so none empties): the ends the backward pass solves for are accurate
+/// to about 1e-4 rad/s and the grid interpolates between bins, so a state computed to reach
+/// the narrowed set reaches the set itself with room to spare, and the sets err on the safe
+/// side (a viable set that promised more than the stepper grants stops the extraction).
+fn held_back(set: &[Cell]) -> Vec<Cell> {
+    set.iter()
+        .map(|c| {
+            if c.is_empty() {
+                return *c;
+            }
+            let d = SLACK.min(0.25 * (c.hi - c.lo));
+            Cell {
+                lo: c.lo + d,
+                hi: c.hi - d,
+                ..*c
+            }
+        })
+        .collect()
+}
+
+/// The cells of the last sample of a rest-to-rest track on both branches: the hand at rest, so
+/// Rv = 0 (qd = U Rv = 0) wherever the arm can be at that Rx within the limits.
+pub fn rest_cells(steppers: &[Stepper; 2], k: usize, bins: usize) -> [Vec<Cell>; 2] {
+    use crate::planner::step::State;
+    steppers.each_ref().map(|st| {
+        (0..bins)
+            .map(|j| {
+                match st.node(
+                    k,
+                    State {
+                        rx: bin_rx(j, bins),
+                        rv: 0.0,
+                    },
+                ) {
+                    Some(_) => Cell::interval(0.0, 0.0),
+                    None => Cell::LIMIT,
+                }
+            })
+            .collect()
+    })
+}
+
 /// The cells of sample k on both branches (`steppers`: positive and negative elbow; `next`:
 /// the cells of k + 1, None at the last sample), all bins of both in one parallel pass, then
 /// their fronts in another.
@@ -110,6 +157,9 @@ pub fn sample_cells(
     next: Option<&[Vec<Cell>; 2]>,
 ) -> [Vec<Cell>; 2] {
     use rayon::prelude::*;
+    // the cells of k are computed towards the next ones held back by SLACK (see `held_back`)
+    let held = next.map(|n| n.each_ref().map(|set| held_back(set)));
+    let next = held.as_ref();
     let cells: Vec<Cell> = (0..2 * bins)
         .into_par_iter()
         .map(|j| {
