@@ -54,3 +54,25 @@ fn a_finer_grid_does_not_lower_the_optimal_speed_by_over_2_mm_per_s() {
         );
     }
 }
+
+#[test]
+fn on_the_default_path_a_larger_margin_never_plans_faster() {
+    // a tighter limit cannot allow a faster motion: non-increasing in the margin within the
+    // planner's speed resolution (measured at 64 bins: 0.3258, 0.3076, 0.2958, 0.2880, 0.2698,
+    // 0.2526 m/s at margins 0, 0.04, 0.07, 0.09, 0.13, 0.16)
+    let path = shipped("frame");
+    let mut last = f64::INFINITY;
+    for margin in [0.0, 0.04, 0.07, 0.09, 0.13, 0.16] {
+        let mut config = PlannerConfig {
+            method: Method::Optimal,
+            ..PlannerConfig::default()
+        };
+        config.search.margin = margin;
+        let v = common::checked_speed(&path, &config);
+        assert!(
+            v <= last + 0.001,
+            "margin {margin}: {v:.4} m/s after {last:.4} at a smaller margin"
+        );
+        last = v;
+    }
+}

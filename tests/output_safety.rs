@@ -347,6 +347,20 @@ fn sim_refuses_an_inconsistent_plan_and_judges_a_consistent_one() {
     );
     assert_eq!(r.code, Some(1), "{}", r.stderr);
     assert!(r.stderr.contains("FAIL: joint"), "{}", r.stderr);
+    // summary.json names the failure by field: the joint the gate names, its peak over tau_lim
+    let text = std::fs::read_to_string(dir.join("fast").join("summary.json")).unwrap();
+    let summary: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let failure = &summary["failure"];
+    let joint = failure["joint"].as_u64().unwrap_or(0);
+    assert!((1..=3).contains(&joint), "{failure}");
+    assert!(
+        r.stderr.contains(&format!("FAIL: joint {joint} ")),
+        "{}",
+        r.stderr
+    );
+    let ratio = summary["joints"][joint as usize - 1]["peak_torque_ratio"].as_f64();
+    assert!(ratio.is_some_and(|x| x > 1.0), "{summary}");
+    assert!(failure["time_s"].as_f64().is_some() && failure["torque_nm"].as_f64().is_some());
 }
 
 #[test]

@@ -51,7 +51,7 @@ fn code_of(text: &str) -> String {
 }
 
 /// Every path `root::a::b...` (root "crate", "super" or a child module's name) in the code, as
-/// its segments after the root, following `{` groups one level (`super::{a, b::c}`).
+/// its segments after the root, following `{` groups, nested ones too (`super::{a, b::{c, d}}`).
 fn paths_from(code: &str, root: &str) -> Vec<Vec<String>> {
     let mut out = Vec::new();
     let pat = format!("{root}::");
@@ -188,6 +188,14 @@ fn find_inline_mod(code: &str) -> Option<(usize, usize)> {
     None
 }
 
+/// The module a `super::` path starts from, in the file of module `m`: its parent, one level
+/// further per extra `super::` (`ups`), one level less inside an inline module (`inset` 1).
+fn super_base(m: &[String], ups: usize, inset: usize) -> Vec<String> {
+    // levels up from the file's module: one for super::, one more per super::
+    let up = (1 + ups).saturating_sub(inset);
+    m[..m.len().saturating_sub(up)].to_vec()
+}
+
 /// The module file a path names: the longest prefix of `module` + `segs` that is a module.
 fn resolve(
     modules: &BTreeSet<Vec<String>>,
@@ -254,10 +262,7 @@ fn dependencies() -> BTreeMap<Vec<String>, BTreeSet<Vec<String>>> {
             .map(|p| (p, 1));
         for (segs, inset) in supers.chain(inner) {
             let ups = segs.iter().take_while(|s| *s == "super").count();
-            // levels up from the file's module: one for super::, one more per super::
-            let up = (1 + ups).saturating_sub(inset);
-            let base = &m[..m.len().saturating_sub(up)];
-            set.extend(resolve(&modules, base, &segs[ups..]));
+            set.extend(resolve(&modules, &super_base(&m, ups, inset), &segs[ups..]));
         }
         // self:: names the module's own children
         for segs in paths_from(&code, "self") {
@@ -354,6 +359,13 @@ fn the_dependency_reader_sees_a_cycle_when_there_is_one() {
     );
     assert_eq!(inline.len(), 1);
     assert_eq!(paths_from(&inline[0], "super"), vec![m("*")]);
+    // super:: from planner::speed names planner, super::super:: the crate root; inside its
+    // `mod tests`, super:: names planner::speed itself
+    let speed = m("planner::speed");
+    assert_eq!(super_base(&speed, 0, 0), m("planner"));
+    assert_eq!(super_base(&speed, 1, 0), Vec::<String>::new());
+    assert_eq!(super_base(&speed, 0, 1), speed);
+    assert_eq!(super_base(&speed, 1, 1), m("planner"));
     // the crate root's re-exports name their modules, and real dependencies are seen
     let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
     assert_eq!(

@@ -6,7 +6,7 @@ use redundant_plan::output::{OutDir, OutFile};
 use redundant_plan::path::HandPath;
 use redundant_plan::planner::{Method, PlannerConfig};
 use redundant_plan::report::methods::MethodRow;
-use redundant_plan::report::simfiles::{run_files, write_fig8};
+use redundant_plan::report::simfiles::{run_files, write_curve, write_fig8};
 use redundant_plan::sim::config::HarnessConfig;
 use redundant_plan::validate::{validate, Setup, Trial};
 use redundant_plan::Error;
@@ -255,7 +255,10 @@ fn run(cli: &Cli) -> Result<(), Error> {
     let v = validate(&setup, range, cli.resolution, &show)?;
     // the plan staged, the folder swapped in, then the plan renamed: a failure leaves neither
     let staged = out.stage(v.plan.to_json()?.as_bytes())?;
-    let dir = dir.write(|tmp| write_fig8(tmp, &arm, &v.plan, &v.outcome, &v.summary))?;
+    let dir = dir.write(|tmp| {
+        write_fig8(tmp, &arm, &v.plan, &v.outcome, &v.summary)?;
+        write_curve(tmp, &v.trials)
+    })?;
     staged.commit()?;
     let r: Vec<f64> = v
         .summary
@@ -264,13 +267,46 @@ fn run(cli: &Cli) -> Result<(), Error> {
         .map(|j| j.peak_torque_ratio)
         .collect();
     println!("validated speed {:.4} m/s at margin {:.4}; simulated peak |tau|/tau_lim {:.3} / {:.3} / {:.3}", v.plan.hand_speed, v.plan.torque_margin, r[0], r[1], r[2]);
+    print_curve(&v);
     println!(
-        "{} margins tried; plan {}, results in {}",
+        "{} margins tried (curve.csv); plan {}, results in {}",
         v.trials.len(),
         cli.output.display(),
         dir.display()
     );
     Ok(())
+}
+
+/// The margin curve (margin, planned speed, simulated peaks), and how far the validated speed
+/// lies below the plan at margin 0 when that was tried.
+fn print_curve(v: &redundant_plan::validate::Validated) {
+    let mut trials = v.trials.clone();
+    trials.sort_by(|a, b| a.margin.total_cmp(&b.margin));
+    println!("margin  speed [m/s]  simulated peak |tau|/tau_lim  gate");
+    for t in &trials {
+        match (t.speed, t.peak_torque_ratio) {
+            (Some(s), Some(r)) => println!(
+                "{:.4}  {s:.4}       {:.3} / {:.3} / {:.3}          {}",
+                t.margin,
+                r[0],
+                r[1],
+                r[2],
+                if t.pass { "pass" } else { "fail" }
+            ),
+            _ => println!("{:.4}  no motion", t.margin),
+        }
+    }
+    let at_zero = trials
+        .iter()
+        .find(|t| t.margin == 0.0)
+        .and_then(|t| t.speed);
+    if let Some(s0) = at_zero {
+        let below = 100.0 * (1.0 - v.plan.hand_speed / s0);
+        println!(
+            "validated speed {:.4} m/s is {below:.1} % below the planned optimum at margin 0 ({s0:.4} m/s)",
+            v.plan.hand_speed
+        );
+    }
 }
 
 fn main() -> ExitCode {

@@ -274,4 +274,63 @@ mod tests {
         );
         assert_eq!(r.map(|x| x.0), Ok(0.1));
     }
+
+    /// Records every outcome reported.
+    #[derive(Default)]
+    struct Outcomes(std::sync::Mutex<Vec<(f64, bool, Option<Stop>)>>);
+
+    impl Progress for Outcomes {
+        fn speed(&self, _: f64, _: usize) {}
+        fn outcome(&self, sd: f64, found: bool, failure: Option<&Failure>) {
+            if let Ok(mut v) = self.0.lock() {
+                v.push((sd, found, failure.map(|f| f.stop)));
+            }
+        }
+    }
+
+    #[test]
+    fn the_speed_driver_reports_each_outcome_and_names_the_last_failure() {
+        let geometric = Schedule::Geometric {
+            first: 0.3,
+            up: 1.5,
+            down: 0.85,
+            lowest: 0.1,
+        };
+        // feasible up to 0.2: one outcome per probe, the failures with their cause
+        let seen = Outcomes::default();
+        let mut probes = 0;
+        let found = fastest_speed(&geometric, 0.001, &seen, &mut |sd| {
+            probes += 1;
+            if sd <= 0.2 {
+                Ok(sd)
+            } else {
+                Err(Failure {
+                    s: sd,
+                    stop: Stop::ViableSetEmpty,
+                })
+            }
+        });
+        let (v, t) = found.unwrap_or((f64::NAN, f64::NAN));
+        assert!(v <= 0.2 && 0.2 - v <= 0.001 && v == t, "{v} {t}");
+        let outcomes = seen.0.into_inner().unwrap_or_default();
+        assert_eq!(outcomes.len(), probes);
+        for (sd, ok, stop) in outcomes {
+            assert_eq!(ok, sd <= 0.2);
+            assert_eq!(stop, (!ok).then_some(Stop::ViableSetEmpty));
+        }
+        // nothing feasible: Infeasible at the last speed tried, with the last failure's place
+        let none = fastest_speed(&geometric, 0.001, &Outcomes::default(), &mut |sd| {
+            Err::<f64, _>(Failure {
+                s: 10.0 * sd,
+                stop: Stop::NoRampIn,
+            })
+        });
+        match none {
+            Err(Error::Infeasible { speed, s, stop }) => {
+                assert!((0.1..0.1 / 0.85).contains(&speed) && (s - 10.0 * speed).abs() < 1e-12);
+                assert_eq!(stop, Stop::NoRampIn);
+            }
+            other => panic!("{other:?}"),
+        }
+    }
 }

@@ -47,7 +47,46 @@ pub const FIG6_FILES: [&str; 3] = ["fig6.csv", "summary.json", "fig6.svg"];
 pub fn run_files() -> Vec<&'static str> {
     let mut all: Vec<&'static str> = FIG8_FILES.to_vec();
     all.extend(FIG6_FILES.iter().filter(|f| !FIG8_FILES.contains(f)));
+    all.push(CURVE_FILE);
     all
+}
+
+/// The margin curve `validate` writes beside its run's files.
+pub const CURVE_FILE: &str = "curve.csv";
+
+/// curve.csv: every margin `validate` tried, by margin: the planned speed (m/s, empty when no
+/// motion was feasible), the simulated peak |tau| / tau_lim per joint and whether the gate
+/// passed.
+pub fn write_curve(dir: &Path, trials: &[crate::validate::Trial]) -> Result<()> {
+    let mut sorted = trials.to_vec();
+    sorted.sort_by(|a, b| a.margin.total_cmp(&b.margin));
+    let header = [
+        "margin",
+        "speed_m_per_s",
+        "peak_ratio_1",
+        "peak_ratio_2",
+        "peak_ratio_3",
+        "pass",
+    ]
+    .map(String::from);
+    let rows = sorted.iter().map(|t| {
+        let peaks = t
+            .peak_torque_ratio
+            .map_or([String::new(), String::new(), String::new()], |r| {
+                r.map(|x| format!("{x:.4}"))
+            });
+        let speed = t.speed.map_or(String::new(), |v| format!("{v:.4}"));
+        let [p1, p2, p3] = peaks;
+        vec![
+            format!("{:.4}", t.margin),
+            speed,
+            p1,
+            p2,
+            p3,
+            t.pass.to_string(),
+        ]
+    });
+    write_csv(&dir.join(CURVE_FILE), &header, rows)
 }
 
 fn f(x: f64) -> String {

@@ -111,6 +111,21 @@ fn sets_at(problem: &Problem, sd: f64, bins: usize) -> std::result::Result<Sets,
     }
 }
 
+/// The progress of the speed search over the sets: failures as they are; a success is only
+/// viable sets (the motion is reported when it is extracted), so it is not reported as found.
+struct SetsProgress<'a>(&'a dyn super::progress::Progress);
+
+impl super::progress::Progress for SetsProgress<'_> {
+    fn speed(&self, sd: f64, edge_states: usize) {
+        self.0.speed(sd, edge_states);
+    }
+    fn outcome(&self, sd: f64, found: bool, failure: Option<&Failure>) {
+        if !found {
+            self.0.outcome(sd, found, failure);
+        }
+    }
+}
+
 /// Speed factor of the steps up from a feasible probe.
 const GROWTH: f64 = 1.5;
 /// Speed factor of the steps down from an infeasible probe.
@@ -142,7 +157,8 @@ pub fn optimal(
         down: SHRINK,
         lowest: config.lowest_speed,
     };
-    let (top, sets) = fastest_speed(&schedule, config.resolution, progress, &mut try_at)?;
+    let sets_progress = SetsProgress(progress);
+    let (top, sets) = fastest_speed(&schedule, config.resolution, &sets_progress, &mut try_at)?;
     let mut sets = Ok(sets);
     for i in 0..=EXTRACTION_STEPS {
         let sd = top - i as f64 * config.resolution;
