@@ -4,7 +4,7 @@
 #   monotone   the speed at N bins never rises with the margin by more than the planner's speed
 #              resolution (0.001 m/s): a tighter limit cannot allow a faster motion
 #   converged  the N- and 2N-bin speeds agree within 0.5 % at every margin
-#   bash scripts/sweep.sh [BINS]      (default 64; about 10 minutes on 2 cores)
+#   bash scripts/sweep.sh [BINS]      (default 64; about 15 minutes on 2 cores)
 # Prints a markdown table per path and the verdicts; exit 1 when a verdict fails.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -27,14 +27,19 @@ for p in paths/*.json; do
   for i in $(seq 0 20); do
     m=$(printf "0.%02d" "$i")
     line=$("$bin/plan" "$p" --method optimal --margin "$m" --bins "$bins" --convergence \
-      -o "$bin/plan.json" --quiet | grep '^convergence:')
+      -o "$bin/plan.json" --quiet 2>&1 | grep '^convergence:' || true)
+    if [ -z "$line" ]; then
+      echo "| $m | no plan | no plan | |"
+      mono="FAIL: no plan at margin $m"
+      continue
+    fi
     # convergence: A m/s at N bins, B m/s at 2N bins (T s); change ...
     a=$(echo "$line" | awk '{print $2}')
     b=$(echo "$line" | awk '{print $7}')
     pct=$(awk -v a="$a" -v b="$b" 'BEGIN { printf "%+.2f", 100 * (b - a) / a }')
     echo "| $m | $a | $b | $pct |"
     if [ -n "$prev" ] && awk -v a="$a" -v p="$prev" 'BEGIN { exit !(a > p + 0.001 + 1e-9) }'; then
-      mono="FAIL at margin $m ($a after $prev)"
+      [ "$mono" = ok ] && mono="FAIL at margin $m ($a after $prev)"
     fi
     if awk -v x="$pct" 'BEGIN { exit !(x > 0.5 || x < -0.5) }'; then
       [ "$conv" = ok ] && conv="FAIL at margin $m ($pct %)"

@@ -58,11 +58,12 @@ fn a_finer_grid_does_not_lower_the_optimal_speed_by_over_2_mm_per_s() {
 #[test]
 fn on_the_default_path_a_larger_margin_never_plans_faster() {
     // a tighter limit cannot allow a faster motion: non-increasing in the margin within the
-    // planner's speed resolution (measured at 64 bins: 0.3258, 0.3076, 0.2958, 0.2880, 0.2698,
-    // 0.2526 m/s at margins 0, 0.04, 0.07, 0.09, 0.13, 0.16)
+    // planner's speed resolution, at neighbouring margins where it used to jump (measured at 64
+    // bins: 0.2916, 0.2895, 0.2880, 0.2824, 0.2782, 0.2790 m/s at 0.08, 0.085, 0.09, 0.10,
+    // 0.11, 0.12; before issue 14, 0.2916, 0.2670, 0.2733, 0.2824 at 0.08 to 0.10)
     let path = shipped("frame");
     let mut last = f64::INFINITY;
-    for margin in [0.0, 0.04, 0.07, 0.09, 0.13, 0.16] {
+    for margin in [0.08, 0.085, 0.09, 0.10, 0.11, 0.12] {
         let mut config = PlannerConfig {
             method: Method::Optimal,
             ..PlannerConfig::default()

@@ -1,34 +1,37 @@
 //! An independent reference for the optimal method: a deliberately simple, slow, dense dynamic
-//! program over (Rx, Rv) on a short path with one corner. It shares only the arm, the hand
-//! motion (the rest-to-rest track: ramp-in, the path at constant speed, ramp-out, with the
-//! ramp accelerations the planned motion used) and the limit evaluation (the stepper: a state's
-//! limits, and one interval's step with an admissible Ra) with `optimal`: no viable sets, no
-//! intervals per bin, no interpolation, no fronts, no extraction.
+//! program over (Rx, Rv) on a short path with one corner. It shares only the arm, the path
+//! (sampled by `Track::new` along its own trapezoidal hand speed: ramp-in, the path at constant
+//! speed, ramp-out, with the ramp accelerations the planned motion used) and the limit
+//! evaluation (the stepper: a state's limits, and one interval's step with an admissible Ra)
+//! with `optimal`: no viable sets, no intervals per bin, no interpolation, no fronts, no
+//! extraction, not its rest-to-rest track.
 //!
 //! The program runs forwards from every state at rest (Rx on a grid of cells, Rv = 0): each
 //! state of sample k steps with FRACTIONS of its admissible Ra interval [F, G]; the states
 //! reached at k + 1 are kept exactly, one per (branch, Rx cell, Rv cell); a speed is feasible
-//! when a state of the last-but-one sample reaches rest (Rv = 0) with an admissible Ra.
+//! when a state of the last-but-one sample can end at rest: the Rv its admissible Ra reach
+//! span 0.
 //!
-//! Every motion it finds is a real one (each step the stepper's), so its fastest speed is a
-//! lower bound of the optimum; keeping one state per cell makes it pessimistic. Measured on
+//! Every motion it finds is a real one (each step the stepper's, the last one by the continuity
+//! of Rv in Ra), so its fastest speed is a lower bound of the optimum; keeping one state per cell makes it pessimistic. Measured on
 //! this corner at margin 0 (`REFERENCE_BISECT=1 cargo test --release --test optimal_reference
 //! -- --nocapture`): reference 0.3375 m/s, optimal 0.3750 m/s; with Rv cells of 0.02 rad/s and
 //! nine fractions it still finds no motion at 0.3740 m/s. So the test holds what a lower bound
 //! can: optimal is not more than TOLERANCE below it (the reference finds nothing faster than
 //! (optimal's speed + its 1 mm/s resolution) / (1 - TOLERANCE)), and the reference itself works
-//! (it finds a motion at 85 % of optimal's speed). The target, 0.5 %, does not hold: at
-//! margin 0.1 the reference finds a motion at 0.2983 m/s against optimal's 0.2958 (64 bins),
-//! 0.85 % faster; TOLERANCE is 1.5 % until the sets converge (the earlier 7-9 % shortfall of
-//! optimal would fail it).
+//! (it finds a motion at 85 % of optimal's speed). At margin 0 the reference lies far below
+//! optimal, so that check is weak there; at margin 0.1 it is not. The target, 0.5 %,
+//! does not hold: at margin 0.1 the reference finds a motion at 0.2983 m/s against optimal's
+//! 0.2958 (64 bins), 0.85 % faster; TOLERANCE is 1.5 % until the sets converge (the earlier
+//! 7-9 % shortfall of optimal would fail it).
 
 mod common;
 
 use rayon::prelude::*;
 use redundant_plan::arm::{Arm, Elbow};
 use redundant_plan::path::HandPath;
-use redundant_plan::planner::rest_to_rest::RestToRest;
 use redundant_plan::planner::step::{Choice, Node, State, Stepper};
+use redundant_plan::planner::track::{Profile, Track};
 use redundant_plan::planner::{plan, Method, PlannerConfig, Problem, Quiet, RampConfig};
 use std::collections::BTreeMap;
 use std::f64::consts::PI;
@@ -80,19 +83,66 @@ fn children(st: &Stepper, node: &Node) -> Vec<Node> {
         .collect()
 }
 
-/// Whether `node` (at the last-but-one sample) reaches Rv = 0 with an admissible Ra: the Rv
-/// reached grows with Ra (10), so some fraction lands at or below 0 and another at or above.
+/// Whether `node` (at the last-but-one sample) can end at rest: the Rv reached over the
+/// fractions of its admissible Ra spans 0 (it grows with Ra by (10), continuously), so some
+/// admissible Ra in between ends at Rv = 0.
 fn reaches_rest(st: &Stepper, node: &Node) -> bool {
     let rvs: Vec<f64> = children(st, node).iter().map(|n| n.x.rv).collect();
     rvs.iter().any(|&v| v <= 0.0) && rvs.iter().any(|&v| v >= 0.0)
 }
 
+/// The hand speed from rest to rest: up at a_in until sd at s = 0, sd along the path's n
+/// intervals, down at a_out to rest (s, sd, sdd at t; the junctions at k dt as the track's
+/// samples).
+struct Trapezoid {
+    sd: f64,
+    a: [f64; 2],
+    t: [f64; 3],
+}
+
+impl Profile for Trapezoid {
+    fn at(&self, t: f64, left: bool) -> (f64, f64, f64) {
+        let ([t1, t2, t3], [a_in, a_out], sd) = (self.t, self.a, self.sd);
+        let before = |edge: f64| t < edge || (t == edge && left);
+        if before(t1) {
+            let sdd = if t <= 0.0 && left { 0.0 } else { a_in };
+            return (-0.5 * sd * t1 + 0.5 * a_in * t * t, a_in * t, sdd);
+        }
+        if before(t2) {
+            return (sd * (t - t1), sd, 0.0);
+        }
+        let tau = (t - t2).min(t3 - t2);
+        let sdd = if t >= t3 && !left { 0.0 } else { -a_out };
+        let v = if t >= t3 { 0.0 } else { sd - a_out * tau };
+        (sd * (t2 - t1) + sd * tau - 0.5 * a_out * tau * tau, v, sdd)
+    }
+    fn sdd_jumps(&self) -> Vec<f64> {
+        Vec::new()
+    }
+}
+
+/// The track from rest to rest at sd (m/s) with ramps of whole samples at a = [a_in, a_out]
+/// (m/s^2; as planned, so sd / (a dt) is a whole number to rounding).
+fn track(problem: &Problem, sd: f64, a: [f64; 2]) -> Track {
+    let dt = problem.dt;
+    let n_path = (problem.path.length / (sd * dt) - 1e-9).ceil().max(1.0) as usize;
+    let [n_in, n_out] = a.map(|a| (sd / (a * dt)).round().max(2.0) as usize);
+    let a = [n_in, n_out].map(|n| sd / (n as f64 * dt));
+    let t = [n_in, n_in + n_path, n_in + n_path + n_out].map(|k| k as f64 * dt);
+    Track::new(
+        problem.path,
+        &Trapezoid { sd, a, t },
+        n_in + n_path + n_out,
+        dt,
+    )
+}
+
 /// Whether a motion from rest to rest at hand speed sd (m/s) with ramps at a_in and a_out
 /// (m/s^2) exists on the grid.
-fn feasible(problem: &Problem, sd: f64, [a_in, a_out]: [f64; 2]) -> bool {
-    let whole = RestToRest::new(problem, sd, a_in, a_out);
-    let n = whole.track.intervals();
-    let steppers = Elbow::BOTH.map(|e| problem.stepper(&whole.track, e));
+fn feasible(problem: &Problem, sd: f64, ramps: [f64; 2]) -> bool {
+    let track = track(problem, sd, ramps);
+    let n = track.intervals();
+    let steppers = Elbow::BOTH.map(|e| problem.stepper(&track, e));
     let mut layer: Vec<(usize, Node)> = (0..2)
         .flat_map(|e| (0..RX_CELLS).map(move |i| (e, i)))
         .filter_map(|(e, i)| {
@@ -162,7 +212,7 @@ fn no_dense_dynamic_program_finds_a_motion_much_faster_than_optimal() {
             let r = bisect(&problem, ramps);
             eprintln!("margin {margin}: optimal {speed:.4} m/s, reference {r:.4} m/s");
         }
-        // optimal within 0.5 % of the reference from below, its own speed resolution (it
+        // optimal within TOLERANCE of the reference from below, its own speed resolution (it
         // bisects to 1 mm/s: its boundary lies in [speed, speed + 1 mm/s]) allowed for
         let over = (speed + c.search.resolution) / (1.0 - TOLERANCE);
         assert!(

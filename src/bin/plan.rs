@@ -291,11 +291,16 @@ fn write_sets(
         dt: plan.dt,
         ..SearchConfig::default()
     };
-    // the plan holds at rest this many samples before its ramp-in starts
-    let first = (search.ramp.hold / plan.dt).round() as usize;
     let problem = planner::Problem::new(arm, path, &search);
     let [a_in, a_out] = plan.ramp_acceleration;
     let whole = RestToRest::new(&problem, plan.hand_speed, a_in, a_out);
+    // the plan's samples from its ramp-in's start: its path starts n_in samples later
+    let on_path = plan
+        .phase
+        .iter()
+        .position(|&p| p == redundant_plan::plan::Phase::Path)
+        .unwrap_or(whole.n_in);
+    let first = on_path.saturating_sub(whole.n_in);
     let states = (&plan.rx[first..], &plan.rv[first..]);
     let points = planner::optimal::profile::profile(&problem, &whole, cli.bins, plan.elbow, states);
     print_written(&report::write_viability(&points, out)?);

@@ -14,8 +14,8 @@ pub enum Method {
     Previous,
     /// The general method: Ra = 0 with the best initial Rx.
     Ra0,
-    /// Beyond the paper: the viable set over (Rx, Rv) backwards from the free end, bisection
-    /// on the speed, the motion extracted through it.
+    /// Beyond the paper: the viable set over (Rx, Rv) of the whole motion from rest to rest,
+    /// backwards from the final rest, bisection on the speed, the motion extracted through it.
     Optimal,
 }
 

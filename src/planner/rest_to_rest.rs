@@ -31,13 +31,21 @@ pub struct RestToRest {
 }
 
 /// The trapezoidal hand speed: up at a_in for t1, constant for t2 - t1, down at a_out to t3.
+/// The junctions are sample instants, computed as the track computes them (k dt), so that each
+/// sample falls on its leg exactly.
 #[derive(Debug, Clone, Copy)]
 struct Trapezoid {
+    /// Constant hand speed, m/s.
     sd: f64,
+    /// Ramp-in acceleration, m/s^2.
     a_in: f64,
+    /// Ramp-out deceleration, m/s^2.
     a_out: f64,
+    /// End of the ramp-in, s.
     t1: f64,
+    /// End of the path, s.
     t2: f64,
+    /// End of the ramp-out (rest), s.
     t3: f64,
 }
 
@@ -57,15 +65,12 @@ impl Profile for Trapezoid {
             // s = sd (t - t1)
             return (sd * (t - self.t1), sd, 0.0);
         }
-        // s = s_n + sd tau - a_out tau^2 / 2, tau = t - t2, at rest after t3
+        // s = s_n + sd tau - a_out tau^2 / 2, tau = t - t2, at rest from t3 on
         let tau = (t - self.t2).min(self.t3 - self.t2);
         let sdd = if t >= self.t3 && !left { 0.0 } else { -a_out };
         let s_n = sd * (self.t2 - self.t1);
-        (
-            s_n + sd * tau - 0.5 * a_out * tau * tau,
-            sd - a_out * tau,
-            sdd,
-        )
+        let v = if t >= self.t3 { 0.0 } else { sd - a_out * tau };
+        (s_n + sd * tau - 0.5 * a_out * tau * tau, v, sdd)
     }
     fn sdd_jumps(&self) -> Vec<f64> {
         // every jump falls on a sample
@@ -81,9 +86,10 @@ impl RestToRest {
         let n_path = problem.track(sd).intervals();
         let (n_in, a_in) = ramp_samples(sd, a_in, dt);
         let (n_out, a_out) = ramp_samples(sd, a_out, dt);
+        // as Track::new computes the sample instants: k dt
         let t1 = n_in as f64 * dt;
-        let t2 = t1 + n_path as f64 * dt;
-        let t3 = t2 + n_out as f64 * dt;
+        let t2 = (n_in + n_path) as f64 * dt;
+        let t3 = (n_in + n_path + n_out) as f64 * dt;
         let profile = Trapezoid {
             sd,
             a_in,

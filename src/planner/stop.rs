@@ -103,7 +103,7 @@ pub enum Stop {
     NaturalWithoutRamps,
     /// The viable set over (Rx, Rv) is empty at the place.
     ViableSetEmpty,
-    /// The viable set reaches s0, but no motion with ramps was extracted through it.
+    /// The viable sets hold a start at rest, but no motion was extracted through them.
     NotExtracted,
     /// The viable set reaches the ramp-in's start, but holds no state at rest there (Rv = 0).
     NoViableRest,
@@ -141,8 +141,8 @@ impl fmt::Display for Stop {
             }
             Stop::ViableSetEmpty => "the viable set over (Rx, Rv) is empty there",
             Stop::NotExtracted => {
-                "the viable set reaches s0, but no motion with ramps within the limits was \
-                 extracted"
+                "the viable sets hold a start at rest, but no motion within the limits was \
+                 extracted through them"
             }
             Stop::NoViableRest => {
                 "the viable set reaches the ramp-in's start but holds no state at rest there"

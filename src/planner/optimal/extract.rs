@@ -1,8 +1,9 @@
 //! The motion extracted forwards from rest with the full stepper, the viable sets aiming it: a
-//! depth-first search over a few Ra per sample (aimed inside the next sample's viable interval,
-//! the preferred first), backtracking within a budget where the sets promised more than the
-//! stepper grants — they are an approximation on a grid. The last interval is solved to end
-//! exactly at rest (Rv = 0).
+//! beam search over a few Ra per sample (aimed inside the next sample's viable interval),
+//! keeping the states with the most room inside their own sets, and a depth-first search with
+//! backtracking where the beam empties — the sets are an approximation on a grid and may
+//! promise more than the stepper grants. The last interval is solved to end exactly at rest
+//! (Rv = 0).
 
 use super::grid::{bin_rx, lookup, Viability};
 use crate::arm::Elbow;
@@ -250,10 +251,11 @@ fn depth_first(st: &Stepper, v: &Viability, e: usize, start: State) -> Option<Ex
         };
         let Some(step) = step else { continue };
         let child = step.next;
-        let child_cands = if child.k < n {
-            candidates(st, v, e, &child)
-        } else {
-            Vec::new()
+        // before the last interval one candidate: it is solved to end at rest
+        let child_cands = match child.k + 1 {
+            k if k < n => candidates(st, v, e, &child),
+            k if k == n => vec![Choice::Value(0.0)],
+            _ => Vec::new(),
         };
         ras.push(step.ra);
         stack.push((child, child_cands, 0));

@@ -1,11 +1,11 @@
 //! The optimum over the redundant state (beyond the paper): for a given constant speed, the
-//! viable set at every sample — the (Rx, Rv) from which the rest of the path can still be
-//! completed within the limits — computed backwards from the free end (`viability`); the
-//! highest speed at which it is non-empty at s0 is found by bisection, and the motion is
-//! extracted forwards, the sets aiming each step. The sets are an approximation of the
-//! viability kernel on a grid (pessimistic in places, optimistic in others): the extraction
-//! takes every step with the full stepper (limits over every interval) and a speed counts only
-//! when it reaches the end and its ramps keep the limits.
+//! viable set at every sample of the whole motion from rest to rest (ramp-in, path, ramp-out:
+//! `rest_to_rest`) — the (Rx, Rv) from which the rest of the motion can still be completed
+//! within the limits, ending at rest — computed backwards from the final rest (`viability`);
+//! the highest speed at which it holds a state at rest at the start is found by bisection, and
+//! the motion is extracted forwards from rest, the sets aiming each step. The sets are an
+//! approximation of the viability kernel on a grid: the extraction takes every step with the
+//! full stepper (limits over every interval), and where it fails the speed is lowered.
 
 pub mod extract;
 mod fronts;
@@ -27,26 +27,17 @@ use grid::Cell;
 pub use grid::Viability;
 use viability::{rest_cells, sample_cells};
 
-/// What the last sample of a track asks of the state there.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum End {
-    /// Nothing: every state that keeps the limits is viable (a free end).
-    Free,
-    /// Rest: Rv = 0 (the last sample of a rest-to-rest track, where the hand is at rest).
-    Rest,
-}
-
-/// The viable sets along `track` (bins Rx bins per branch), backwards from its last sample.
-pub fn viability(problem: &Problem, track: &Track, bins: usize, end: End) -> Viability {
+/// The viable sets along a rest-to-rest `track` (bins Rx bins per branch), backwards from its
+/// last sample, where the hand is at rest and only Rv = 0 is viable.
+pub fn viability(problem: &Problem, track: &Track, bins: usize) -> Viability {
     let n = track.intervals();
     let mut sets: Vec<[Vec<Cell>; 2]> = vec![[Vec::new(), Vec::new()]; n + 1];
     let steppers = Elbow::BOTH.map(|elbow| problem.stepper(track, elbow));
     for k in (0..=n).rev() {
-        sets[k] = match (k == n, end) {
-            (true, End::Rest) => rest_cells(&steppers, k, bins),
-            // the last sample has no next one: with a free end every state keeping the
-            // limits is viable there
-            _ => sample_cells(&steppers, k, bins, sets.get(k + 1)),
+        sets[k] = if k == n {
+            rest_cells(&steppers, k, bins)
+        } else {
+            sample_cells(&steppers, k, bins, sets.get(k + 1))
         };
         if sets[k].iter().flatten().all(Cell::is_empty) {
             // nothing before k can be viable either
@@ -81,30 +72,29 @@ fn sets_at(problem: &Problem, sd: f64, bins: usize) -> std::result::Result<Sets,
     let floor = a / 2f64.powi(RAMP_HALVINGS as i32);
     loop {
         let whole = RestToRest::new(problem, sd, a_in, a_out);
-        let v = viability(problem, &whole.track, bins, End::Rest);
+        let v = viability(problem, &whole.track, bins);
         let emptied = (0..v.sets.len())
             .rev()
             .find(|&k| v.sets[k].iter().flatten().all(Cell::is_empty));
-        let Some(k) = emptied else {
-            let at_rest = v.sets[0]
+        let at_rest = || {
+            v.sets[0]
                 .iter()
                 .flatten()
-                .any(|c| c.lo <= 0.0 && 0.0 <= c.hi);
-            if !at_rest {
-                return Err(Failure {
-                    s: whole.track.samples[0].s,
-                    stop: Stop::NoViableRest,
-                });
-            }
-            return Ok(Sets { whole, v });
+                .any(|c| c.lo <= 0.0 && 0.0 <= c.hi)
         };
-        match whole.leg(k) {
+        let (k, leg, stop) = match emptied {
+            None if at_rest() => return Ok(Sets { whole, v }),
+            // no start at rest: the ramp-in is too steep to reach the path's viable states
+            None => (0, Leg::RampIn, Stop::NoViableRest),
+            Some(k) => (k, whole.leg(k), Stop::ViableSetEmpty),
+        };
+        match leg {
             Leg::RampOut if a_out > floor * 1.5 => a_out /= 2.0,
             Leg::RampIn if a_in > floor * 1.5 => a_in /= 2.0,
             _ => {
                 return Err(Failure {
                     s: whole.track.samples[k].s,
-                    stop: Stop::ViableSetEmpty,
+                    stop,
                 })
             }
         }
@@ -149,8 +139,9 @@ pub fn optimal(
         sets_at(problem, sd, bins)
     };
     // a first probe at twice the initial speed, then geometric steps up (after a success) or
-    // down (after a failure) until the other outcome brackets the optimum; infeasible speeds
-    // cost little (the backward pass stops where the viable set empties)
+    // down (after a failure) until the other outcome brackets the optimum; an infeasible speed
+    // costs less than a feasible one (the backward pass stops where the viable set empties),
+    // unless a ramp is halved and the sets computed again
     let schedule = Schedule::Geometric {
         first: 2.0 * config.initial_speed,
         up: GROWTH,
@@ -160,6 +151,10 @@ pub fn optimal(
     let sets_progress = SetsProgress(progress);
     let (top, sets) = fastest_speed(&schedule, config.resolution, &sets_progress, &mut try_at)?;
     let mut sets = Ok(sets);
+    let mut last = Failure {
+        s: 0.0,
+        stop: Stop::NotExtracted,
+    };
     for i in 0..=EXTRACTION_STEPS {
         let sd = top - i as f64 * config.resolution;
         if i > 0 {
@@ -171,18 +166,19 @@ pub fn optimal(
             .as_ref()
             .ok()
             .and_then(|s| extract(problem, &s.whole, &s.v));
-        let failure = sets.as_ref().err().copied().unwrap_or(Failure {
+        if let Some(generated) = found {
+            progress.outcome(sd, true, None);
+            return Ok(Found { generated, stats });
+        }
+        last = sets.as_ref().err().copied().unwrap_or(Failure {
             s: 0.0,
             stop: Stop::NotExtracted,
         });
-        progress.outcome(sd, found.is_some(), Some(&failure));
-        if let Some(generated) = found {
-            return Ok(Found { generated, stats });
-        }
+        progress.outcome(sd, false, Some(&last));
     }
     Err(crate::Error::Infeasible {
         speed: top - EXTRACTION_STEPS as f64 * config.resolution,
-        s: 0.0,
-        stop: Stop::NotExtracted,
+        s: last.s,
+        stop: last.stop,
     })
 }

@@ -31,7 +31,7 @@ pub fn profile(
     (rx, rv): (&[f64], &[f64]),
 ) -> Vec<ProfilePoint> {
     let track = &whole.track;
-    let v = super::viability(problem, track, bins, super::End::Rest);
+    let v = super::viability(problem, track, bins);
     let e = (elbow == Elbow::Negative) as usize;
     let share = |k: usize, b: usize| {
         v.sets[k][b].iter().filter(|c| !c.is_empty()).count() as f64 / bins.max(1) as f64
