@@ -227,13 +227,10 @@ fn run(cli: &Cli) -> Result<(), Error> {
     }
     let show = |t: &Trial| match (t.speed, t.peak_torque_ratio) {
         (Some(v), Some(r)) => eprintln!(
-            "margin {:.4}: {:.4} m/s, simulated peak |tau|/tau_lim {:.3} / {:.3} / {:.3}: {}",
+            "margin {:.4}: {v:.4} m/s, simulated peak |tau|/tau_lim {}: {}",
             t.margin,
-            v,
-            r[0],
-            r[1],
-            r[2],
-            if t.pass { "pass" } else { "fail" }
+            peaks(r),
+            gate(t)
         ),
         _ => eprintln!("margin {:.4}: no plan", t.margin),
     };
@@ -277,6 +274,20 @@ fn run(cli: &Cli) -> Result<(), Error> {
     Ok(())
 }
 
+/// Peak |tau| / tau_lim per joint, as "a / b / c".
+fn peaks(r: [f64; 3]) -> String {
+    format!("{:.3} / {:.3} / {:.3}", r[0], r[1], r[2])
+}
+
+/// The harness gate's verdict on a trial.
+fn gate(t: &Trial) -> &'static str {
+    if t.pass {
+        "pass"
+    } else {
+        "fail"
+    }
+}
+
 /// The margin curve (margin, planned speed, simulated peaks), and how far the validated speed
 /// lies below the plan at margin 0 when that was tried.
 fn print_curve(v: &redundant_plan::validate::Validated) {
@@ -285,14 +296,14 @@ fn print_curve(v: &redundant_plan::validate::Validated) {
     println!("margin  speed [m/s]  simulated peak |tau|/tau_lim  gate");
     for t in &trials {
         match (t.speed, t.peak_torque_ratio) {
-            (Some(s), Some(r)) => println!(
-                "{:.4}  {s:.4}       {:.3} / {:.3} / {:.3}          {}",
-                t.margin,
-                r[0],
-                r[1],
-                r[2],
-                if t.pass { "pass" } else { "fail" }
-            ),
+            (Some(s), Some(r)) => {
+                println!(
+                    "{:.4}  {s:.4}       {}          {}",
+                    t.margin,
+                    peaks(r),
+                    gate(t)
+                )
+            }
             _ => println!("{:.4}  no motion", t.margin),
         }
     }
