@@ -1,5 +1,5 @@
 //! The validated speed: the plan found passes the harness gate, and a slightly smaller margin
-//! (a faster plan) does not.
+//! (a faster plan) does not; the margin curve written as curve.csv holds every trial.
 
 mod common;
 
@@ -46,6 +46,31 @@ fn validated_plan_passes_and_a_slightly_faster_one_does_not() {
         below.speed.unwrap_or(0.0) > v.plan.hand_speed * 0.99,
         "the failing plan is (about) as fast or faster"
     );
+    // curve.csv: every margin tried, by margin, with its speed, peaks and verdict
+    let dir = std::env::temp_dir().join(format!("rp-curve-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    redundant_plan::report::simfiles::write_curve(&dir, &v.trials).unwrap();
+    let text = std::fs::read_to_string(dir.join("curve.csv")).unwrap();
+    std::fs::remove_dir_all(&dir).unwrap();
+    let rows: Vec<Vec<&str>> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    assert_eq!(rows.len(), v.trials.len(), "{text}");
+    let margins: Vec<f64> = rows.iter().map(|r| r[0].parse().unwrap()).collect();
+    assert!(margins.windows(2).all(|w| w[0] < w[1]), "{text}");
+    for t in &v.trials {
+        let row = rows
+            .iter()
+            .find(|r| (r[0].parse::<f64>().unwrap() - t.margin).abs() < 1e-4)
+            .expect("the trial's row");
+        let speed = t.speed.map_or(String::new(), |s| format!("{s:.4}"));
+        assert_eq!(
+            (row[1], row[5]),
+            (speed.as_str(), if t.pass { "true" } else { "false" })
+        );
+    }
 }
 
 #[test]
