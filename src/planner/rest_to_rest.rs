@@ -83,7 +83,7 @@ impl RestToRest {
     /// whole samples of the problem's dt); the path's part as [`Problem::track`] samples it.
     pub fn new(problem: &Problem, sd: f64, a_in: f64, a_out: f64) -> RestToRest {
         let dt = problem.dt;
-        let n_path = problem.track(sd).intervals();
+        let n_path = Track::constant_speed_intervals(problem.path, sd, dt);
         let (n_in, a_in) = ramp_samples(sd, a_in, dt);
         let (n_out, a_out) = ramp_samples(sd, a_out, dt);
         // as Track::new computes the sample instants: k dt

@@ -171,6 +171,16 @@ fn bracket<T>(
 mod tests {
     use super::*;
 
+    /// The paper's schedule: from 0.15 m/s, up by 0.01, halved down to 0.002.
+    fn paper(halving_bounds: bool) -> Schedule {
+        Schedule::Stepped {
+            initial: 0.15,
+            step: 0.01,
+            lowest: 0.002,
+            halving_bounds,
+        }
+    }
+
     /// The speeds a schedule tries against a threshold: feasible below `v_max`.
     fn tried(schedule: Schedule, v_max: f64) -> (Result<f64, f64>, Vec<f64>) {
         let mut seen = Vec::new();
@@ -183,12 +193,7 @@ mod tests {
 
     #[test]
     fn each_schedule_brackets_and_bisects_to_the_threshold() {
-        let stepped = Schedule::Stepped {
-            initial: 0.15,
-            step: 0.01,
-            lowest: 0.002,
-            halving_bounds: false,
-        };
+        let stepped = paper(false);
         let geometric = Schedule::Geometric {
             first: 0.3,
             up: 1.5,
@@ -212,12 +217,7 @@ mod tests {
         let near = |x: f64| seen.iter().any(|v| (v - x).abs() < 1e-9);
         assert!(near(0.25) && near(0.245) && near(0.2425), "{seen:?}");
         // halving: 0.15 and 0.075 fail; with halving_bounds the bisection is in [0.0375, 0.075]
-        let bounded = Schedule::Stepped {
-            initial: 0.15,
-            step: 0.01,
-            lowest: 0.002,
-            halving_bounds: true,
-        };
+        let bounded = paper(true);
         let (_, seen) = tried(bounded, 0.05);
         assert_eq!(seen[..3], [0.15, 0.075, 0.0375]);
         assert!((seen[3] - 0.05625).abs() < 1e-12, "{seen:?}");
@@ -225,12 +225,7 @@ mod tests {
 
     #[test]
     fn nothing_feasible_is_an_error_with_the_last_value_tried() {
-        let s = Schedule::Stepped {
-            initial: 0.15,
-            step: 0.01,
-            lowest: 0.002,
-            halving_bounds: false,
-        };
+        let s = paper(false);
         let (r, seen) = tried(s, 0.0);
         assert_eq!(r, Err(*seen.last().unwrap_or(&0.0)));
         assert!(seen.iter().all(|&v| v >= 0.002));

@@ -133,8 +133,14 @@ impl Track {
 
     /// Constant speed `sd` (m/s) over the whole path from s = 0: samples until s >= L.
     pub fn constant_speed(path: &HandPath, sd: f64, dt: f64) -> Track {
-        let n = (path.length / (sd * dt) - 1e-9).ceil().max(1.0) as usize;
+        let n = Track::constant_speed_intervals(path, sd, dt);
         Track::new(path, &ConstantSpeed { s0: 0.0, sd }, n, dt)
+    }
+
+    /// Intervals of [`Track::constant_speed`]: the fewest of dt (s) at sd (m/s) that cover the
+    /// path, ceil(L / (sd dt)).
+    pub fn constant_speed_intervals(path: &HandPath, sd: f64, dt: f64) -> usize {
+        (path.length / (sd * dt) - 1e-9).ceil().max(1.0) as usize
     }
 
     /// Number of intervals (samples - 1).

@@ -5,7 +5,7 @@
 //! promise more than the stepper grants. The last interval is solved to end exactly at rest
 //! (Rv = 0).
 
-use super::grid::{bin_rx, lookup, Viability};
+use super::grid::{bin_position, bin_rx, lookup, Viability};
 use crate::arm::Elbow;
 use crate::planner::chain::Chain;
 use crate::planner::motion::{last_interval, Generated};
@@ -94,15 +94,22 @@ struct Kept {
     ra: f64,
 }
 
-/// How far `node` lies inside its own viable interval (rad/s; negative outside): the beam
-/// keeps the states with the most room, which the sets' approximation errs least about.
-fn room(v: &Viability, e: usize, node: &Node) -> f64 {
+/// Where `node` lies in its own viable interval: how far inside (rad/s; -inf outside the set),
+/// the beam keeping the states with the most room, which the sets' approximation errs least
+/// about; and which of RV_SLOTS equal parts of the interval its Rv lies in (the beam keeps one
+/// state per part: states low and high in the interval go on apart).
+fn placement(v: &Viability, e: usize, node: &Node) -> (f64, i64) {
     let c = lookup(&v.sets[node.k][e], node.x.rx);
     if c.is_empty() {
-        f64::NEG_INFINITY
-    } else {
-        (node.x.rv - c.lo).min(c.hi - node.x.rv)
+        return (f64::NEG_INFINITY, 0);
     }
+    let room = (node.x.rv - c.lo).min(c.hi - node.x.rv);
+    if c.hi <= c.lo {
+        return (room, 0);
+    }
+    // (Rv - lo) / (hi - lo) RV_SLOTS, within 0..RV_SLOTS - 1
+    let f = (node.x.rv - c.lo) / (c.hi - c.lo) * RV_SLOTS as f64;
+    (room, (f.floor() as i64).clamp(0, RV_SLOTS as i64 - 1))
 }
 
 /// The children of one layer of the beam: every candidate step of every state (the last
@@ -111,7 +118,7 @@ fn room(v: &Viability, e: usize, node: &Node) -> f64 {
 fn next_layer(steppers: &[Stepper; 2], v: &Viability, layer: &[Kept]) -> Vec<Kept> {
     use rayon::prelude::*;
     let n = steppers[0].track.intervals();
-    let children: Vec<(f64, Kept)> = layer
+    let children: Vec<((f64, i64), Kept)> = layer
         .par_iter()
         .enumerate()
         .flat_map_iter(|(parent, kept)| {
@@ -129,13 +136,14 @@ fn next_layer(steppers: &[Stepper; 2], v: &Viability, layer: &[Kept]) -> Vec<Kep
                     parent,
                     ra: s.ra,
                 };
-                (room(v, kept.e, &s.next), child)
+                (placement(v, kept.e, &s.next), child)
             })
         })
         .collect();
     let mut best: std::collections::BTreeMap<(usize, i64, i64), (f64, Kept)> = Default::default();
-    for (r, c) in children {
-        let key = (c.e, bin_of(c.node.x.rx, v.bins), rv_slot(v, c.e, &c.node));
+    for ((r, slot), c) in children {
+        let bin = bin_position(c.node.x.rx, v.bins).floor() as i64;
+        let key = (c.e, bin, slot);
         if best.get(&key).is_none_or(|(b, _)| r > *b) {
             best.insert(key, (r, c));
         }
@@ -143,26 +151,6 @@ fn next_layer(steppers: &[Stepper; 2], v: &Viability, layer: &[Kept]) -> Vec<Kep
     let mut out: Vec<(f64, Kept)> = best.into_values().collect();
     out.sort_by(|a, b| b.0.total_cmp(&a.0));
     out.into_iter().take(BEAM).map(|(_, c)| c).collect()
-}
-
-/// Which of RV_SLOTS equal parts of its own viable interval a node's Rv lies in (the beam
-/// keeps one state per part: states low and high in the interval go on apart).
-fn rv_slot(v: &Viability, e: usize, node: &Node) -> i64 {
-    let c = lookup(&v.sets[node.k][e], node.x.rx);
-    if c.is_empty() || c.hi <= c.lo {
-        return 0;
-    }
-    // (Rv - lo) / (hi - lo) RV_SLOTS, within 0..RV_SLOTS - 1
-    let f = (node.x.rv - c.lo) / (c.hi - c.lo) * RV_SLOTS as f64;
-    (f.floor() as i64).clamp(0, RV_SLOTS as i64 - 1)
-}
-
-/// The Rx bin (of `bins` over a turn) that `rx` (rad) falls in.
-fn bin_of(rx: f64, bins: usize) -> i64 {
-    let two_pi = 2.0 * std::f64::consts::PI;
-    // (rx + pi) / (2 pi / bins), wrapped
-    let x = (rx + std::f64::consts::PI).rem_euclid(two_pi) / two_pi * bins as f64;
-    x.floor() as i64
 }
 
 /// The beam search forwards from the rest starts to the end at rest; `None` when the beam

@@ -91,6 +91,13 @@ pub(super) fn spacing(bins: usize) -> f64 {
     2.0 * std::f64::consts::PI / bins as f64
 }
 
+/// Where Rx (rad) lies on the grid of `bins` bins over a turn, in bins from -pi (wrapped to
+/// [0, bins)): (Rx + pi mod 2 pi) / (2 pi) bins; bin i spans [i, i + 1).
+pub fn bin_position(rx: f64, bins: usize) -> f64 {
+    let two_pi = 2.0 * std::f64::consts::PI;
+    ((rx + std::f64::consts::PI).rem_euclid(two_pi)) / two_pi * bins as f64
+}
+
 /// The viable Rv interval at Rx (rad): interpolated between the two nearest bins (wrapping)
 /// when both are non-empty (the nearer one's when their intervals are disjoint: different
 /// pieces of the set), the non-empty one's within its front, else empty.
@@ -99,8 +106,7 @@ pub fn lookup(set: &[Cell], rx: f64) -> Cell {
     if bins == 0 || !rx.is_finite() {
         return Cell::EMPTY;
     }
-    let two_pi = 2.0 * std::f64::consts::PI;
-    let x = ((rx + std::f64::consts::PI).rem_euclid(two_pi)) / two_pi * bins as f64 - 0.5;
+    let x = bin_position(rx, bins) - 0.5;
     let i0 = x.floor();
     let w = x - i0;
     let a = set[(i0 as i64).rem_euclid(bins as i64) as usize];
