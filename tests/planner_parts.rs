@@ -183,16 +183,12 @@ fn expansion_keeps_each_state_and_its_eight_neighbours_once() {
 
 /// A cell of viable Rv [lo, hi] with no reach beyond its bin.
 fn cell(lo: f64, hi: f64) -> Cell {
-    let none = Front {
-        at0: 0.0,
-        slope: 0.0,
-    };
+    let none = Front { reach: 0.0, lo, hi };
     Cell {
         lo,
         hi,
         left: none,
         right: none,
-        limit: false,
     }
 }
 
@@ -219,19 +215,27 @@ fn the_lookup_interpolates_between_bins_and_stops_at_empty_ones() {
         bin_rx(3, bins) + 0.25 * (bin_rx(4, bins) - bin_rx(3, bins)),
     );
     assert!(beyond.is_empty(), "{beyond:?}");
-    // a front of half a bin reaches a quarter of the way
+    // a front of half a bin reaches a quarter of the way, the interval half-way from the
+    // cell's [0, 3] to the front's [1, 2]
     set[3].right = Front {
-        at0: 0.5,
-        slope: 0.0,
+        reach: 0.5,
+        lo: 1.0,
+        hi: 2.0,
     };
     let reached = lookup(
         &set,
         bin_rx(3, bins) + 0.25 * (bin_rx(4, bins) - bin_rx(3, bins)),
     );
     assert!(
-        !reached.is_empty() && reached.lo == 0.0 && reached.hi == 3.0,
+        (reached.lo - 0.5).abs() < 1e-12 && (reached.hi - 2.5).abs() < 1e-12,
         "{reached:?}"
     );
+    // and no further
+    let past = lookup(
+        &set,
+        bin_rx(3, bins) + 0.6 * (bin_rx(4, bins) - bin_rx(3, bins)),
+    );
+    assert!(past.is_empty(), "{past:?}");
     // between two empty bins, and at a NaN, nothing
     assert!(lookup(&set, bin_rx(6, bins)).is_empty());
     assert!(lookup(&set, f64::NAN).is_empty());

@@ -33,7 +33,7 @@ fn starts(v: &Viability) -> Vec<(usize, State)> {
             .filter(|(_, iv)| iv.lo <= 0.0 && 0.0 <= iv.hi)
         {
             let room = (-iv.lo).min(iv.hi);
-            let rx = bin_rx(i, v.bins);
+            let rx = bin_rx(i, v.sets[0][e].len());
             starts.push((room, e, State { rx, rv: 0.0 }));
         }
     }
@@ -142,7 +142,7 @@ fn next_layer(steppers: &[Stepper; 2], v: &Viability, layer: &[Kept]) -> Vec<Kep
         .collect();
     let mut best: std::collections::BTreeMap<(usize, i64, i64), (f64, Kept)> = Default::default();
     for ((r, slot), c) in children {
-        let bin = bin_position(c.node.x.rx, v.bins).floor() as i64;
+        let bin = bin_position(c.node.x.rx, v.sets[c.node.k][c.e].len()).floor() as i64;
         let key = (c.e, bin, slot);
         if best.get(&key).is_none_or(|(b, _)| r > *b) {
             best.insert(key, (r, c));

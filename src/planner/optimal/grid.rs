@@ -2,37 +2,28 @@
 //! Rv) with its fronts towards empty neighbours, and the interpolated lookup between bins. A
 //! leaf of `optimal`: every other part depends on it, it on none of them.
 
-/// How far a cell's interval reaches towards an empty neighbour, in bin spacings, for each Rv:
-/// at0 + slope Rv. It depends on Rv because each Rv drifts in Rx at its own rate.
+/// Where a cell's viable set ends towards an empty neighbour: `reach` bin spacings from the
+/// cell's centre (0 to 1), with the viable Rv interval found there (the set's slice narrows
+/// from the cell's interval to this one, linearly in between).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Front {
-    /// Reach at Rv = 0, bin spacings.
-    pub at0: f64,
-    /// Change of the reach per unit Rv, bin spacings per rad/s.
-    pub slope: f64,
+    /// How far the set reaches beyond the centre, bin spacings.
+    pub reach: f64,
+    /// Lowest viable Rv at the reach, rad/s.
+    pub lo: f64,
+    /// Highest viable Rv at the reach, rad/s.
+    pub hi: f64,
 }
 
 impl Front {
-    pub(super) const fn fixed(at0: f64) -> Front {
-        Front { at0, slope: 0.0 }
-    }
-
-    /// The part of [lo, hi] where the reach is at least `w` (empty when none).
-    pub(super) fn cut(&self, lo: f64, hi: f64, w: f64) -> (f64, f64) {
-        // at0 + slope v >= w
-        if self.slope.abs() < 1e-12 {
-            return if self.at0 >= w { (lo, hi) } else { (1.0, 0.0) };
-        }
-        let v = (w - self.at0) / self.slope;
-        if self.slope > 0.0 {
-            (lo.max(v), hi)
-        } else {
-            (lo, hi.min(v))
-        }
+    /// A front `reach` spacings out with the interval [lo, hi] throughout.
+    pub(super) const fn fixed(reach: f64, lo: f64, hi: f64) -> Front {
+        Front { reach, lo, hi }
     }
 }
 
-/// How far a front reaches towards a bin where no Rv keeps the limits, bin spacings.
+/// How far a cell's set is taken to reach towards its empty neighbours before the edges are
+/// found (the last sample's cells at rest), bin spacings.
 pub(super) const STATIC_FRONT: f64 = 0.5;
 
 /// The viable Rv of one bin and how far they reach towards empty neighbours.
@@ -46,9 +37,6 @@ pub struct Cell {
     pub left: Front,
     /// Reach towards the higher-Rx neighbour when that one is empty.
     pub right: Front,
-    /// The arm cannot be at this Rx here at all (unreachable, or no Rv within the velocity
-    /// limits); a bin where the torque limits exclude every Rv is found by `is_limit`.
-    pub limit: bool,
 }
 
 impl Cell {
@@ -56,13 +44,8 @@ impl Cell {
     pub const EMPTY: Cell = Cell {
         lo: f64::INFINITY,
         hi: f64::NEG_INFINITY,
-        left: Front::fixed(0.0),
-        right: Front::fixed(0.0),
-        limit: false,
-    };
-    pub(super) const LIMIT: Cell = Cell {
-        limit: true,
-        ..Cell::EMPTY
+        left: Front::fixed(0.0, f64::INFINITY, f64::NEG_INFINITY),
+        right: Front::fixed(0.0, f64::INFINITY, f64::NEG_INFINITY),
     };
 
     /// Whether no Rv is viable.
@@ -74,9 +57,8 @@ impl Cell {
         Cell {
             lo,
             hi,
-            left: Front::fixed(STATIC_FRONT),
-            right: Front::fixed(STATIC_FRONT),
-            limit: false,
+            left: Front::fixed(STATIC_FRONT, lo, hi),
+            right: Front::fixed(STATIC_FRONT, lo, hi),
         }
     }
 }
@@ -127,14 +109,22 @@ pub fn lookup(set: &[Cell], rx: f64) -> Cell {
     }
 }
 
-/// The Rv of `cell` whose front reaches `w` bin spacings away from its centre.
+/// The viable Rv `w` bin spacings from `cell`'s centre towards its empty neighbour: empty
+/// beyond the front's reach, else interpolated from the cell's interval to the front's.
 fn within(cell: &Cell, front: &Front, w: f64) -> Cell {
-    let (lo, hi) = front.cut(cell.lo, cell.hi, w);
-    if lo > hi {
-        Cell::EMPTY
-    } else {
-        Cell { lo, hi, ..*cell }
+    if w > front.reach || front.lo > front.hi {
+        return Cell::EMPTY;
     }
+    // t = w / reach: 0 at the centre, 1 at the reach
+    let t = if front.reach > 0.0 {
+        w / front.reach
+    } else {
+        0.0
+    };
+    Cell::interval(
+        cell.lo + t * (front.lo - cell.lo),
+        cell.hi + t * (front.hi - cell.hi),
+    )
 }
 
 /// The viable sets at every sample: `sets[k][elbow][bin]`.

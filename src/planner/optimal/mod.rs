@@ -8,7 +8,6 @@
 //! full stepper (limits over every interval), and where it fails the speed is lowered.
 
 pub mod extract;
-mod fronts;
 pub mod grid;
 pub mod profile;
 mod reach;
@@ -27,17 +26,37 @@ use grid::Cell;
 pub use grid::Viability;
 use viability::{rest_cells, sample_cells};
 
+/// A sample's viable set is thin when it has fewer non-empty cells than this over both branches:
+/// it is computed again at twice the bins, up to [`MAX_REFINE`] times as many.
+const THIN_CELLS: usize = 32;
+/// The most bins a thin sample is computed at, as a multiple of the bins asked for.
+const MAX_REFINE: usize = 8;
+
 /// The viable sets along a rest-to-rest `track` (bins Rx bins per branch), backwards from its
-/// last sample, where the hand is at rest and only Rv = 0 is viable.
+/// last sample, where the hand is at rest and only Rv = 0 is viable. Where a sample's set is
+/// thin (or empty: it may lie between the bins' centres), the sample is computed again at
+/// twice the bins, up to MAX_REFINE times the bins.
 pub fn viability(problem: &Problem, track: &Track, bins: usize) -> Viability {
     let n = track.intervals();
     let mut sets: Vec<[Vec<Cell>; 2]> = vec![[Vec::new(), Vec::new()]; n + 1];
     let steppers = Elbow::BOTH.map(|elbow| problem.stepper(track, elbow));
+    let count = |set: &[Vec<Cell>; 2]| set.iter().flatten().filter(|c| !c.is_empty()).count();
+    // the bins of the sample computed last: the next one starts there
+    let mut b = bins;
     for k in (0..=n).rev() {
         sets[k] = if k == n {
             rest_cells(&steppers, k, bins)
         } else {
-            sample_cells(&steppers, k, bins, sets.get(k + 1))
+            let mut cells = sample_cells(&steppers, k, b, sets.get(k + 1));
+            while count(&cells) < THIN_CELLS && b < bins * MAX_REFINE {
+                b *= 2;
+                cells = sample_cells(&steppers, k, b, sets.get(k + 1));
+            }
+            // a set wide enough at half the bins: the next sample starts there
+            if count(&cells) >= 4 * THIN_CELLS && b > bins {
+                b /= 2;
+            }
+            cells
         };
         if sets[k].iter().flatten().all(Cell::is_empty) {
             // nothing before k can be viable either

@@ -34,7 +34,8 @@ pub fn profile(
     let v = super::viability(problem, track, bins);
     let e = (elbow == Elbow::Negative) as usize;
     let share = |k: usize, b: usize| {
-        v.sets[k][b].iter().filter(|c| !c.is_empty()).count() as f64 / bins.max(1) as f64
+        let set = &v.sets[k][b];
+        set.iter().filter(|c| !c.is_empty()).count() as f64 / set.len().max(1) as f64
     };
     track
         .samples

@@ -31,8 +31,6 @@ pub(super) struct Successor {
     pub(super) target: Cell,
     /// Whether (Rx, Rv) keeps the limits itself: |qd| <= qd_lim and some Ra is admissible.
     pub(super) keeps_limits: bool,
-    /// Rx rate Sigma qd at (Rx, Rv), rad/s.
-    pub(super) rx_rate: f64,
     /// Width G_tau - F_tau of the admissible Ra (negative: none), rad/s^2.
     pub(super) width: f64,
 }
@@ -121,7 +119,6 @@ pub(super) fn successor(
         reach: (reach_at(lower, false), reach_at(upper, true)),
         target: lookup(next, upper.1.rx),
         keeps_limits: v_ok && feasible && b0.feasible(),
-        rx_rate: r[0],
         width: upper.0.hi.min(lower.0.hi) - lower.0.lo.max(upper.0.lo),
     }
 }
@@ -286,16 +283,6 @@ pub(super) fn torque_end(
         }
     }
     Some(a)
-}
-
-/// Whether no sampled Rv keeps the limits at all at (sample k, Rx): a limit of the arm there.
-pub(super) fn is_limit(st: &Stepper, k: usize, rx: f64) -> bool {
-    let task = st.track.samples[k].task;
-    let Ok(config) = Configuration::new(st.arm, &st.sigma, &task.r, rx, st.elbow) else {
-        return true;
-    };
-    let vb = config.velocity_bounds(&task.rd, &st.limits.velocity);
-    !vb.feasible() || keeping_limits(st, k, rx, &vb).is_none()
 }
 
 /// The first and last sampled Rv within the velocity bounds `vb` where (Rx, Rv) at sample k

@@ -6,11 +6,17 @@
 //! it into the viable interval of sample k + 1 at the Rx it reaches: by (10),
 //! Rv' = Rv + dt (Udot^T qd + Ra) and Rx' = Rx + dt Sigma qd.
 //!
-//! Between two non-empty bins the interval ends are interpolated linearly; where the set ends
-//! between two bins, the non-empty one's front (`fronts`) says how far it reaches.
+//! Between two non-empty bins the interval ends are interpolated linearly. Where the set ends
+//! between two bins, the non-empty one's front says where: found at every sample by bisection
+//! between the two centres on whether the interval there is empty (`with_edges`), with the
+//! interval at the last Rx inside. Fronts carried from one sample to the next instead (moved by
+//! the drift of Rx) gained or lost part of a bin at every crossing: the speed test they gave
+//! was not monotone in the speed (at 64 bins on the frame, margin 0.1: sets at 0.2840 m/s but
+//! none at 0.2830) and a finer grid could lower the speed (256 bins 0.2875, 512 bins 0.2852).
+//! The sets are a set of the samples' own grids: `sample_cells` takes any bins, and the lookup
+//! into the next sample's set is by Rx, whatever its bins.
 
-use super::fronts::with_fronts;
-use super::grid::{bin_rx, lookup, Cell};
+use super::grid::{bin_position, bin_rx, lookup, spacing, Cell, Front};
 use super::reach::{bisect, keeping_limits, sampled, torque_end, touching_ends, viable, WARM};
 use crate::planner::step::Stepper;
 use crate::redundancy::{state_rate, Bounds, Configuration};
@@ -25,15 +31,15 @@ const END_NUDGE: f64 = 1e-6;
 fn bin_cell(st: &Stepper, k: usize, rx: f64, next: Option<&[Cell]>) -> Cell {
     let task = st.track.samples[k].task;
     let Ok(config) = Configuration::new(st.arm, &st.sigma, &task.r, rx, st.elbow) else {
-        return Cell::LIMIT;
+        return Cell::EMPTY;
     };
     let vb = config.velocity_bounds(&task.rd, &st.limits.velocity);
     if !vb.feasible() {
-        return Cell::LIMIT;
+        return Cell::EMPTY;
     }
     let Some(next) = next else {
         return keeping_limits(st, k, rx, &vb)
-            .map_or(Cell::LIMIT, |(lo, hi)| Cell::interval(lo, hi));
+            .map_or(Cell::EMPTY, |(lo, hi)| Cell::interval(lo, hi));
     };
     if out_of_reach(st, k, &config, &vb, next) {
         return Cell::EMPTY;
@@ -116,10 +122,15 @@ fn held_back(set: &[Cell]) -> Vec<Cell> {
                 return *c;
             }
             let d = SLACK.min(0.25 * (c.hi - c.lo));
+            let narrow = |f: Front| {
+                let d = SLACK.min(0.25 * (f.hi - f.lo).max(0.0));
+                Front::fixed(f.reach, f.lo + d, f.hi - d)
+            };
             Cell {
                 lo: c.lo + d,
                 hi: c.hi - d,
-                ..*c
+                left: narrow(c.left),
+                right: narrow(c.right),
             }
         })
         .collect()
@@ -140,7 +151,7 @@ pub fn rest_cells(steppers: &[Stepper; 2], k: usize, bins: usize) -> [Vec<Cell>;
                     },
                 ) {
                     Some(_) => Cell::interval(0.0, 0.0),
-                    None => Cell::LIMIT,
+                    None => Cell::EMPTY,
                 }
             })
             .collect()
@@ -160,10 +171,14 @@ pub fn sample_cells(
     // the cells of k are computed towards the next ones held back by SLACK (see `held_back`)
     let held = next.map(|n| n.each_ref().map(|set| held_back(set)));
     let next = held.as_ref();
+    let reach = next.map(|n| [0, 1].map(|e| within_reach(&steppers[e], &n[e], bins)));
     let cells: Vec<Cell> = (0..2 * bins)
         .into_par_iter()
         .map(|j| {
             let e = j / bins;
+            if reach.as_ref().is_some_and(|r| !r[e][j % bins]) {
+                return Cell::EMPTY;
+            }
             let n = next.map(|n| n[e].as_slice());
             bin_cell(&steppers[e], k, bin_rx(j % bins, bins), n)
         })
@@ -177,9 +192,73 @@ pub fn sample_cells(
         .into_par_iter()
         .map(|j| {
             let e = j / bins;
-            with_fronts(&steppers[e], k, both[e], j % bins, &next[e])
+            with_edges(&steppers[e], k, both[e], j % bins, &next[e])
         })
         .collect();
     let (pos, neg) = fronted.split_at(bins);
     [pos.to_vec(), neg.to_vec()]
+}
+
+/// Halvings locating where a cell's set ends between its centre and an empty neighbour's.
+const EDGE_STEPS: usize = 4;
+
+/// Cell i of sample k (`cells`: sample k's cells) with its fronts towards empty neighbours:
+/// where the set ends between the two centres, found by bisection on whether the interval at
+/// that Rx against `next` is empty, with the interval at the last Rx inside.
+fn with_edges(st: &Stepper, k: usize, cells: &[Cell], i: usize, next: &[Cell]) -> Cell {
+    let bins = cells.len();
+    let mut cell = cells[i];
+    if cell.is_empty() {
+        return cell;
+    }
+    let (x, h) = (bin_rx(i, bins), spacing(bins));
+    for dir in [1i64, -1] {
+        let j = (i as i64 + dir).rem_euclid(bins as i64) as usize;
+        if !cells[j].is_empty() {
+            continue;
+        }
+        let (mut inside, mut outside) = (0.0, 1.0);
+        let mut edge = (cell.lo, cell.hi);
+        for _ in 0..EDGE_STEPS {
+            let t = 0.5 * (inside + outside);
+            let c = bin_cell(st, k, x + dir as f64 * t * h, Some(next));
+            // an interval apart from the last one inside is another piece of the set: the
+            // cell's piece ends before it
+            if c.is_empty() || c.lo > edge.1 || c.hi < edge.0 {
+                outside = t;
+            } else {
+                inside = t;
+                edge = (c.lo, c.hi);
+            }
+        }
+        let front = Front::fixed(inside, edge.0, edge.1);
+        if dir > 0 {
+            cell.right = front;
+        } else {
+            cell.left = front;
+        }
+    }
+    cell
+}
+
+/// Which of `bins` bins can reach `next` at all in one interval: those whose centre lies within
+/// one of next's bin spacings (the farthest a lookup reaches beyond a non-empty cell) plus the
+/// largest drift dt |Sigma qd| <= dt sum |Sigma_i| qd_lim,i of a non-empty cell of next.
+fn within_reach(st: &Stepper, next: &[Cell], bins: usize) -> Vec<bool> {
+    let drift: f64 = (0..3)
+        .map(|i| st.sigma[i].abs() * st.limits.velocity[i])
+        .sum::<f64>()
+        * st.track.dt;
+    let span = spacing(next.len()) + drift;
+    let mut reach = vec![false; bins];
+    for (j, _) in next.iter().enumerate().filter(|(_, c)| !c.is_empty()) {
+        let x = bin_rx(j, next.len());
+        // centres i with |x_i - x| <= span: positions (x +- span + pi) / h - 1/2 on the grid
+        let lo = (bin_position(x - span, bins) - 0.5).ceil() as i64;
+        let steps = (2.0 * span / spacing(bins)).ceil() as i64 + 1;
+        for i in lo..lo + steps {
+            reach[i.rem_euclid(bins as i64) as usize] = true;
+        }
+    }
+    reach
 }
