@@ -26,21 +26,28 @@ use grid::Cell;
 pub use grid::Viability;
 use viability::{rest_cells, sample_cells};
 
-/// A sample's viable set is thin when it has fewer non-empty cells than this over both branches:
-/// it is computed again at twice the bins, up to [`MAX_REFINE`] times as many.
-const THIN_CELLS: usize = 32;
+/// A sample's viable set is thin when it has fewer non-empty cells over both branches than the
+/// bins asked for divided by this: it is computed again at twice the bins.
+const THIN_DIVISOR: usize = 2;
 /// The most bins a thin sample is computed at, as a multiple of the bins asked for.
 const MAX_REFINE: usize = 8;
+/// The fewest bins a wide sample is computed at, as a fraction of the bins asked for.
+const MAX_COARSEN: usize = 4;
 
 /// The viable sets along a rest-to-rest `track` (bins Rx bins per branch), backwards from its
-/// last sample, where the hand is at rest and only Rv = 0 is viable. Where a sample's set is
-/// thin (or empty: it may lie between the bins' centres), the sample is computed again at
-/// twice the bins, up to MAX_REFINE times the bins.
+/// last sample, where the hand is at rest and only Rv = 0 is viable. Each sample has its own
+/// bins: where its set is thin (or empty: it may lie between the bins' centres) it is computed
+/// again at twice the bins, up to [`MAX_REFINE`] times `bins`, and where it is wide the next
+/// sample starts at half, down to `bins` / [`MAX_COARSEN`]; so twice the bins refines every
+/// sample twice as finely. On the frame at margin 0.1 the highest speed with sets is then
+/// about 0.2835 m/s at 64 bins, as with uniform 256 bins (uniform 128, 256, 512, 1024 bins:
+/// 0.2825, 0.2835, 0.2850, 0.2860 m/s; uniform 64 bins: below 0.268).
 pub fn viability(problem: &Problem, track: &Track, bins: usize) -> Viability {
     let n = track.intervals();
     let mut sets: Vec<[Vec<Cell>; 2]> = vec![[Vec::new(), Vec::new()]; n + 1];
     let steppers = Elbow::BOTH.map(|elbow| problem.stepper(track, elbow));
     let count = |set: &[Vec<Cell>; 2]| set.iter().flatten().filter(|c| !c.is_empty()).count();
+    let thin = bins / THIN_DIVISOR;
     // the bins of the sample computed last: the next one starts there
     let mut b = bins;
     for k in (0..=n).rev() {
@@ -48,12 +55,12 @@ pub fn viability(problem: &Problem, track: &Track, bins: usize) -> Viability {
             rest_cells(&steppers, k, bins)
         } else {
             let mut cells = sample_cells(&steppers, k, b, sets.get(k + 1));
-            while count(&cells) < THIN_CELLS && b < bins * MAX_REFINE {
+            while count(&cells) < thin && b < bins * MAX_REFINE {
                 b *= 2;
                 cells = sample_cells(&steppers, k, b, sets.get(k + 1));
             }
             // a set wide enough at half the bins: the next sample starts there
-            if count(&cells) >= 4 * THIN_CELLS && b > bins {
+            if count(&cells) >= 4 * thin && b >= 2 * bins / MAX_COARSEN {
                 b /= 2;
             }
             cells

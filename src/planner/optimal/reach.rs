@@ -135,6 +135,27 @@ pub(super) fn viable(
     n.keeps_limits && !n.target.is_empty() && n.reach.0 <= n.target.hi && n.reach.1 >= n.target.lo
 }
 
+/// How far the cheap successor's reach may miss the next interval and the state still be
+/// tested with the stepper, rad/s (the two differ by O(dt^2), about 1e-4 rad/s).
+const CHEAP_MARGIN: f64 = 1e-2;
+
+/// Whether (Rx, Rv) at sample k may be viable by the cheap successor (the bounds at the
+/// interval's start, Euler's end state): its reach within CHEAP_MARGIN of the next interval. A
+/// necessary test before [`viable`], which takes the interval as the stepper does.
+pub(super) fn near_next(
+    st: &Stepper,
+    config: &Configuration,
+    k: usize,
+    rv: f64,
+    next: &[Cell],
+) -> bool {
+    let n = successor(st, config, k, rv, next, Side::Cheap);
+    n.keeps_limits
+        && !n.target.is_empty()
+        && n.reach.0 <= n.target.hi + CHEAP_MARGIN
+        && n.reach.1 >= n.target.lo - CHEAP_MARGIN
+}
+
 /// The boundary between an Rv where `ok` holds and one where it does not, by `steps` halvings;
 /// the last Rv found where it holds.
 pub(super) fn bisect(
@@ -221,7 +242,7 @@ pub(super) fn touching_ends(
     k: usize,
     next: &[Cell],
 ) -> Option<((f64, bool), (f64, bool))> {
-    let start = lookup(next, config.rx);
+    let start = next_interval(st, config, k, next);
     if start.is_empty() {
         return None;
     }
@@ -242,6 +263,27 @@ pub(super) fn touching_ends(
         Some((v, n.keeps_limits))
     };
     Some((solve(start.lo, true)?, solve(start.hi, false)?))
+}
+
+/// The next set's interval where the states at (sample k, Rx) go: at the same Rx, or where
+/// none is there (the set's edge, drifting), at the Rx reached with Rv at the ends or the middle
+/// of the velocity bounds, Rx + dt Sigma qd(Rv): a first guess for the ends' solvers.
+pub(super) fn next_interval(st: &Stepper, config: &Configuration, k: usize, next: &[Cell]) -> Cell {
+    let here = lookup(next, config.rx);
+    if !here.is_empty() {
+        return here;
+    }
+    let rd = st.track.samples[k].task.rd;
+    let vb = config.velocity_bounds(&rd, &st.limits.velocity);
+    let reached = |rv: f64| {
+        let rate = crate::redundancy::state_rate(st.arm, &st.sigma, config, &rd, rv, 0.0)[0];
+        lookup(next, config.rx + st.track.dt * rate)
+    };
+    [vb.lo, 0.5 * (vb.lo + vb.hi), vb.hi]
+        .into_iter()
+        .map(reached)
+        .find(|c| !c.is_empty())
+        .unwrap_or(here)
 }
 
 /// Where the admissible Ra closes (G_tau = F_tau over the interval) between an Rv inside,

@@ -17,7 +17,10 @@
 //! into the next sample's set is by Rx, whatever its bins.
 
 use super::grid::{bin_position, bin_rx, lookup, spacing, Cell, Front};
-use super::reach::{bisect, keeping_limits, sampled, torque_end, touching_ends, viable, WARM};
+use super::reach::{
+    bisect, keeping_limits, near_next, next_interval, sampled, torque_end, touching_ends, viable,
+    WARM,
+};
 use crate::planner::step::Stepper;
 use crate::redundancy::{state_rate, Bounds, Configuration};
 
@@ -59,7 +62,7 @@ fn bin_cell(st: &Stepper, k: usize, rx: f64, next: Option<&[Cell]>) -> Cell {
         Some(((lo, lo_ok), (hi, hi_ok))) if ok(0.5 * (lo + hi)) => {
             // an end the next interval does not set is set by the state's own limits
             let mid = 0.5 * (lo + hi);
-            let start = lookup(next, rx);
+            let start = next_interval(st, &config, k, next);
             let limit_end = |outside: f64| {
                 // the end moves little from one sample to the next: first a narrow bracket
                 // around the next sample's end
@@ -83,7 +86,12 @@ fn bin_cell(st: &Stepper, k: usize, rx: f64, next: Option<&[Cell]>) -> Cell {
             let hi = if hi_ok { hi } else { limit_end(hi) };
             Cell::interval(lo, hi)
         }
-        _ => sampled(vb.lo, vb.hi, &ok).map_or(Cell::EMPTY, |(lo, hi)| Cell::interval(lo, hi)),
+        // the ends not solved for: sampled, each Rv first tested with the cheap successor
+        _ => {
+            let near = |rv: f64| near_next(st, &config, k, rv, next);
+            sampled(vb.lo, vb.hi, &|rv| near(rv) && ok(rv))
+                .map_or(Cell::EMPTY, |(lo, hi)| Cell::interval(lo, hi))
+        }
     }
 }
 
