@@ -20,10 +20,10 @@
 //! can: optimal is not more than TOLERANCE below it (the reference finds nothing faster than
 //! (optimal's speed + its 1 mm/s resolution) / (1 - TOLERANCE)), and the reference itself works
 //! (it finds a motion at 85 % of optimal's speed). At margin 0 the reference lies far below
-//! optimal, so that check is weak there; at margin 0.1 it is not. The target, 0.5 %,
-//! does not hold: at margin 0.1 the reference finds a motion at 0.2983 m/s against optimal's
-//! 0.2958 (64 bins), 0.85 % faster; TOLERANCE is 1.5 % until the sets converge (the earlier
-//! 7-9 % shortfall of optimal would fail it).
+//! optimal, so that check is weak there; at margin 0.1 it is not: the reference finds a motion
+//! at 0.2983 m/s, optimal 0.2979 at 64 bins (0.13 % below) and 0.2993 at 128. TOLERANCE is the
+//! issue's 0.5 % (before the sets' edges were found at every sample, optimal gave 0.2958 here,
+//! 0.85 % below, and the tolerance was 1.5 %; the earlier 7-9 % shortfall fails either).
 
 mod common;
 
@@ -40,9 +40,8 @@ use std::f64::consts::PI;
 const RX_CELLS: usize = 360;
 /// Rv cell width, rad/s.
 const RV_CELL: f64 = 0.05;
-/// How far below the reference optimal may be (the target is 0.005: not met, see the
-/// module's documentation).
-const TOLERANCE: f64 = 0.015;
+/// How far below the reference optimal may be: the target.
+const TOLERANCE: f64 = 0.005;
 /// Fractions of the admissible Ra interval [F, G] stepped from each state.
 const FRACTIONS: [f64; 5] = [0.0, 0.25, 0.5, 0.75, 1.0];
 

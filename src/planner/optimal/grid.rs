@@ -1,6 +1,7 @@
-//! The grid the viable sets live on: Rx bins over a full turn, per bin a cell (an interval of
-//! Rv) with its fronts towards empty neighbours, and the interpolated lookup between bins. A
-//! leaf of `optimal`: every other part depends on it, it on none of them.
+//! The grid the viable sets live on: Rx bins over a full turn (each sample its own number of
+//! them), per bin a cell (an interval of Rv) with its fronts towards empty neighbours (where the
+//! set ends between the two centres, and its interval there), and the interpolated lookup by
+//! Rx. A leaf of `optimal`: every other part depends on it, it on none of them.
 
 /// Where a cell's viable set ends towards an empty neighbour: `reach` bin spacings from the
 /// cell's centre (0 to 1), with the viable Rv interval found there (the set's slice narrows

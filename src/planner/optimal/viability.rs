@@ -167,8 +167,9 @@ pub fn rest_cells(steppers: &[Stepper; 2], k: usize, bins: usize) -> [Vec<Cell>;
 }
 
 /// The cells of sample k on both branches (`steppers`: positive and negative elbow; `next`:
-/// the cells of k + 1, None at the last sample), all bins of both in one parallel pass, then
-/// their fronts in another.
+/// the cells of k + 1 on any bins, None at the last sample) on `bins` bins per branch: all bins
+/// of both in one parallel pass (those [`within_reach`] of no cell of `next` empty without
+/// evaluation), then the fronts of the cells next to an empty bin in another.
 pub fn sample_cells(
     steppers: &[Stepper; 2],
     k: usize,
@@ -196,14 +197,14 @@ pub fn sample_cells(
         return [pos.to_vec(), neg.to_vec()];
     };
     let both = [pos, neg];
-    let fronted: Vec<Cell> = (0..2 * bins)
+    let edged: Vec<Cell> = (0..2 * bins)
         .into_par_iter()
         .map(|j| {
             let e = j / bins;
             with_edges(&steppers[e], k, both[e], j % bins, &next[e])
         })
         .collect();
-    let (pos, neg) = fronted.split_at(bins);
+    let (pos, neg) = edged.split_at(bins);
     [pos.to_vec(), neg.to_vec()]
 }
 
