@@ -208,39 +208,37 @@ pub fn sample_cells(
     [pos.to_vec(), neg.to_vec()]
 }
 
-/// Halvings locating where a cell's set ends between its centre and an empty neighbour's.
-const EDGE_STEPS: usize = 4;
+/// How narrow the bracket of a cell's edge is made, bin spacings. On the frame, 1/16, 1/32 and
+/// 1/128 gave 0.0890, 0.1138 and 0.1200 m/s at margin 0.3 (a slow track) and 0.2845, 0.2831,
+/// 0.2831 m/s at margin 0.1, the last in 10 % more time.
+const EDGE_RESOLUTION: f64 = 1.0 / 32.0;
+/// Halvings locating the next set's edge on its interpolated lookup (cheap: no dynamics).
+const LOOKUP_STEPS: usize = 16;
+/// How far a cell's edge is looked for on either side of where the next edge goes, bin
+/// spacings.
+const EDGE_BRACKET: f64 = 0.125;
 
-/// Cell i of sample k (`cells`: sample k's cells) with its fronts towards empty neighbours:
-/// where the set ends between the two centres, found by bisection on whether the interval at
-/// that Rx against `next` is empty, with the interval at the last Rx inside.
+/// Cell i of sample k (`cells`: sample k's cells) with its fronts towards empty neighbours.
 fn with_edges(st: &Stepper, k: usize, cells: &[Cell], i: usize, next: &[Cell]) -> Cell {
     let bins = cells.len();
     let mut cell = cells[i];
     if cell.is_empty() {
         return cell;
     }
-    let (x, h) = (bin_rx(i, bins), spacing(bins));
     for dir in [1i64, -1] {
         let j = (i as i64 + dir).rem_euclid(bins as i64) as usize;
         if !cells[j].is_empty() {
             continue;
         }
-        let (mut inside, mut outside) = (0.0, 1.0);
-        let mut edge = (cell.lo, cell.hi);
-        for _ in 0..EDGE_STEPS {
-            let t = 0.5 * (inside + outside);
-            let c = bin_cell(st, k, x + dir as f64 * t * h, Some(next));
-            // an interval apart from the last one inside is another piece of the set: the
-            // cell's piece ends before it
-            if c.is_empty() || c.lo > edge.1 || c.hi < edge.0 {
-                outside = t;
-            } else {
-                inside = t;
-                edge = (c.lo, c.hi);
-            }
-        }
-        let front = Front::fixed(inside, edge.0, edge.1);
+        let front = edge(
+            st,
+            k,
+            &cell,
+            bin_rx(i, bins),
+            spacing(bins),
+            dir as f64,
+            next,
+        );
         if dir > 0 {
             cell.right = front;
         } else {
@@ -248,6 +246,62 @@ fn with_edges(st: &Stepper, k: usize, cells: &[Cell], i: usize, next: &[Cell]) -
         }
     }
     cell
+}
+
+/// Where the set of `cell` (centre x, spacing h) ends towards `dir` (+1 or -1), with its
+/// interval there. The edge of the next set, moved back by the drift dt Sigma qd of its
+/// states, is where it is first looked for (an edge carried along keeps its place, not the
+/// grid's), then bisected within EDGE_BRACKET of it (or back to the centre) on whether the
+/// interval at that Rx against `next` is empty or another piece.
+fn edge(st: &Stepper, k: usize, cell: &Cell, x: f64, h: f64, dir: f64, next: &[Cell]) -> Front {
+    let at = |t: f64| x + dir * t * h;
+    // the next set's edge on its lookup, spacings from x
+    let on_next = |t: f64| !lookup(next, at(t)).is_empty();
+    let t_next = if on_next(0.0) {
+        bisect(&on_next, 0.0, 1.0, LOOKUP_STEPS)
+    } else {
+        0.0
+    };
+    // moved back by the drift of a state there (Rv at the middle of the next interval)
+    let task = st.track.samples[k].task;
+    let drift = Configuration::new(st.arm, &st.sigma, &task.r, x, st.elbow).map_or(0.0, |c| {
+        let n = lookup(next, at(t_next));
+        let rv = if n.is_empty() {
+            0.5 * (cell.lo + cell.hi)
+        } else {
+            0.5 * (n.lo + n.hi)
+        };
+        st.track.dt * state_rate(st.arm, &st.sigma, &c, &task.rd, rv, 0.0)[0]
+    });
+    let guess = (t_next - dir * drift / h).clamp(0.0, 1.0);
+    let probe = |t: f64, last: (f64, f64)| {
+        let c = bin_cell(st, k, at(t), Some(next));
+        // an interval apart from the last one inside is another piece of the set
+        (!(c.is_empty() || c.lo > last.1 || c.hi < last.0)).then_some((c.lo, c.hi))
+    };
+    let own = (cell.lo, cell.hi);
+    // a bracket [inside, outside] of the edge and the interval at `inside`
+    let (mut inside, mut outside, mut interval) = match probe(guess, own) {
+        Some(iv) if guess > 0.0 => (guess, (guess + EDGE_BRACKET).min(1.0), iv),
+        _ => {
+            let below = (guess - EDGE_BRACKET).max(0.0);
+            match probe(below, own).filter(|_| below > 0.0) {
+                Some(iv) => (below, guess, iv),
+                None => (0.0, below.max(guess.min(EDGE_BRACKET)), own),
+            }
+        }
+    };
+    while outside - inside > EDGE_RESOLUTION {
+        let t = 0.5 * (inside + outside);
+        match probe(t, interval) {
+            Some(iv) => (inside, interval) = (t, iv),
+            None => outside = t,
+        }
+    }
+    // the middle of the last bracket: taking its inner end instead lost up to 1/16 of a bin at
+    // every sample, and on a slow track (margin 0.3: 2,700 samples at 0.1 m/s) the sets
+    // emptied where a motion exists; the extraction checks every step with the stepper
+    Front::fixed(0.5 * (inside + outside), interval.0, interval.1)
 }
 
 /// Which of `bins` bins can reach `next` at all in one interval: those whose centre lies within
