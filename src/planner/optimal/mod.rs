@@ -31,17 +31,16 @@ use viability::{rest_cells, sample_cells};
 const THIN_DIVISOR: usize = 2;
 /// The most bins a thin sample is computed at, as a multiple of the bins asked for.
 const MAX_REFINE: usize = 8;
-/// The fewest bins a wide sample is computed at, as a fraction of the bins asked for.
-const MAX_COARSEN: usize = 4;
 
 /// The viable sets along a rest-to-rest `track` (bins Rx bins per branch), backwards from its
 /// last sample, where the hand is at rest and only Rv = 0 is viable. Each sample has its own
 /// bins: where its set is thin (or empty: it may lie between the bins' centres) it is computed
-/// again at twice the bins, up to [`MAX_REFINE`] times `bins`, and where it is wide the next
-/// sample starts at half, down to `bins` / [`MAX_COARSEN`]; so twice the bins refines every
-/// sample twice as finely. On the frame at margin 0.1 the highest speed with sets is then
-/// about 0.2835 m/s at 64 bins, as with uniform 256 bins (uniform 128, 256, 512, 1024 bins:
-/// 0.2825, 0.2835, 0.2850, 0.2860 m/s; uniform 64 bins: below 0.268).
+/// again at twice the bins, up to [`MAX_REFINE`] times `bins`, and where every cell of both
+/// branches is viable the next sample starts at half of `bins`; so twice the bins refines every
+/// sample twice as finely. (Measured at the first version of this scheme, edges bisected from
+/// the centre to 1/16 bin: on the frame at margin 0.1 the highest speed with sets was about
+/// 0.2835 m/s at 64 bins, as with uniform 256 bins; uniform 128, 256, 512, 1024 bins gave
+/// 0.2825, 0.2835, 0.2850, 0.2860 m/s, uniform 64 bins less than 0.268.)
 pub fn viability(problem: &Problem, track: &Track, bins: usize) -> Viability {
     let n = track.intervals();
     let mut sets: Vec<[Vec<Cell>; 2]> = vec![[Vec::new(), Vec::new()]; n + 1];
@@ -59,8 +58,8 @@ pub fn viability(problem: &Problem, track: &Track, bins: usize) -> Viability {
                 b *= 2;
                 cells = sample_cells(&steppers, k, b, sets.get(k + 1));
             }
-            // a set wide enough at half the bins: the next sample starts there
-            if count(&cells) >= 4 * thin && b >= 2 * bins / MAX_COARSEN {
+            // every cell viable (2 b = 4 thin at b = bins): the next sample starts at half
+            if count(&cells) >= 4 * thin && b >= bins && b > 1 {
                 b /= 2;
             }
             cells

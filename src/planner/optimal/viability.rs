@@ -249,47 +249,38 @@ fn with_edges(st: &Stepper, k: usize, cells: &[Cell], i: usize, next: &[Cell]) -
 }
 
 /// Where the set of `cell` (centre x, spacing h) ends towards `dir` (+1 or -1), with its
-/// interval there. The edge of the next set, moved back by the drift dt Sigma qd of its
-/// states, is where it is first looked for (an edge carried along keeps its place, not the
-/// grid's), then bisected within EDGE_BRACKET of it (or back to the centre) on whether the
-/// interval at that Rx against `next` is empty or another piece.
+/// interval there: bracketed around [`edge_guess`] (a bracket of EDGE_BRACKET on the side the
+/// guess falls, widened to the neighbour's centre when its outer end is still inside, or from
+/// the centre to the neighbour's when there is no guess), then bisected to EDGE_RESOLUTION on
+/// whether the interval at that Rx against `next` is empty or another piece.
 fn edge(st: &Stepper, k: usize, cell: &Cell, x: f64, h: f64, dir: f64, next: &[Cell]) -> Front {
     let at = |t: f64| x + dir * t * h;
-    // the next set's edge on its lookup, spacings from x
-    let on_next = |t: f64| !lookup(next, at(t)).is_empty();
-    let t_next = if on_next(0.0) {
-        bisect(&on_next, 0.0, 1.0, LOOKUP_STEPS)
-    } else {
-        0.0
-    };
-    // moved back by the drift of a state there (Rv at the middle of the next interval)
-    let task = st.track.samples[k].task;
-    let drift = Configuration::new(st.arm, &st.sigma, &task.r, x, st.elbow).map_or(0.0, |c| {
-        let n = lookup(next, at(t_next));
-        let rv = if n.is_empty() {
-            0.5 * (cell.lo + cell.hi)
-        } else {
-            0.5 * (n.lo + n.hi)
-        };
-        st.track.dt * state_rate(st.arm, &st.sigma, &c, &task.rd, rv, 0.0)[0]
-    });
-    let guess = (t_next - dir * drift / h).clamp(0.0, 1.0);
     let probe = |t: f64, last: (f64, f64)| {
         let c = bin_cell(st, k, at(t), Some(next));
         // an interval apart from the last one inside is another piece of the set
         (!(c.is_empty() || c.lo > last.1 || c.hi < last.0)).then_some((c.lo, c.hi))
     };
     let own = (cell.lo, cell.hi);
-    // a bracket [inside, outside] of the edge and the interval at `inside`
-    let (mut inside, mut outside, mut interval) = match probe(guess, own) {
-        Some(iv) if guess > 0.0 => (guess, (guess + EDGE_BRACKET).min(1.0), iv),
-        _ => {
-            let below = (guess - EDGE_BRACKET).max(0.0);
-            match probe(below, own).filter(|_| below > 0.0) {
-                Some(iv) => (below, guess, iv),
-                None => (0.0, below.max(guess.min(EDGE_BRACKET)), own),
+    // a bracket [inside, outside] of the edge, with the interval at `inside`
+    let guess = edge_guess(st, k, cell, x, h, dir, next);
+    let (mut inside, mut outside, mut interval) = match guess {
+        None => (0.0, 1.0, own),
+        Some(g) => match probe(g, own) {
+            Some(iv) => {
+                let out = (g + EDGE_BRACKET).min(1.0);
+                match probe(out, iv).filter(|_| out < 1.0) {
+                    Some(iv_out) => (out, 1.0, iv_out),
+                    None => (g, out, iv),
+                }
             }
-        }
+            None => {
+                let below = g - EDGE_BRACKET;
+                match (below > 0.0).then(|| probe(below, own)).flatten() {
+                    Some(iv) => (below, g, iv),
+                    None => (0.0, below.max(g.min(EDGE_BRACKET)), own),
+                }
+            }
+        },
     };
     while outside - inside > EDGE_RESOLUTION {
         let t = 0.5 * (inside + outside);
@@ -298,10 +289,45 @@ fn edge(st: &Stepper, k: usize, cell: &Cell, x: f64, h: f64, dir: f64, next: &[C
             None => outside = t,
         }
     }
-    // the middle of the last bracket: taking its inner end instead lost up to 1/16 of a bin at
-    // every sample, and on a slow track (margin 0.3: 2,700 samples at 0.1 m/s) the sets
+    // the middle of the last bracket: taking its inner end instead lost up to a bracket's width
+    // at every sample, and on a slow track (margin 0.3: 2,700 samples at 0.1 m/s) the sets
     // emptied where a motion exists; the extraction checks every step with the stepper
     Front::fixed(0.5 * (inside + outside), interval.0, interval.1)
+}
+
+/// Where the edge of `cell`'s set (centre x, spacing h) towards `dir` is first looked for, in
+/// spacings from x within (0, 1]: the next set's edge on its lookup, moved back by the drift
+/// dt Sigma qd of a state there (so an edge that stays keeps its place rather than the grid's);
+/// `None` when the next set is empty at x or the guess falls at the centre or beyond reach.
+fn edge_guess(
+    st: &Stepper,
+    k: usize,
+    cell: &Cell,
+    x: f64,
+    h: f64,
+    dir: f64,
+    next: &[Cell],
+) -> Option<f64> {
+    let at = |t: f64| x + dir * t * h;
+    let on_next = |t: f64| !lookup(next, at(t)).is_empty();
+    if !on_next(0.0) {
+        return None;
+    }
+    let t_next = bisect(&on_next, 0.0, 1.0, LOOKUP_STEPS);
+    let task = st.track.samples[k].task;
+    let config = Configuration::new(st.arm, &st.sigma, &task.r, x, st.elbow).ok()?;
+    // Rv at the middle of the next interval there (of the cell's own where it is empty)
+    let n = lookup(next, at(t_next));
+    let rv = if n.is_empty() {
+        0.5 * (cell.lo + cell.hi)
+    } else {
+        0.5 * (n.lo + n.hi)
+    };
+    // drift dt Sigma qd (10), rad
+    let drift = st.track.dt * state_rate(st.arm, &st.sigma, &config, &task.rd, rv, 0.0)[0];
+    // t = t_next - dir drift / h, spacings
+    let guess = t_next - dir * drift / h;
+    (guess.is_finite() && guess > 0.0).then_some(guess.min(1.0))
 }
 
 /// Which of `bins` bins can reach `next` at all in one interval: those whose centre lies within
