@@ -4,7 +4,7 @@
 #   monotone   the speed at N bins never rises with the margin by more than the planner's speed
 #              resolution (0.001 m/s): a tighter limit cannot allow a faster motion
 #   converged  the N- and 2N-bin speeds agree within 0.5 % at every margin
-#   bash scripts/sweep.sh [BINS]      (default 64; about 15 minutes on 2 cores)
+#   bash scripts/sweep.sh [BINS]      (default 64; about 25 minutes on 2 cores)
 # Prints a markdown table per path and the verdicts; exit 1 when a verdict fails.
 set -euo pipefail
 cd "$(dirname "$0")/.."

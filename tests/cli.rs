@@ -248,7 +248,7 @@ fn optimal_sets_profile_is_written_beside_the_plan() {
         .skip(1)
         .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
         .collect();
-    // one row per sample of the constant-speed part (0.2824 m/s over 0.29 m: ~1000)
+    // one row per sample of the constant-speed part (0.2831 m/s over 0.29 m: ~1000)
     assert!(rows.len() > 500, "{} rows", rows.len());
     assert!(rows
         .iter()

@@ -23,7 +23,7 @@ fn shipped(name: &str) -> HandPath {
 
 #[test]
 fn optimal_is_at_least_proposed_which_beats_ra0_below_the_bound_on_every_shipped_path() {
-    // measured: frame 0.2824 / 0.2444 / 0.2325, frame3 0.2371 / 0.2150 / 0.1819,
+    // measured: frame 0.2831 / 0.2444 / 0.2325, frame3 0.2365 / 0.2150 / 0.1819,
     // freeform 0.2726 / 0.2663 / 0.2138 (optimal / proposed / ra0)
     let (_, arm) = common::load();
     for name in ["frame", "frame3", "freeform"] {
@@ -42,7 +42,7 @@ fn optimal_is_at_least_proposed_which_beats_ra0_below_the_bound_on_every_shipped
 
 #[test]
 fn a_finer_grid_does_not_lower_the_optimal_speed_by_over_2_mm_per_s() {
-    // measured (64 / 128 bins): frame 0.2824 / 0.2824, frame3 0.2371 / 0.2383,
+    // measured (64 / 128 bins): frame 0.2831 / 0.2838, frame3 0.2365 / 0.2409,
     // freeform 0.2726 / 0.2733 m/s
     for name in ["frame", "frame3", "freeform"] {
         let path = shipped(name);
@@ -59,7 +59,7 @@ fn a_finer_grid_does_not_lower_the_optimal_speed_by_over_2_mm_per_s() {
 fn on_the_default_path_a_larger_margin_never_plans_faster() {
     // a tighter limit cannot allow a faster motion: non-increasing in the margin within the
     // planner's speed resolution, at neighbouring margins where it used to jump (measured at 64
-    // bins: 0.2916, 0.2895, 0.2880, 0.2824, 0.2782, 0.2790 m/s at 0.08, 0.085, 0.09, 0.10,
+    // bins: 0.2916, 0.2892, 0.2873, 0.2831, 0.2782, 0.2740 m/s at 0.08, 0.085, 0.09, 0.10,
     // 0.11, 0.12; before issue 14, 0.2916, 0.2670, 0.2733, 0.2824 at 0.08 to 0.10)
     let path = shipped("frame");
     let mut last = f64::INFINITY;

@@ -181,7 +181,7 @@ fn expansion_keeps_each_state_and_its_eight_neighbours_once() {
     assert!(first.iter().all(around_a), "{first:?}");
 }
 
-/// A cell of viable Rv [lo, hi] with no reach beyond its bin.
+/// A cell of viable Rv [lo, hi] with no reach beyond its centre.
 fn cell(lo: f64, hi: f64) -> Cell {
     let none = Front { reach: 0.0, lo, hi };
     Cell {
@@ -236,6 +236,24 @@ fn the_lookup_interpolates_between_bins_and_stops_at_empty_ones() {
         bin_rx(3, bins) + 0.6 * (bin_rx(4, bins) - bin_rx(3, bins)),
     );
     assert!(past.is_empty(), "{past:?}");
+    // towards lower Rx the left front, here across the wrap at -pi: bin 0's set reaches a
+    // quarter of a spacing below its centre, i.e. into the half-bin above +pi's last centre
+    set[0] = cell(-2.0, 2.0);
+    set[0].left = Front {
+        reach: 0.5,
+        lo: -1.0,
+        hi: 1.0,
+    };
+    let h = 2.0 * std::f64::consts::PI / bins as f64;
+    let wrapped = lookup(
+        &set,
+        bin_rx(0, bins) - 0.25 * h + 2.0 * std::f64::consts::PI,
+    );
+    assert!(
+        (wrapped.lo + 1.5).abs() < 1e-12 && (wrapped.hi - 1.5).abs() < 1e-12,
+        "{wrapped:?}"
+    );
+    assert!(lookup(&set, bin_rx(0, bins) - 0.75 * h).is_empty());
     // between two empty bins, and at a NaN, nothing
     assert!(lookup(&set, bin_rx(6, bins)).is_empty());
     assert!(lookup(&set, f64::NAN).is_empty());

@@ -338,7 +338,7 @@ fn offline_smoother_is_exact_on_quadratics_and_has_no_lag() {
 
 #[test]
 fn the_optimal_plan_on_the_frame_passes_the_gate_at_the_default_margin() {
-    // measured: 0.2824 m/s, simulated peaks 0.949 / 0.977 / 0.891 of tau_lim: the 10 % margin
+    // measured: 0.2831 m/s, simulated peaks 0.957 / 0.963 / 0.899 of tau_lim: the 10 % margin
     // covers what the servo adds to the faster, longer-saturated optimal motion too
     let (m, arm) = model();
     let path = HandPath::from_file(&common::root().join("paths/frame.json")).unwrap();

@@ -130,7 +130,8 @@ fn within(cell: &Cell, front: &Front, w: f64) -> Cell {
 
 /// The viable sets at every sample: `sets[k][elbow][bin]`.
 pub struct Viability {
-    /// Rx bin count over [-pi, pi).
+    /// Rx bins per branch over [-pi, pi) asked for; each sample's set has its own number
+    /// (`sets[k][e].len()`), refined where the set is thin.
     pub bins: usize,
     /// Per sample, per branch (positive, negative), per bin.
     pub sets: Vec<[Vec<Cell>; 2]>,

@@ -123,37 +123,26 @@ pub(super) fn successor(
     }
 }
 
-/// Whether (Rx, Rv) at sample k can move into `next` with some admissible Ra.
-pub(super) fn viable(
-    st: &Stepper,
-    config: &Configuration,
-    k: usize,
-    rv: f64,
-    next: &[Cell],
-) -> bool {
-    let n = successor(st, config, k, rv, next, Side::Both);
-    n.keeps_limits && !n.target.is_empty() && n.reach.0 <= n.target.hi && n.reach.1 >= n.target.lo
-}
-
 /// How far the cheap successor's reach may miss the next interval and the state still be
 /// tested with the stepper, rad/s (the two differ by O(dt^2), about 1e-4 rad/s).
-const CHEAP_MARGIN: f64 = 1e-2;
+pub(super) const CHEAP_MARGIN: f64 = 1e-2;
 
-/// Whether (Rx, Rv) at sample k may be viable by the cheap successor (the bounds at the
-/// interval's start, Euler's end state): its reach within CHEAP_MARGIN of the next interval. A
-/// necessary test before [`viable`], which takes the interval as the stepper does.
-pub(super) fn near_next(
+/// Whether (Rx, Rv) at sample k can move into `next` with some admissible Ra, the successor
+/// taken as `side` says, its reach allowed to miss the next interval by `margin` (rad/s):
+/// viable with `Side::Both` and 0; with `Side::Cheap` (bounds at the interval's start, Euler's
+/// end state) and [`CHEAP_MARGIN`], a necessary test that costs no step of the stepper.
+pub(super) fn reaches_next(
     st: &Stepper,
-    config: &Configuration,
-    k: usize,
+    (config, k): (&Configuration, usize),
     rv: f64,
     next: &[Cell],
+    (side, margin): (Side, f64),
 ) -> bool {
-    let n = successor(st, config, k, rv, next, Side::Cheap);
+    let n = successor(st, config, k, rv, next, side);
     n.keeps_limits
         && !n.target.is_empty()
-        && n.reach.0 <= n.target.hi + CHEAP_MARGIN
-        && n.reach.1 >= n.target.lo - CHEAP_MARGIN
+        && n.reach.0 <= n.target.hi + margin
+        && n.reach.1 >= n.target.lo - margin
 }
 
 /// The boundary between an Rv where `ok` holds and one where it does not, by `steps` halvings;

@@ -13,13 +13,13 @@
 //! the drift of Rx) gained or lost part of a bin at every crossing: the speed test they gave
 //! was not monotone in the speed (at 64 bins on the frame, margin 0.1: sets at 0.2840 m/s but
 //! none at 0.2830) and a finer grid could lower the speed (256 bins 0.2875, 512 bins 0.2852).
-//! The sets are a set of the samples' own grids: `sample_cells` takes any bins, and the lookup
-//! into the next sample's set is by Rx, whatever its bins.
+//! Each sample's set has its own bins: `sample_cells` takes any number, and the lookup into the
+//! next sample's set is by Rx, whatever its bins.
 
 use super::grid::{bin_position, bin_rx, lookup, spacing, Cell, Front};
 use super::reach::{
-    bisect, keeping_limits, near_next, next_interval, sampled, torque_end, touching_ends, viable,
-    WARM,
+    bisect, keeping_limits, next_interval, reaches_next, sampled, torque_end, touching_ends, Side,
+    CHEAP_MARGIN, WARM,
 };
 use crate::planner::step::Stepper;
 use crate::redundancy::{state_rate, Bounds, Configuration};
@@ -47,7 +47,7 @@ fn bin_cell(st: &Stepper, k: usize, rx: f64, next: Option<&[Cell]>) -> Cell {
     if out_of_reach(st, k, &config, &vb, next) {
         return Cell::EMPTY;
     }
-    let ok = |rv: f64| viable(st, &config, k, rv, next);
+    let ok = |rv: f64| reaches_next(st, (&config, k), rv, next, (Side::Both, 0.0));
     // an end clipped to the velocity bounds is tested again there
     let clip = |(v, keeps): (f64, bool), bound: f64, low: bool| {
         let clipped = if low { v < bound } else { v > bound };
@@ -88,7 +88,8 @@ fn bin_cell(st: &Stepper, k: usize, rx: f64, next: Option<&[Cell]>) -> Cell {
         }
         // the ends not solved for: sampled, each Rv first tested with the cheap successor
         _ => {
-            let near = |rv: f64| near_next(st, &config, k, rv, next);
+            let near =
+                |rv: f64| reaches_next(st, (&config, k), rv, next, (Side::Cheap, CHEAP_MARGIN));
             sampled(vb.lo, vb.hi, &|rv| near(rv) && ok(rv))
                 .map_or(Cell::EMPTY, |(lo, hi)| Cell::interval(lo, hi))
         }
@@ -332,7 +333,7 @@ fn edge_guess(
 
 /// Which of `bins` bins can reach `next` at all in one interval: those whose centre lies within
 /// one of next's bin spacings (the farthest a lookup reaches beyond a non-empty cell) plus the
-/// largest drift dt |Sigma qd| <= dt sum |Sigma_i| qd_lim,i of a non-empty cell of next.
+/// largest drift dt |Sigma qd| <= dt sum |Sigma_i| qd_lim,i of a state of sample k.
 fn within_reach(st: &Stepper, next: &[Cell], bins: usize) -> Vec<bool> {
     let drift: f64 = (0..3)
         .map(|i| st.sigma[i].abs() * st.limits.velocity[i])
