@@ -135,4 +135,7 @@ pub struct Viability {
     pub bins: usize,
     /// Per sample, per branch (positive, negative), per bin.
     pub sets: Vec<[Vec<Cell>; 2]>,
+    /// The sample where the set emptied going back from the end (every set before it is empty
+    /// too), if it did.
+    pub emptied: Option<usize>,
 }

@@ -49,6 +49,7 @@ pub fn viability(problem: &Problem, track: &Track, bins: usize) -> Viability {
     let thin = bins / THIN_DIVISOR;
     // the bins of the sample computed last: the next one starts there
     let mut b = bins;
+    let mut emptied = None;
     for k in (0..=n).rev() {
         sets[k] = if k == n {
             rest_cells(&steppers, k, bins)
@@ -69,10 +70,15 @@ pub fn viability(problem: &Problem, track: &Track, bins: usize) -> Viability {
             for set in sets.iter_mut().take(k) {
                 *set = [vec![Cell::EMPTY; bins], vec![Cell::EMPTY; bins]];
             }
+            emptied = Some(k);
             break;
         }
     }
-    Viability { bins, sets }
+    Viability {
+        bins,
+        sets,
+        emptied,
+    }
 }
 
 /// Times a ramp's acceleration is halved when its leg empties the viable set.
@@ -98,16 +104,13 @@ fn sets_at(problem: &Problem, sd: f64, bins: usize) -> std::result::Result<Sets,
     loop {
         let whole = RestToRest::new(problem, sd, a_in, a_out);
         let v = viability(problem, &whole.track, bins);
-        let emptied = (0..v.sets.len())
-            .rev()
-            .find(|&k| v.sets[k].iter().flatten().all(Cell::is_empty));
         let at_rest = || {
             v.sets[0]
                 .iter()
                 .flatten()
                 .any(|c| c.lo <= 0.0 && 0.0 <= c.hi)
         };
-        let (k, leg, stop) = match emptied {
+        let (k, leg, stop) = match v.emptied {
             None if at_rest() => return Ok(Sets { whole, v }),
             // no start at rest: the ramp-in is too steep to reach the path's viable states
             None => (0, Leg::RampIn, Stop::NoViableRest),

@@ -222,7 +222,8 @@ pub(super) fn secant(
 
 /// The ends of the viable interval where the reachable Rv just touch the next interval: the
 /// lowest Rv solves Rv'(G_tau) = lo' and the highest Rv'(F_tau) = hi', each by the secant
-/// method from the next interval at the same Rx (Rv' moves with Rv at slope ~1): first with the
+/// method from `start`, the next interval where the states go (Rv' moves with Rv at slope ~1):
+/// first with the
 /// cheap successor, then with the stepper's. Each end comes with whether the state there keeps
 /// the limits itself; `None` when an iterate leaves the next set.
 pub(super) fn touching_ends(
@@ -230,8 +231,8 @@ pub(super) fn touching_ends(
     config: &Configuration,
     k: usize,
     next: &[Cell],
+    start: Cell,
 ) -> Option<((f64, bool), (f64, bool))> {
-    let start = next_interval(st, config, k, next);
     if start.is_empty() {
         return None;
     }
@@ -252,27 +253,6 @@ pub(super) fn touching_ends(
         Some((v, n.keeps_limits))
     };
     Some((solve(start.lo, true)?, solve(start.hi, false)?))
-}
-
-/// The next set's interval where the states at (sample k, Rx) go: at the same Rx, or where
-/// none is there (the set's edge, drifting), at the Rx reached with Rv at the ends or the middle
-/// of the velocity bounds, Rx + dt Sigma qd(Rv): a first guess for the ends' solvers.
-pub(super) fn next_interval(st: &Stepper, config: &Configuration, k: usize, next: &[Cell]) -> Cell {
-    let here = lookup(next, config.rx);
-    if !here.is_empty() {
-        return here;
-    }
-    let rd = st.track.samples[k].task.rd;
-    let vb = config.velocity_bounds(&rd, &st.limits.velocity);
-    let reached = |rv: f64| {
-        let rate = crate::redundancy::state_rate(st.arm, &st.sigma, config, &rd, rv, 0.0)[0];
-        lookup(next, config.rx + st.track.dt * rate)
-    };
-    [vb.lo, 0.5 * (vb.lo + vb.hi), vb.hi]
-        .into_iter()
-        .map(reached)
-        .find(|c| !c.is_empty())
-        .unwrap_or(here)
 }
 
 /// Where the admissible Ra closes (G_tau = F_tau over the interval) between an Rv inside,

@@ -18,8 +18,8 @@
 
 use super::grid::{bin_position, bin_rx, lookup, spacing, Cell, Front};
 use super::reach::{
-    bisect, keeping_limits, next_interval, reaches_next, sampled, torque_end, touching_ends, Side,
-    CHEAP_MARGIN, WARM,
+    bisect, keeping_limits, reaches_next, sampled, torque_end, touching_ends, Side, CHEAP_MARGIN,
+    WARM,
 };
 use crate::planner::step::Stepper;
 use crate::redundancy::{state_rate, Bounds, Configuration};
@@ -44,9 +44,18 @@ fn bin_cell(st: &Stepper, k: usize, rx: f64, next: Option<&[Cell]>) -> Cell {
         return keeping_limits(st, k, rx, &vb)
             .map_or(Cell::EMPTY, |(lo, hi)| Cell::interval(lo, hi));
     };
-    if out_of_reach(st, k, &config, &vb, next) {
+    let reached = reached(st, k, &config, &vb, next);
+    if reached.iter().all(Cell::is_empty) {
         return Cell::EMPTY;
     }
+    // where the states go, a first guess for the ends' solvers: the next interval at the same
+    // Rx, or where none is there (the set's edge, drifting), at the first Rx reached with one
+    let here = lookup(next, rx);
+    let start = if here.is_empty() {
+        reached.into_iter().find(|c| !c.is_empty()).unwrap_or(here)
+    } else {
+        here
+    };
     let ok = |rv: f64| reaches_next(st, (&config, k), rv, next, (Side::Both, 0.0));
     // an end clipped to the velocity bounds is tested again there
     let clip = |(v, keeps): (f64, bool), bound: f64, low: bool| {
@@ -55,14 +64,13 @@ fn bin_cell(st: &Stepper, k: usize, rx: f64, next: Option<&[Cell]>) -> Cell {
         let v = if low { v + END_NUDGE } else { v - END_NUDGE };
         (v, if clipped { ok(v) } else { keeps })
     };
-    let solved = touching_ends(st, &config, k, next)
+    let solved = touching_ends(st, &config, k, next, start)
         .map(|(lo, hi)| (clip(lo, vb.lo, true), clip(hi, vb.hi, false)));
     match solved {
         Some(((lo, _), (hi, _))) if lo > hi => Cell::EMPTY,
         Some(((lo, lo_ok), (hi, hi_ok))) if ok(0.5 * (lo + hi)) => {
             // an end the next interval does not set is set by the state's own limits
             let mid = 0.5 * (lo + hi);
-            let start = next_interval(st, &config, k, next);
             let limit_end = |outside: f64| {
                 // the end moves little from one sample to the next: first a narrow bracket
                 // around the next sample's end
@@ -96,23 +104,21 @@ fn bin_cell(st: &Stepper, k: usize, rx: f64, next: Option<&[Cell]>) -> Cell {
     }
 }
 
-/// Whether no Rv at this Rx can reach the next set in one interval: the Rx reached,
-/// Rx + dt Sigma qd, spans a small range over the velocity bounds (Sigma qd is affine in Rv),
-/// and the next set is empty at its ends and middle.
-fn out_of_reach(
+/// The next set's intervals at the Rx reached in one interval from (sample k, Rx) with Rv at
+/// the low end, the middle and the high end of the velocity bounds `vb`: Rx + dt Sigma qd,
+/// affine in Rv (10). All empty: no Rv here reaches the next set.
+fn reached(
     st: &Stepper,
     k: usize,
     config: &Configuration,
     vb: &Bounds,
     next: &[Cell],
-) -> bool {
+) -> [Cell; 3] {
     let rd = st.track.samples[k].task.rd;
     let dt = st.track.dt;
     let rate = |rv: f64| state_rate(st.arm, &st.sigma, config, &rd, rv, 0.0)[0];
     let (a, b) = (config.rx + dt * rate(vb.lo), config.rx + dt * rate(vb.hi));
-    [a, 0.5 * (a + b), b]
-        .iter()
-        .all(|&x| lookup(next, x).is_empty())
+    [a, 0.5 * (a + b), b].map(|x| lookup(next, x))
 }
 
 /// How far each next interval is held back at either end when the cells before it are
