@@ -160,6 +160,14 @@ pub enum Error {
         /// Why it stopped there (which limit of which joint, or what was missing).
         stop: crate::planner::stop::Stop,
     },
+    /// A results page could not be rendered from its template.
+    #[error("{}: the page's template failed: {source}", path.display())]
+    Template {
+        /// The page.
+        path: PathBuf,
+        /// askama's reason.
+        source: askama::Error,
+    },
     /// A plan file is malformed.
     #[error("plan {what}: {reason}")]
     Plan {

@@ -46,12 +46,32 @@ fn validated_plan_passes_and_a_slightly_faster_one_does_not() {
         below.speed.unwrap_or(0.0) > v.plan.hand_speed * 0.99,
         "the failing plan is (about) as fast or faster"
     );
-    // curve.csv: every margin tried, by margin, with its speed, peaks and verdict
+    // curve.csv and report.html: every margin tried, by margin, with its speed, peaks and
+    // verdict
     let dir = std::env::temp_dir().join(format!("rp-curve-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    redundant_plan::report::simfiles::write_curve(&dir, &v.trials).unwrap();
+    let (_, arm) = common::load();
+    let files = (&arm, &v.plan);
+    redundant_plan::report::simfiles::write_fig8(&dir, files, &v.outcome, &v.summary, &v.trials)
+        .unwrap();
     let text = std::fs::read_to_string(dir.join("curve.csv")).unwrap();
+    let p = common::page::read(&dir);
+    common::page::links_resolve(&p, &dir);
+    let shown = common::page::rows(&p, "trials");
     std::fs::remove_dir_all(&dir).unwrap();
+    assert_eq!(shown.len(), v.trials.len());
+    for t in &v.trials {
+        let row = shown
+            .iter()
+            .find(|r| common::page::shows(&r[0], t.margin))
+            .expect("the trial's row on the page");
+        let peaks = t.peak_torque_ratio.expect("every margin tried planned");
+        assert!(
+            (0..3).all(|j| common::page::shows(&row[2 + j], peaks[j])),
+            "{row:?}"
+        );
+        assert_eq!(row[5], if t.pass { "pass" } else { "fail" });
+    }
     let rows: Vec<Vec<&str>> = text
         .lines()
         .skip(1)

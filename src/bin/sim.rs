@@ -125,7 +125,7 @@ fn run(cli: &Cli) -> Result<ExitCode, Error> {
         source: Box::new(e),
     })?;
     let (out, summary) = fig8(&model, &arm, &plan, &config)?;
-    let dir = out_dir.write(|tmp| write_fig8(tmp, &arm, &plan, &out, &summary))?;
+    let dir = out_dir.write(|tmp| write_fig8(tmp, (&arm, &plan), &out, &summary, &[]))?;
     print_fig8(&plan, &summary, &dir);
     Ok(gate(&arm, summary.failure))
 }

@@ -6,7 +6,7 @@ use redundant_plan::output::{OutDir, OutFile};
 use redundant_plan::path::HandPath;
 use redundant_plan::planner::{Method, PlannerConfig};
 use redundant_plan::report::methods::MethodRow;
-use redundant_plan::report::simfiles::{run_files, write_curve, write_fig8};
+use redundant_plan::report::simfiles::{run_files, write_fig8};
 use redundant_plan::sim::config::HarnessConfig;
 use redundant_plan::validate::{validate, Setup, Trial};
 use redundant_plan::Error;
@@ -252,10 +252,8 @@ fn run(cli: &Cli) -> Result<(), Error> {
     let v = validate(&setup, range, cli.resolution, &show)?;
     // the plan staged, the folder swapped in, then the plan renamed: a failure leaves neither
     let staged = out.stage(v.plan.to_json()?.as_bytes())?;
-    let dir = dir.write(|tmp| {
-        write_fig8(tmp, &arm, &v.plan, &v.outcome, &v.summary)?;
-        write_curve(tmp, &v.trials)
-    })?;
+    let dir =
+        dir.write(|tmp| write_fig8(tmp, (&arm, &v.plan), &v.outcome, &v.summary, &v.trials))?;
     staged.commit()?;
     let r: Vec<f64> = v
         .summary

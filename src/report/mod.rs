@@ -249,6 +249,7 @@ pub fn write_viability(
 }
 
 pub mod methods;
+pub mod page;
 pub mod plots;
 pub mod simfiles;
 

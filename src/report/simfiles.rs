@@ -30,16 +30,22 @@ fn json(path: &Path, value: &impl serde::Serialize) -> Result<()> {
 }
 
 /// The files a fig8 run (sim or validate) writes into its folder.
-pub const FIG8_FILES: [&str; 5] = [
+pub const FIG8_FILES: [&str; 6] = [
     "fig8.csv",
     "hand.csv",
     "summary.json",
     "fig8.svg",
     "hand.svg",
+    super::page::REPORT_FILE,
 ];
 
 /// The files a fig6 run writes into its folder.
-pub const FIG6_FILES: [&str; 3] = ["fig6.csv", "summary.json", "fig6.svg"];
+pub const FIG6_FILES: [&str; 4] = [
+    "fig6.csv",
+    "summary.json",
+    "fig6.svg",
+    super::page::REPORT_FILE,
+];
 
 /// Every file a results folder of either scenario may hold ([`FIG8_FILES`] and
 /// [`FIG6_FILES`]): a folder holding only these is replaced by the next run into it
@@ -93,19 +99,24 @@ fn f(x: f64) -> String {
     format!("{x}")
 }
 
-/// fig8.csv, hand.csv, summary.json, fig8.svg and hand.svg of a plan run.
+/// fig8.csv, hand.csv, summary.json, fig8.svg and hand.svg of a plan run, with the margins
+/// `validate` tried (none from `sim`) curve.csv, and last report.html over all of them.
 pub fn write_fig8(
     dir: &Path,
-    arm: &Arm,
-    plan: &Plan,
+    (arm, plan): (&Arm, &Plan),
     out: &Outcome,
     summary: &Fig8Summary,
+    trials: &[crate::validate::Trial],
 ) -> Result<()> {
     fig8_csv(dir, plan, out, summary.config.smoother_half_window)?;
     hand_csv(dir, arm, plan, out)?;
     json(&dir.join("summary.json"), summary)?;
     fig8_svg(dir, arm, plan, out)?;
-    hand_svg(dir, arm, plan, out)
+    hand_svg(dir, arm, plan, out)?;
+    if !trials.is_empty() {
+        write_curve(dir, trials)?;
+    }
+    super::page::write_fig8_page(dir, plan, summary, trials)
 }
 
 /// The phase of sample k as written in the plan file ("ramp_in", "path", "ramp_out").
@@ -339,7 +350,7 @@ fn hand_svg(dir: &Path, arm: &Arm, plan: &Plan, out: &Outcome) -> Result<()> {
     fig.write(&dir.join("hand.svg"))
 }
 
-/// fig6.csv, summary.json and fig6.svg of the self-motion verification.
+/// fig6.csv, summary.json, fig6.svg and report.html of the self-motion verification.
 pub fn write_fig6(
     dir: &Path,
     reference: &Fig6Reference,
@@ -391,5 +402,6 @@ pub fn write_fig6(
         x_label: "t [s]",
         panels: &ps,
     };
-    fig.write(&dir.join("fig6.svg"))
+    fig.write(&dir.join("fig6.svg"))?;
+    super::page::write_fig6_page(dir, summary)
 }

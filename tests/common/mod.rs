@@ -1,6 +1,8 @@
 //! Shared test helpers: a seeded random generator and the model loader.
 #![allow(dead_code)]
 
+pub mod page;
+
 use redundant_plan::arm::{Arm, Vec3};
 use redundant_plan::mujoco::Model;
 use std::path::PathBuf;
