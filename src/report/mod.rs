@@ -226,7 +226,7 @@ pub fn write_viability(
             line("positive elbow", false, &|p| p.share[0]),
             line("negative elbow", false, &|p| p.share[1]),
         ],
-        limits: vec![],
+        ..plots::Panel::default()
     };
     let rv = plots::Panel {
         x_label: None,
@@ -236,18 +236,21 @@ pub fn write_viability(
             line("viable: highest", true, &|p| p.interval.1),
             line("plan", false, &|p| p.rv),
         ],
-        limits: vec![],
+        ..plots::Panel::default()
     };
     let svg = plots::Figure {
         title: "Viable sets along the path",
         grid: (2, 1),
+        row_heights: &[],
         x_label: "s [m]",
         panels: &[shares, rv],
+        keys: &[],
     }
     .svg(&out[1].path)?;
     write_all(out, &[&csv, &svg])
 }
 
+pub mod figures;
 pub mod methods;
 pub mod page;
 pub mod plots;
@@ -271,15 +274,18 @@ pub fn write_bound(
     let min = points.iter().map(|p| p.speed).fold(f64::INFINITY, f64::min);
     let panel = plots::Panel {
         x_label: None,
-        title: format!("highest constant hand speed at each s [m/s] (minimum {min:.4}, red)"),
+        title: format!("highest constant hand speed at each s [m/s] (minimum {min:.4})"),
         series: vec![series],
         limits: vec![min],
+        ..plots::Panel::default()
     };
     let svg = plots::Figure {
         title: "Pointwise physical upper bound",
         grid: (1, 1),
+        row_heights: &[],
         x_label: "s [m]",
         panels: &[panel],
+        keys: &[plots::Key::Limits("the lowest bound")],
     }
     .svg(&out[1].path)?;
     write_all(out, &[&csv, &svg])

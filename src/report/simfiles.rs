@@ -2,7 +2,6 @@
 //! SVG plots of the same, written into the staging folder of a [`crate::output::OutDir`] (which
 //! swaps it in whole, so a failed run leaves no partial output).
 
-use super::plots::{Figure, Panel, Series};
 use crate::arm::Arm;
 use crate::error::{io, Error, Result};
 use crate::plan::Plan;
@@ -111,8 +110,8 @@ pub fn write_fig8(
     fig8_csv(dir, plan, out, summary.config.smoother_half_window)?;
     hand_csv(dir, arm, plan, out)?;
     json(&dir.join("summary.json"), summary)?;
-    fig8_svg(dir, arm, plan, out)?;
-    hand_svg(dir, arm, plan, out)?;
+    super::figures::fig8_svg(dir, arm, plan, out)?;
+    super::figures::hand_svg(dir, arm, plan, out)?;
     if !trials.is_empty() {
         write_curve(dir, trials)?;
     }
@@ -216,140 +215,6 @@ fn hand_csv(dir: &Path, arm: &Arm, plan: &Plan, out: &Outcome) -> Result<()> {
     write_csv(&dir.join("hand.csv"), &header, rows)
 }
 
-fn line(name: &str, reference: bool, points: Vec<(f64, f64)>) -> Series {
-    Series {
-        name: name.to_string(),
-        points,
-        reference,
-    }
-}
-
-fn fig8_svg(dir: &Path, arm: &Arm, plan: &Plan, out: &Outcome) -> Result<()> {
-    let rec = &out.record;
-    let t = &rec.t;
-    let col = |v: &dyn Fn(usize) -> f64| (0..t.len()).map(|k| (t[k], v(k))).collect::<Vec<_>>();
-    let mut ps = Vec::new();
-    for j in 0..3 {
-        ps.push(Panel {
-            x_label: None,
-            title: format!("joint {} angle [rad]", j + 1),
-            series: vec![
-                line("reference", true, col(&|k| plan.q[k][j])),
-                line("response", false, col(&|k| rec.q[k][j])),
-            ],
-            limits: vec![],
-        });
-    }
-    for j in 0..3 {
-        let lim = arm.velocity_limit[j];
-        ps.push(Panel {
-            x_label: None,
-            title: format!("joint {} velocity [rad/s]", j + 1),
-            series: vec![
-                line("reference", true, col(&|k| plan.qd[k][j])),
-                line("observer", false, col(&|k| rec.qd_est[k][j])),
-            ],
-            limits: if plan.qd.iter().any(|v| v[j].abs() > 0.5 * lim) {
-                vec![-lim, lim]
-            } else {
-                vec![]
-            },
-        });
-    }
-    for j in 0..3 {
-        let (lim, planned) = (
-            arm.torque_limit[j],
-            arm.torque_limit[j] * (1.0 - plan.torque_margin),
-        );
-        ps.push(Panel {
-            x_label: None,
-            title: format!("joint {} torque [N m] (red: tau_lim)", j + 1),
-            series: vec![
-                line("plan", true, col(&|k| plan.tau[k][j])),
-                line("response", false, col(&|k| rec.tau[k][j])),
-                line(
-                    "planned bound",
-                    true,
-                    vec![(t[0], planned), (t[t.len() - 1], planned)],
-                ),
-                line("", true, vec![(t[0], -planned), (t[t.len() - 1], -planned)]),
-            ],
-            limits: vec![-lim, lim],
-        });
-    }
-    let title = format!(
-        "Fig. 8: {} plan at {:.4} m/s, margin {}",
-        plan.method, plan.hand_speed, plan.torque_margin
-    );
-    let fig = Figure {
-        title: &title,
-        grid: (3, 3),
-        x_label: "t [s]",
-        panels: &ps,
-    };
-    fig.write(&dir.join("fig8.svg"))
-}
-
-fn hand_svg(dir: &Path, arm: &Arm, plan: &Plan, out: &Outcome) -> Result<()> {
-    let rec = &out.record;
-    let n = rec.t.len();
-    let xy = |q: &dyn Fn(usize) -> crate::arm::Vec3| {
-        (0..n)
-            .map(|k| {
-                let p = arm.forward_kinematics(&q(k));
-                (p.x, p.y)
-            })
-            .collect::<Vec<_>>()
-    };
-    let path = Panel {
-        x_label: Some("x [m]".into()),
-        title: "hand path [m] (y against x)".into(),
-        series: vec![
-            line(
-                "reference",
-                true,
-                xy(&|k| crate::arm::Vec3::from(plan.q[k])),
-            ),
-            line("response", false, xy(&|k| rec.q[k])),
-        ],
-        limits: vec![],
-    };
-    let speed = |q: &dyn Fn(usize) -> (crate::arm::Vec3, crate::arm::Vec3)| {
-        (0..n)
-            .map(|k| {
-                let (q, qd) = q(k);
-                (rec.t[k], (arm.jacobian(&q) * qd).norm())
-            })
-            .collect::<Vec<_>>()
-    };
-    let sp = Panel {
-        x_label: None,
-        title: "hand speed [m/s]".into(),
-        series: vec![
-            line(
-                "reference",
-                true,
-                speed(&|k| {
-                    (
-                        crate::arm::Vec3::from(plan.q[k]),
-                        crate::arm::Vec3::from(plan.qd[k]),
-                    )
-                }),
-            ),
-            line("response", false, speed(&|k| (rec.q[k], rec.qd[k]))),
-        ],
-        limits: vec![],
-    };
-    let title = format!("Fig. 9: hand trajectory at {:.4} m/s", plan.hand_speed);
-    let fig = Figure {
-        title: &title,
-        grid: (1, 2),
-        x_label: "t [s]",
-        panels: &[path, sp],
-    };
-    fig.write(&dir.join("hand.svg"))
-}
-
 /// fig6.csv, summary.json, fig6.svg and report.html of the self-motion verification.
 pub fn write_fig6(
     dir: &Path,
@@ -382,26 +247,6 @@ pub fn write_fig6(
     });
     write_csv(&dir.join("fig6.csv"), &header, rows)?;
     json(&dir.join("summary.json"), summary)?;
-    let col = |v: &dyn Fn(usize) -> f64| (0..t.len()).map(|k| (t[k], v(k))).collect::<Vec<_>>();
-    let names = ["Rx [rad]", "Rv [rad/s]", "Ra [rad/s^2]"];
-    let refs = [&reference.rx, &reference.rv, &reference.ra];
-    let ps: Vec<Panel> = (0..3)
-        .map(|i| Panel {
-            x_label: None,
-            title: names[i].to_string(),
-            series: vec![
-                line("reference", true, col(&|k| refs[i][k])),
-                line("estimate", false, col(&|k| est[k][i])),
-            ],
-            limits: vec![],
-        })
-        .collect();
-    let fig = Figure {
-        title: "Fig. 6: redundant state, reference and estimate",
-        grid: (3, 1),
-        x_label: "t [s]",
-        panels: &ps,
-    };
-    fig.write(&dir.join("fig6.svg"))?;
+    super::figures::fig6_svg(dir, reference, out, est)?;
     super::page::write_fig6_page(dir, summary)
 }

@@ -3,7 +3,7 @@
 //! and compares Rx, Rv, Ra estimated by (7), (19), (20) with their references.
 
 use super::config::HarnessConfig;
-use super::harness::{run, Outcome, Reference};
+use super::harness::{run, Outcome, Record, Reference};
 use super::observer::quantise;
 use crate::arm::{Arm, Elbow, Vec2, Vec3};
 use crate::error::Result;
@@ -83,6 +83,14 @@ fn first_over_limit(arm: &Arm, out: &Outcome) -> Option<OverLimit> {
         })
 }
 
+/// The simulated hand's distance from the path point the plan is at, per sample (m): |f(q) -
+/// r(s_k)| (on the ramps, on the path's straight extensions).
+pub fn hand_deviation(arm: &Arm, plan: &Plan, path: &HandPath, rec: &Record) -> Vec<f64> {
+    (0..rec.t.len())
+        .map(|k| (arm.forward_kinematics(&rec.q[k]) - path.point(plan.s[k]).f).norm())
+        .collect()
+}
+
 /// Runs a plan and measures it against its reference and the limits.
 pub fn fig8(
     model: &Model,
@@ -115,8 +123,8 @@ pub fn fig8(
             time_in_creep_band_s: creep,
         });
     }
-    let deviation = (0..n)
-        .map(|k| (arm.forward_kinematics(&rec.q[k]) - path.point(plan.s[k]).f).norm())
+    let deviation = hand_deviation(arm, plan, &path, rec)
+        .into_iter()
         .fold(0.0, f64::max);
     let speed_err: Vec<f64> = (0..n)
         .filter(|&k| plan.phase[k] == Phase::Path)
