@@ -160,6 +160,9 @@ pub enum Error {
         /// Why it stopped there (which limit of which joint, or what was missing).
         stop: crate::planner::stop::Stop,
     },
+    /// A path from CAD/CAM (G-code or DXF) that cannot be planned as drawn.
+    #[error("{0}")]
+    Cad(CadProblem),
     /// A results page could not be rendered from its template.
     #[error("{}: the page's template failed: {source}", path.display())]
     Template {
@@ -342,4 +345,145 @@ pub fn exit_code(result: Result<std::process::ExitCode>) -> std::process::ExitCo
             std::process::ExitCode::from(2)
         }
     }
+}
+
+/// Why a G-code or DXF path cannot be planned as drawn (lines counted from 1, points in m).
+#[derive(Debug, thiserror::Error)]
+pub enum CadProblem {
+    /// The G-code parser's diagnostic.
+    #[error("G-code line {line}: {message}")]
+    Syntax {
+        /// Line.
+        line: usize,
+        /// The parser's words.
+        message: String,
+    },
+    /// Arcs in another plane than XY.
+    #[error("G-code line {line}: {code} selects another plane than XY (G17); the path is planar")]
+    Plane {
+        /// Line.
+        line: usize,
+        /// G18 or G19.
+        code: String,
+    },
+    /// A code the reader does not interpret.
+    #[error("G-code line {line}: {code} is not supported (G0-G3, G17, G20/G21, G90/G91 and modal no-ops are)")]
+    Unsupported {
+        /// Line.
+        line: usize,
+        /// The code.
+        code: String,
+    },
+    /// A parameter (#n) where a number must stand.
+    #[error("G-code line {line}: parameters (#) are not evaluated; write the number")]
+    Variable {
+        /// Line.
+        line: usize,
+    },
+    /// A rapid move between two cutting moves: two strokes, not one path.
+    #[error("G-code line {line}: a rapid move (G0) between cutting moves; a path is one continuous stroke")]
+    RapidInside {
+        /// Line.
+        line: usize,
+    },
+    /// An arc whose end is not on the circle its start and centre make.
+    #[error(
+        "G-code line {line}: the arc's end is {end:.6} m from its centre, its start {start:.6} m"
+    )]
+    ArcRadius {
+        /// Line.
+        line: usize,
+        /// Start radius, m.
+        start: f64,
+        /// End radius, m.
+        end: f64,
+    },
+    /// An R arc whose radius is shorter than half its chord.
+    #[error("G-code line {line}: radius {radius} m is shorter than half the chord {half_chord} m")]
+    ArcTooSmall {
+        /// Line.
+        line: usize,
+        /// Radius, m.
+        radius: f64,
+        /// Half the distance from start to end, m.
+        half_chord: f64,
+    },
+    /// No cutting move in the file.
+    #[error("no line or arc to follow (G1-G3 moves, or LINE, ARC, LWPOLYLINE entities)")]
+    NoMotion,
+    /// Two consecutive pieces that do not meet.
+    #[error("the path breaks at ({x:.6}, {y:.6}) m: the next piece starts {gap:.3e} m away")]
+    Gap {
+        /// Where the last piece ends, m.
+        x: f64,
+        /// m.
+        y: f64,
+        /// m.
+        gap: f64,
+    },
+    /// A junction where the direction jumps.
+    #[error("the direction jumps by {turn_deg:.2} degrees at ({x:.6}, {y:.6}) m (before piece {piece}): a constant hand speed cannot follow a corner; round it with --fillet R")]
+    Corner {
+        /// The corner, m.
+        x: f64,
+        /// m.
+        y: f64,
+        /// The turn, degrees (positive: left).
+        turn_deg: f64,
+        /// The piece after it, from 1.
+        piece: usize,
+    },
+    /// A corner --fillet cannot round: it joins an arc.
+    #[error(
+        "--fillet rounds corners between two lines; the corner at ({x:.6}, {y:.6}) m joins an arc"
+    )]
+    FilletNotBetweenLines {
+        /// m.
+        x: f64,
+        /// m.
+        y: f64,
+    },
+    /// A fillet longer than a line it would cut.
+    #[error("a fillet of radius {radius} m does not fit the corner at ({x:.6}, {y:.6}) m: a line beside it is too short")]
+    FilletTooLarge {
+        /// m.
+        x: f64,
+        /// m.
+        y: f64,
+        /// m.
+        radius: f64,
+    },
+    /// --fillet on a JSON path, whose segments join tangentially by construction.
+    #[error("--fillet applies to G-code and DXF paths (a JSON path's segments join tangentially by construction)")]
+    FilletOnJson,
+    /// The dxf crate could not read the file.
+    #[error("DXF: {message}")]
+    DxfRead {
+        /// The reader's words.
+        message: String,
+    },
+    /// A DXF entity that would be part of the path but is not read.
+    #[error("DXF: {kind} entities are not read (LINE, ARC and LWPOLYLINE are); convert it")]
+    DxfEntity {
+        /// The entity's type.
+        kind: String,
+    },
+    /// DXF units other than lengths this reader scales.
+    #[error("DXF: drawing units {units} are not supported (millimetres, centimetres, metres, inches, or none: millimetres)")]
+    DxfUnits {
+        /// As the header says.
+        units: String,
+    },
+    /// DXF entities that do not join the chain.
+    #[error(
+        "DXF: {count} entities do not join the path end to end (the first at ({x:.6}, {y:.6}) m)"
+    )]
+    Disconnected {
+        /// How many.
+        count: usize,
+        /// Where the first starts, m.
+        x: f64,
+        /// m.
+        y: f64,
+    },
 }

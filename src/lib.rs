@@ -6,6 +6,7 @@
 //! Sigma = [1, 1, 1] so the redundant pose Rx = q1 + q2 + q3 is the hand's orientation.
 
 pub mod arm;
+pub mod cad;
 pub mod error;
 pub mod json;
 pub mod mujoco;

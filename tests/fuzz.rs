@@ -279,6 +279,52 @@ fn mutated_paths_plans_and_settings_are_accepted_or_refused_in_one_line() {
     );
 }
 
+#[test]
+fn mutated_gcode_and_dxf_are_accepted_or_refused_in_one_line() {
+    use redundant_plan::cad;
+    let mut rng = Rng::new(0xcad_f022);
+    let mut bad = Vec::new();
+    let root = common::root();
+    let nc = std::fs::read_to_string(root.join("paths/frame.nc")).unwrap();
+    let dxf = std::fs::read_to_string(root.join("paths/cover.dxf")).unwrap();
+    let (mut accepted, mut count) = (0usize, 0usize);
+    // each reader, then the chain into a path spec and its validation
+    let to_path = |pieces: Vec<cad::Piece>| -> Result<(), String> {
+        let spec = cad::spec(&pieces, "fuzz", String::new()).map_err(|e| e.to_string())?;
+        HandPath::from_spec(spec)
+            .map(|_| ())
+            .map_err(|e| e.to_string())
+    };
+    for (label, text, n) in [("gcode", &nc, 20_000), ("dxf", &dxf, 4_000)] {
+        for _ in 0..n {
+            let m = mutate_text(text, &mut rng);
+            count += 1;
+            run_case(
+                label,
+                &m,
+                || {
+                    let pieces = match label {
+                        "gcode" => cad::gcode::parse(&m),
+                        _ => cad::dxf::parse(m.as_bytes()),
+                    }
+                    .map_err(|e| e.to_string())?;
+                    accepted += 1;
+                    to_path(pieces)
+                },
+                &mut bad,
+            );
+        }
+    }
+    eprintln!("{count} CAD cases, {accepted} read");
+    assert!(accepted > 100, "the mutants are not all refused");
+    assert!(
+        bad.is_empty(),
+        "{} of {count} cases:\n{}",
+        bad.len(),
+        bad[..bad.len().min(20)].join("\n")
+    );
+}
+
 /// Waits for a child for at most `secs` s (a hang is a failure, not a stuck test run).
 fn wait(mut child: std::process::Child, secs: u64) -> Option<std::process::Output> {
     let t0 = std::time::Instant::now();

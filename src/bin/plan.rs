@@ -2,6 +2,7 @@
 
 use clap::{ArgGroup, CommandFactory, Parser};
 use redundant_plan::arm::Arm;
+use redundant_plan::cad;
 use redundant_plan::output::OutFile;
 use redundant_plan::path::HandPath;
 use redundant_plan::plan::{check::check, Plan};
@@ -24,9 +25,14 @@ use std::time::Instant;
 #[command(version, about)]
 #[command(group(ArgGroup::new("mode").args(["check", "table2", "bound", "info"]).multiple(false)))]
 struct Cli {
-    /// Hand path file (JSON, see DESIGN.md).
+    /// Hand path file: JSON (see DESIGN.md), G-code (.nc, .ngc, .gcode, .tap) or DXF (.dxf);
+    /// a G-code or DXF path is written as JSON beside the plan (PLAN.path.json).
     #[arg(default_value = "paths/frame.json")]
     path: PathBuf,
+    /// Round each corner between two lines of a G-code or DXF path by an arc of this radius
+    /// (m); without it such a corner is refused, named.
+    #[arg(long, value_name = "R")]
+    fillet: Option<f64>,
     /// Planner: proposed (partitioned, the paper's), previous (whole path difficult, [3]),
     /// ra0 (Ra = 0, minimum joint-acceleration norm) or optimal (viable sets over the redundant
     /// state, beyond the paper).
@@ -387,7 +393,16 @@ fn run(cli: &Cli, mode: Mode) -> Result<ExitCode, Error> {
     // and the planning modes check the settings before any output or planning
     let setup = || -> Result<(Arm, HandPath), Error> {
         let (_model, arm) = Arm::from_file(&model_of(cli))?;
-        Ok((arm, HandPath::from_file(&cli.path)?))
+        let (path, rounded) = cad::read_path(&cli.path, cli.fillet)?;
+        if let Some(r) = rounded {
+            eprintln!(
+                "fillet: {} corners rounded by arcs of {} m; the path departs up to {:.4} mm from the drawing",
+                r.corners,
+                cli.fillet.unwrap_or_default(),
+                r.departure * 1e3
+            );
+        }
+        Ok((arm, path))
     };
     let planning = |(arm, path)| -> Result<(Arm, HandPath), Error> {
         planner::check_config(&config_of(cli, cli.method))?;
@@ -421,6 +436,11 @@ fn run(cli: &Cli, mode: Mode) -> Result<ExitCode, Error> {
 fn run_plan(cli: &Cli, arm: &Arm, path: &HandPath) -> Result<ExitCode, Error> {
     // every destination is checked before planning
     let out = OutFile::new(&cli.output)?;
+    // the path planned, beside the plan, when it was not a JSON spec already
+    let path_out = match cad::Format::of(&cli.path) {
+        cad::Format::Json => None,
+        _ => Some(OutFile::new(&cli.output.with_extension("path.json"))?),
+    };
     let sets = if cli.sets {
         Some(report::outputs(
             &results_dir(cli),
@@ -437,6 +457,18 @@ fn run_plan(cli: &Cli, arm: &Arm, path: &HandPath) -> Result<ExitCode, Error> {
     } = plan_one(cli, arm, path, cli.method)?;
     plan.write_to(&out)?;
     print_summary(&plan, secs, &r, &cli.output);
+    if let Some(file) = &path_out {
+        let text = serde_json::to_string_pretty(&path.spec).map_err(|source| Error::Json {
+            what: file.path.display().to_string(),
+            source,
+        })?;
+        file.write((text + "\n").as_bytes())?;
+        println!(
+            "  the path planned (from {}) written to {}",
+            cli.path.display(),
+            file.path.display()
+        );
+    }
     if let Some(files) = &sets {
         write_sets(cli, arm, path, &plan, files)?;
     }

@@ -1,0 +1,94 @@
+//! Paths from CAD/CAM: G-code (`gcode`) and DXF (`dxf`) read into lines and arcs in the plane
+//! ([`Piece`], metres), joined end to end into the JSON path spec of DESIGN.md. A junction
+//! where the direction jumps cannot be followed at a constant hand speed: it is refused naming
+//! the corner, or, with a fillet radius, a corner between two lines is rounded by an arc of
+//! that radius (and the farthest the rounded path departs from the drawn one is reported).
+
+pub mod chain;
+pub mod dxf;
+pub mod gcode;
+pub mod piece;
+
+pub use chain::{corners, fillet, spec, Corner, Rounded};
+pub use piece::{Piece, JOIN_TOLERANCE, TANGENT_TOLERANCE};
+
+use crate::error::{CadProblem, Error, Result};
+use crate::path::HandPath;
+use std::path::Path;
+
+/// The file formats a path may come in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Format {
+    /// The JSON spec of DESIGN.md.
+    Json,
+    /// G-code (.nc, .ngc, .gcode, .tap).
+    GCode,
+    /// DXF (.dxf).
+    Dxf,
+}
+
+impl Format {
+    /// The format of a file by its extension (JSON for any other).
+    pub fn of(file: &Path) -> Format {
+        let ext = file
+            .extension()
+            .map(|e| e.to_string_lossy().to_ascii_lowercase())
+            .unwrap_or_default();
+        match ext.as_str() {
+            "nc" | "ngc" | "gcode" | "tap" => Format::GCode,
+            "dxf" => Format::Dxf,
+            _ => Format::Json,
+        }
+    }
+}
+
+/// A path read from any format, with what rounding its corners did (`fillet`: radius, m).
+pub fn read_path(file: &Path, fillet_radius: Option<f64>) -> Result<(HandPath, Option<Rounded>)> {
+    let format = Format::of(file);
+    if format == Format::Json {
+        if fillet_radius.is_some() {
+            return Err(Error::Cad(CadProblem::FilletOnJson));
+        }
+        return Ok((HandPath::from_file(file)?, None));
+    }
+    let in_file = |e: Error| Error::InFile {
+        path: file.to_path_buf(),
+        source: Box::new(e),
+    };
+    let (pieces, kind) = match format {
+        Format::GCode => (gcode::read(file).map_err(in_file)?, "G-code"),
+        _ => (dxf::read(file).map_err(in_file)?, "DXF"),
+    };
+    let (pieces, rounded) = match fillet_radius {
+        Some(r) if !(r.is_finite() && r > 0.0) => {
+            return Err(Error::Setting {
+                name: "--fillet",
+                value: r,
+                reason: "a radius in metres, positive and finite",
+            })
+        }
+        Some(r) => {
+            let (p, done) = fillet(&pieces, r).map_err(in_file)?;
+            (p, Some(done))
+        }
+        None => (pieces, None),
+    };
+    let name = file
+        .file_stem()
+        .map_or("path".into(), |s| s.to_string_lossy().into_owned());
+    let mut description = format!(
+        "{} {kind} pieces read from {}",
+        pieces.len(),
+        file.display()
+    );
+    if let Some(r) = rounded {
+        description += &format!(
+            ", {} corners rounded by {} m (departing up to {:.3e} m from the drawing)",
+            r.corners,
+            fillet_radius.unwrap_or_default(),
+            r.departure
+        );
+    }
+    let spec = spec(&pieces, &name, description).map_err(in_file)?;
+    Ok((HandPath::from_spec(spec).map_err(in_file)?, rounded))
+}

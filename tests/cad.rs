@@ -1,0 +1,192 @@
+//! Paths from CAD/CAM: the shipped G-code and DXF examples planned by `plan`; G-code's units,
+//! distance modes and arc forms; DXF chaining; a non-tangent corner refused by name, and
+//! rounded with --fillet (with the departure from the drawing it reports).
+
+mod common;
+
+use redundant_plan::arm::Vec2;
+use redundant_plan::cad::{self, gcode, Piece};
+use redundant_plan::path::HandPath;
+use std::f64::consts::{FRAC_PI_2, PI};
+use std::path::{Path, PathBuf};
+
+fn temp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("rp-cad-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d.join(name)
+}
+
+fn close(a: Vec2, b: Vec2) -> bool {
+    (a - b).norm() < 1e-9
+}
+
+#[test]
+fn the_gcode_frame_is_the_json_frame() {
+    let root = common::root();
+    let (nc, rounded) = cad::read_path(&root.join("paths/frame.nc"), None).unwrap();
+    let json = HandPath::from_file(&root.join("paths/frame.json")).unwrap();
+    assert!(rounded.is_none());
+    assert!(
+        (nc.length - json.length).abs() < 1e-9,
+        "{} {}",
+        nc.length,
+        json.length
+    );
+    for i in 0..=200 {
+        let s = json.length * i as f64 / 200.0;
+        let (p, q) = (nc.point(s), json.point(s));
+        assert!(
+            close(p.f, q.f) && (p.curvature - q.curvature).abs() < 1e-6,
+            "s = {s}"
+        );
+    }
+}
+
+#[test]
+fn gcode_units_modes_and_arc_forms() {
+    // inches, incremental: a 1 in line, then a half turn to the left of radius 0.5 in by R
+    let p = gcode::parse("G20 G91\nG0 X10 Y0\nG1 X1\nG3 X0 Y1 R0.5 ; half circle\n").unwrap();
+    assert_eq!(p.len(), 2);
+    let inch = 0.0254;
+    assert!(close(p[0].ends().0, Vec2::new(10.0 * inch, 0.0)));
+    assert!(close(p[0].ends().1, Vec2::new(11.0 * inch, 0.0)));
+    let Piece::Arc { c, sweep, .. } = p[1] else {
+        panic!("{:?}", p[1])
+    };
+    assert!(close(c, Vec2::new(11.0 * inch, 0.5 * inch)) && (sweep - PI).abs() < 1e-9);
+    // clockwise by I/J, a quarter; R negative: the longer way round (three quarters)
+    let q = gcode::parse("G21 G90 G0 X0 Y0\nG2 X10 Y-10 I0 J-10\nG2 X0 Y-20 R-10\n").unwrap();
+    let sweeps: Vec<f64> = q
+        .iter()
+        .map(|x| match x {
+            Piece::Arc { sweep, .. } => *sweep,
+            Piece::Line { .. } => 0.0,
+        })
+        .collect();
+    assert!((sweeps[0] + FRAC_PI_2).abs() < 1e-9, "{sweeps:?}");
+    assert!((sweeps[1] + 1.5 * PI).abs() < 1e-9, "{sweeps:?}");
+    // modal motion: bare coordinates continue G1; comments of both kinds
+    let m = gcode::parse("G1 X1 Y0 (first)\nX2 ; second\nY1\n").unwrap();
+    assert_eq!(m.len(), 3);
+    assert!(close(m[2].ends().1, Vec2::new(2e-3, 1e-3)));
+}
+
+#[test]
+fn gcode_that_is_not_one_planar_stroke_is_refused_by_line() {
+    let refused = |src: &str, words: &str| {
+        let e = gcode::parse(src).unwrap_err().to_string();
+        assert!(e.contains(words), "{src:?}: {e}");
+    };
+    refused("G18\nG1 X1\n", "line 1: G18 selects another plane");
+    refused(
+        "G1 X1\nG0 X5\nG1 X6\n",
+        "line 3: a rapid move (G0) between cutting moves",
+    );
+    refused("G1 X#1\n", "line 1:");
+    refused("G1 X0 Y0\nG3 X10 Y0 I4 J0\n", "line 2: the arc's end is");
+    refused("G2 X10 Y0 R2\n", "line 1: radius");
+    refused("G33 X1\n", "line 1: G33 is not supported");
+    // a rapid after the last cut (back to the home position) is not part of the path
+    assert_eq!(gcode::parse("G1 X1\nG0 X0 Y0\n").unwrap().len(), 1);
+}
+
+/// An L-shaped G-code path with a square corner at (0.25, -0.03) m.
+const CORNER_NC: &str = "G21 G90\nG0 X220 Y-30\nG1 X250\nG1 Y0\n";
+
+fn plan(args: &[&str]) -> common::Run {
+    common::run_bin("plan", args, &common::root())
+}
+
+#[test]
+fn a_square_corner_is_refused_by_name_and_planned_with_a_fillet() {
+    let nc = temp("corner.nc");
+    std::fs::write(&nc, CORNER_NC).unwrap();
+    let out = temp("corner.json");
+    let _ = std::fs::remove_file(&out);
+    let base = [
+        nc.to_str().unwrap(),
+        "--method",
+        "proposed",
+        "--quiet",
+        "-o",
+    ];
+    let r = plan(&[&base[..], &[out.to_str().unwrap()]].concat());
+    assert_eq!(r.code, Some(2), "{}", r.stderr);
+    assert!(
+        r.stderr
+            .contains("jumps by 90.00 degrees at (0.250000, -0.030000) m")
+            && r.stderr.contains("--fillet"),
+        "{}",
+        r.stderr
+    );
+    assert!(!out.exists(), "nothing written on a refusal");
+    let r = plan(&[&base[..], &[out.to_str().unwrap(), "--fillet", "0.005"]].concat());
+    assert_eq!(r.code, Some(0), "{}", r.stderr);
+    // R (1 / cos(45 deg) - 1) = 2.0711 mm from the corner to the arc's middle
+    assert!(r.stderr.contains("departs up to 2.0711 mm"), "{}", r.stderr);
+    let spec = std::fs::read_to_string(out.with_extension("path.json")).unwrap();
+    let path = HandPath::from_json(&spec, "the path planned").unwrap();
+    assert_eq!(path.segments.len(), 3);
+    assert!((path.segments[1].curvature - 200.0).abs() < 1e-6);
+    // the rounded corner's arc is tangent to both lines and starts 5 mm before the corner
+    assert!(close(path.segments[1].p0, Vec2::new(0.245, -0.03)));
+}
+
+/// A DXF of two LINEs meeting at a square corner, the second drawn towards the corner.
+fn corner_dxf(file: &Path) {
+    use dxf::entities::{Entity, EntityType, Line};
+    let mut d = dxf::Drawing::new();
+    d.header.default_drawing_units = dxf::enums::Units::Millimeters;
+    let line = |a: (f64, f64), b: (f64, f64)| {
+        Entity::new(EntityType::Line(Line::new(
+            dxf::Point::new(a.0, a.1, 0.0),
+            dxf::Point::new(b.0, b.1, 0.0),
+        )))
+    };
+    d.add_entity(line((250.0, 0.0), (250.0, -30.0)));
+    d.add_entity(line((220.0, -30.0), (250.0, -30.0)));
+    d.save_file(file).unwrap();
+}
+
+#[test]
+fn dxf_lines_are_chained_end_to_end_and_their_corner_named() {
+    let file = temp("corner.dxf");
+    corner_dxf(&file);
+    let pieces = cad::dxf::read(&file).unwrap();
+    // the chain starts at the first entity's free end (250, 0) mm and runs the second line
+    // backwards, to (220, -30) mm
+    assert!(close(pieces[0].ends().0, Vec2::new(0.25, 0.0)));
+    assert!(close(pieces[1].ends().1, Vec2::new(0.22, -0.03)));
+    let e = cad::read_path(&file, None).unwrap_err().to_string();
+    assert!(e.contains("90.00 degrees at (0.250000, -0.030000)"), "{e}");
+    let (path, rounded) = cad::read_path(&file, Some(0.005)).unwrap();
+    let r = rounded.unwrap();
+    assert_eq!(r.corners, 1);
+    assert!((r.departure - 0.005 * (2f64.sqrt() - 1.0)).abs() < 1e-12);
+    assert!((path.length - (0.025 + 0.025 + 0.005 * FRAC_PI_2)).abs() < 1e-9);
+}
+
+#[test]
+fn the_shipped_gcode_and_dxf_paths_are_planned() {
+    for (file, length) in [("paths/frame.nc", 0.266416), ("paths/cover.dxf", 0.253133)] {
+        let out = temp(&format!("{}.json", file.replace('/', "_")));
+        let r = plan(&[
+            file,
+            "--method",
+            "proposed",
+            "--quiet",
+            "-o",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(r.code, Some(0), "{file}: {}", r.stderr);
+        let written = out.with_extension("path.json");
+        let path = HandPath::from_file(&written).unwrap();
+        assert!(
+            (path.length - length).abs() < 1e-4,
+            "{file}: {}",
+            path.length
+        );
+        let check = plan(&["--check", out.to_str().unwrap()]);
+        assert_eq!(check.code, Some(0), "{file}: {}", check.stderr);
+    }
+}
