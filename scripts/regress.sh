@@ -24,7 +24,7 @@ for p in paths/*.json; do
   for m in proposed previous ra0 optimal; do
     "$bin/plan" "$p" --method "$m" -o "$out/$name-$m.json" --quiet > /dev/null
   done
-  "$bin/plan" "$p" --sections auto -o "$out/$name-auto.json" --quiet > /dev/null
+  "$bin/plan" "$p" --method proposed --sections auto -o "$out/$name-auto.json" --quiet > /dev/null
   "$bin/plan" "$p" --bound -o "$out/bound-$name/plan.json" > /dev/null
 done
 "$bin/plan" --method optimal --sets -o "$out/sets/plan.json" --quiet > /dev/null

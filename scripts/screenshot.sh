@@ -34,6 +34,7 @@ sed 's|</body>|<script>document.title = "height=" + document.documentElement.scr
 height=$(chromium "${flags[@]}" --window-size="$width,800" --dump-dom "file://$probe" 2>/dev/null |
   sed -n 's|.*<title>height=\([0-9]*\)</title>.*|\1|p' | head -1)
 [ -n "$height" ] || height=4000
+rm -f "$out"
 chromium "${flags[@]}" --window-size="$width,$height" --screenshot="$out" "file://$page" \
   >/dev/null 2>&1
 [ -s "$out" ] || { echo "screenshot: chromium wrote no $out" >&2; exit 1; }

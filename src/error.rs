@@ -380,11 +380,15 @@ pub enum CadProblem {
         /// Line.
         line: usize,
     },
-    /// A rapid move between two cutting moves: two strokes, not one path.
-    #[error("G-code line {line}: a rapid move (G0) between cutting moves; a path is one continuous stroke")]
-    RapidInside {
-        /// Line.
+    /// A cut after the stroke ended (a rapid move away, a dwell, a move home): two strokes.
+    #[error("G-code line {line}: a cut after the {code} on line {at} ended the stroke; a path is one continuous stroke")]
+    StrokeBreak {
+        /// The cut's line.
         line: usize,
+        /// The line that ended the stroke.
+        at: usize,
+        /// Its code (G0, G4, G28, G30, G53).
+        code: String,
     },
     /// An arc whose end is not on the circle its start and centre make.
     #[error(
@@ -399,7 +403,7 @@ pub enum CadProblem {
         end: f64,
     },
     /// An R arc whose radius is shorter than half its chord.
-    #[error("G-code line {line}: radius {radius} m is shorter than half the chord {half_chord} m")]
+    #[error("G-code line {line}: radius {radius:.6} m is shorter than half the chord, {half_chord:.6} m")]
     ArcTooSmall {
         /// Line.
         line: usize,
@@ -452,6 +456,27 @@ pub enum CadProblem {
         y: f64,
         /// m.
         radius: f64,
+    },
+    /// An entity in another plane than XY (its extrusion direction is not +-z).
+    #[error("DXF: an {kind} is drawn in a plane other than XY (extrusion direction {normal:?})")]
+    DxfPlane {
+        /// The entity's type.
+        kind: &'static str,
+        /// Its extrusion direction.
+        normal: [f64; 3],
+    },
+    /// The path rebuilt from the pieces' lengths, radii and turns does not pass through the
+    /// drawing (small turns at junctions taken as tangent add up).
+    #[error("the path built from the drawing passes {off:.3e} m from the end of piece {piece} at ({x:.6}, {y:.6}) m: its junctions are not tangent enough to join without a corner")]
+    Drift {
+        /// The piece, from 1.
+        piece: usize,
+        /// Its drawn end, m.
+        x: f64,
+        /// m.
+        y: f64,
+        /// How far the built path passes, m.
+        off: f64,
     },
     /// --fillet on a JSON path, whose segments join tangentially by construction.
     #[error("--fillet applies to G-code and DXF paths (a JSON path's segments join tangentially by construction)")]

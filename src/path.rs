@@ -272,6 +272,18 @@ impl HandPath {
         self.on_segment(s, self.segment_index(s))
     }
 
+    /// The path's point nearest to `p` (m) near arc length `guess` (m): a few steps of
+    /// s <- s + (p - f(s)) . f'(s), the foot of the perpendicular (exact on a line, converging
+    /// on an arc), kept within [0, L]; returns (s, |p - f(s)|).
+    pub fn nearest(&self, p: Vec2, guess: f64) -> (f64, f64) {
+        let mut s = guess.clamp(0.0, self.length);
+        for _ in 0..4 {
+            let at = self.point(s);
+            s = (s + (p - at.f).dot(&at.f1)).clamp(0.0, self.length);
+        }
+        (s, (p - self.point(s).f).norm())
+    }
+
     /// As [`HandPath::point`] but taking the piece that ends at s (the left limit).
     pub fn point_left(&self, s: f64) -> PathPoint {
         if s <= 0.0 {

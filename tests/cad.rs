@@ -80,9 +80,21 @@ fn gcode_that_is_not_one_planar_stroke_is_refused_by_line() {
     refused("G18\nG1 X1\n", "line 1: G18 selects another plane");
     refused(
         "G1 X1\nG0 X5\nG1 X6\n",
-        "line 3: a rapid move (G0) between cutting moves",
+        "line 3: a cut after the G0 on line 2 ended the stroke",
     );
-    refused("G1 X#1\n", "line 1:");
+    refused(
+        "G1 X1\nG4 P1\nG1 X6\n",
+        "line 3: a cut after the G4 on line 2",
+    );
+    refused(
+        "G1 X1\nG28 X0 Y0\nG1 X6\n",
+        "line 3: a cut after the G28 on line 2",
+    );
+    // G80 cancels the motion mode: bare coordinates after it move nothing
+    assert_eq!(gcode::parse("G1 X1\nG80\nX5 Y5\n").unwrap().len(), 1);
+    // tool length offsets and the like are settings, not moves
+    assert_eq!(gcode::parse("G43 H1 Z15\nG61.1\nG1 X1\n").unwrap().len(), 1);
+    refused("G1 X#1\n", "G-code line 1: Unexpected");
     refused("G1 X0 Y0\nG3 X10 Y0 I4 J0\n", "line 2: the arc's end is");
     refused("G2 X10 Y0 R2\n", "line 1: radius");
     refused("G33 X1\n", "line 1: G33 is not supported");
@@ -120,7 +132,13 @@ fn a_square_corner_is_refused_by_name_and_planned_with_a_fillet() {
         r.stderr
     );
     assert!(!out.exists(), "nothing written on a refusal");
-    let r = plan(&[&base[..], &[out.to_str().unwrap(), "--fillet", "0.005"]].concat());
+    assert!(
+        !out.with_extension("path.json").exists(),
+        "no path file either"
+    );
+    // not --quiet: the departure is reported on stderr
+    let loud: Vec<&str> = base.iter().copied().filter(|a| *a != "--quiet").collect();
+    let r = plan(&[&loud[..], &[out.to_str().unwrap(), "--fillet", "0.005"]].concat());
     assert_eq!(r.code, Some(0), "{}", r.stderr);
     // R (1 / cos(45 deg) - 1) = 2.0711 mm from the corner to the arc's middle
     assert!(r.stderr.contains("departs up to 2.0711 mm"), "{}", r.stderr);
@@ -158,7 +176,11 @@ fn dxf_lines_are_chained_end_to_end_and_their_corner_named() {
     assert!(close(pieces[0].ends().0, Vec2::new(0.25, 0.0)));
     assert!(close(pieces[1].ends().1, Vec2::new(0.22, -0.03)));
     let e = cad::read_path(&file, None).unwrap_err().to_string();
-    assert!(e.contains("90.00 degrees at (0.250000, -0.030000)"), "{e}");
+    // a right turn
+    assert!(
+        e.contains("by -90.00 degrees at (0.250000, -0.030000)"),
+        "{e}"
+    );
     let (path, rounded) = cad::read_path(&file, Some(0.005)).unwrap();
     let r = rounded.unwrap();
     assert_eq!(r.corners, 1);
@@ -189,4 +211,73 @@ fn the_shipped_gcode_and_dxf_paths_are_planned() {
         let check = plan(&["--check", out.to_str().unwrap()]);
         assert_eq!(check.code, Some(0), "{file}: {}", check.stderr);
     }
+}
+
+#[test]
+fn rounded_coordinates_keep_semicircles_and_inch_arcs() {
+    // exact semicircles by R whose half chord rounds a hair above R (0.1 mm values)
+    for (y0, r) in [(0.1, 0.6), (0.3, 0.7), (1.1, 2.3)] {
+        let src = format!("G1 X0 Y{y0}\nG3 X0 Y{} R{r}\n", y0 + 2.0 * r);
+        let p = gcode::parse(&src).unwrap_or_else(|e| panic!("{src}: {e}"));
+        let Piece::Arc { sweep, .. } = p[1] else {
+            panic!("{p:?}")
+        };
+        assert!((sweep - PI).abs() < 1e-6, "{src}: {sweep}");
+    }
+    // a 1 in quarter arc posted to 4 decimals: its radii differ by a few um
+    let src = "G20 G90 G0 X0 Y0\nG1 X0.3333\nG3 X1.3333 Y1.0001 I0.0001 J1.0000\n";
+    assert_eq!(gcode::parse(src).unwrap().len(), 2);
+}
+
+#[test]
+fn small_turns_that_add_up_are_refused_not_straightened() {
+    // 40 lines of 1 mm, each turning by 0.9 mrad (under the tangent tolerance): a gentle
+    // curve that a spec of straight lines would lay out as one straight line
+    let mut src = String::from("G21 G90 G0 X0 Y0\n");
+    let (mut x, mut y, mut h) = (0.0f64, 0.0f64, 0.0f64);
+    for _ in 0..40 {
+        (x, y) = (x + h.cos(), y + h.sin());
+        src += &format!("G1 X{x:.6} Y{y:.6}\n");
+        h += 0.9e-3;
+    }
+    let file = temp("gentle.nc");
+    std::fs::write(&file, src).unwrap();
+    let e = cad::read_path(&file, None).unwrap_err().to_string();
+    assert!(e.contains("the path built from the drawing passes"), "{e}");
+}
+
+#[test]
+fn mirrored_dxf_arcs_and_zero_lines() {
+    use dxf::entities::{Arc, Entity, EntityType, Line};
+    let mut d = dxf::Drawing::new();
+    d.header.default_drawing_units = dxf::enums::Units::Millimeters;
+    // a quarter arc seen from below (extrusion -z): object centre (-250, 0) is world (250, 0);
+    // counter-clockwise from 270 to 360 degrees in object coordinates runs clockwise in the
+    // world
+    let mut arc = Arc::new(dxf::Point::new(-250.0, 0.0, 0.0), 10.0, 270.0, 360.0);
+    arc.normal = dxf::Vector::new(0.0, 0.0, -1.0);
+    d.add_entity(Entity::new(EntityType::Arc(arc)));
+    let point = dxf::Point::new(240.0, 0.0, 0.0);
+    d.add_entity(Entity::new(EntityType::Line(Line::new(
+        point.clone(),
+        point,
+    ))));
+    let file = temp("mirrored.dxf");
+    d.save_file(&file).unwrap();
+    let pieces = cad::dxf::read(&file).unwrap();
+    assert_eq!(
+        pieces.len(),
+        1,
+        "the zero-length line is dropped: {pieces:?}"
+    );
+    let Piece::Arc { a, b, c, sweep } = pieces[0] else {
+        panic!("{pieces:?}")
+    };
+    assert!(close(c, Vec2::new(0.25, 0.0)), "{c:?}");
+    assert!((sweep + FRAC_PI_2).abs() < 1e-9, "{sweep}");
+    // object (-250, -10) and (-240, 0): world (0.25, -0.01) to (0.24, 0)
+    assert!(
+        close(a, Vec2::new(0.25, -0.01)) && close(b, Vec2::new(0.24, 0.0)),
+        "{a:?} {b:?}"
+    );
 }

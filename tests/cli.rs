@@ -80,16 +80,30 @@ fn plan_text(
     i: usize,
     text: &str,
 ) -> (std::process::Output, std::path::PathBuf) {
+    plan_text_with(dir, i, text, &[])
+}
+
+/// As [`plan_text`], with more arguments for `plan`.
+fn plan_text_with(
+    dir: &std::path::Path,
+    i: usize,
+    text: &str,
+    more: &[&str],
+) -> (std::process::Output, std::path::PathBuf) {
     let path = dir.join(format!("p{i}.json"));
     std::fs::write(&path, text).unwrap();
     let out_file = dir.join(format!("plan{i}.json"));
-    let out = plan(&[
-        path.to_str().unwrap(),
-        "-o",
-        out_file.to_str().unwrap(),
-        "--quiet",
-    ]);
-    (out, out_file)
+    let args = [
+        &[
+            path.to_str().unwrap(),
+            "-o",
+            out_file.to_str().unwrap(),
+            "--quiet",
+        ],
+        more,
+    ]
+    .concat();
+    (plan(&args), out_file)
 }
 
 #[test]
@@ -118,7 +132,7 @@ fn untrackable_paths_end_with_exit_2_naming_s_and_why() {
 }
 
 #[test]
-fn a_path_without_an_arc_plans_with_the_default_method() {
+fn a_path_without_an_arc_is_one_easy_section_of_the_papers_method() {
     let dir = temp("no-arc");
     // one 45 mm line; and a 20 mm line near full stretch (once "no edge state in the
     // operational area": a path without a difficult section had nothing to search)
@@ -127,7 +141,7 @@ fn a_path_without_an_arc_plans_with_the_default_method() {
         r#"{"start": [0.3985, -0.01], "heading_deg": 90, "segments": [{"line": 0.02}]}"#,
     ];
     for (i, text) in cases.iter().enumerate() {
-        let (out, out_file) = plan_text(&dir, i, text);
+        let (out, out_file) = plan_text_with(&dir, i, text, &["--method", "proposed"]);
         let text = String::from_utf8_lossy(&out.stdout);
         assert!(
             out.status.success(),
@@ -155,8 +169,9 @@ fn plan_then_check_from_the_command_line() {
         String::from_utf8_lossy(&out.stderr)
     );
     let text = String::from_utf8_lossy(&out.stdout);
+    // the default method is the fastest one, optimal
     assert!(
-        text.contains("method proposed:") && text.contains("check passed"),
+        text.contains("method optimal:") && text.contains("check passed"),
         "{text}"
     );
     let ok = plan(&["--check", file.to_str().unwrap()]);
@@ -268,7 +283,7 @@ fn modes_are_exclusive_and_optimal_flags_need_optimal() {
     std::fs::create_dir_all(&dir).unwrap();
     let out = dir.join("r").join("plan.json");
     let o = out.to_str().unwrap();
-    let cases: [(&[&str], &str); 6] = [
+    let cases: [(&[&str], &str); 7] = [
         (&["--check", "x.json", "--table2"], "cannot be used with"),
         (&["--bound", "--info"], "cannot be used with"),
         (&["--table2", "--bound"], "cannot be used with"),
@@ -283,6 +298,11 @@ fn modes_are_exclusive_and_optimal_flags_need_optimal() {
         (
             &["--convergence", "--method", "ra0"],
             "--convergence needs --method optimal",
+        ),
+        // the default method is optimal, which has no sections
+        (
+            &["--sections", "auto"],
+            "--sections auto needs --method proposed",
         ),
     ];
     for (args, want) in cases {

@@ -109,15 +109,24 @@ fn a_failing_fig6_run_names_the_joint_over_its_limit() {
     std::fs::create_dir_all(&dir).unwrap();
     write_fig6(&dir, &reference, &out, &est, &s).unwrap();
     let p = page::read(&dir);
-    let failure = s.failure.expect("the hard scenario fails the gate");
+    assert!(s.failure.is_some(), "the hard scenario fails the gate");
     let banner = page::text(&p, "#banner");
     assert!(page::class(&p, "#banner").contains("fail"), "{banner}");
-    let named = format!("joint {} exceeds", failure.joint);
+    // the joint furthest over its limit is named, and every joint over it listed
+    let worst = nearest_joint(&s.peak_torque_ratio);
+    let named = format!("joint {worst} exceeds τ_lim most");
     assert!(
         banner.starts_with("FAIL") && banner.contains(&named),
         "{banner}"
     );
+    let over: Vec<String> = (0..3)
+        .filter(|&j| s.peak_torque_ratio[j] > 1.0)
+        .map(|j| (j + 1).to_string())
+        .collect();
+    let listed = format!("(joints over: {})", over.join(", "));
+    assert!(banner.contains(&listed), "{banner}");
     let rows = page::rows(&p, "joints");
+    assert_eq!(rows.len(), 3);
     for (j, row) in rows.iter().enumerate() {
         assert!(page::shows(&row[1], s.peak_torque_ratio[j]));
     }

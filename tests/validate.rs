@@ -65,6 +65,8 @@ fn validated_plan_passes_and_a_slightly_faster_one_does_not() {
             .iter()
             .find(|r| common::page::shows(&r[0], t.margin))
             .expect("the trial's row on the page");
+        let speed = t.speed.expect("every margin tried planned");
+        assert!(common::page::shows(&row[1], speed), "{row:?}");
         let peaks = t.peak_torque_ratio.expect("every margin tried planned");
         assert!(
             (0..3).all(|j| common::page::shows(&row[2 + j], peaks[j])),

@@ -1,6 +1,7 @@
 //! `plan`: the planner's command-line front end.
 
 use clap::{ArgGroup, CommandFactory, Parser};
+use indicatif::{ProgressBar, ProgressStyle};
 use redundant_plan::arm::Arm;
 use redundant_plan::cad;
 use redundant_plan::output::OutFile;
@@ -35,8 +36,8 @@ struct Cli {
     fillet: Option<f64>,
     /// Planner: proposed (partitioned, the paper's), previous (whole path difficult, [3]),
     /// ra0 (Ra = 0, minimum joint-acceleration norm) or optimal (viable sets over the redundant
-    /// state, beyond the paper).
-    #[arg(long, value_enum, default_value = "proposed")]
+    /// state, beyond the paper: the fastest on every shipped path, so the default).
+    #[arg(long, value_enum, default_value = "optimal")]
     method: Method,
     /// Fraction of the torque limits held back while planning (the paper's V-C safety margin).
     #[arg(long, default_value_t = PlannerConfig::default().search.margin, allow_negative_numbers = true)]
@@ -62,7 +63,7 @@ struct Cli {
     /// sets narrow along s, and the plan's Rv against the viable interval at its Rx).
     #[arg(long, conflicts_with = "mode")]
     sets: bool,
-    /// Lead before and after each arc in its difficult section, m.
+    /// Lead before and after each arc in its difficult section, m (the proposed method's).
     #[arg(long, default_value_t = PlannerConfig::default().lead)]
     lead: f64,
     /// First constant hand speed tried, m/s (halved automatically while infeasible).
@@ -92,11 +93,40 @@ struct Cli {
     quiet: bool,
 }
 
-/// Progress on stderr: one updating line on a terminal, a line per speed otherwise.
+/// Progress on stderr: on a terminal an indicatif spinner with the speed being tried and the
+/// speeds tried so far; otherwise (a log, CI) a plain line per speed and outcome.
 struct Line {
     start: Instant,
-    tty: bool,
+    /// The spinner, on a terminal and unless --quiet.
+    bar: Option<ProgressBar>,
     quiet: bool,
+}
+
+impl Line {
+    fn new(quiet: bool) -> Line {
+        let bar = (!quiet && std::io::stderr().is_terminal()).then(|| {
+            let bar = ProgressBar::new_spinner();
+            let style = ProgressStyle::with_template(
+                "{spinner} [{elapsed_precise}] {pos} speeds tried: {msg}",
+            )
+            .unwrap_or_else(|_| ProgressStyle::default_spinner());
+            bar.set_style(style);
+            bar.enable_steady_tick(std::time::Duration::from_millis(120));
+            bar
+        });
+        Line {
+            start: Instant::now(),
+            bar,
+            quiet,
+        }
+    }
+
+    /// Clears the spinner (planning is over).
+    fn finish(&self) {
+        if let Some(bar) = &self.bar {
+            bar.finish_and_clear();
+        }
+    }
 }
 
 impl Progress for Line {
@@ -110,25 +140,26 @@ impl Progress for Line {
         } else {
             String::new()
         };
-        let msg = format!(
-            "[{:6.2} s] trying {sd:.4} m/s{with}",
-            self.start.elapsed().as_secs_f64()
-        );
-        if self.tty {
-            eprint!("\r{msg:<70}");
-        } else {
-            eprintln!("{msg}");
+        match &self.bar {
+            Some(bar) => {
+                bar.inc(1);
+                bar.set_message(format!("trying {sd:.4} m/s{with}"));
+            }
+            None => eprintln!(
+                "[{:6.2} s] trying {sd:.4} m/s{with}",
+                self.start.elapsed().as_secs_f64()
+            ),
         }
     }
     fn section(&self, sd: f64, done: usize, total: usize, alive: usize) {
-        if self.quiet || !self.tty {
-            return;
+        if let Some(bar) = &self.bar {
+            bar.set_message(format!(
+                "{sd:.4} m/s: difficult section {done}/{total} done, {alive} edge states joined"
+            ));
         }
-        let msg = format!("[{:6.2} s] {sd:.4} m/s: difficult section {done}/{total} done, {alive} edge states joined", self.start.elapsed().as_secs_f64());
-        eprint!("\r{msg:<70}");
     }
     fn outcome(&self, sd: f64, found: bool, failure: Option<&Failure>) {
-        if self.quiet || self.tty {
+        if self.quiet || self.bar.is_some() {
             return;
         }
         match (found, failure) {
@@ -161,6 +192,14 @@ impl Mode {
     /// The mode of `cli`; exits with clap's usage error (status 2) when --sets or
     /// --convergence is given without --method optimal.
     fn of(cli: &Cli) -> Mode {
+        if cli.sections == planner::SectionMode::Auto && cli.method != Method::Proposed {
+            Cli::command()
+                .error(
+                    clap::error::ErrorKind::ArgumentConflict,
+                    "--sections auto needs --method proposed (the sections are the paper's method's)",
+                )
+                .exit();
+        }
         if (cli.sets || cli.convergence) && cli.method != Method::Optimal {
             let flag = match (cli.sets, cli.convergence) {
                 (true, true) => "--sets (and --convergence)",
@@ -213,18 +252,13 @@ struct Planned {
 
 /// Plans and checks.
 fn plan_one(cli: &Cli, arm: &Arm, path: &HandPath, method: Method) -> Result<Planned, Error> {
-    let progress = Line {
-        start: Instant::now(),
-        tty: std::io::stderr().is_terminal(),
-        quiet: cli.quiet,
-    };
+    let progress = Line::new(cli.quiet);
     let config = config_of(cli, method);
     let t0 = Instant::now();
-    let planned = planner::plan(arm, path, &config, &progress)?;
+    let planned = planner::plan(arm, path, &config, &progress);
+    progress.finish();
+    let planned = planned?;
     let secs = t0.elapsed().as_secs_f64();
-    if progress.tty && !cli.quiet {
-        eprintln!();
-    }
     let (plan, report) = planner::checked_plan(&planned, &config, arm, &model_of(cli), path)?;
     Ok(Planned { plan, secs, report })
 }
@@ -394,7 +428,7 @@ fn run(cli: &Cli, mode: Mode) -> Result<ExitCode, Error> {
     let setup = || -> Result<(Arm, HandPath), Error> {
         let (_model, arm) = Arm::from_file(&model_of(cli))?;
         let (path, rounded) = cad::read_path(&cli.path, cli.fillet)?;
-        if let Some(r) = rounded {
+        if let Some(r) = rounded.filter(|_| !cli.quiet) {
             eprintln!(
                 "fillet: {} corners rounded by arcs of {} m; the path departs up to {:.4} mm from the drawing",
                 r.corners,
@@ -455,17 +489,24 @@ fn run_plan(cli: &Cli, arm: &Arm, path: &HandPath) -> Result<ExitCode, Error> {
         secs,
         report: r,
     } = plan_one(cli, arm, path, cli.method)?;
+    // the path staged, the plan written, then the path renamed: a failure leaves neither
+    let staged = match &path_out {
+        Some(file) => {
+            let text = serde_json::to_string_pretty(&path.spec).map_err(|source| Error::Json {
+                what: file.path.display().to_string(),
+                source,
+            })?;
+            Some((file, file.stage((text + "\n").as_bytes())?))
+        }
+        None => None,
+    };
     plan.write_to(&out)?;
     print_summary(&plan, secs, &r, &cli.output);
-    if let Some(file) = &path_out {
-        let text = serde_json::to_string_pretty(&path.spec).map_err(|source| Error::Json {
-            what: file.path.display().to_string(),
-            source,
-        })?;
-        file.write((text + "\n").as_bytes())?;
+    if let Some((file, staged)) = staged {
+        staged.commit()?;
+        let from = cli.path.display();
         println!(
-            "  the path planned (from {}) written to {}",
-            cli.path.display(),
+            "  the path planned (from {from}) written to {}",
             file.path.display()
         );
     }

@@ -70,7 +70,12 @@ fn plan_default(model: &Path, arm: &Arm, out: &OutFile) -> Result<Plan, Error> {
     let path_file = PathBuf::from("paths/frame.json");
     let path = HandPath::from_file(&path_file)?;
     eprintln!("no plan given: planning {} first", path_file.display());
-    let config = PlannerConfig::default();
+    // the fastest method (the library's default stays the paper's own)
+    let config = PlannerConfig {
+        method: planner::Method::Optimal,
+        ..PlannerConfig::default()
+    };
+    eprintln!("planning with the optimal method (viable sets over the redundant state)");
     let planned = planner::plan(arm, &path, &config, &Quiet)?;
     let (plan, _) = checked_plan(&planned, &config, arm, model, &path)?;
     plan.write_to(out)?;

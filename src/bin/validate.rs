@@ -38,8 +38,9 @@ struct Cli {
     /// Arm model (MJCF).
     #[arg(long, default_value = redundant_plan::arm::DEFAULT_MODEL)]
     model: PathBuf,
-    /// Planner whose margin is searched.
-    #[arg(long, value_enum, default_value = "proposed")]
+    /// Planner whose margin is searched (optimal, the fastest, by default; proposed is the
+    /// paper's).
+    #[arg(long, value_enum, default_value = "optimal")]
     method: Method,
     /// For every path in paths/: each method's speed, its ratio to the pointwise bound, its
     /// time, and the validated speeds of proposed and optimal, into results/methods.md and .csv.
@@ -225,16 +226,26 @@ fn run(cli: &Cli) -> Result<(), Error> {
     if cli.methods {
         return methods_table(cli, &model, &arm, &harness);
     }
-    let show = |t: &Trial| match (t.speed, t.peak_torque_ratio) {
-        (Some(v), Some(r)) => eprintln!(
-            "margin {:.4}: {v:.4} m/s, simulated peak |tau|/tau_lim {}: {}",
-            t.margin,
-            peaks(r),
-            gate(t)
-        ),
-        _ => eprintln!("margin {:.4}: no plan", t.margin),
-    };
     let range = [cli.margins[0], cli.margins[1]];
+    let bar = margin_bar(range, cli.resolution);
+    let show = |t: &Trial| {
+        let line = match (t.speed, t.peak_torque_ratio) {
+            (Some(v), Some(r)) => format!(
+                "margin {:.4}: {v:.4} m/s, simulated peak |tau|/tau_lim {}: {}",
+                t.margin,
+                peaks(r),
+                gate(t)
+            ),
+            _ => format!("margin {:.4}: no plan", t.margin),
+        };
+        match &bar {
+            Some(b) => {
+                b.println(line);
+                b.inc(1);
+            }
+            None => eprintln!("{line}"),
+        }
+    };
     let base = PlannerConfig {
         method: cli.method,
         ..PlannerConfig::default()
@@ -249,7 +260,11 @@ fn run(cli: &Cli) -> Result<(), Error> {
         base: &base,
         harness: &harness,
     };
-    let v = validate(&setup, range, cli.resolution, &show)?;
+    let v = validate(&setup, range, cli.resolution, &show);
+    if let Some(b) = &bar {
+        b.finish_and_clear();
+    }
+    let v = v?;
     // the plan staged, the folder swapped in, then the plan renamed: a failure leaves neither
     let staged = out.stage(v.plan.to_json()?.as_bytes())?;
     let dir =
@@ -270,6 +285,25 @@ fn run(cli: &Cli) -> Result<(), Error> {
         dir.display()
     );
     Ok(())
+}
+
+/// On a terminal, a bar over the margins the search will try (the default margin, both ends,
+/// then halvings of the range down to the resolution); None in a log, where each margin is a
+/// plain line.
+fn margin_bar(range: [f64; 2], resolution: f64) -> Option<indicatif::ProgressBar> {
+    use std::io::IsTerminal;
+    if !std::io::stderr().is_terminal() {
+        return None;
+    }
+    let halvings = ((range[1] - range[0]) / resolution).max(1.0).log2().ceil();
+    let bar = indicatif::ProgressBar::new(3 + halvings as u64);
+    let style = indicatif::ProgressStyle::with_template(
+        "[{elapsed_precise}] {bar:30} {pos}/{len} margins (plan, then simulate each)",
+    )
+    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar());
+    bar.set_style(style);
+    bar.enable_steady_tick(std::time::Duration::from_millis(200));
+    Some(bar)
 }
 
 /// Peak |tau| / tau_lim per joint, as "a / b / c".

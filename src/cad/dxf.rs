@@ -2,9 +2,11 @@
 //! arcs: bulge = tan(sweep / 4)) in the XY plane, chained end to end (each entity run forwards
 //! or backwards): an open chain from the free end of the first entity in the file that has one
 //! (so it runs the way that entity was drawn when its start is free), a closed loop from the
-//! first entity's start. Units from the header's $INSUNITS (none: millimetres).
-//! Annotation (TEXT, MTEXT, DIMENSION, POINT, INSERT, HATCH) is ignored; other curves are
-//! refused.
+//! first entity's start. Units from the header's $INSUNITS (none: millimetres). An ARC or
+//! LWPOLYLINE drawn with the extrusion direction -z (mirrored geometry) is read in its object
+//! coordinates, x mirrored and the turning sense reversed; another direction is refused.
+//! Zero-length lines are dropped. TEXT, MTEXT, linear dimensions, POINT and INSERT are
+//! ignored; every other entity is refused, named.
 
 use super::piece::{Piece, JOIN_TOLERANCE};
 use crate::arm::Vec2;
@@ -30,28 +32,29 @@ const DATE_VARIABLES: [&str; 6] = [
     "$TDUSRTIMER",
 ];
 
-/// An ASCII DXF document without the header's [`DATE_VARIABLES`] (each a pair of group-code
-/// lines: 9 and the name, then the value's code and the value); other documents as they are.
-fn without_dates(bytes: &[u8]) -> std::borrow::Cow<'_, [u8]> {
-    let Ok(text) = std::str::from_utf8(bytes) else {
-        return bytes.into();
-    };
-    let lines: Vec<&str> = text.lines().collect();
-    let mut kept = Vec::with_capacity(lines.len());
+/// An ASCII DXF document (in any code page) without the header's [`DATE_VARIABLES`] (each
+/// four lines: the group code 9, the name, the value's code and the value).
+fn without_dates(bytes: &[u8]) -> Vec<u8> {
+    let lines: Vec<&[u8]> = bytes.split(|&b| b == b'\n').collect();
+    let is = |line: &[u8], word: &str| line.trim_ascii() == word.as_bytes();
+    let mut kept: Vec<u8> = Vec::with_capacity(bytes.len());
     let mut i = 0;
     while i < lines.len() {
-        let dated = lines[i].trim() == "9"
+        let dated = is(lines[i], "9")
             && lines
                 .get(i + 1)
-                .is_some_and(|n| DATE_VARIABLES.contains(&n.trim()));
+                .is_some_and(|n| DATE_VARIABLES.iter().any(|d| is(n, d)));
         if dated {
             i += 4;
             continue;
         }
-        kept.push(lines[i]);
+        kept.extend_from_slice(lines[i]);
+        if i + 1 < lines.len() {
+            kept.push(b'\n');
+        }
         i += 1;
     }
-    (kept.join("\n") + "\n").into_bytes().into()
+    kept
 }
 
 /// The lines and arcs of a DXF document (ASCII or binary), chained end to end, m.
@@ -89,24 +92,58 @@ fn unit(units: Units) -> Result<f64> {
     })
 }
 
+/// Whether an entity with extrusion direction `n` is mirrored (-z: its object x runs along
+/// world -x); another direction than +-z is refused.
+fn mirrored(kind: &'static str, n: &dxf::Vector) -> Result<bool> {
+    // the arbitrary-axis algorithm gives world x for +z and world -x for -z
+    let flat = n.x.abs() < 1e-9 && n.y.abs() < 1e-9;
+    match (flat, n.z) {
+        (true, z) if z > 0.0 => Ok(false),
+        (true, z) if z < 0.0 => Ok(true),
+        _ => Err(Error::Cad(CadProblem::DxfPlane {
+            kind,
+            normal: [n.x, n.y, n.z],
+        })),
+    }
+}
+
 /// The pieces of one entity, m (none for annotation).
 fn entity_pieces(e: &EntityType, unit: f64) -> Result<Vec<Piece>> {
     let p = |x: f64, y: f64| Vec2::new(x * unit, y * unit);
+    // object coordinates to world: x mirrored for an extrusion direction of -z
+    let ocs = |x: f64, y: f64, mirror: bool| p(if mirror { -x } else { x }, y);
     Ok(match e {
-        EntityType::Line(l) => vec![Piece::Line {
-            a: p(l.p1.x, l.p1.y),
-            b: p(l.p2.x, l.p2.y),
-        }],
+        EntityType::Line(l) => {
+            let (a, b) = (p(l.p1.x, l.p1.y), p(l.p2.x, l.p2.y));
+            if (b - a).norm() > 0.0 {
+                vec![Piece::Line { a, b }]
+            } else {
+                vec![]
+            }
+        }
         EntityType::Arc(a) => {
-            // counter-clockwise from the start angle to the end angle, degrees
-            let c = p(a.center.x, a.center.y);
+            let m = mirrored("ARC", &a.normal)?;
+            // counter-clockwise (seen along the extrusion) from the start angle to the end
             let at = |deg: f64| {
-                c + Vec2::new(deg.to_radians().cos(), deg.to_radians().sin()) * (a.radius * unit)
+                let t = deg.to_radians();
+                ocs(
+                    a.center.x + a.radius * t.cos(),
+                    a.center.y + a.radius * t.sin(),
+                    m,
+                )
             };
-            vec![Piece::arc(at(a.start_angle), at(a.end_angle), c, true)]
+            let c = ocs(a.center.x, a.center.y, m);
+            vec![Piece::arc(at(a.start_angle), at(a.end_angle), c, !m)]
         }
         EntityType::LwPolyline(pl) => {
-            let v: Vec<(Vec2, f64)> = pl.vertices.iter().map(|v| (p(v.x, v.y), v.bulge)).collect();
+            let m = mirrored("LWPOLYLINE", &pl.extrusion_direction)?;
+            // a mirrored bulge turns the other way
+            let sign = if m { -1.0 } else { 1.0 };
+            let v: Vec<(Vec2, f64)> = pl
+                .vertices
+                .iter()
+                .map(|v| (ocs(v.x, v.y, m), sign * v.bulge))
+                .collect();
             let mut out = Vec::new();
             let n = v.len();
             let segments = if pl.is_closed() {

@@ -2,11 +2,13 @@
 //! XY plane (G17); G1 lines and G2/G3 arcs (clockwise, counter-clockwise) by I/J (the centre
 //! relative to the start) or R (negative: the arc longer than half a turn); G20/G21 inches or
 //! millimetres; G90/G91 absolute or incremental X/Y; comments; modal motion (a line of bare
-//! X/Y continues the last G0-G3). G0 moves before the first cut place the start; after the last
-//! they are ignored; between cuts they are refused (two strokes). Z, F, S, M and T words and
-//! the modal no-ops G40, G49, G54-G59, G61, G64, G80, G94 are ignored.
+//! X/Y continues the last G0-G3; G80 cancels it). G0 moves before the first cut place the
+//! start; a G0 away from the path, a dwell (G4) or a move to a home or machine position (G28,
+//! G30, G53) after a cut ends the stroke: a cut after it is refused (two strokes, or a stop).
+//! Z, F, S, H, M and T words and the modal settings G40, G43, G49, G54-G59, G61, G61.1, G64,
+//! G94 are ignored (none moves the nozzle in XY).
 
-use super::piece::{Piece, JOIN_TOLERANCE};
+use super::piece::Piece;
 use crate::arm::Vec2;
 use crate::error::{io, CadProblem, Error, Result};
 use gcode::{Code, Value};
@@ -24,8 +26,9 @@ struct State {
     at: Vec2,
     /// The cutting moves so far.
     pieces: Vec<Piece>,
-    /// A rapid move came after the last cut (line), so another cut would start a new stroke.
-    rapid_after_cut: Option<usize>,
+    /// What ended the stroke after the last cut (its line and code): another cut would start a
+    /// new one.
+    ended: Option<(usize, String)>,
 }
 
 /// The words of one block that a move reads, in program units.
@@ -38,8 +41,21 @@ struct Words {
     r: Option<f64>,
 }
 
-/// The G codes ignored: modal settings that do not change the XY geometry.
-const NO_OPS: [u32; 14] = [17, 40, 49, 54, 55, 56, 57, 58, 59, 61, 64, 80, 94, 21];
+/// Tolerance of an arc's end on its circle and of an R arc's radius against half its chord, m
+/// (a post writing inches to 4 decimals rounds each word by up to 1.27 um).
+pub const ARC_TOLERANCE: f64 = 2e-5;
+
+/// The G codes ignored: modal settings that do not move the nozzle in XY.
+const NO_OPS: [u32; 13] = [17, 40, 43, 49, 54, 55, 56, 57, 58, 59, 61, 64, 94];
+
+/// What a G code does to the block it stands in.
+enum Effect {
+    /// Sets a mode; the block's words move in the motion mode.
+    Mode,
+    /// Leaves the path (a dwell, a move home or in machine coordinates): the block's words are
+    /// its own, and a cut after it starts a second stroke.
+    Leaves(String),
+}
 
 /// The cutting moves of a G-code file, m.
 pub fn read(file: &Path) -> Result<Vec<Piece>> {
@@ -64,17 +80,26 @@ pub fn parse(src: &str) -> Result<Vec<Piece>> {
         motion: None,
         at: Vec2::zeros(),
         pieces: Vec::new(),
-        rapid_after_cut: None,
+        ended: None,
     };
     for block in &program.blocks {
         let line = block.span.line + 1;
         let mut words = Words::default();
         let mut args = Vec::new();
+        let mut leaves = None;
         for code in &block.codes {
             if let Code::General(g) = code {
-                modal(&mut st, g.number, line)?;
+                if let Effect::Leaves(c) = modal(&mut st, g.number, line)? {
+                    leaves = Some(c);
+                }
                 args.extend(g.args.iter().map(|a| (a.letter, &a.value, a.span)));
             }
+        }
+        if let Some(code) = leaves {
+            if !st.pieces.is_empty() && st.ended.is_none() {
+                st.ended = Some((line, code));
+            }
+            continue;
         }
         args.extend(
             block
@@ -116,23 +141,28 @@ fn number(src: &str, value: &Value, span: gcode::core::Span, line: usize) -> Res
     }
 }
 
-/// The state a G code sets: units, distance mode, motion mode; other planes are refused.
-fn modal(st: &mut State, n: gcode::core::Number, line: usize) -> Result<()> {
-    let code = match n.minor() {
+/// The state a G code sets (units, distance mode, motion mode), or that it leaves the path;
+/// other planes and unknown codes are refused.
+fn modal(st: &mut State, n: gcode::core::Number, line: usize) -> Result<Effect> {
+    let minor = n.minor().map(std::num::NonZeroU32::get);
+    let code = match minor {
         Some(m) => format!("G{}.{m}", n.major()),
         None => format!("G{}", n.major()),
     };
-    match (n.major(), n.minor()) {
+    match (n.major(), minor) {
         (0..=3, None) => st.motion = Some(n.major()),
+        (80, None) => st.motion = None,
         (20, None) => st.unit = 0.0254,
         (21, None) => st.unit = 1e-3,
         (90, None) => st.absolute = true,
         (91, None) => st.absolute = false,
+        (4 | 28 | 30 | 53, None) => return Ok(Effect::Leaves(code)),
         (18 | 19, None) => return Err(Error::Cad(CadProblem::Plane { line, code })),
+        (61, Some(1)) => {}
         (m, None) if NO_OPS.contains(&m) => {}
         _ => return Err(Error::Cad(CadProblem::Unsupported { line, code })),
     }
-    Ok(())
+    Ok(Effect::Mode)
 }
 
 /// The move a block's words make in the current motion mode (none without X or Y, or I/J for
@@ -151,14 +181,18 @@ fn motion(st: &mut State, w: &Words, line: usize) -> Result<()> {
     };
     let to = Vec2::new(coord(w.x, st.at.x), coord(w.y, st.at.y));
     if mode == 0 {
-        if !st.pieces.is_empty() && (to - st.at).norm() > 0.0 {
-            st.rapid_after_cut = Some(line);
+        if !st.pieces.is_empty() && st.ended.is_none() && (to - st.at).norm() > 0.0 {
+            st.ended = Some((line, "G0".into()));
         }
         st.at = to;
         return Ok(());
     }
-    if st.rapid_after_cut.is_some() {
-        return Err(Error::Cad(CadProblem::RapidInside { line }));
+    if let Some((at, code)) = &st.ended {
+        return Err(Error::Cad(CadProblem::StrokeBreak {
+            line,
+            at: *at,
+            code: code.clone(),
+        }));
     }
     let piece = match mode {
         1 if (to - st.at).norm() > 0.0 => Some(Piece::Line { a: st.at, b: to }),
@@ -179,7 +213,7 @@ fn arc(st: &State, w: &Words, to: Vec2, ccw: bool, line: usize) -> Result<Piece>
         None => a + Vec2::new(w.i.unwrap_or(0.0), w.j.unwrap_or(0.0)) * st.unit,
     };
     let (ra, rb) = ((a - c).norm(), (to - c).norm());
-    if (ra - rb).abs() > JOIN_TOLERANCE + 1e-6 * ra {
+    if (ra - rb).abs() > ARC_TOLERANCE {
         return Err(Error::Cad(CadProblem::ArcRadius {
             line,
             start: ra,
@@ -192,7 +226,7 @@ fn arc(st: &State, w: &Words, to: Vec2, ccw: bool, line: usize) -> Result<Piece>
 /// The centre of the arc of radius |r| from a to b (r < 0: the longer arc), m.
 fn centre_of_radius(a: Vec2, b: Vec2, r: f64, ccw: bool, line: usize) -> Result<Vec2> {
     let half = 0.5 * (b - a).norm();
-    if r.abs() < half || half == 0.0 {
+    if r.abs() < half - ARC_TOLERANCE || half == 0.0 {
         return Err(Error::Cad(CadProblem::ArcTooSmall {
             line,
             radius: r.abs(),
@@ -205,6 +239,6 @@ fn centre_of_radius(a: Vec2, b: Vec2, r: f64, ccw: bool, line: usize) -> Result<
     let left = Vec2::new(-u.y, u.x);
     let side = if ccw == (r > 0.0) { 1.0 } else { -1.0 };
     // d = sqrt(r^2 - half^2): from the chord's middle to the centre
-    let d = (r * r - half * half).sqrt();
+    let d = (r * r - half * half).max(0.0).sqrt();
     Ok(0.5 * (a + b) + left * (side * d))
 }

@@ -90,5 +90,31 @@ pub fn read_path(file: &Path, fillet_radius: Option<f64>) -> Result<(HandPath, O
         );
     }
     let spec = spec(&pieces, &name, description).map_err(in_file)?;
-    Ok((HandPath::from_spec(spec).map_err(in_file)?, rounded))
+    let path = HandPath::from_spec(spec).map_err(in_file)?;
+    follows_drawing(&path, &pieces).map_err(in_file)?;
+    Ok((path, rounded))
+}
+
+/// The path built from a chain passes within this of every drawn piece's end, m (junctions
+/// taken as tangent, within [`TANGENT_TOLERANCE`], and arcs' rounded radii move it a little).
+pub const DRAWING_TOLERANCE: f64 = 2e-5;
+
+/// Whether the path built from `pieces` (one segment per piece) passes within
+/// [`DRAWING_TOLERANCE`] of each piece's drawn end.
+fn follows_drawing(path: &HandPath, pieces: &[Piece]) -> Result<()> {
+    let mut s = 0.0;
+    for (i, (seg, piece)) in path.segments.iter().zip(pieces).enumerate() {
+        s += seg.length;
+        let drawn = piece.ends().1;
+        let off = (path.point(s).f - drawn).norm();
+        if off > DRAWING_TOLERANCE {
+            return Err(Error::Cad(CadProblem::Drift {
+                piece: i + 1,
+                x: drawn.x,
+                y: drawn.y,
+                off,
+            }));
+        }
+    }
+    Ok(())
 }

@@ -2,8 +2,8 @@
 //! the speed, the torque with the plan in grey and the response in colour, and a thin
 //! panel of response minus plan against the margin band; chain lines where the constant-speed
 //! motion starts and ends), hand.svg (the path at equal scales with the arm drawn every 50 ms
-//! and the section boundaries circled, the hand speed, and the hand's deviation along s in
-//! micrometres) and fig6.svg.
+//! and the section boundaries circled, the hand speed, and the hand's distance from the path,
+//! to its nearest point, along s in micrometres) and fig6.svg.
 
 use super::plots::{Figure, Key, Panel, Series};
 use crate::arm::{Arm, Vec3};
@@ -11,7 +11,7 @@ use crate::error::Result;
 use crate::path::HandPath;
 use crate::plan::{Phase, Plan};
 use crate::sim::harness::Outcome;
-use crate::sim::scenario::{hand_deviation, Fig6Reference};
+use crate::sim::scenario::Fig6Reference;
 use std::path::Path;
 
 /// The arm is drawn this often along the motion, s.
@@ -199,18 +199,19 @@ pub fn hand_svg(dir: &Path, arm: &Arm, plan: &Plan, out: &Outcome) -> Result<()>
         marks: phase_marks(plan),
         ..Panel::default()
     };
-    let deviation = hand_deviation(arm, plan, &path, rec);
     let on_path = |k: &usize| plan.phase[*k] == Phase::Path;
+    // the distance to the path's nearest point (across it), not to where the plan is along it
+    let across = |k: usize| {
+        let p = arm.forward_kinematics(&rec.q[k]);
+        (plan.s[k], path.nearest(p, plan.s[k]).1 * 1e6)
+    };
     let dev = Panel {
-        title: "hand's distance from the path on it [µm]".into(),
+        title: "the hand's distance from the path [µm]".into(),
         x_label: Some("s [m]".into()),
         series: vec![line(
             "response",
             false,
-            (0..n)
-                .filter(on_path)
-                .map(|k| (plan.s[k], deviation[k] * 1e6))
-                .collect(),
+            (0..n).filter(on_path).map(across).collect(),
         )],
         marks: section_marks(plan),
         ..Panel::default()

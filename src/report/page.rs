@@ -79,29 +79,34 @@ const JOINT_HEADER: [&str; 7] = [
     "in the creep band [s]",
 ];
 
-/// The banner: PASS naming the joint nearest its limit, or FAIL naming the first over it.
-fn banner(ratios: &[f64], failure: Option<&crate::sim::scenario::OverLimit>) -> String {
-    match failure {
-        Some(f) => format!(
-            "FAIL: joint {} exceeds τ_lim ({:.4} of it, {:.3} N m) at t = {:.3} s",
-            f.joint,
-            ratios.get(f.joint - 1).copied().unwrap_or(f64::NAN),
-            f.torque_nm,
-            f.time_s
-        ),
-        None => {
-            let (worst, r) = ratios
-                .iter()
-                .copied()
-                .enumerate()
-                .max_by(|a, b| a.1.total_cmp(&b.1))
-                .unwrap_or((0, f64::NAN));
-            format!(
-                "PASS: every joint's torque stays within τ_lim; the nearest, joint {}, peaks at {r:.4} of it",
-                worst + 1
-            )
-        }
+/// The banner: PASS naming the joint nearest its limit, or FAIL naming the joint furthest
+/// over it (`ratios`: peak |tau| / tau_lim per joint; `times`: when each peaked, s, where
+/// known) and the joints over it.
+fn banner(ratios: &[f64], times: Option<&[f64]>, pass: bool) -> String {
+    let (worst, r) = ratios
+        .iter()
+        .copied()
+        .enumerate()
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+        .unwrap_or((0, f64::NAN));
+    let at = times
+        .and_then(|t| t.get(worst))
+        .map_or(String::new(), |t| format!(" at t = {t:.3} s"));
+    if pass {
+        return format!(
+            "PASS: every joint's torque stays within τ_lim; the nearest, joint {}, peaks at {r:.4} of it{at}",
+            worst + 1
+        );
     }
+    let over: Vec<String> = (0..ratios.len())
+        .filter(|&j| ratios[j] > 1.0)
+        .map(|j| (j + 1).to_string())
+        .collect();
+    format!(
+        "FAIL: joint {} exceeds τ_lim most, peaking at {r:.4} of it{at} (joints over: {})",
+        worst + 1,
+        over.join(", ")
+    )
 }
 
 /// The fields of a serialisable settings struct as facts, `prefix` before each name.
@@ -217,7 +222,7 @@ fn joint_rows(summary: &Fig8Summary) -> Vec<Row> {
 fn hand_facts(summary: &Fig8Summary) -> Vec<Fact> {
     vec![
         Fact::new(
-            "max deviation from the path [mm]",
+            "max distance from the plan's point on the path [mm]",
             "max_hand_deviation_mm",
             format!("{:.4}", summary.max_hand_deviation_mm),
         ),
@@ -267,6 +272,7 @@ pub fn write_fig8_page(
     trials: &[Trial],
 ) -> Result<()> {
     let ratios: Vec<f64> = summary.joints.iter().map(|j| j.peak_torque_ratio).collect();
+    let times: Vec<f64> = summary.joints.iter().map(|j| j.peak_time_s).collect();
     let title = if trials.is_empty() {
         format!("sim: {} plan of {}", plan.method, path_name(plan))
     } else {
@@ -294,7 +300,7 @@ pub fn write_fig8_page(
     let page = Page {
         title: &title,
         pass: summary.pass,
-        banner: banner(&ratios, summary.failure.as_ref()),
+        banner: banner(&ratios, Some(&times), summary.pass),
         joint_header: JOINT_HEADER.to_vec(),
         joints: joint_rows(summary),
         hand: hand_facts(summary),
@@ -328,7 +334,7 @@ pub fn write_fig6_page(dir: &Path, summary: &Fig6Summary) -> Result<()> {
     let page = Page {
         title: "sim: fig6, the hand held still while the elbow swings",
         pass: summary.pass,
-        banner: banner(&ratios, summary.failure.as_ref()),
+        banner: banner(&ratios, None, summary.pass),
         joint_header: JOINT_HEADER[..2].to_vec(),
         joints,
         hand: vec![

@@ -291,6 +291,10 @@ fn chain_line(x: f64, (y0, y1): (f64, f64)) -> Vec<PathElement<(f64, f64)>> {
     let pattern = [(0.06, true), (0.02, false), (0.01, true), (0.02, false)];
     let style = MARK.stroke_width(1);
     let mut out = Vec::new();
+    // a height too small to step through (or not a number) gets no line
+    if !(span > 0.0 && y0 + 0.01 * span > y0) {
+        return out;
+    }
     let mut y = y0;
     'periods: loop {
         for (len, drawn) in pattern {

@@ -58,19 +58,37 @@ pub fn figures(page: &Html) -> Vec<String> {
         .collect()
 }
 
-/// Every link's target; each must name a file in `dir`.
+/// Every link's target; each must be the plain name of a file in `dir` (no folder, no
+/// scheme), and the page must load nothing from elsewhere (no script, no external source).
 pub fn links_resolve(page: &Html, dir: &Path) -> Vec<String> {
     let links: Vec<String> = page
         .select(&sel("a[href]"))
         .map(|a| a.value().attr("href").unwrap_or_default().to_string())
         .collect();
     for l in &links {
+        let plain = !l.is_empty() && !l.contains(['/', '\\', ':']) && l != "." && l != "..";
+        assert!(plain, "link {l} is not a file name of the folder");
         assert!(
             dir.join(l).is_file(),
             "link {l} names no file in {}",
             dir.display()
         );
     }
+    assert!(
+        page.select(&sel("script")).next().is_none(),
+        "the page runs a script"
+    );
+    let external: Vec<String> = page
+        .select(&sel("[src], link[href]"))
+        .map(|e| {
+            let v = e.value();
+            v.attr("src")
+                .or(v.attr("href"))
+                .unwrap_or_default()
+                .to_string()
+        })
+        .collect();
+    assert!(external.is_empty(), "the page loads {external:?}");
     links
 }
 
