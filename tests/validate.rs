@@ -58,6 +58,15 @@ fn validated_plan_passes_and_a_slightly_faster_one_does_not() {
     let p = common::page::read(&dir);
     common::page::links_resolve(&p, &dir);
     let shown = common::page::rows(&p, "trials");
+    // the validated speed's distance below the plan at margin 0 (the first margin tried)
+    let v0 = v
+        .trials
+        .iter()
+        .find(|t| t.margin == 0.0)
+        .and_then(|t| t.speed);
+    let below = 100.0 * (v0.expect("margin 0 planned") - v.plan.hand_speed) / v0.unwrap_or(1.0);
+    let fact = common::page::fact(&p, "below_least_margin_pct");
+    assert!(common::page::shows(&fact, below), "{fact} vs {below}");
     std::fs::remove_dir_all(&dir).unwrap();
     assert_eq!(shown.len(), v.trials.len());
     for t in &v.trials {

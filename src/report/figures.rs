@@ -55,12 +55,13 @@ fn joint_panels(arm: &Arm, plan: &Plan, out: &Outcome) -> Vec<Panel> {
         marks: marks.clone(),
         ..Panel::default()
     };
+    // plan (grey) and response (in colour) of one quantity
+    let pair = |p: &dyn Fn(usize) -> f64, r: &dyn Fn(usize) -> f64| {
+        vec![line("plan", true, col(p)), line("response", false, col(r))]
+    };
     let mut ps = Vec::new();
     for j in 0..3 {
-        let series = vec![
-            line("plan", true, col(&|k| plan.q[k][j])),
-            line("response", false, col(&|k| rec.q[k][j])),
-        ];
+        let series = pair(&|k| plan.q[k][j], &|k| rec.q[k][j]);
         ps.push(panel(
             format!("joint {} angle [rad]", j + 1),
             series,
@@ -69,10 +70,7 @@ fn joint_panels(arm: &Arm, plan: &Plan, out: &Outcome) -> Vec<Panel> {
     }
     for j in 0..3 {
         let lim = arm.velocity_limit[j];
-        let series = vec![
-            line("plan", true, col(&|k| plan.qd[k][j])),
-            line("response", false, col(&|k| rec.qd_est[k][j])),
-        ];
+        let series = pair(&|k| plan.qd[k][j], &|k| rec.qd_est[k][j]);
         let near = plan.qd.iter().any(|v| v[j].abs() > 0.5 * lim);
         let limits = if near { vec![-lim, lim] } else { vec![] };
         let title = format!("joint {} speed [rad/s] (the observer's)", j + 1);
@@ -80,10 +78,7 @@ fn joint_panels(arm: &Arm, plan: &Plan, out: &Outcome) -> Vec<Panel> {
     }
     for j in 0..3 {
         let lim = arm.torque_limit[j];
-        let series = vec![
-            line("plan", true, col(&|k| plan.tau[k][j])),
-            line("response", false, col(&|k| rec.tau[k][j])),
-        ];
+        let series = pair(&|k| plan.tau[k][j], &|k| rec.tau[k][j]);
         ps.push(panel(
             format!("joint {} torque [N m]", j + 1),
             series,

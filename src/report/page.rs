@@ -263,6 +263,23 @@ fn trial_rows(trials: &[Trial]) -> Vec<Row> {
         .collect()
 }
 
+/// How far the validated plan's speed lies below the speed planned at the smallest margin
+/// tried (margin 0 by default: the planned optimum), % of the latter; none without trials.
+fn below_least_margin(plan: &Plan, trials: &[Trial]) -> Option<Fact> {
+    let least = trials
+        .iter()
+        .filter(|t| t.speed.is_some())
+        .min_by(|a, b| a.margin.total_cmp(&b.margin))?;
+    let v0 = least.speed?;
+    // (v0 - v) / v0, %
+    let below = 100.0 * (v0 - plan.hand_speed) / v0;
+    Some(Fact::new(
+        &format!("below the speed planned at margin {:.4} [%]", least.margin),
+        "below_least_margin_pct",
+        format!("{below:.1}"),
+    ))
+}
+
 /// report.html of a fig8 run (`sim`, or `validate` with the margins it tried) into `dir`,
 /// after its figures and files are written there.
 pub fn write_fig8_page(
@@ -283,6 +300,7 @@ pub fn write_fig8_page(
         )
     };
     let mut facts = plan_facts(plan);
+    facts.extend(below_least_margin(plan, trials));
     facts.push(Fact::new(
         "physics steps",
         "steps",
