@@ -390,6 +390,20 @@ pub enum CadProblem {
         /// Its code (G0, G4, G28, G30, G53).
         code: String,
     },
+    /// X or Y with no motion mode in force (after G80, or before any G0-G3).
+    #[error(
+        "G-code line {line}: X or Y with no motion mode in force (G80 cancels it); give G0-G3"
+    )]
+    NoMotionMode {
+        /// Line.
+        line: usize,
+    },
+    /// A move whose start is unknown (after G28, G30 or G53, before absolute X and Y).
+    #[error("G-code line {line}: the position is unknown after a move home or in machine coordinates; give absolute X and Y first")]
+    UnknownPosition {
+        /// Line.
+        line: usize,
+    },
     /// An arc whose end is not on the circle its start and centre make.
     #[error(
         "G-code line {line}: the arc's end is {end:.6} m from its centre, its start {start:.6} m"

@@ -274,12 +274,13 @@ impl HandPath {
 
     /// The path's point nearest to `p` (m) near arc length `guess` (m): a few steps of
     /// s <- s + (p - f(s)) . f'(s), the foot of the perpendicular (exact on a line, converging
-    /// on an arc), kept within [0, L]; returns (s, |p - f(s)|).
+    /// on an arc), on the path or its straight extensions beyond either end; returns
+    /// (s, |p - f(s)|).
     pub fn nearest(&self, p: Vec2, guess: f64) -> (f64, f64) {
-        let mut s = guess.clamp(0.0, self.length);
+        let mut s = guess;
         for _ in 0..4 {
             let at = self.point(s);
-            s = (s + (p - at.f).dot(&at.f1)).clamp(0.0, self.length);
+            s += (p - at.f).dot(&at.f1);
         }
         (s, (p - self.point(s).f).norm())
     }

@@ -23,9 +23,12 @@ fn close(a: Vec2, b: Vec2) -> bool {
 #[test]
 fn the_gcode_frame_is_the_json_frame() {
     let root = common::root();
-    let (nc, rounded) = cad::read_path(&root.join("paths/frame.nc"), None).unwrap();
+    let (nc, imported) = cad::read_path(&root.join("paths/frame.nc"), None).unwrap();
     let json = HandPath::from_file(&root.join("paths/frame.json")).unwrap();
-    assert!(rounded.is_none());
+    assert!(
+        imported.rounded.is_none() && imported.off < 1e-9,
+        "{imported:?}"
+    );
     assert!(
         (nc.length - json.length).abs() < 1e-9,
         "{} {}",
@@ -90,8 +93,17 @@ fn gcode_that_is_not_one_planar_stroke_is_refused_by_line() {
         "G1 X1\nG28 X0 Y0\nG1 X6\n",
         "line 3: a cut after the G28 on line 2",
     );
-    // G80 cancels the motion mode: bare coordinates after it move nothing
-    assert_eq!(gcode::parse("G1 X1\nG80\nX5 Y5\n").unwrap().len(), 1);
+    // a dwell inside the stroke, in a block of its own or before the block's move
+    refused(
+        "G1 X1\nG4 P1 G1 X6\n",
+        "line 2: a cut after the G4 on line 2",
+    );
+    // G80 cancels the motion mode: coordinates after it are refused, not guessed
+    refused("G1 X1\nG80\nX5 Y5\n", "line 3: X or Y with no motion mode");
+    // after a move home the position is unknown until absolute X and Y
+    refused("G28\nG1 X5\n", "line 2: the position is unknown");
+    let homed = gcode::parse("G28\nG4 P1\nG0 X10 Y0\nG1 X20\n").unwrap();
+    assert!(homed.len() == 1 && close(homed[0].ends().0, Vec2::new(0.01, 0.0)));
     // tool length offsets and the like are settings, not moves
     assert_eq!(gcode::parse("G43 H1 Z15\nG61.1\nG1 X1\n").unwrap().len(), 1);
     refused("G1 X#1\n", "G-code line 1: Unexpected");
@@ -181,8 +193,8 @@ fn dxf_lines_are_chained_end_to_end_and_their_corner_named() {
         e.contains("by -90.00 degrees at (0.250000, -0.030000)"),
         "{e}"
     );
-    let (path, rounded) = cad::read_path(&file, Some(0.005)).unwrap();
-    let r = rounded.unwrap();
+    let (path, imported) = cad::read_path(&file, Some(0.005)).unwrap();
+    let r = imported.rounded.unwrap();
     assert_eq!(r.corners, 1);
     assert!((r.departure - 0.005 * (2f64.sqrt() - 1.0)).abs() < 1e-12);
     assert!((path.length - (0.025 + 0.025 + 0.005 * FRAC_PI_2)).abs() < 1e-9);
@@ -224,6 +236,16 @@ fn rounded_coordinates_keep_semicircles_and_inch_arcs() {
         };
         assert!((sweep - PI).abs() < 1e-6, "{src}: {sweep}");
     }
+    // a 6.35 mm slot end posted with R a micrometre over half its chord: still a half circle
+    // (the root would put the centre 0.08 mm off the chord and the ends' tangents 1.5 deg off)
+    let p = gcode::parse("G3 X0 Y6.35 R3.176\n").unwrap();
+    let Piece::Arc { c, sweep, .. } = p[0] else {
+        panic!("{p:?}")
+    };
+    assert!(
+        (sweep - PI).abs() < 1e-9 && close(c, Vec2::new(0.0, 3.175e-3)),
+        "{c:?} {sweep}"
+    );
     // a 1 in quarter arc posted to 4 decimals: its radii differ by a few um
     let src = "G20 G90 G0 X0 Y0\nG1 X0.3333\nG3 X1.3333 Y1.0001 I0.0001 J1.0000\n";
     assert_eq!(gcode::parse(src).unwrap().len(), 2);
@@ -280,4 +302,26 @@ fn mirrored_dxf_arcs_and_zero_lines() {
         close(a, Vec2::new(0.25, -0.01)) && close(b, Vec2::new(0.24, 0.0)),
         "{a:?} {b:?}"
     );
+}
+
+#[test]
+fn the_nearest_point_of_the_path_ignores_the_lag_along_it() {
+    let path = HandPath::from_file(&common::root().join("paths/frame.json")).unwrap();
+    // 0.1 mm beside the first line, 2 mm along it from where the plan is
+    let (s, d) = path.nearest(Vec2::new(0.252, -0.0301), 0.0);
+    assert!(
+        (s - 0.002).abs() < 1e-12 && (d - 1e-4).abs() < 1e-12,
+        "{s} {d}"
+    );
+    // before the start, on the lead-in's extension: 50 um beside it, 1 mm behind
+    let (s, d) = path.nearest(Vec2::new(0.249, -0.03 + 5e-5), 0.0);
+    assert!(
+        (s + 0.001).abs() < 1e-12 && (d - 5e-5).abs() < 1e-12,
+        "{s} {d}"
+    );
+    // on the first corner's arc (centre (0.295, -0.025), radius 5 mm), 20 um outside it
+    let t = std::f64::consts::FRAC_PI_4;
+    let p = Vec2::new(0.295 + 0.00502 * t.sin(), -0.025 - 0.00502 * t.cos());
+    let (_, d) = path.nearest(p, 0.045);
+    assert!((d - 2e-5).abs() < 1e-9, "{d}");
 }

@@ -58,7 +58,7 @@ fn validated_plan_passes_and_a_slightly_faster_one_does_not() {
     let p = common::page::read(&dir);
     common::page::links_resolve(&p, &dir);
     let shown = common::page::rows(&p, "trials");
-    // the validated speed's distance below the plan at margin 0 (the first margin tried)
+    // the validated speed's distance below the plan at margin 0 (the smallest margin tried)
     let v0 = v
         .trials
         .iter()

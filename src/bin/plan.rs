@@ -192,7 +192,9 @@ impl Mode {
     /// The mode of `cli`; exits with clap's usage error (status 2) when --sets or
     /// --convergence is given without --method optimal.
     fn of(cli: &Cli) -> Mode {
-        if cli.sections == planner::SectionMode::Auto && cli.method != Method::Proposed {
+        let planning = cli.check.is_none() && !cli.table2 && !cli.bound && !cli.info;
+        if planning && cli.sections == planner::SectionMode::Auto && cli.method != Method::Proposed
+        {
             Cli::command()
                 .error(
                     clap::error::ErrorKind::ArgumentConflict,
@@ -422,19 +424,33 @@ fn run_table2(cli: &Cli, arm: &Arm, path: &HandPath) -> Result<ExitCode, Error> 
     Ok(ExitCode::SUCCESS)
 }
 
+/// What reading a G-code or DXF path did, on stderr (nothing for a JSON path).
+fn report_import(cli: &Cli, imported: &cad::Imported) {
+    if let Some(r) = imported.rounded {
+        eprintln!(
+            "fillet: {} corners rounded by arcs of {} m; the path departs up to {:.4} mm from the drawing",
+            r.corners,
+            cli.fillet.unwrap_or_default(),
+            r.departure * 1e3
+        );
+    }
+    if cad::Format::of(&cli.path) != cad::Format::Json {
+        eprintln!(
+            "{}: the path planned passes within {:.4} mm of every drawn end and arc middle",
+            cli.path.display(),
+            imported.off * 1e3
+        );
+    }
+}
+
 fn run(cli: &Cli, mode: Mode) -> Result<ExitCode, Error> {
     // the check reads its arm from the plan; every other mode reads the model and the path,
     // and the planning modes check the settings before any output or planning
     let setup = || -> Result<(Arm, HandPath), Error> {
         let (_model, arm) = Arm::from_file(&model_of(cli))?;
-        let (path, rounded) = cad::read_path(&cli.path, cli.fillet)?;
-        if let Some(r) = rounded.filter(|_| !cli.quiet) {
-            eprintln!(
-                "fillet: {} corners rounded by arcs of {} m; the path departs up to {:.4} mm from the drawing",
-                r.corners,
-                cli.fillet.unwrap_or_default(),
-                r.departure * 1e3
-            );
+        let (path, imported) = cad::read_path(&cli.path, cli.fillet)?;
+        if !cli.quiet {
+            report_import(cli, &imported);
         }
         Ok((arm, path))
     };
@@ -489,7 +505,8 @@ fn run_plan(cli: &Cli, arm: &Arm, path: &HandPath) -> Result<ExitCode, Error> {
         secs,
         report: r,
     } = plan_one(cli, arm, path, cli.method)?;
-    // the path staged, the plan written, then the path renamed: a failure leaves neither
+    // the path staged, the plan written, then the path renamed: a failure before the plan is
+    // in place leaves neither
     let staged = match &path_out {
         Some(file) => {
             let text = serde_json::to_string_pretty(&path.spec).map_err(|source| Error::Json {

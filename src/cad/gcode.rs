@@ -5,8 +5,10 @@
 //! X/Y continues the last G0-G3; G80 cancels it). G0 moves before the first cut place the
 //! start; a G0 away from the path, a dwell (G4) or a move to a home or machine position (G28,
 //! G30, G53) after a cut ends the stroke: a cut after it is refused (two strokes, or a stop).
+//! After G28/G30/G53 the position is unknown until a move gives absolute X and Y; X or Y
+//! without a motion mode (after G80) is refused. The program starts at the origin.
 //! Z, F, S, H, M and T words and the modal settings G40, G43, G49, G54-G59, G61, G61.1, G64,
-//! G94 are ignored (none moves the nozzle in XY).
+//! G91.1, G94 are ignored (none moves the nozzle in XY).
 
 use super::piece::Piece;
 use crate::arm::Vec2;
@@ -29,6 +31,18 @@ struct State {
     /// What ended the stroke after the last cut (its line and code): another cut would start a
     /// new one.
     ended: Option<(usize, String)>,
+    /// Whether `at` is known (not after a move home or in machine coordinates, until absolute X
+    /// and Y are given again); the program starts at the origin.
+    known: bool,
+}
+
+impl State {
+    /// The stroke ends here (`code` on `line`) when a cut came before and it had not ended.
+    fn end_stroke(&mut self, line: usize, code: &str) {
+        if !self.pieces.is_empty() && self.ended.is_none() {
+            self.ended = Some((line, code.into()));
+        }
+    }
 }
 
 /// The words of one block that a move reads, in program units.
@@ -52,9 +66,12 @@ const NO_OPS: [u32; 13] = [17, 40, 43, 49, 54, 55, 56, 57, 58, 59, 61, 64, 94];
 enum Effect {
     /// Sets a mode; the block's words move in the motion mode.
     Mode,
-    /// Leaves the path (a dwell, a move home or in machine coordinates): the block's words are
-    /// its own, and a cut after it starts a second stroke.
+    /// Moves home or in machine coordinates (G28, G30, G53): the block's words are its own,
+    /// the position is unknown after it, and a cut after it starts a second stroke.
     Leaves(String),
+    /// A dwell (G4): the nozzle stops before the block's move, so a cut after it (in the block
+    /// or later) starts a second stroke.
+    Dwell,
 }
 
 /// The cutting moves of a G-code file, m.
@@ -81,6 +98,7 @@ pub fn parse(src: &str) -> Result<Vec<Piece>> {
         at: Vec2::zeros(),
         pieces: Vec::new(),
         ended: None,
+        known: true,
     };
     for block in &program.blocks {
         let line = block.span.line + 1;
@@ -89,16 +107,17 @@ pub fn parse(src: &str) -> Result<Vec<Piece>> {
         let mut leaves = None;
         for code in &block.codes {
             if let Code::General(g) = code {
-                if let Effect::Leaves(c) = modal(&mut st, g.number, line)? {
-                    leaves = Some(c);
+                match modal(&mut st, g.number, line)? {
+                    Effect::Leaves(c) => leaves = Some(c),
+                    Effect::Dwell => st.end_stroke(line, "G4"),
+                    Effect::Mode => {}
                 }
                 args.extend(g.args.iter().map(|a| (a.letter, &a.value, a.span)));
             }
         }
         if let Some(code) = leaves {
-            if !st.pieces.is_empty() && st.ended.is_none() {
-                st.ended = Some((line, code));
-            }
+            st.end_stroke(line, &code);
+            st.known = false;
             continue;
         }
         args.extend(
@@ -156,9 +175,11 @@ fn modal(st: &mut State, n: gcode::core::Number, line: usize) -> Result<Effect> 
         (21, None) => st.unit = 1e-3,
         (90, None) => st.absolute = true,
         (91, None) => st.absolute = false,
-        (4 | 28 | 30 | 53, None) => return Ok(Effect::Leaves(code)),
+        (4, None) => return Ok(Effect::Dwell),
+        (28 | 30 | 53, None) => return Ok(Effect::Leaves(code)),
         (18 | 19, None) => return Err(Error::Cad(CadProblem::Plane { line, code })),
-        (61, Some(1)) => {}
+        // G61.1 exact stop, G91.1 incremental I/J (what is read anyway)
+        (61 | 91, Some(1)) => {}
         (m, None) if NO_OPS.contains(&m) => {}
         _ => return Err(Error::Cad(CadProblem::Unsupported { line, code })),
     }
@@ -170,9 +191,25 @@ fn modal(st: &mut State, n: gcode::core::Number, line: usize) -> Result<Effect> 
 fn motion(st: &mut State, w: &Words, line: usize) -> Result<()> {
     let moves = w.x.is_some() || w.y.is_some();
     let full_circle = w.i.is_some() || w.j.is_some();
-    let Some(mode) = st.motion.filter(|_| moves || full_circle) else {
+    if !(moves || full_circle) {
         return Ok(());
+    }
+    let Some(mode) = st.motion else {
+        return Err(Error::Cad(CadProblem::NoMotionMode { line }));
     };
+    if let (1..=3, Some((at, code))) = (mode, &st.ended) {
+        return Err(Error::Cad(CadProblem::StrokeBreak {
+            line,
+            at: *at,
+            code: code.clone(),
+        }));
+    }
+    // after a move home, the position is known again once absolute X and Y are given
+    let both = st.absolute && w.x.is_some() && w.y.is_some();
+    if !st.known && !both {
+        return Err(Error::Cad(CadProblem::UnknownPosition { line }));
+    }
+    st.known = true;
     // absolute: the word, or the current coordinate; incremental: added to it
     let coord = |word: Option<f64>, now: f64| match (word, st.absolute) {
         (Some(v), true) => v * st.unit,
@@ -181,18 +218,11 @@ fn motion(st: &mut State, w: &Words, line: usize) -> Result<()> {
     };
     let to = Vec2::new(coord(w.x, st.at.x), coord(w.y, st.at.y));
     if mode == 0 {
-        if !st.pieces.is_empty() && st.ended.is_none() && (to - st.at).norm() > 0.0 {
-            st.ended = Some((line, "G0".into()));
+        if (to - st.at).norm() > 0.0 {
+            st.end_stroke(line, "G0");
         }
         st.at = to;
         return Ok(());
-    }
-    if let Some((at, code)) = &st.ended {
-        return Err(Error::Cad(CadProblem::StrokeBreak {
-            line,
-            at: *at,
-            code: code.clone(),
-        }));
     }
     let piece = match mode {
         1 if (to - st.at).norm() > 0.0 => Some(Piece::Line { a: st.at, b: to }),
@@ -226,7 +256,7 @@ fn arc(st: &State, w: &Words, to: Vec2, ccw: bool, line: usize) -> Result<Piece>
 /// The centre of the arc of radius |r| from a to b (r < 0: the longer arc), m.
 fn centre_of_radius(a: Vec2, b: Vec2, r: f64, ccw: bool, line: usize) -> Result<Vec2> {
     let half = 0.5 * (b - a).norm();
-    if r.abs() < half - ARC_TOLERANCE || half == 0.0 {
+    if r.abs() < half - ARC_TOLERANCE || half == 0.0 || r == 0.0 {
         return Err(Error::Cad(CadProblem::ArcTooSmall {
             line,
             radius: r.abs(),
@@ -238,7 +268,13 @@ fn centre_of_radius(a: Vec2, b: Vec2, r: f64, ccw: bool, line: usize) -> Result<
     // left (G3), to the right when it turns right (G2), and across for the longer arc
     let left = Vec2::new(-u.y, u.x);
     let side = if ccw == (r > 0.0) { 1.0 } else { -1.0 };
-    // d = sqrt(r^2 - half^2): from the chord's middle to the centre
-    let d = (r * r - half * half).max(0.0).sqrt();
+    // d = sqrt(r^2 - half^2): from the chord's middle to the centre; a radius within the
+    // tolerance of half the chord is a half circle (the root is steep there: 1 um over half a
+    // 3 mm chord would move the centre 0.08 mm)
+    let d = if (r.abs() - half).abs() <= ARC_TOLERANCE {
+        0.0
+    } else {
+        (r * r - half * half).sqrt()
+    };
     Ok(0.5 * (a + b) + left * (side * d))
 }

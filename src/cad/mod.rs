@@ -42,14 +42,24 @@ impl Format {
     }
 }
 
-/// A path read from any format, with what rounding its corners did (`fillet`: radius, m).
-pub fn read_path(file: &Path, fillet_radius: Option<f64>) -> Result<(HandPath, Option<Rounded>)> {
+/// What reading a G-code or DXF path did to the drawing.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Imported {
+    /// What rounding its corners did, with --fillet.
+    pub rounded: Option<Rounded>,
+    /// How far the path planned passes from the drawn pieces' ends and arcs' middles at most,
+    /// m (0 for a JSON path).
+    pub off: f64,
+}
+
+/// A path read from any format, with what reading it did (`fillet_radius`: m, or none).
+pub fn read_path(file: &Path, fillet_radius: Option<f64>) -> Result<(HandPath, Imported)> {
     let format = Format::of(file);
     if format == Format::Json {
         if fillet_radius.is_some() {
             return Err(Error::Cad(CadProblem::FilletOnJson));
         }
-        return Ok((HandPath::from_file(file)?, None));
+        return Ok((HandPath::from_file(file)?, Imported::default()));
     }
     let in_file = |e: Error| Error::InFile {
         path: file.to_path_buf(),
@@ -91,30 +101,42 @@ pub fn read_path(file: &Path, fillet_radius: Option<f64>) -> Result<(HandPath, O
     }
     let spec = spec(&pieces, &name, description).map_err(in_file)?;
     let path = HandPath::from_spec(spec).map_err(in_file)?;
-    follows_drawing(&path, &pieces).map_err(in_file)?;
-    Ok((path, rounded))
+    let off = follows_drawing(&path, &pieces).map_err(in_file)?;
+    Ok((path, Imported { rounded, off }))
 }
 
-/// The path built from a chain passes within this of every drawn piece's end, m (junctions
-/// taken as tangent, within [`TANGENT_TOLERANCE`], and arcs' rounded radii move it a little).
-pub const DRAWING_TOLERANCE: f64 = 2e-5;
+/// The path built from a chain passes within this of every drawn piece's end and arc's middle,
+/// m. A heading-chained path cannot pass through every point of a drawing whose coordinates
+/// are rounded: each arc's sweep, from a rounded centre, turns the following line by up to
+/// about 2 (rounding) / radius (the frame turned and posted to 1 um ends up to 44 um off, in
+/// inches to 4 decimals up to 115 um, by a reviewer's computation). 0.2 mm keeps such files and
+/// refuses a curve drawn as short lines with small turns (0.7 mm off for 40 lines of 1 mm).
+pub const DRAWING_TOLERANCE: f64 = 2e-4;
 
-/// Whether the path built from `pieces` (one segment per piece) passes within
-/// [`DRAWING_TOLERANCE`] of each piece's drawn end.
-fn follows_drawing(path: &HandPath, pieces: &[Piece]) -> Result<()> {
+/// How far the path built from `pieces` (one segment per piece) passes from each piece's drawn
+/// end and each arc's drawn middle, at most (m); refused beyond [`DRAWING_TOLERANCE`].
+fn follows_drawing(path: &HandPath, pieces: &[Piece]) -> Result<f64> {
     let mut s = 0.0;
+    let mut worst: f64 = 0.0;
     for (i, (seg, piece)) in path.segments.iter().zip(pieces).enumerate() {
-        s += seg.length;
-        let drawn = piece.ends().1;
-        let off = (path.point(s).f - drawn).norm();
-        if off > DRAWING_TOLERANCE {
-            return Err(Error::Cad(CadProblem::Drift {
-                piece: i + 1,
-                x: drawn.x,
-                y: drawn.y,
-                off,
-            }));
+        let mut check = |along: f64, drawn: crate::arm::Vec2| {
+            let off = (path.point(along).f - drawn).norm();
+            worst = worst.max(off);
+            if off > DRAWING_TOLERANCE {
+                return Err(Error::Cad(CadProblem::Drift {
+                    piece: i + 1,
+                    x: drawn.x,
+                    y: drawn.y,
+                    off,
+                }));
+            }
+            Ok(())
+        };
+        if let Some(mid) = piece.arc_middle() {
+            check(s + 0.5 * seg.length, mid)?;
         }
+        s += seg.length;
+        check(s, piece.ends().1)?;
     }
-    Ok(())
+    Ok(worst)
 }

@@ -66,6 +66,19 @@ impl Piece {
         }
     }
 
+    /// An arc's middle point, m (none for a line).
+    pub fn arc_middle(&self) -> Option<Vec2> {
+        match *self {
+            Piece::Line { .. } => None,
+            Piece::Arc { a, c, sweep, .. } => {
+                // a turned about c by half the sweep
+                let (sin, cos) = (0.5 * sweep).sin_cos();
+                let r = a - c;
+                Some(c + Vec2::new(cos * r.x - sin * r.y, sin * r.x + cos * r.y))
+            }
+        }
+    }
+
     /// Length, m.
     pub fn length(&self) -> f64 {
         match *self {
