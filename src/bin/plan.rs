@@ -1,7 +1,6 @@
 //! `plan`: the planner's command-line front end.
 
 use clap::{ArgGroup, CommandFactory, Parser};
-use indicatif::{ProgressBar, ProgressStyle};
 use redundant_plan::arm::Arm;
 use redundant_plan::cad;
 use redundant_plan::output::OutFile;
@@ -9,10 +8,10 @@ use redundant_plan::path::HandPath;
 use redundant_plan::plan::{check::check, Plan};
 use redundant_plan::planner::rest_to_rest::RestToRest;
 use redundant_plan::planner::RampConfig;
+use redundant_plan::planner::SearchConfig;
 use redundant_plan::planner::{self, Method, PlannerConfig};
-use redundant_plan::planner::{Failure, Progress, SearchConfig};
+use redundant_plan::report::progress::SpeedProgress;
 use redundant_plan::{report, Error};
-use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
@@ -91,86 +90,6 @@ struct Cli {
     /// No progress on stderr.
     #[arg(long)]
     quiet: bool,
-}
-
-/// Progress on stderr: on a terminal an indicatif spinner with the speed being tried and the
-/// speeds tried so far; otherwise (a log, CI) a plain line per speed and outcome.
-struct Line {
-    start: Instant,
-    /// The spinner, on a terminal and unless --quiet.
-    bar: Option<ProgressBar>,
-    quiet: bool,
-}
-
-impl Line {
-    fn new(quiet: bool) -> Line {
-        let bar = (!quiet && std::io::stderr().is_terminal()).then(|| {
-            let bar = ProgressBar::new_spinner();
-            let style = ProgressStyle::with_template(
-                "{spinner} [{elapsed_precise}] {pos} speeds tried: {msg}",
-            )
-            .unwrap_or_else(|_| ProgressStyle::default_spinner());
-            bar.set_style(style);
-            bar.enable_steady_tick(std::time::Duration::from_millis(120));
-            bar
-        });
-        Line {
-            start: Instant::now(),
-            bar,
-            quiet,
-        }
-    }
-
-    /// Clears the spinner (planning is over).
-    fn finish(&self) {
-        if let Some(bar) = &self.bar {
-            bar.finish_and_clear();
-        }
-    }
-}
-
-impl Progress for Line {
-    fn speed(&self, sd: f64, edges: usize) {
-        if self.quiet {
-            return;
-        }
-        // the optimal method has no edge states (it reports 0)
-        let with = if edges > 0 {
-            format!(" with {edges} edge states")
-        } else {
-            String::new()
-        };
-        match &self.bar {
-            Some(bar) => {
-                bar.inc(1);
-                bar.set_message(format!("trying {sd:.4} m/s{with}"));
-            }
-            None => eprintln!(
-                "[{:6.2} s] trying {sd:.4} m/s{with}",
-                self.start.elapsed().as_secs_f64()
-            ),
-        }
-    }
-    fn section(&self, sd: f64, done: usize, total: usize, alive: usize) {
-        if let Some(bar) = &self.bar {
-            bar.set_message(format!(
-                "{sd:.4} m/s: difficult section {done}/{total} done, {alive} edge states joined"
-            ));
-        }
-    }
-    fn outcome(&self, sd: f64, found: bool, failure: Option<&Failure>) {
-        if self.quiet || self.bar.is_some() {
-            return;
-        }
-        match (found, failure) {
-            (true, _) => eprintln!("           {sd:.4} m/s: motion found"),
-            (false, Some(f)) => eprintln!(
-                "           {sd:.4} m/s: none (stopped at s = {:.4} m: {})",
-                f.s, f.stop
-            ),
-            (false, None) => eprintln!("           {sd:.4} m/s: none"),
-        }
-    }
 }
 
 /// What one run does: one mode, chosen by its flag (clap refuses two together), else planning.
@@ -254,7 +173,7 @@ struct Planned {
 
 /// Plans and checks.
 fn plan_one(cli: &Cli, arm: &Arm, path: &HandPath, method: Method) -> Result<Planned, Error> {
-    let progress = Line::new(cli.quiet);
+    let progress = SpeedProgress::new(cli.quiet);
     let config = config_of(cli, method);
     let t0 = Instant::now();
     let planned = planner::plan(arm, path, &config, &progress);

@@ -7,8 +7,8 @@ use redundant_plan::path::HandPath;
 use redundant_plan::plan::check::check_consistency;
 use redundant_plan::plan::Plan;
 use redundant_plan::planner::checked_plan;
-use redundant_plan::planner::Quiet;
 use redundant_plan::planner::{self, PlannerConfig};
+use redundant_plan::report::progress::SpeedProgress;
 use redundant_plan::report::simfiles::{run_files, write_fig6, write_fig8};
 use redundant_plan::sim::config::HarnessConfig;
 use redundant_plan::sim::scenario::{fig6, fig8, Fig6Config, Fig8Summary, OverLimit};
@@ -76,7 +76,10 @@ fn plan_default(model: &Path, arm: &Arm, out: &OutFile) -> Result<Plan, Error> {
         ..PlannerConfig::default()
     };
     eprintln!("planning with the optimal method (viable sets over the redundant state)");
-    let planned = planner::plan(arm, &path, &config, &Quiet)?;
+    let progress = SpeedProgress::new(false);
+    let planned = planner::plan(arm, &path, &config, &progress);
+    progress.finish();
+    let planned = planned?;
     let (plan, _) = checked_plan(&planned, &config, arm, model, &path)?;
     plan.write_to(out)?;
     eprintln!(

@@ -20,7 +20,7 @@ use std::process::ExitCode;
 #[derive(Parser, Debug)]
 #[command(version, about)]
 struct Cli {
-    /// Hand path file.
+    /// Hand path file: JSON, G-code or DXF (as `plan` reads them; corners are refused).
     #[arg(default_value = "paths/frame.json")]
     path: PathBuf,
     /// Harness settings (TOML).
@@ -218,7 +218,8 @@ fn destinations(output: &std::path::Path) -> Result<(OutFile, OutDir), Error> {
 
 fn run(cli: &Cli) -> Result<(), Error> {
     let (model, arm) = Arm::from_file(&cli.model)?;
-    let path = HandPath::from_file(&cli.path)?;
+    // a G-code or DXF path as `plan` reads it (without --fillet: corners are refused)
+    let (path, _) = redundant_plan::cad::read_path(&cli.path, None)?;
     let harness = match &cli.config {
         Some(f) => HarnessConfig::from_file(f)?,
         None => HarnessConfig::default(),

@@ -254,6 +254,7 @@ pub mod figures;
 pub mod methods;
 pub mod page;
 pub mod plots;
+pub mod progress;
 pub mod simfiles;
 
 /// Writes `bound.csv` (s, bound, what binds) and `bound.svg` (`out`, from [`outputs`]);
