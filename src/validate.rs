@@ -30,6 +30,25 @@ pub struct Trial {
     pub pass: bool,
 }
 
+/// The trials by margin, smallest first.
+pub fn by_margin(trials: &[Trial]) -> Vec<Trial> {
+    let mut sorted = trials.to_vec();
+    sorted.sort_by(|a, b| a.margin.total_cmp(&b.margin));
+    sorted
+}
+
+/// How far `speed` (m/s) lies below the speed planned at the smallest margin tried that
+/// planned (margin 0 by default: the planned optimum): (that margin, (v0 - v) / v0 in %).
+pub fn below_least_margin(speed: f64, trials: &[Trial]) -> Option<(f64, f64)> {
+    let least = trials
+        .iter()
+        .filter(|t| t.speed.is_some())
+        .min_by(|a, b| a.margin.total_cmp(&b.margin))?;
+    let v0 = least.speed?;
+    // (v0 - v) / v0, %
+    Some((least.margin, 100.0 * (v0 - speed) / v0))
+}
+
 /// The fastest validated plan.
 #[derive(Debug, Clone)]
 pub struct Validated {

@@ -111,15 +111,24 @@ impl Mode {
     /// The mode of `cli`; exits with clap's usage error (status 2) when --sets or
     /// --convergence is given without --method optimal.
     fn of(cli: &Cli) -> Mode {
-        let planning = cli.check.is_none() && !cli.table2 && !cli.bound && !cli.info;
-        if planning && cli.sections == planner::SectionMode::Auto && cli.method != Method::Proposed
-        {
+        let mode = match (&cli.check, cli.info, cli.bound, cli.table2) {
+            (Some(file), ..) => Mode::Check(file.clone()),
+            (None, true, ..) => Mode::Info,
+            (None, false, true, _) => Mode::Bound,
+            (None, false, false, true) => Mode::Table2,
+            _ => Mode::Plan,
+        };
+        let conflict = |message: String| {
             Cli::command()
-                .error(
-                    clap::error::ErrorKind::ArgumentConflict,
-                    "--sections auto needs --method proposed (the sections are the paper's method's)",
-                )
-                .exit();
+                .error(clap::error::ErrorKind::ArgumentConflict, message)
+                .exit()
+        };
+        let auto = cli.sections == planner::SectionMode::Auto;
+        if mode == Mode::Plan && auto && cli.method != Method::Proposed {
+            conflict(
+                "--sections auto needs --method proposed (the sections are the paper's method's)"
+                    .into(),
+            );
         }
         if (cli.sets || cli.convergence) && cli.method != Method::Optimal {
             let flag = match (cli.sets, cli.convergence) {
@@ -127,20 +136,11 @@ impl Mode {
                 (true, false) => "--sets",
                 _ => "--convergence",
             };
-            Cli::command()
-                .error(
-                    clap::error::ErrorKind::ArgumentConflict,
-                    format!("{flag} needs --method optimal (the viable sets are its own)"),
-                )
-                .exit();
+            conflict(format!(
+                "{flag} needs --method optimal (the viable sets are its own)"
+            ));
         }
-        match (&cli.check, cli.info, cli.bound, cli.table2) {
-            (Some(file), ..) => Mode::Check(file.clone()),
-            (None, true, ..) => Mode::Info,
-            (None, false, true, _) => Mode::Bound,
-            (None, false, false, true) => Mode::Table2,
-            _ => Mode::Plan,
-        }
+        mode
     }
 }
 

@@ -324,10 +324,8 @@ fn gate(t: &Trial) -> &'static str {
 /// The margin curve (margin, planned speed, simulated peaks), and how far the validated speed
 /// lies below the plan at margin 0 when that was tried.
 fn print_curve(v: &redundant_plan::validate::Validated) {
-    let mut trials = v.trials.clone();
-    trials.sort_by(|a, b| a.margin.total_cmp(&b.margin));
     println!("margin  speed [m/s]  simulated peak |tau|/tau_lim  gate");
-    for t in &trials {
+    for t in &redundant_plan::validate::by_margin(&v.trials) {
         match (t.speed, t.peak_torque_ratio) {
             (Some(s), Some(r)) => {
                 println!(
@@ -340,15 +338,10 @@ fn print_curve(v: &redundant_plan::validate::Validated) {
             _ => println!("{:.4}  no motion", t.margin),
         }
     }
-    let at_zero = trials
-        .iter()
-        .find(|t| t.margin == 0.0)
-        .and_then(|t| t.speed);
-    if let Some(s0) = at_zero {
-        let below = 100.0 * (1.0 - v.plan.hand_speed / s0);
+    let v_plan = v.plan.hand_speed;
+    if let Some((m, below)) = redundant_plan::validate::below_least_margin(v_plan, &v.trials) {
         println!(
-            "validated speed {:.4} m/s is {below:.1} % below the planned optimum at margin 0 ({s0:.4} m/s)",
-            v.plan.hand_speed
+            "validated speed {v_plan:.4} m/s is {below:.1} % below the plan at margin {m:.4} (the smallest tried)"
         );
     }
 }

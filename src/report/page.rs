@@ -198,13 +198,13 @@ fn write(dir: &Path, page: &Page) -> Result<()> {
 
 /// The per-joint rows of a fig8 run.
 fn joint_rows(summary: &Fig8Summary) -> Vec<Row> {
-    let over = summary.failure.map(|f| f.joint);
     summary
         .joints
         .iter()
         .enumerate()
         .map(|(j, s)| Row {
-            flagged: over == Some(j + 1) || s.peak_torque_ratio > 1.0,
+            // over its limit (the gate's failure is one of these)
+            flagged: s.peak_torque_ratio > 1.0,
             cells: vec![
                 format!("{}", j + 1),
                 format!("{:.4}", s.peak_torque_ratio),
@@ -241,9 +241,7 @@ fn hand_facts(summary: &Fig8Summary) -> Vec<Fact> {
 
 /// The rows of the margins `validate` tried, by margin.
 fn trial_rows(trials: &[Trial]) -> Vec<Row> {
-    let mut sorted = trials.to_vec();
-    sorted.sort_by(|a, b| a.margin.total_cmp(&b.margin));
-    sorted
+    crate::validate::by_margin(trials)
         .iter()
         .map(|t| {
             let mut cells = vec![
@@ -264,17 +262,11 @@ fn trial_rows(trials: &[Trial]) -> Vec<Row> {
 }
 
 /// How far the validated plan's speed lies below the speed planned at the smallest margin
-/// tried (margin 0 by default: the planned optimum), % of the latter; none without trials.
+/// tried, % of the latter; none without trials.
 fn below_least_margin(plan: &Plan, trials: &[Trial]) -> Option<Fact> {
-    let least = trials
-        .iter()
-        .filter(|t| t.speed.is_some())
-        .min_by(|a, b| a.margin.total_cmp(&b.margin))?;
-    let v0 = least.speed?;
-    // (v0 - v) / v0, %
-    let below = 100.0 * (v0 - plan.hand_speed) / v0;
+    let (margin, below) = crate::validate::below_least_margin(plan.hand_speed, trials)?;
     Some(Fact::new(
-        &format!("below the speed planned at margin {:.4} [%]", least.margin),
+        &format!("below the speed planned at margin {margin:.4} [%]"),
         "below_least_margin_pct",
         format!("{below:.1}"),
     ))

@@ -63,8 +63,7 @@ pub const CURVE_FILE: &str = "curve.csv";
 /// motion was feasible), the simulated peak |tau| / tau_lim per joint and whether the gate
 /// passed.
 pub fn write_curve(dir: &Path, trials: &[crate::validate::Trial]) -> Result<()> {
-    let mut sorted = trials.to_vec();
-    sorted.sort_by(|a, b| a.margin.total_cmp(&b.margin));
+    let sorted = crate::validate::by_margin(trials);
     let header = [
         "margin",
         "speed_m_per_s",
