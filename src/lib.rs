@@ -10,6 +10,7 @@ pub mod cad;
 pub mod error;
 pub mod json;
 pub mod mujoco;
+pub mod multibody;
 pub mod output;
 pub mod path;
 pub mod plan;

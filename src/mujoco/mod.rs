@@ -97,6 +97,8 @@ pub enum ObjType {
     Actuator,
     /// A custom numeric field.
     Numeric,
+    /// A keyframe.
+    Key,
 }
 
 impl ObjType {
@@ -107,6 +109,7 @@ impl ObjType {
             ObjType::Site => ffi::mjOBJ_SITE,
             ObjType::Actuator => ffi::mjOBJ_ACTUATOR,
             ObjType::Numeric => ffi::mjOBJ_NUMERIC,
+            ObjType::Key => ffi::mjOBJ_KEY,
         };
         t as i32
     }
@@ -144,6 +147,10 @@ macro_rules! model_array {
 model_array! {
     /// Body position relative to its parent, m: nbody x 3, row-major.
     body_pos: f64, nbody, 3;
+    /// Body orientation relative to its parent (w, x, y, z): nbody x 4.
+    body_quat: f64, nbody, 4;
+    /// Reference joint positions (the angle at which a hinge's body has its `quat`), rad: nq.
+    qpos0: f64, nq, 1;
     /// Body centre of mass in the body frame, m: nbody x 3.
     body_ipos: f64, nbody, 3;
     /// Orientation of the inertia frame (w, x, y, z): nbody x 4.
@@ -170,6 +177,8 @@ model_array! {
     dof_armature: f64, nv, 1;
     /// Site position in its body frame, m: nsite x 3.
     site_pos: f64, nsite, 3;
+    /// Site orientation in its body frame (w, x, y, z): nsite x 4.
+    site_quat: f64, nsite, 4;
     /// Body id of each site: nsite.
     site_bodyid: i32, nsite, 1;
     /// Actuator force range (lo, hi), N m: nu x 2.
@@ -278,6 +287,16 @@ impl Model {
         // SAFETY: the model is valid and `cname` NUL-terminated.
         let id = unsafe { ffi::mj_name2id(self.ptr, kind.raw(), cname.as_ptr()) };
         usize::try_from(id).ok()
+    }
+
+    /// Joint positions of the keyframe `name` (nq, rad), or `None` when there is no such key.
+    pub fn key_qpos(&self, name: &str) -> Option<&[f64]> {
+        let id = self.name2id(ObjType::Key, name)?;
+        let m = self.raw();
+        let nq = m.nq as usize;
+        // SAFETY: key_qpos has nkey x nq entries allocated for the model's lifetime.
+        let all = unsafe { slice(m.key_qpos, m.nkey as usize * nq) };
+        all.get(id * nq..(id + 1) * nq)
     }
 
     /// Values of the custom `<numeric name=...>` field, or `None` when it is absent.
@@ -430,6 +449,24 @@ impl<'m> Data<'m> {
         self.take_warning()
     }
 
+    /// The rigid-body quantities alone, from qpos and qvel: kinematics, the composite inertia
+    /// (qM, read with [`Data::full_mass_matrix`]) and the bias C qd + g into qfrc_bias (no
+    /// constraints, no passive forces, no warnings checked).
+    pub fn rigid_body(&mut self) {
+        let (m, d) = (self.model.ptr, self.ptr);
+        // SAFETY: model and data are valid and belong together; these stages read only what
+        // the earlier ones wrote (MuJoCo's own order in mj_fwdPosition / mj_fwdVelocity), and
+        // qfrc_bias has nv entries as mj_rne's result.
+        unsafe {
+            let bias = (*d).qfrc_bias;
+            ffi::mj_kinematics(m, d);
+            ffi::mj_comPos(m, d);
+            ffi::mj_crb(m, d);
+            ffi::mj_comVel(m, d);
+            ffi::mj_rne(m, d, 0, bias);
+        }
+    }
+
     /// World position of site `id`, m (3; valid after forward), or `None` for no such site.
     pub fn site_xpos(&self, id: usize) -> Option<[f64; 3]> {
         let n = self.model.raw().nsite as usize;
@@ -440,6 +477,44 @@ impl<'m> Data<'m> {
         // mjData, which bounds the borrow of `self`; id < nsite was checked above.
         let all = unsafe { slice((*self.ptr).site_xpos, 3 * n) };
         Some([all[3 * id], all[3 * id + 1], all[3 * id + 2]])
+    }
+
+    /// World orientation of site `id` (3x3, row-major; valid after forward), or `None` for no
+    /// such site.
+    pub fn site_xmat(&self, id: usize) -> Option<[f64; 9]> {
+        let n = self.model.raw().nsite as usize;
+        if id >= n {
+            return None;
+        }
+        // SAFETY: MuJoCo allocates site_xmat with 9 nsite entries for the lifetime of the
+        // mjData; id < nsite was checked above.
+        let all = unsafe { slice((*self.ptr).site_xmat, 9 * n) };
+        all[9 * id..9 * id + 9].try_into().ok()
+    }
+
+    /// The site's translational and rotational Jacobians (each 3 x nv: m/rad and rad/rad, world
+    /// frame; valid after forward), or `None` for no such site.
+    pub fn site_jacobian(&self, id: usize) -> Option<(DMatrix<f64>, DMatrix<f64>)> {
+        if id >= self.model.raw().nsite as usize {
+            return None;
+        }
+        let nv = self.model.nv();
+        let (mut jacp, mut jacr) = (vec![0.0; 3 * nv], vec![0.0; 3 * nv]);
+        // SAFETY: both buffers hold 3 nv values as mj_jacSite requires; id < nsite was checked
+        // above, so it fits a C int.
+        unsafe {
+            ffi::mj_jacSite(
+                self.model.ptr,
+                self.ptr,
+                jacp.as_mut_ptr(),
+                jacr.as_mut_ptr(),
+                id as i32,
+            )
+        };
+        Some((
+            DMatrix::from_row_slice(3, nv, &jacp),
+            DMatrix::from_row_slice(3, nv, &jacr),
+        ))
     }
 
     /// The full joint-space mass matrix M(q), kg m^2: nv x nv (valid after forward/inverse).

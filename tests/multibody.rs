@@ -1,0 +1,151 @@
+//! The n-joint chain of src/multibody against MuJoCo on both shipped arms (the Table I arm and
+//! the KUKA LBR iiwa 14), 200 seeded random states each: the hand site's pose against
+//! site_xpos / site_xmat, its Jacobians against mj_jacSite, Jdot qd against a central
+//! difference of mj_jacSite along qd, M against mj_fullM, C qd + g against qfrc_bias and the
+//! inverse dynamics against mj_inverse, each to 1e-9 of the quantity's largest entry (Jdot qd
+//! to 1e-7: the difference quotient's own error).
+
+mod common;
+
+use common::Rng;
+use nalgebra::DMatrix;
+use redundant_plan::mujoco::{Data, Model, ObjType};
+use redundant_plan::multibody::Chain;
+
+/// Largest |a - b| over the entries, divided by the largest |b| (or 1 when b is all zero).
+fn relative(a: &[f64], b: &[f64]) -> f64 {
+    assert_eq!(a.len(), b.len());
+    let scale = b.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let worst = a
+        .iter()
+        .zip(b)
+        .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+    worst / if scale > 0.0 { scale } else { 1.0 }
+}
+
+/// A state: q within +-2 rad (inside the iiwa's ranges), qd within +-3 rad/s, qdd within +-20.
+fn random_state(rng: &mut Rng, n: usize) -> [Vec<f64>; 3] {
+    [2.0, 3.0, 20.0].map(|r| (0..n).map(|_| rng.uniform(-r, r)).collect())
+}
+
+fn load(name: &str) -> (Model, Chain) {
+    let mut model = Model::from_xml(&common::root().join("models").join(name)).unwrap();
+    // no Coulomb rows: mj_inverse then holds M qacc + bias - passive - constraint (limits)
+    model.disable_frictionloss();
+    let chain = Chain::from_model(&model).unwrap();
+    (model, chain)
+}
+
+fn set(data: &mut Data, q: &[f64], qd: &[f64], qdd: &[f64]) {
+    data.qpos_mut().copy_from_slice(q);
+    data.qvel_mut().copy_from_slice(qd);
+    data.qacc_mut().copy_from_slice(qdd);
+}
+
+/// MuJoCo's hand Jacobian (translational) at q.
+fn mj_jacobian(data: &mut Data, site: usize, q: &[f64]) -> DMatrix<f64> {
+    data.qpos_mut().copy_from_slice(q);
+    data.forward().unwrap();
+    data.site_jacobian(site).unwrap().0
+}
+
+/// The worst relative differences over 200 states: [pose, jacobians, Jdot qd, M, bias, tau].
+fn worst_over_states(name: &str, seed: u64) -> [f64; 6] {
+    let (model, chain) = load(name);
+    let site = model.name2id(ObjType::Site, "hand").unwrap();
+    let n = chain.dof();
+    let mut data = Data::new(&model);
+    let mut rng = Rng::new(seed);
+    let mut worst = [0.0f64; 6];
+    for _ in 0..200 {
+        let [q, qd, qdd] = random_state(&mut rng, n);
+        set(&mut data, &q, &qd, &qdd);
+        data.forward().unwrap();
+        let p = chain.placement(&q);
+        let hand = chain.hand_frame(&p);
+        let xmat = data.site_xmat(site).unwrap();
+        let rot: Vec<f64> = hand.rot.transpose().iter().copied().collect();
+        worst[0] = worst[0]
+            .max(relative(
+                hand.pos.as_slice(),
+                &data.site_xpos(site).unwrap(),
+            ))
+            .max(relative(&rot, &xmat));
+        let (jp, jr) = chain.hand_jacobian(&p);
+        let (mp, mr) = data.site_jacobian(site).unwrap();
+        worst[1] = worst[1]
+            .max(relative(jp.as_slice(), mp.as_slice()))
+            .max(relative(jr.as_slice(), mr.as_slice()));
+        worst[3] = worst[3].max(relative(
+            chain.mass_matrix(&q).as_slice(),
+            data.full_mass_matrix().as_slice(),
+        ));
+        worst[4] = worst[4].max(relative(chain.bias(&q, &qd).as_slice(), data.qfrc_bias()));
+        // forward overwrote qacc
+        data.qacc_mut().copy_from_slice(&qdd);
+        data.inverse().unwrap();
+        let mj_tau: Vec<f64> = (0..n)
+            .map(|i| data.qfrc_inverse()[i] + data.qfrc_passive()[i] + data.qfrc_constraint()[i])
+            .collect();
+        let tau = chain.inverse_dynamics(&q, &qd, &qdd);
+        worst[5] = worst[5].max(relative(tau.as_slice(), &mj_tau));
+        // d/dt J = (J(q + h qd) - J(q - h qd)) / 2h
+        let h = 1e-5;
+        let shifted =
+            |s: f64| -> Vec<f64> { q.iter().zip(&qd).map(|(a, b)| a + s * h * b).collect() };
+        let jdot = (mj_jacobian(&mut data, site, &shifted(1.0))
+            - mj_jacobian(&mut data, site, &shifted(-1.0)))
+            / (2.0 * h);
+        let mj_jdot_qd = jdot * nalgebra::DVector::from_column_slice(&qd);
+        let (ours, _) = chain.hand_jdot_qd(&p, &qd);
+        worst[2] = worst[2].max(relative(ours.as_slice(), mj_jdot_qd.as_slice()));
+    }
+    worst
+}
+
+fn check(name: &str, seed: u64) {
+    let w = worst_over_states(name, seed);
+    eprintln!(
+        "{name}: worst relative differences {:?}",
+        w.map(|x| format!("{x:.1e}"))
+    );
+    let names = [
+        "hand pose",
+        "hand Jacobians",
+        "Jdot qd",
+        "M",
+        "C qd + g",
+        "inverse dynamics",
+    ];
+    for (i, (what, err)) in names.iter().zip(w).enumerate() {
+        // the issue asks 1e-9; the closed forms agree to about 1e-14
+        let tol = if i == 2 { 1e-7 } else { 1e-12 };
+        assert!(
+            err <= tol,
+            "{name}: {what} differs from MuJoCo by {err:.3e} relative"
+        );
+    }
+}
+
+#[test]
+fn table1_arm_matches_mujoco() {
+    check("arm3.xml", 21);
+}
+
+#[test]
+fn iiwa14_matches_mujoco() {
+    check("iiwa14.xml", 22);
+}
+
+#[test]
+fn iiwa14_gravity_torque_at_home() {
+    let (model, chain) = load("iiwa14.xml");
+    let q = model.key_qpos("home").unwrap().to_vec();
+    let g = chain.gravity_torque(&q);
+    // joint 2 holds the outstretched arm, joint 4 the forearm, with opposite signs
+    assert!(g[1] < -40.0 && g[3] > 10.0, "g(home) = {g:?}");
+    let hand = chain.hand_frame(&chain.placement(&q));
+    assert!((hand.pos - nalgebra::Vector3::new(0.55, 0.0, 0.25)).norm() < 1e-5);
+    // the nozzle points down
+    assert!((hand.rot.column(2)[2] + 1.0).abs() < 1e-5);
+}
