@@ -120,18 +120,34 @@ pub enum Error {
         "singular configuration q = {q:?} rad: smallest singular value of J is {sigma_min:.3e} m"
     )]
     Singular {
-        /// Joint angles, rad.
-        q: [f64; 3],
-        /// Smallest singular value of J (2x3), m.
+        /// Joint angles (n), rad.
+        q: Vec<f64>,
+        /// Smallest singular value of J (m x n), m (rad for orientation rows).
         sigma_min: f64,
     },
     /// [J; Sigma] is not regular at this configuration, so Rx does not parameterise self-motion.
     #[error("[J; Sigma] is singular at q = {q:?} rad (Sigma·U = {sigma_u:.3e})")]
     SigmaSingular {
-        /// Joint angles, rad.
-        q: [f64; 3],
+        /// Joint angles (n), rad.
+        q: Vec<f64>,
         /// Sigma·U, which must stay away from zero.
         sigma_u: f64,
+    },
+    /// The task and the arm do not leave exactly one redundant degree of freedom.
+    #[error("the task has {task_rows} coordinates and the arm {joints} joints: exactly one redundant degree of freedom is needed (joints = coordinates + 1, and Sigma with one value per joint)")]
+    RedundancyDegree {
+        /// Task coordinates m.
+        task_rows: usize,
+        /// Joints n.
+        joints: usize,
+    },
+    /// Newton's inverse kinematics did not reach the hand target and Rx.
+    #[error("inverse kinematics did not converge in {iterations} iterations (residual {residual:.3e}): the point may be out of reach or the start too far from it")]
+    IkNotConverged {
+        /// Newton iterations taken.
+        iterations: usize,
+        /// The norm of the last [task error; Rx error] (m and rad mixed).
+        residual: f64,
     },
     /// Closed-form inverse kinematics (4) needs Sigma = [1, 1, 1].
     #[error(

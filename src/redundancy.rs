@@ -34,7 +34,7 @@ pub struct TaskPoint {
 /// Pseudo-inverse J+ = J^T (J J^T)^-1 (3x2, rad/m); errors near a singularity.
 pub fn pseudo_inverse(j: &Mat23, q: &Vec3) -> Result<Mat32> {
     pseudo_inverse_raw(j).map_err(|sigma_min| Error::Singular {
-        q: [q[0], q[1], q[2]],
+        q: q.as_slice().to_vec(),
         sigma_min,
     })
 }
@@ -59,7 +59,7 @@ fn pseudo_inverse_raw(j: &Mat23) -> std::result::Result<Mat32, f64> {
 /// U = s (J_1 x J_2) / |J_1 x J_2|, J_i the rows of J, s = sign(Sigma·(J_1 x J_2)).
 pub fn null_vector(j: &Mat23, sigma: &Vec3, q: &Vec3) -> Result<Vec3> {
     null_vector_raw(j, sigma).map_err(|sigma_u| Error::SigmaSingular {
-        q: [q[0], q[1], q[2]],
+        q: q.as_slice().to_vec(),
         sigma_u,
     })
 }

@@ -1,7 +1,7 @@
 //! The n-joint chain of src/multibody against MuJoCo on both shipped arms (the Table I arm and
 //! the KUKA LBR iiwa 14), 200 seeded random states each: the hand site's pose against
-//! site_xpos / site_xmat, its Jacobians against mj_jacSite, Jdot qd against a central
-//! difference of mj_jacSite along qd, M against mj_fullM, C qd + g against qfrc_bias and the
+//! site_xpos / site_xmat, its Jacobians against mj_jacSite, Jdot qd and the Jacobians'
+//! time derivatives against a central difference of mj_jacSite along qd, M against mj_fullM, C qd + g against qfrc_bias and the
 //! inverse dynamics against mj_inverse, each to 1e-9 of the quantity's largest entry (Jdot qd
 //! to 1e-7: the difference quotient's own error).
 
@@ -10,6 +10,8 @@ mod common;
 use common::Rng;
 use nalgebra::DMatrix;
 use redundant_plan::mujoco::{Data, Model, ObjType};
+use redundant_plan::multibody::null_space::NullSpace;
+use redundant_plan::multibody::task::Task;
 use redundant_plan::multibody::Chain;
 
 /// Largest |a - b| over the entries, divided by the largest |b| (or 1 when b is all zero).
@@ -42,11 +44,11 @@ fn set(data: &mut Data, q: &[f64], qd: &[f64], qdd: &[f64]) {
     data.qacc_mut().copy_from_slice(qdd);
 }
 
-/// MuJoCo's hand Jacobian (translational) at q.
-fn mj_jacobian(data: &mut Data, site: usize, q: &[f64]) -> DMatrix<f64> {
+/// MuJoCo's hand Jacobians (translational, rotational) at q.
+fn mj_jacobian(data: &mut Data, site: usize, q: &[f64]) -> (DMatrix<f64>, DMatrix<f64>) {
     data.qpos_mut().copy_from_slice(q);
     data.forward().unwrap();
-    data.site_jacobian(site).unwrap().0
+    data.site_jacobian(site).unwrap()
 }
 
 /// The worst relative differences over 200 states: [pose, jacobians, Jdot qd, M, bias, tau].
@@ -93,12 +95,19 @@ fn worst_over_states(name: &str, seed: u64) -> [f64; 6] {
         let h = 1e-5;
         let shifted =
             |s: f64| -> Vec<f64> { q.iter().zip(&qd).map(|(a, b)| a + s * h * b).collect() };
-        let jdot = (mj_jacobian(&mut data, site, &shifted(1.0))
-            - mj_jacobian(&mut data, site, &shifted(-1.0)))
-            / (2.0 * h);
-        let mj_jdot_qd = jdot * nalgebra::DVector::from_column_slice(&qd);
+        let (plus, minus) = (
+            mj_jacobian(&mut data, site, &shifted(1.0)),
+            mj_jacobian(&mut data, site, &shifted(-1.0)),
+        );
+        let jp_fd = (plus.0 - minus.0) / (2.0 * h);
+        let jr_fd = (plus.1 - minus.1) / (2.0 * h);
+        let (jp_dot, jr_dot) = chain.hand_jacobian_dot(&p, &qd);
+        let mj_jdot_qd = &jp_fd * nalgebra::DVector::from_column_slice(&qd);
         let (ours, _) = chain.hand_jdot_qd(&p, &qd);
-        worst[2] = worst[2].max(relative(ours.as_slice(), mj_jdot_qd.as_slice()));
+        worst[2] = worst[2]
+            .max(relative(ours.as_slice(), mj_jdot_qd.as_slice()))
+            .max(relative(jp_dot.as_slice(), jp_fd.as_slice()))
+            .max(relative(jr_dot.as_slice(), jr_fd.as_slice()));
     }
     worst
 }
@@ -148,4 +157,103 @@ fn iiwa14_gravity_torque_at_home() {
     assert!((hand.pos - nalgebra::Vector3::new(0.55, 0.0, 0.25)).norm() < 1e-5);
     // the nozzle points down
     assert!((hand.rot.column(2)[2] + 1.0).abs() < 1e-5);
+}
+
+/// The iiwa's redundancy: Sigma picks joint 3 (the elbow's turn about the upper arm).
+const IIWA_SIGMA: [f64; 7] = [0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0];
+
+/// A state of the iiwa within 0.5 rad of `home` on each joint.
+fn near_home(rng: &mut Rng, home: &[f64], r: f64) -> Vec<f64> {
+    home.iter().map(|h| h + rng.uniform(-r, r)).collect()
+}
+
+fn pose_task(chain: &Chain, q: &[f64]) -> (Task, nalgebra::Vector3<f64>) {
+    let hand = chain.hand_frame(&chain.placement(q));
+    (Task::Pose { rot: hand.rot }, hand.pos)
+}
+
+#[test]
+fn iiwa14_null_vector_identities() {
+    let (model, chain) = load("iiwa14.xml");
+    let home = model.key_qpos("home").unwrap().to_vec();
+    let mut rng = Rng::new(23);
+    let mut worst = [0.0f64; 3];
+    for _ in 0..200 {
+        let q = near_home(&mut rng, &home, 0.5);
+        let qd: Vec<f64> = (0..7).map(|_| rng.uniform(-1.0, 1.0)).collect();
+        let (task, _) = pose_task(&chain, &q);
+        let p = chain.placement(&q);
+        let j = chain.task_jacobian(&task, &p);
+        let ns = NullSpace::new(&j, &IIWA_SIGMA, &q).unwrap();
+        // J U = 0, |U| = 1, Sigma . U > 0, J J+ = I
+        worst[0] = worst[0].max((&j * &ns.u).norm());
+        worst[1] = worst[1].max((ns.u.norm() - 1.0).abs());
+        assert!(ns.u[2] > 0.0, "Sigma . U = {}", ns.u[2]);
+        worst[2] = worst[2].max((&j * &ns.jpinv - DMatrix::identity(6, 6)).norm());
+        // Udot against a central difference of U along qd
+        let h = 1e-6;
+        let u_at = |s: f64| {
+            let qs: Vec<f64> = q.iter().zip(&qd).map(|(a, b)| a + s * h * b).collect();
+            let js = chain.task_jacobian(&task, &chain.placement(&qs));
+            NullSpace::new(&js, &IIWA_SIGMA, &qs).unwrap().u
+        };
+        let fd = (u_at(1.0) - u_at(-1.0)) / (2.0 * h);
+        let udot = ns.u_dot(&chain.task_jacobian_dot(&task, &p, &qd));
+        assert!(
+            (&udot - &fd).norm() <= 1e-6 * (1.0 + fd.norm()),
+            "Udot {udot} against {fd}"
+        );
+    }
+    assert!(
+        worst.iter().all(|w| *w < 1e-12),
+        "J U, |U| - 1, J J+ - I: {worst:?}"
+    );
+}
+
+#[test]
+fn iiwa14_inverse_kinematics_round_trips_on_its_branch() {
+    let (model, chain) = load("iiwa14.xml");
+    let home = model.key_qpos("home").unwrap().to_vec();
+    let mut rng = Rng::new(24);
+    let (mut worst, mut most_iterations) = (0.0f64, 0);
+    for _ in 0..2000 {
+        let q = near_home(&mut rng, &home, 0.5);
+        let (task, target) = pose_task(&chain, &q);
+        let rx: f64 = IIWA_SIGMA.iter().zip(&q).map(|(s, x)| s * x).sum();
+        // a warm start as the previous sample along a path would give
+        let start: Vec<f64> = q.iter().map(|x| x + rng.uniform(-0.05, 0.05)).collect();
+        let solved = chain
+            .inverse_kinematics(&task, &IIWA_SIGMA, &target, rx, &start)
+            .unwrap();
+        let err = solved
+            .q
+            .iter()
+            .zip(&q)
+            .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+        worst = worst.max(err);
+        most_iterations = most_iterations.max(solved.iterations);
+    }
+    eprintln!("IK: worst {worst:e} rad, at most {most_iterations} iterations");
+    assert!(worst < 1e-9, "IK returned q off by {worst:e} rad");
+    assert!(
+        most_iterations <= 8,
+        "Newton took {most_iterations} iterations"
+    );
+}
+
+#[test]
+fn out_of_reach_and_wrong_redundancy_are_refused() {
+    let (model, chain) = load("iiwa14.xml");
+    let home = model.key_qpos("home").unwrap().to_vec();
+    let (task, _) = pose_task(&chain, &home);
+    let far = nalgebra::Vector3::new(2.0, 0.0, 0.3);
+    let e = chain
+        .inverse_kinematics(&task, &IIWA_SIGMA, &far, 0.0, &home)
+        .unwrap_err();
+    assert!(e.to_string().contains("did not converge"), "{e}");
+    // the planar task leaves 5 redundant degrees of freedom on 7 joints
+    let e = chain
+        .inverse_kinematics(&Task::Planar, &IIWA_SIGMA, &far, 0.0, &home)
+        .unwrap_err();
+    assert!(e.to_string().contains("exactly one redundant"), "{e}");
 }

@@ -84,6 +84,32 @@ impl Chain {
         (jp, jr)
     }
 
+    /// The time derivatives of the hand's Jacobians at joint velocity qd (n, rad/s), each 3 x n:
+    /// with omega_j = sum_{i<j} z_i qd_i the velocity of the body before joint j,
+    /// zdot_j = omega_j x z_j, adot_j = sum_{i<j} z_i qd_i x (a_j - a_i) and pdot = Jp qd,
+    /// column j of Jpdot is zdot_j x (p - a_j) + z_j x (pdot - adot_j), of Jrdot zdot_j.
+    pub fn hand_jacobian_dot(&self, p: &Placement, qd: &[f64]) -> (DMatrix<f64>, DMatrix<f64>) {
+        let n = self.dof();
+        let x = self.hand_frame(p).pos;
+        let (jp, _) = self.hand_jacobian(p);
+        let xdot = &jp * nalgebra::DVector::from_column_slice(qd);
+        let xdot = V3::new(xdot[0], xdot[1], xdot[2]);
+        let (mut dp, mut dr) = (DMatrix::zeros(3, n), DMatrix::zeros(3, n));
+        let (mut omega, mut adot) = (V3::zeros(), V3::zeros());
+        for (j, &qdj) in qd.iter().enumerate().take(n) {
+            if j > 0 {
+                // the anchor a_j moves with link j - 1
+                adot += omega.cross(&(p.anchors[j] - p.anchors[j - 1]));
+            }
+            let zdot = omega.cross(&p.axes[j]);
+            let col = zdot.cross(&(x - p.anchors[j])) + p.axes[j].cross(&(xdot - adot));
+            dp.column_mut(j).copy_from(&col);
+            dr.column_mut(j).copy_from(&zdot);
+            omega += p.axes[j] * qdj;
+        }
+        (dp, dr)
+    }
+
     /// Each link's motion at joint velocity qd (n, rad/s) and acceleration qdd (n, rad/s^2),
     /// the base's anchor accelerating at `base_acc` (m/s^2; -gravity puts gravity in):
     /// omega_i = omega_{i-1} + z_i qd_i, alpha_i = alpha_{i-1} + z_i qdd_i + omega_{i-1} x z_i qd_i,

@@ -10,7 +10,10 @@
 //! jointed ancestor (link), or into the fixed base when there is none.
 
 pub mod dynamics;
+pub mod ik;
 pub mod kinematics;
+pub mod null_space;
+pub mod task;
 
 use crate::error::{Error, Result};
 use crate::mujoco::{Model, ObjType};
