@@ -42,6 +42,11 @@
     <!-- Maximum joint speeds, data sheet 85 85 100 75 130 135 135 deg/s, in rad/s.
          MJCF has no field for these. -->
     <numeric name="velocity_limit" data="1.483530 1.483530 1.745329 1.308997 2.268928 2.356194 2.356194"/>
+    <!-- The task: the nozzle tip's position and orientation (m = 6), one redundant DOF. -->
+    <text name="task" data="pose"/>
+    <!-- Rx = Sigma . q = q3: the upper arm's turn, which carries the elbow around the
+         shoulder-wrist line (the self-motion's main joint at the start pose). -->
+    <numeric name="sigma" data="0 0 1 0 0 0 0"/>
   </custom>
 
   <!--
@@ -124,6 +129,6 @@
     <!-- Elbow-up, wrist-bent, non-singular pose (q2, q4, q6 far from 0, all within range):
          nozzle tip `hand` at (0.55, 0, 0.25) m in the base frame, nozzle axis along -z.
          Solved by Newton iteration on q2, q4, q6 with q1 = q3 = q5 = q7 = 0 (ik.c). -->
-    <key name="home" qpos="0 0.573011 0 -1.631679 0 0.936903 0"/>
+    <key name="start" qpos="0 0.573011 0 -1.631679 0 0.936903 0"/>
   </keyframe>
 </mujoco>

@@ -195,7 +195,7 @@ impl Bounds {
     }
 
     /// Intersects with -lim_i <= slope_i x + offset_i <= lim_i for joint i.
-    fn clip(&mut self, i: usize, slope: f64, offset: f64, lim: f64) {
+    pub fn clip(&mut self, i: usize, slope: f64, offset: f64, lim: f64) {
         if slope.abs() < 1e-300 {
             if offset.abs() > lim {
                 // no x satisfies this joint: record it as an empty interval set by joint i

@@ -149,7 +149,7 @@ fn iiwa14_matches_mujoco() {
 #[test]
 fn iiwa14_gravity_torque_at_home() {
     let (model, chain) = load("iiwa14.xml");
-    let q = model.key_qpos("home").unwrap().to_vec();
+    let q = model.key_qpos("start").unwrap().to_vec();
     let g = chain.gravity_torque(&q);
     // joint 2 holds the outstretched arm, joint 4 the forearm, with opposite signs
     assert!(g[1] < -40.0 && g[3] > 10.0, "g(home) = {g:?}");
@@ -175,7 +175,7 @@ fn pose_task(chain: &Chain, q: &[f64]) -> (Task, nalgebra::Vector3<f64>) {
 #[test]
 fn iiwa14_null_vector_identities() {
     let (model, chain) = load("iiwa14.xml");
-    let home = model.key_qpos("home").unwrap().to_vec();
+    let home = model.key_qpos("start").unwrap().to_vec();
     let mut rng = Rng::new(23);
     let mut worst = [0.0f64; 3];
     for _ in 0..200 {
@@ -213,7 +213,7 @@ fn iiwa14_null_vector_identities() {
 #[test]
 fn iiwa14_inverse_kinematics_round_trips_on_its_branch() {
     let (model, chain) = load("iiwa14.xml");
-    let home = model.key_qpos("home").unwrap().to_vec();
+    let home = model.key_qpos("start").unwrap().to_vec();
     let mut rng = Rng::new(24);
     let (mut worst, mut most_iterations) = (0.0f64, 0);
     for _ in 0..2000 {
@@ -244,7 +244,7 @@ fn iiwa14_inverse_kinematics_round_trips_on_its_branch() {
 #[test]
 fn out_of_reach_and_wrong_redundancy_are_refused() {
     let (model, chain) = load("iiwa14.xml");
-    let home = model.key_qpos("home").unwrap().to_vec();
+    let home = model.key_qpos("start").unwrap().to_vec();
     let (task, _) = pose_task(&chain, &home);
     let far = nalgebra::Vector3::new(2.0, 0.0, 0.3);
     let e = chain

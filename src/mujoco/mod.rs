@@ -99,6 +99,8 @@ pub enum ObjType {
     Numeric,
     /// A keyframe.
     Key,
+    /// A custom text field.
+    Text,
 }
 
 impl ObjType {
@@ -110,6 +112,7 @@ impl ObjType {
             ObjType::Actuator => ffi::mjOBJ_ACTUATOR,
             ObjType::Numeric => ffi::mjOBJ_NUMERIC,
             ObjType::Key => ffi::mjOBJ_KEY,
+            ObjType::Text => ffi::mjOBJ_TEXT,
         };
         t as i32
     }
@@ -287,6 +290,26 @@ impl Model {
         // SAFETY: the model is valid and `cname` NUL-terminated.
         let id = unsafe { ffi::mj_name2id(self.ptr, kind.raw(), cname.as_ptr()) };
         usize::try_from(id).ok()
+    }
+
+    /// The custom `<text name=... data=...>` field's data, or `None` when it is absent or not
+    /// UTF-8.
+    pub fn text(&self, name: &str) -> Option<&str> {
+        let id = self.name2id(ObjType::Text, name)?;
+        let m = self.raw();
+        // SAFETY: text_adr/size have ntext entries and text_data ntextdata bytes, allocated for
+        // the model's lifetime; id < ntext because mj_name2id found it.
+        let (adr, data) = unsafe {
+            (
+                slice(m.text_adr, m.ntext as usize),
+                slice(m.text_data.cast::<u8>(), m.ntextdata as usize),
+            )
+        };
+        let start = usize::try_from(*adr.get(id)?).ok()?;
+        // the entry is NUL-terminated (text_size counts the NUL)
+        let rest = data.get(start..)?;
+        let end = rest.iter().position(|&b| b == 0)?;
+        std::str::from_utf8(&rest[..end]).ok()
     }
 
     /// Joint positions of the keyframe `name` (nq, rad), or `None` when there is no such key.

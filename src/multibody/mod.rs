@@ -13,6 +13,8 @@ pub mod dynamics;
 pub mod ik;
 pub mod kinematics;
 pub mod null_space;
+pub mod point;
+pub mod robot;
 pub mod task;
 
 use crate::error::{Error, Result};

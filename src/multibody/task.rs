@@ -8,6 +8,34 @@ use super::kinematics::Placement;
 use super::{Chain, M3, V3};
 use nalgebra::{DMatrix, DVector, Rotation3};
 
+/// The kind of task a model declares (`<text name="task">`): the orientation of a `Pose`
+/// task is set by the path's work plane.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TaskKind {
+    /// Hand x, y in the base plane (m = 2).
+    Planar,
+    /// Hand position and orientation (m = 6).
+    Pose,
+}
+
+impl TaskKind {
+    /// Task coordinates m.
+    pub fn rows(&self) -> usize {
+        match self {
+            TaskKind::Planar => 2,
+            TaskKind::Pose => 6,
+        }
+    }
+
+    /// The model's word for it.
+    pub fn name(&self) -> &'static str {
+        match self {
+            TaskKind::Planar => "planar",
+            TaskKind::Pose => "pose",
+        }
+    }
+}
+
 /// What the hand must follow.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Task {
