@@ -20,6 +20,11 @@ bin=target/release
 rm -rf "$out"
 mkdir -p "$out"
 for p in paths/*.json; do
+  # a path made for another arm (its "model" field) is not planned by these methods yet
+  if grep -q '"model"' "$p" && ! grep -q '"model": *"models/arm3.xml"' "$p"; then
+    echo "skipped $p: made for another arm" >&2
+    continue
+  fi
   name=$(basename "$p" .json)
   for m in proposed previous ra0 optimal; do
     "$bin/plan" "$p" --method "$m" -o "$out/$name-$m.json" --quiet > /dev/null

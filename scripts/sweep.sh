@@ -16,6 +16,11 @@ trap 'rm -rf "$bin"' EXIT
 cp target/release/plan "$bin/plan"
 status=0
 for p in paths/*.json; do
+  # a path made for another arm (its "model" field) is not planned by these methods yet
+  if grep -q '"model"' "$p" && ! grep -q '"model": *"models/arm3.xml"' "$p"; then
+    echo "skipped $p: made for another arm" >&2
+    continue
+  fi
   name=$(basename "$p" .json)
   echo "## $name ($bins and $((2 * bins)) bins)"
   echo

@@ -133,6 +133,16 @@ pub enum Error {
         /// Sigma·U, which must stay away from zero.
         sigma_u: f64,
     },
+    /// A model the planner reads (an arm with one redundant DOF) but cannot plan yet.
+    #[error("{}: a {joints}-joint arm with a {task} task; `plan --info` reads it and follows the path from its start key, but planning, `sim` and `validate` take the 3-joint planar arm only so far", model.display())]
+    ArmNotPlannable {
+        /// The model file.
+        model: std::path::PathBuf,
+        /// Joints n.
+        joints: usize,
+        /// The task's name.
+        task: &'static str,
+    },
     /// The task and the arm do not leave exactly one redundant degree of freedom.
     #[error("the task has {task_rows} coordinates and the arm {joints} joints: exactly one redundant degree of freedom is needed (joints = coordinates + 1, and Sigma with one value per joint)")]
     RedundancyDegree {

@@ -6,6 +6,7 @@
 
 use crate::arm::{Arm, Vec2};
 use crate::error::{Error, Result};
+use nalgebra::{Matrix3, Rotation3, Vector3};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -45,6 +46,81 @@ pub struct PathSpec {
     pub heading_deg: f64,
     /// Lines and arcs, in order.
     pub segments: Vec<SegmentSpec>,
+    /// The arm's model file this path is made for (`--model` overrides it), relative to the
+    /// working folder.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub model: Option<String>,
+    /// Where the path lies in space, for arms with a `pose` task (the planar arm ignores it).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub frame: Option<WorkFrame>,
+}
+
+/// The work plane of a path in space: the path's x-y plane is this frame's, placed at
+/// `origin` (m, base frame) and turned by roll, pitch and yaw (degrees, about the base's x, y
+/// and z in that order: R = Rz(yaw) Ry(pitch) Rx(roll)). The hand holds one orientation
+/// throughout: its z axis along the frame's -z (a nozzle pointing into the plane), turned about
+/// it as the arm's start key has it (`WorkFrame::hand_rotation`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WorkFrame {
+    /// The frame's origin in the base frame (3), m.
+    pub origin: [f64; 3],
+    /// Roll, pitch, yaw, degrees.
+    #[serde(default)]
+    pub rpy_deg: [f64; 3],
+}
+
+impl WorkFrame {
+    /// The base frame itself: the path in the base's x-y plane.
+    pub const BASE: WorkFrame = WorkFrame {
+        origin: [0.0; 3],
+        rpy_deg: [0.0; 3],
+    };
+
+    /// R = Rz(yaw) Ry(pitch) Rx(roll) (3x3): frame -> base.
+    pub fn rotation(&self) -> Matrix3<f64> {
+        let [r, p, y] = self.rpy_deg.map(f64::to_radians);
+        Rotation3::from_euler_angles(r, p, y).into_inner()
+    }
+
+    /// A path point (x, y) in the base frame (3), m: origin + R (x, y, 0).
+    pub fn place(&self, f: &Vec2) -> Vector3<f64> {
+        Vector3::from(self.origin) + self.direction(f)
+    }
+
+    /// A path vector (velocity or acceleration) in the base frame (3): R (x, y, 0).
+    pub fn direction(&self, v: &Vec2) -> Vector3<f64> {
+        self.rotation() * Vector3::new(v.x, v.y, 0.0)
+    }
+
+    /// The hand's orientation (hand -> base, 3x3) with its z axis along the frame's -z and
+    /// its x axis along `x` projected onto the plane (the frame's x where `x` is nearly
+    /// perpendicular to the plane): x, y = z x x, z as columns.
+    pub fn hand_rotation(&self, x: &Vector3<f64>) -> Matrix3<f64> {
+        let r = self.rotation();
+        let z = -r.column(2).into_owned();
+        let along = x - z * z.dot(x);
+        let x = if along.norm() > 1e-6 {
+            along.normalize()
+        } else {
+            r.column(0).into_owned()
+        };
+        Matrix3::from_columns(&[x, z.cross(&x), z])
+    }
+
+    fn check(&self) -> Result<()> {
+        if self
+            .origin
+            .iter()
+            .chain(&self.rpy_deg)
+            .all(|v| v.is_finite())
+        {
+            return Ok(());
+        }
+        Err(Error::Path {
+            reason: format!("frame values must be finite, got {self:?}"),
+        })
+    }
 }
 
 /// A compiled segment: where it starts along s and in the plane, and its curvature.
@@ -91,7 +167,7 @@ pub struct HandPath {
 }
 
 /// Where the path file holds objects (read by named fields only, [`crate::json`]).
-pub const PATH_OBJECTS: [&str; 3] = ["", "segments[]", "segments[].arc"];
+pub const PATH_OBJECTS: [&str; 4] = ["", "segments[]", "segments[].arc", "frame"];
 
 /// Largest arc radius accepted, m: beyond it the arc's closed form loses its precision
 /// ((sin th - sin th0) / kappa cancels) and the arc is a line for any arm.
@@ -183,6 +259,9 @@ impl HandPath {
 
     /// Validates a spec and compiles its segments.
     pub fn from_spec(spec: PathSpec) -> Result<HandPath> {
+        if let Some(frame) = &spec.frame {
+            frame.check()?;
+        }
         if !spec.start.iter().all(|v| v.is_finite()) {
             return Err(Error::Path {
                 reason: format!("start must be finite, got {:?}", spec.start),
@@ -388,6 +467,15 @@ impl HandPath {
             }
         }
         Ok(())
+    }
+
+    /// The model file a run on this path uses: `given` (`--model`), else the path's own
+    /// `model`, else the default arm.
+    pub fn model_file(&self, given: Option<&Path>) -> std::path::PathBuf {
+        given
+            .map(Path::to_path_buf)
+            .or_else(|| self.spec.model.as_ref().map(std::path::PathBuf::from))
+            .unwrap_or_else(|| crate::arm::DEFAULT_MODEL.into())
     }
 
     /// Human-readable name: the spec's name, or "path".

@@ -6,9 +6,11 @@ mod common;
 
 use common::Rng;
 use nalgebra::DVector;
-use redundant_plan::mujoco::{Data, Model};
+use redundant_plan::mujoco::{Data, Model, ObjType};
+use redundant_plan::multibody::placed::PlacedRobot;
 use redundant_plan::multibody::robot::Robot;
 use redundant_plan::multibody::task::{Task, TaskKind};
+use redundant_plan::path::HandPath;
 
 fn iiwa_text() -> String {
     std::fs::read_to_string(common::root().join("models/iiwa14.xml")).unwrap()
@@ -145,4 +147,110 @@ fn iiwa14_redundant_state_identities_and_torque_match_mujoco() {
         worst_tau < 1e-12,
         "torque off MuJoCo's by {worst_tau:e} relative"
     );
+}
+
+fn iiwa_path(frame_origin: &str) -> HandPath {
+    let text = std::fs::read_to_string(common::root().join("paths/iiwa_frame.json")).unwrap();
+    let from = r#""origin": [0.55, 0.0, 0.25]"#;
+    assert!(text.contains(from));
+    HandPath::from_json(&text.replace(from, frame_origin), "iiwa path").unwrap()
+}
+
+#[test]
+fn iiwa14_follows_its_path_from_the_start_key() {
+    let (model, robot) = load("iiwa14.xml");
+    let path = iiwa_path(r#""origin": [0.55, 0.0, 0.25]"#);
+    let placed = PlacedRobot::new(&robot, path.spec.frame);
+    let followed = placed.follow(&path, 1e-3).unwrap();
+    assert_eq!(followed.q.len(), 624);
+    let site = model.name2id(ObjType::Site, "hand").unwrap();
+    let mut data = Data::new(&model);
+    let mut worst_step = 0.0f64;
+    for (i, (s, q)) in followed.s.iter().zip(&followed.q).enumerate() {
+        // MuJoCo puts the nozzle tip on the path, pointing down
+        data.qpos_mut().copy_from_slice(q);
+        data.forward().unwrap();
+        let tip = nalgebra::Vector3::from(data.site_xpos(site).unwrap());
+        let want = placed.target(&path.point(*s).f);
+        assert!(
+            (tip - want).norm() < 1e-9,
+            "tip {tip} off {want} at s = {s}"
+        );
+        let axis_z = data.site_xmat(site).unwrap()[8];
+        assert!((axis_z + 1.0).abs() < 1e-9, "nozzle z . world z = {axis_z}");
+        // Rx = q3 held, and the branch kept: no jumps between points 1 mm apart
+        assert!((q[2] - robot.start.as_ref().unwrap()[2]).abs() < 1e-9);
+        if i > 0 {
+            let d = q
+                .iter()
+                .zip(&followed.q[i - 1])
+                .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+            worst_step = worst_step.max(d);
+        }
+    }
+    assert!(worst_step < 0.01, "a joint moved {worst_step} rad in 1 mm");
+}
+
+#[test]
+fn a_path_out_of_the_iiwas_reach_is_refused_with_its_point() {
+    let (_, robot) = load("iiwa14.xml");
+    let path = iiwa_path(r#""origin": [1.2, 0.0, 0.25]"#);
+    let e = PlacedRobot::new(&robot, path.spec.frame)
+        .follow(&path, 1e-3)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("out of reach") && e.contains("start key"), "{e}");
+}
+
+#[test]
+fn plan_refuses_the_iiwa_path_by_name_and_info_follows_it() {
+    let root = common::root();
+    let run = common::run_bin(
+        "plan",
+        &["paths/iiwa_frame.json", "-o", "/nonexistent/x.json"],
+        &root,
+    );
+    assert_eq!(run.code, Some(2), "{}", run.stderr);
+    assert!(
+        run.stderr.contains("7-joint arm with a pose task"),
+        "{}",
+        run.stderr
+    );
+    let info = common::run_bin("plan", &["paths/iiwa_frame.json", "--info"], &root);
+    assert_eq!(info.code, Some(0), "{}", info.stderr);
+    assert!(
+        info.stdout
+            .contains("followed from the start key by continuity"),
+        "{}",
+        info.stdout
+    );
+    assert!(
+        info.stdout.contains("7 joints, task pose"),
+        "{}",
+        info.stdout
+    );
+}
+
+#[test]
+fn work_frames_are_validated() {
+    let text = std::fs::read_to_string(common::root().join("paths/iiwa_frame.json")).unwrap();
+    let from = r#""rpy_deg": [0.0, 0.0, 0.0]"#;
+    for (to, says) in [
+        (r#""rpy_deg": [0.0, 0.0, 0.0], "scale": 2"#, "unknown field"),
+        (r#""rpy_deg": [0.0, 0.0]"#, "expected an array of length 3"),
+    ] {
+        let e = HandPath::from_json(&text.replace(from, to), "p")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains(says), "{e}");
+    }
+    let e = HandPath::from_json(
+        &text
+            .replace(r#""frame": {"#, r#""frame": [{"#)
+            .replace("0.0]},", "0.0]}],"),
+        "p",
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("frame"), "{e}");
 }

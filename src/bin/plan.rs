@@ -3,6 +3,9 @@
 use clap::{ArgGroup, CommandFactory, Parser};
 use redundant_plan::arm::Arm;
 use redundant_plan::cad;
+use redundant_plan::mujoco::Model;
+use redundant_plan::multibody::placed::PlacedRobot;
+use redundant_plan::multibody::robot::{not_plannable, Robot};
 use redundant_plan::output::OutFile;
 use redundant_plan::path::HandPath;
 use redundant_plan::plan::{check::check, Plan};
@@ -180,7 +183,8 @@ fn plan_one(cli: &Cli, arm: &Arm, path: &HandPath, method: Method) -> Result<Pla
     progress.finish();
     let planned = planned?;
     let secs = t0.elapsed().as_secs_f64();
-    let (plan, report) = planner::checked_plan(&planned, &config, arm, &model_of(cli), path)?;
+    let model = model_of(cli, path);
+    let (plan, report) = planner::checked_plan(&planned, &config, arm, &model, path)?;
     Ok(Planned { plan, secs, report })
 }
 
@@ -276,11 +280,29 @@ fn results_dir(cli: &Cli) -> PathBuf {
         .unwrap_or_else(|| PathBuf::from("results"))
 }
 
-/// The model file of a planning run.
-fn model_of(cli: &Cli) -> PathBuf {
-    cli.model
-        .clone()
-        .unwrap_or_else(|| redundant_plan::arm::DEFAULT_MODEL.into())
+/// The model file of a planning run: `--model`, else the path's own, else the default arm.
+fn model_of(cli: &Cli, path: &HandPath) -> PathBuf {
+    path.model_file(cli.model.as_deref())
+}
+
+/// The planar 3R arm of `file`; another arm the model declares is refused by name.
+fn planar_arm(file: &Path) -> Result<Arm, Error> {
+    let model = Model::from_xml(file)?;
+    Arm::from_model(&model).map_err(|e| not_plannable(&model, file, e))
+}
+
+/// `--info` on an arm other than the planar 3R one: what its model declares, and the path
+/// followed from its start key (refused where the path leaves its reach).
+fn info_robot(model: &Model, file: &Path, path: &HandPath) -> Result<ExitCode, Error> {
+    let robot = Robot::from_model(model)?;
+    print!(
+        "{}",
+        report::robot::robot_summary(&robot, &file.display().to_string())
+    );
+    let followed = PlacedRobot::new(&robot, path.spec.frame).follow(path, 1e-3)?;
+    print!("{}", report::path_summary_plain(path));
+    print!("{}", report::robot::follow_summary(&robot, &followed));
+    Ok(ExitCode::SUCCESS)
 }
 
 /// `--check`: the independent check of an existing plan (exit 1 when it fails).
@@ -365,13 +387,16 @@ fn report_import(cli: &Cli, imported: &cad::Imported) {
 fn run(cli: &Cli, mode: Mode) -> Result<ExitCode, Error> {
     // the check reads its arm from the plan; every other mode reads the model and the path,
     // and the planning modes check the settings before any output or planning
-    let setup = || -> Result<(Arm, HandPath), Error> {
-        let (_model, arm) = Arm::from_file(&model_of(cli))?;
+    let read = || -> Result<HandPath, Error> {
         let (path, imported) = cad::read_path(&cli.path, cli.fillet)?;
         if !cli.quiet {
             report_import(cli, &imported);
         }
-        Ok((arm, path))
+        Ok(path)
+    };
+    let setup = || -> Result<(Arm, HandPath), Error> {
+        let path = read()?;
+        Ok((planar_arm(&model_of(cli, &path))?, path))
     };
     let planning = |(arm, path)| -> Result<(Arm, HandPath), Error> {
         planner::check_config(&config_of(cli, cli.method))?;
@@ -380,9 +405,13 @@ fn run(cli: &Cli, mode: Mode) -> Result<ExitCode, Error> {
     match mode {
         Mode::Check(file) => run_check(cli, &file),
         Mode::Info => {
-            let (arm, path) = setup()?;
-            let model = model_of(cli).display().to_string();
-            print!("{}", report::arm_summary(&arm, &model));
+            let path = read()?;
+            let file = model_of(cli, &path);
+            let model = Model::from_xml(&file)?;
+            let Ok(arm) = Arm::from_model(&model) else {
+                return info_robot(&model, &file, &path);
+            };
+            print!("{}", report::arm_summary(&arm, &file.display().to_string()));
             print!("{}", report::path_summary(&path, &arm));
             Ok(ExitCode::SUCCESS)
         }

@@ -2,6 +2,7 @@
 
 use clap::Parser;
 use redundant_plan::arm::Arm;
+use redundant_plan::multibody::robot::not_plannable;
 use redundant_plan::output::{OutDir, OutFile};
 use redundant_plan::path::HandPath;
 use redundant_plan::planner::{Method, PlannerConfig};
@@ -35,9 +36,9 @@ struct Cli {
     /// Output plan file (its results go beside it, in a folder of the same name).
     #[arg(short, long, default_value = "results/validated.json")]
     output: PathBuf,
-    /// Arm model (MJCF).
-    #[arg(long, default_value = redundant_plan::arm::DEFAULT_MODEL)]
-    model: PathBuf,
+    /// Arm model (MJCF) [default: the path's own `model`, else models/arm3.xml].
+    #[arg(long)]
+    model: Option<PathBuf>,
     /// Planner whose margin is searched (optimal, the fastest, by default; proposed is the
     /// paper's).
     #[arg(long, value_enum, default_value = "optimal")]
@@ -65,7 +66,7 @@ fn checked_speed(
 /// validated speeds of proposed and optimal, into results/methods.md and .csv.
 fn methods_table(
     cli: &Cli,
-    model: &redundant_plan::mujoco::Model,
+    (model, model_file): (&redundant_plan::mujoco::Model, &std::path::Path),
     arm: &Arm,
     harness: &HarnessConfig,
 ) -> Result<(), Error> {
@@ -83,9 +84,21 @@ fn methods_table(
     let mut rows = Vec::new();
     for file in files {
         let path = HandPath::from_file(&file)?;
+        let made_for = path.model_file(cli.model.as_deref());
+        if made_for != model_file {
+            let (p, m) = (file.display(), made_for.display());
+            eprintln!("{p}: made for {m}, not this arm: skipped");
+            continue;
+        }
         let (bound, mut here) = bound_row(arm, &path);
-        here.extend(method_rows(cli, arm, &path));
-        here.extend(validated_rows(cli, model, arm, harness, &path));
+        here.extend(method_rows(model_file, arm, &path));
+        here.extend(validated_rows(
+            cli,
+            (model, model_file),
+            arm,
+            harness,
+            &path,
+        ));
         for r in &here {
             eprintln!("{}", r.line(bound));
         }
@@ -113,7 +126,7 @@ fn bound_row(arm: &Arm, path: &HandPath) -> (f64, Vec<MethodRow>) {
 }
 
 /// Each method's checked speed on the path (proposed with manual and automatic sections).
-fn method_rows(cli: &Cli, arm: &Arm, path: &HandPath) -> Vec<MethodRow> {
+fn method_rows(model_file: &std::path::Path, arm: &Arm, path: &HandPath) -> Vec<MethodRow> {
     use redundant_plan::planner::SectionMode;
     let variants = [
         ("proposed", Method::Proposed, SectionMode::Manual),
@@ -139,7 +152,7 @@ fn method_rows(cli: &Cli, arm: &Arm, path: &HandPath) -> Vec<MethodRow> {
                 ..PlannerConfig::default()
             };
             let t0 = std::time::Instant::now();
-            let speed = checked_speed(arm, &cli.model, path, &config).map_err(|e| e.to_string());
+            let speed = checked_speed(arm, model_file, path, &config).map_err(|e| e.to_string());
             MethodRow {
                 path: path.name().to_string(),
                 method: label.into(),
@@ -153,7 +166,7 @@ fn method_rows(cli: &Cli, arm: &Arm, path: &HandPath) -> Vec<MethodRow> {
 /// The validated speeds (margin search in the harness) of proposed and optimal on the path.
 fn validated_rows(
     cli: &Cli,
-    model: &redundant_plan::mujoco::Model,
+    (model, model_file): (&redundant_plan::mujoco::Model, &std::path::Path),
     arm: &Arm,
     harness: &HarnessConfig,
     path: &HandPath,
@@ -169,7 +182,7 @@ fn validated_rows(
             let setup = Setup {
                 model,
                 arm,
-                model_file: &cli.model,
+                model_file,
                 path,
                 base: &base,
                 harness,
@@ -217,15 +230,17 @@ fn destinations(output: &std::path::Path) -> Result<(OutFile, OutDir), Error> {
 }
 
 fn run(cli: &Cli) -> Result<(), Error> {
-    let (model, arm) = Arm::from_file(&cli.model)?;
     // a G-code or DXF path as `plan` reads it (without --fillet: corners are refused)
     let (path, _) = redundant_plan::cad::read_path(&cli.path, None)?;
+    let model_file = path.model_file(cli.model.as_deref());
+    let model = redundant_plan::mujoco::Model::from_xml(&model_file)?;
+    let arm = Arm::from_model(&model).map_err(|e| not_plannable(&model, &model_file, e))?;
     let harness = match &cli.config {
         Some(f) => HarnessConfig::from_file(f)?,
         None => HarnessConfig::default(),
     };
     if cli.methods {
-        return methods_table(cli, &model, &arm, &harness);
+        return methods_table(cli, (&model, &model_file), &arm, &harness);
     }
     let range = [cli.margins[0], cli.margins[1]];
     let bar = margin_bar(range, cli.resolution);
@@ -256,7 +271,7 @@ fn run(cli: &Cli) -> Result<(), Error> {
     let setup = Setup {
         model: &model,
         arm: &arm,
-        model_file: &cli.model,
+        model_file: &model_file,
         path: &path,
         base: &base,
         harness: &harness,

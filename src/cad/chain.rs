@@ -127,5 +127,7 @@ pub fn spec(pieces: &[Piece], name: &str, description: String) -> Result<PathSpe
         start: [start.x, start.y],
         heading_deg: first.headings().0.to_degrees(),
         segments: pieces.iter().map(Piece::spec).collect(),
+        model: None,
+        frame: None,
     })
 }

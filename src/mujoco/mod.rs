@@ -172,6 +172,10 @@ model_array! {
     jnt_axis: f64, njnt, 3;
     /// Joint position in the body frame, m: njnt x 3.
     jnt_pos: f64, njnt, 3;
+    /// Whether each joint's range applies (1) or not (0): njnt.
+    jnt_limited: u8, njnt, 1;
+    /// Joint range (lo, hi), rad for hinges: njnt x 2.
+    jnt_range: f64, njnt, 2;
     /// Coulomb friction (frictionloss) per dof, N m: nv.
     dof_frictionloss: f64, nv, 1;
     /// Viscous damping per dof, N m s/rad: nv.

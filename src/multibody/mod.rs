@@ -13,6 +13,7 @@ pub mod dynamics;
 pub mod ik;
 pub mod kinematics;
 pub mod null_space;
+pub mod placed;
 pub mod point;
 pub mod robot;
 pub mod task;
@@ -81,6 +82,8 @@ pub struct Link {
     pub inertia: M3,
     /// Rotor inertia (MuJoCo's armature) on the joint, kg m^2.
     pub armature: f64,
+    /// The joint's range (lo, hi), rad, when the model limits it.
+    pub range: Option<(f64, f64)>,
 }
 
 /// A serial chain of hinge joints from the base to the hand site.
@@ -221,6 +224,10 @@ impl Chain {
                     com,
                     inertia,
                     armature: model.dof_armature()[k],
+                    range: (model.jnt_limited()[k] != 0).then(|| {
+                        let r = model.jnt_range();
+                        (r[2 * k], r[2 * k + 1])
+                    }),
                 }
             })
             .collect();
@@ -235,6 +242,14 @@ impl Chain {
     /// Number of joints n.
     pub fn dof(&self) -> usize {
         self.links.len()
+    }
+
+    /// The first joint (0-based) of q (n, rad) outside its range, if any.
+    pub fn out_of_range(&self, q: &[f64]) -> Option<usize> {
+        self.links
+            .iter()
+            .zip(q)
+            .position(|(l, &x)| l.range.is_some_and(|(lo, hi)| !(lo..=hi).contains(&x)))
     }
 }
 

@@ -41,6 +41,18 @@ pub fn arm_summary(arm: &Arm, model_file: &str) -> String {
 
 /// The path's length, segments and junctions, and whether the arm reaches every point.
 pub fn path_summary(path: &HandPath, arm: &Arm) -> String {
+    let mut out = path_summary_plain(path);
+    let reach = match path.check_reach(arm, 1e-3) {
+        Ok(()) => "every point within reach".to_string(),
+        Err(e) => e.to_string(),
+    };
+    let _ = writeln!(out, "  {reach}");
+    out
+}
+
+/// The path's geometry: length, segments, the tightest arc, its ends (m, in its own plane),
+/// and its work frame when it has one.
+pub fn path_summary_plain(path: &HandPath) -> String {
     let mut out = String::new();
     let arcs: Vec<f64> = path
         .spec
@@ -71,11 +83,13 @@ pub fn path_summary(path: &HandPath, arm: &Arm) -> String {
         "  from ({:.4}, {:.4}) m to ({:.4}, {:.4}) m",
         start.x, start.y, end.x, end.y
     );
-    let reach = match path.check_reach(arm, 1e-3) {
-        Ok(()) => "every point within reach".to_string(),
-        Err(e) => e.to_string(),
-    };
-    let _ = writeln!(out, "  {reach}");
+    if let Some(f) = &path.spec.frame {
+        let _ = writeln!(
+            out,
+            "  in the work frame at ({:.4}, {:.4}, {:.4}) m, roll/pitch/yaw ({:.2}, {:.2}, {:.2}) deg",
+            f.origin[0], f.origin[1], f.origin[2], f.rpy_deg[0], f.rpy_deg[1], f.rpy_deg[2]
+        );
+    }
     out
 }
 
@@ -255,6 +269,7 @@ pub mod methods;
 pub mod page;
 pub mod plots;
 pub mod progress;
+pub mod robot;
 pub mod simfiles;
 
 /// Writes `bound.csv` (s, bound, what binds) and `bound.svg` (`out`, from [`outputs`]);

@@ -1,0 +1,177 @@
+//! A robot with the work plane its path lies in: the 2-D path's points and rates as task
+//! targets (for `pose`: placed by the path's frame, the hand's orientation fixed to it; for
+//! `planar`: x, y as they are), and the configurations along the path from the start key by
+//! continuity (the inverse kinematics' branch).
+
+use super::ik::Solved;
+use super::robot::Robot;
+use super::task::{Task, TaskKind};
+use super::V3;
+use crate::arm::Vec2;
+use crate::error::{Error, Result};
+use crate::path::{HandPath, WorkFrame};
+use nalgebra::{DVector, Rotation3};
+
+/// Largest move of the hand target between two solves on the way from the start key to the
+/// path's start, m (and 0.1 rad of turn).
+const APPROACH_STEP: f64 = 0.005;
+
+/// A robot and its path's work plane.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlacedRobot<'a> {
+    /// The arm.
+    pub robot: &'a Robot,
+    /// Where the path lies (the base frame when the path gives none).
+    pub frame: WorkFrame,
+    /// The task along the path (the hand's orientation fixed for `pose`).
+    pub task: Task,
+}
+
+/// Configurations along a path at one Rx.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Followed {
+    /// Arc lengths, m.
+    pub s: Vec<f64>,
+    /// q (n, rad) at each s.
+    pub q: Vec<Vec<f64>>,
+    /// Most Newton iterations any point took.
+    pub most_iterations: usize,
+}
+
+impl<'a> PlacedRobot<'a> {
+    /// The robot with `frame` (the base frame when `None`); for `pose`, the hand's z axis
+    /// along the frame's -z, turned about it as at the start key (its x axis projected onto
+    /// the plane; the frame's x without a key).
+    pub fn new(robot: &'a Robot, frame: Option<WorkFrame>) -> PlacedRobot<'a> {
+        let frame = frame.unwrap_or(WorkFrame::BASE);
+        let key_x = robot
+            .start
+            .as_ref()
+            .map_or(frame.rotation().column(0).into_owned(), |q| {
+                let chain = &robot.chain;
+                chain
+                    .hand_frame(&chain.placement(q))
+                    .rot
+                    .column(0)
+                    .into_owned()
+            });
+        let task = match robot.task {
+            TaskKind::Planar => Task::Planar,
+            TaskKind::Pose => Task::Pose {
+                rot: frame.hand_rotation(&key_x),
+            },
+        };
+        PlacedRobot { robot, frame, task }
+    }
+
+    /// The hand target (3, m, base frame) of path point f: (x, y, 0) for `planar`.
+    pub fn target(&self, f: &Vec2) -> V3 {
+        match self.task {
+            Task::Planar => V3::new(f.x, f.y, 0.0),
+            Task::Pose { .. } => self.frame.place(f),
+        }
+    }
+
+    /// A path velocity or acceleration (m/s, m/s^2) as the task's m rates: [R (v, 0); 0] for
+    /// `pose` (the orientation held), v for `planar`.
+    pub fn task_rates(&self, v: &Vec2) -> DVector<f64> {
+        match self.task {
+            Task::Planar => DVector::from_column_slice(v.as_slice()),
+            Task::Pose { .. } => {
+                let d = self.frame.direction(v);
+                DVector::from_column_slice(&[d.x, d.y, d.z, 0.0, 0.0, 0.0])
+            }
+        }
+    }
+
+    /// q with the hand at path point f and Sigma . q = rx, by Newton from `start`.
+    pub fn solve(&self, f: &Vec2, rx: f64, start: &[f64]) -> Result<Solved> {
+        let target = self.target(f);
+        self.robot
+            .chain
+            .inverse_kinematics(&self.task, &self.robot.sigma, &target, rx, start)
+    }
+
+    /// The start key's q moved to the path's start (the hand target and orientation moved in
+    /// steps of [`APPROACH_STEP`], Rx held at the key's), then along the path every `step` m at
+    /// that Rx: the branch the planner follows. Refused where the inverse kinematics loses the
+    /// way or a joint leaves its range, naming the point.
+    pub fn follow(&self, path: &HandPath, step: f64) -> Result<Followed> {
+        let chain = &self.robot.chain;
+        let key = self.robot.start.clone().ok_or_else(|| Error::ModelField {
+            field: "key start".into(),
+            reason: "missing: following the path needs the start configuration".into(),
+        })?;
+        let rx: f64 = self.robot.sigma.iter().zip(&key).map(|(s, q)| s * q).sum();
+        let f0 = path.point(0.0).f;
+        let refuse = |s: f64, f: Vec2, why: String| Error::Unreachable {
+            s,
+            x: f.x,
+            y: f.y,
+            reason: why,
+        };
+        let mut q = self.approach(&key, rx, &f0).map_err(|e| {
+            refuse(
+                0.0,
+                f0,
+                format!("not reached from the start key by continuity: {e}"),
+            )
+        })?;
+        let n = (path.length / step).ceil().max(1.0) as usize;
+        let mut out = Followed {
+            s: Vec::with_capacity(n + 1),
+            q: Vec::with_capacity(n + 1),
+            most_iterations: 0,
+        };
+        for i in 0..=n {
+            let s = path.length * i as f64 / n as f64;
+            let f = path.point(s).f;
+            let solved = self
+                .solve(&f, rx, &q)
+                .map_err(|e| refuse(s, f, format!("the inverse kinematics loses the way: {e}")))?;
+            if let Some(j) = chain.out_of_range(&solved.q) {
+                let why = format!("joint {} leaves its range ({:.4} rad)", j + 1, solved.q[j]);
+                return Err(refuse(s, f, why));
+            }
+            out.most_iterations = out.most_iterations.max(solved.iterations);
+            q = solved.q;
+            out.s.push(s);
+            out.q.push(q.clone());
+        }
+        Ok(out)
+    }
+
+    /// From the key's q to the path's start f0 at Rx = rx: the hand's target moved in a
+    /// straight line and its orientation turned about one axis, in equal steps.
+    fn approach(&self, key: &[f64], rx: f64, f0: &Vec2) -> Result<Vec<f64>> {
+        let chain = &self.robot.chain;
+        let from = chain.hand_frame(&chain.placement(key));
+        let to = self.target(f0);
+        // the turn w with R_to = R_from exp(w), zero for a planar task
+        let turn = match self.task {
+            Task::Planar => V3::zeros(),
+            Task::Pose { rot } => {
+                Rotation3::from_matrix_unchecked(from.rot.transpose() * rot).scaled_axis()
+            }
+        };
+        let steps = ((to - from.pos).norm() / APPROACH_STEP)
+            .max(turn.norm() / 0.1)
+            .ceil()
+            .max(1.0) as usize;
+        let mut q = key.to_vec();
+        for i in 1..=steps {
+            let t = i as f64 / steps as f64;
+            let task = match self.task {
+                Task::Planar => Task::Planar,
+                Task::Pose { .. } => Task::Pose {
+                    rot: from.rot * Rotation3::from_scaled_axis(turn * t).into_inner(),
+                },
+            };
+            let target = from.pos + t * (to - from.pos);
+            q = chain
+                .inverse_kinematics(&task, &self.robot.sigma, &target, rx, &q)?
+                .q;
+        }
+        Ok(q)
+    }
+}
