@@ -14,6 +14,7 @@ pub mod chain;
 pub mod config;
 pub mod difficult;
 pub mod easy;
+pub mod model;
 pub mod motion;
 pub mod optimal;
 pub mod problem;

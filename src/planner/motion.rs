@@ -5,6 +5,7 @@
 
 use super::chain::{Chain, Stats};
 use super::config::RampConfig;
+use super::model::{ArmModel, ModelConfig, ModelPoint, VectorOf};
 use super::problem::Problem;
 use super::step::{Choice, Node, Stepper};
 use super::stop::Stop;
@@ -16,19 +17,19 @@ use crate::plan::Phase;
 
 /// One sample of the planned motion (sample k at t = k dt).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct MotionSample {
+pub struct MotionSample<V = Vec3> {
     /// Phase.
     pub phase: Phase,
     /// Arc length (negative on the lead-in, beyond L on the lead-out), m.
     pub s: f64,
-    /// Joint angles (q1 unwrapped along the motion), rad.
-    pub q: Vec3,
-    /// Joint velocities, rad/s.
-    pub qd: Vec3,
-    /// Joint accelerations with this sample's Ra, rad/s^2.
-    pub qdd: Vec3,
-    /// Joint torques of (1) with this sample's Ra, N m.
-    pub tau: Vec3,
+    /// Joint angles (n; made continuous along the motion), rad.
+    pub q: V,
+    /// Joint velocities (n), rad/s.
+    pub qd: V,
+    /// Joint accelerations with this sample's Ra (n), rad/s^2.
+    pub qdd: V,
+    /// Joint torques of (1) with this sample's Ra (n), N m.
+    pub tau: V,
     /// Redundant pose, velocity and acceleration (held over the interval).
     pub rx: f64,
     /// Rv, rad/s.
@@ -65,7 +66,11 @@ impl Profile for Ramp {
 }
 
 /// Replays Ra on a track from `start`, every step keeping the limits.
-fn replay<'a>(stepper: &Stepper<'a>, start: Node, ras: &[f64]) -> Option<Vec<Node>> {
+fn replay<A: ArmModel>(
+    stepper: &Stepper<A>,
+    start: Node<A::Point>,
+    ras: &[f64],
+) -> Option<Vec<Node<A::Point>>> {
     let mut nodes = vec![start];
     for &ra in ras {
         let last = nodes.last()?;
@@ -75,9 +80,9 @@ fn replay<'a>(stepper: &Stepper<'a>, start: Node, ras: &[f64]) -> Option<Vec<Nod
 }
 
 /// A ramp from or to rest, as found.
-struct RampMotion {
+struct RampMotion<P> {
     /// Its nodes, one per sample (intervals + 1).
-    nodes: Vec<Node>,
+    nodes: Vec<Node<P>>,
     /// Ra per interval, rad/s^2.
     ras: Vec<f64>,
     /// The hand acceleration used (its magnitude), m/s^2.
@@ -86,7 +91,7 @@ struct RampMotion {
 
 /// Guidance over a ramp: the Ra that makes Rv fall linearly to 0 in the remaining time t (s):
 /// Rvdot = Ra + drift = -Rv / t, the drift Udot^T qd being (10) at Ra = 0.
-fn to_rest(node: &Node, t: f64) -> f64 {
+fn to_rest<P: ModelPoint>(node: &Node<P>, t: f64) -> f64 {
     -node.x.rv / t - node.point.state_derivative(0.0)[1]
 }
 
@@ -129,13 +134,13 @@ fn ramp_track(path: &HandPath, s0: f64, sd0: f64, a: f64, n: usize, dt: f64) -> 
 
 /// The ramp-in: nodes from rest at the lead-in's start to `first` (the path's sample 0), grown
 /// backwards with Rv guided to 0 at the start; then replayed forwards.
-fn ramp_in(
+fn ramp_in<A: ArmModel>(
     path: &HandPath,
-    stepper: &Stepper,
-    first: &Node,
+    stepper: &Stepper<A>,
+    first: &Node<A::Point>,
     sd: f64,
     a: f64,
-) -> Option<RampMotion> {
+) -> Option<RampMotion<A::Point>> {
     let dt = stepper.track.dt;
     let (n, a) = ramp_samples(sd, a, dt);
     let track = ramp_track(path, -0.5 * sd * n as f64 * dt, 0.0, a, n, dt);
@@ -166,14 +171,14 @@ fn ramp_in(
 }
 
 /// The ramp-out: nodes from `last` (the path's final sample) to rest, Rv guided to 0.
-fn ramp_out(
+fn ramp_out<A: ArmModel>(
     path: &HandPath,
-    stepper: &Stepper,
-    last: &Node,
+    stepper: &Stepper<A>,
+    last: &Node<A::Point>,
     s: f64,
     sd: f64,
     a: f64,
-) -> Option<RampMotion> {
+) -> Option<RampMotion<A::Point>> {
     let dt = stepper.track.dt;
     let (n, a) = ramp_samples(sd, a, dt);
     let track = ramp_track(path, s, sd, -a, n, dt);
@@ -206,18 +211,18 @@ pub const RAMP_TRIES: usize = 8;
 
 /// A chain and the motion generated from it, ramps included.
 #[derive(Debug, Clone)]
-pub struct Generated {
+pub struct Generated<V = Vec3> {
     /// The chain: branch, speed, start state and Ra per interval of the path.
     pub chain: Chain,
     /// Its motion with the ramps, every dt.
-    pub motion: Motion,
+    pub motion: Motion<V>,
 }
 
 /// What a method found: the fastest motion and the search's counters.
 #[derive(Debug, Clone)]
-pub struct Found {
+pub struct Found<V = Vec3> {
     /// The fastest chain and its motion.
-    pub generated: Generated,
+    pub generated: Generated<V>,
     /// Counters of the search (`ra0` counts nothing; `optimal` only the speeds tried).
     pub stats: Stats,
 }
@@ -225,9 +230,12 @@ pub struct Found {
 /// The first of (at most [`RAMP_TRIES`] of) `chains` whose motion, ramps included, keeps the
 /// limits ([`generate`] succeeds), with that motion; the candidates generated in parallel;
 /// samples every dt (s).
-pub fn first_with_ramps(problem: &Problem, chains: &[Chain]) -> Option<Generated> {
+pub fn first_with_ramps<A: ArmModel>(
+    problem: &Problem<A>,
+    chains: &[Chain],
+) -> Option<Generated<VectorOf<A::Point>>> {
     use rayon::prelude::*;
-    let motions: Vec<Option<Motion>> = chains
+    let motions: Vec<Option<Motion<VectorOf<A::Point>>>> = chains
         .par_iter()
         .take(RAMP_TRIES)
         .map(|c| generate(problem, c).ok())
@@ -243,10 +251,10 @@ pub fn first_with_ramps(problem: &Problem, chains: &[Chain]) -> Option<Generated
 /// Whether some ramp from rest (the configured acceleration, halved up to five times) reaches
 /// `first`, the state at the path's sample 0 on `stepper`'s track, at hand speed sd (m/s),
 /// within the limits.
-pub fn ramp_in_feasible(
+pub fn ramp_in_feasible<A: ArmModel>(
     path: &HandPath,
-    stepper: &Stepper,
-    first: &Node,
+    stepper: &Stepper<A>,
+    first: &Node<A::Point>,
     sd: f64,
     ramp: &RampConfig,
 ) -> bool {
@@ -254,13 +262,18 @@ pub fn ramp_in_feasible(
 }
 
 /// A motion sample from a node with the Ra held on its interval.
-pub(super) fn sample(phase: Phase, s: f64, node: &Node, ra: f64) -> MotionSample {
+pub(super) fn sample<P: ModelPoint>(
+    phase: Phase,
+    s: f64,
+    node: &Node<P>,
+    ra: f64,
+) -> MotionSample<VectorOf<P>> {
     let p = &node.point;
     MotionSample {
         phase,
         s,
-        q: p.config.q(),
-        qd: p.qd,
+        q: p.config().q(),
+        qd: p.qd(),
         qdd: p.joint_acceleration(ra),
         tau: p.torque(ra),
         rx: node.x.rx,
@@ -270,14 +283,19 @@ pub(super) fn sample(phase: Phase, s: f64, node: &Node, ra: f64) -> MotionSample
 }
 
 /// A sample at rest at `node`'s pose: qd = qdd = 0, tau = 0 (no motion, sign(0) = 0).
-pub(super) fn rest(phase: Phase, s: f64, node: &Node) -> MotionSample {
+pub(super) fn rest<P: ModelPoint>(
+    phase: Phase,
+    s: f64,
+    node: &Node<P>,
+) -> MotionSample<VectorOf<P>> {
+    let zeros = P::Config::zeros();
     MotionSample {
         phase,
         s,
-        q: node.point.config.q(),
-        qd: Vec3::zeros(),
-        qdd: Vec3::zeros(),
-        tau: Vec3::zeros(),
+        q: node.point.config().q(),
+        qd: zeros,
+        qdd: zeros,
+        tau: zeros,
         rx: node.x.rx,
         rv: 0.0,
         ra: 0.0,
@@ -286,9 +304,9 @@ pub(super) fn rest(phase: Phase, s: f64, node: &Node) -> MotionSample {
 
 /// The generated motion with its ramps.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Motion {
+pub struct Motion<V = Vec3> {
     /// Samples at t = k dt.
-    pub samples: Vec<MotionSample>,
+    pub samples: Vec<MotionSample<V>>,
     /// Ramp-in hand acceleration actually used, m/s^2.
     pub ramp_in_acceleration: f64,
     /// Ramp-out hand deceleration actually used, m/s^2.
@@ -297,7 +315,10 @@ pub struct Motion {
 
 /// Replays the chain on the path and adds the ramps; a ramp's acceleration is halved (up to
 /// five times) until its motion keeps the limits. Samples every dt (s) of the problem.
-pub fn generate(problem: &Problem, chain: &Chain) -> Result<Motion> {
+pub fn generate<A: ArmModel>(
+    problem: &Problem<A>,
+    chain: &Chain,
+) -> Result<Motion<VectorOf<A::Point>>> {
     let (path, ramp) = (problem.path, &problem.ramp);
     let track = problem.track(chain.speed);
     let st = problem.stepper(&track, chain.elbow);
@@ -311,7 +332,7 @@ pub fn generate(problem: &Problem, chain: &Chain) -> Result<Motion> {
         .ok_or_else(|| fail(0.0, Stop::StartOutside))?;
     let nodes = replay(&st, start, &chain.ras).ok_or_else(|| fail(0.0, Stop::NoReplay))?;
     let n = track.intervals();
-    let tries = |f: &dyn Fn(f64) -> Option<RampMotion>| {
+    let tries = |f: &dyn Fn(f64) -> Option<RampMotion<A::Point>>| {
         (0..6).find_map(|i| f(ramp.acceleration / 2f64.powi(i)))
     };
     let into = tries(&|a| ramp_in(path, &st, &nodes[0], chain.speed, a))
@@ -330,7 +351,7 @@ pub fn generate(problem: &Problem, chain: &Chain) -> Result<Motion> {
         out.push(sample(Phase::Path, sample_k.s, node, *ra));
     }
     out.extend(whole.ramp_out(&out_of, s_n));
-    unwrap_q1(&mut out);
+    unwrap_q::<A::Config>(&mut out);
     Ok(Motion {
         samples: out,
         ramp_in_acceleration: into.acceleration,
@@ -349,7 +370,7 @@ struct Whole {
 impl Whole {
     /// The samples at rest, then the ramp-in's samples (s = s0 + a t^2 / 2 from s0 = -sd^2/(2a)
     /// behind the path's start), up to the path's first sample.
-    fn ramp_in(&self, ramp: &RampMotion) -> Vec<MotionSample> {
+    fn ramp_in<P: ModelPoint>(&self, ramp: &RampMotion<P>) -> Vec<MotionSample<VectorOf<P>>> {
         let (dt, a) = (self.dt, ramp.acceleration);
         let in_s0 = -0.5 * self.sd * (ramp.ras.len() as f64 * dt);
         let mut out = vec![rest(Phase::RampIn, in_s0, &ramp.nodes[0]); self.hold];
@@ -363,7 +384,11 @@ impl Whole {
 
     /// The ramp-out's samples from the path's last sample at s_n (m) (s = s_n + sd t - a t^2 / 2),
     /// then the samples at rest.
-    fn ramp_out(&self, ramp: &RampMotion, s_n: f64) -> Vec<MotionSample> {
+    fn ramp_out<P: ModelPoint>(
+        &self,
+        ramp: &RampMotion<P>,
+        s_n: f64,
+    ) -> Vec<MotionSample<VectorOf<P>>> {
         let (dt, a, sd) = (self.dt, ramp.acceleration, self.sd);
         // s = s_n + sd t - a t^2 / 2
         let track_s = |t: f64| s_n + sd * t - 0.5 * a * t * t;
@@ -379,16 +404,14 @@ impl Whole {
     }
 }
 
-/// Makes q1 continuous along the motion (q3 = Rx - q1 - q2 follows).
-pub(super) fn unwrap_q1(samples: &mut [MotionSample]) {
-    let two_pi = 2.0 * std::f64::consts::PI;
-    let mut prev: Option<f64> = None;
+/// Makes q continuous along the motion where the model's angles wrap
+/// ([`ModelConfig::continue_from`]).
+pub(super) fn unwrap_q<C: ModelConfig>(samples: &mut [MotionSample<C::Vector>]) {
+    let mut prev: Option<C::Vector> = None;
     for s in samples {
-        if let Some(p) = prev {
-            let turns = ((p - s.q[0]) / two_pi).round();
-            s.q[0] += turns * two_pi;
-            s.q[2] -= turns * two_pi;
+        if let Some(p) = &prev {
+            C::continue_from(p, &mut s.q);
         }
-        prev = Some(s.q[0]);
+        prev = Some(s.q);
     }
 }

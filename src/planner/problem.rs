@@ -4,36 +4,59 @@
 //! (the problem object of toppra's `algorithm/`: path, constraints and grid in one place).
 
 use super::config::{RampConfig, SearchConfig};
-use super::step::{Limits, Stepper};
+use super::model::{ArmModel, LimitsOf, VectorOf};
+use super::step::{limits_of, Limits, Stepper};
 use super::track::Track;
 use crate::arm::{Arm, Elbow, Vec3};
 use crate::path::HandPath;
 
 /// Everything a method needs besides its own settings.
-#[derive(Debug, Clone, Copy)]
-pub struct Problem<'a> {
+#[derive(Debug)]
+pub struct Problem<'a, A: ArmModel = Arm> {
     /// The arm.
-    pub arm: &'a Arm,
+    pub arm: &'a A,
     /// The hand path.
     pub path: &'a HandPath,
     /// Planning limits: tau_lim (1 - margin) N m, qd_lim rad/s.
-    pub limits: Limits,
-    /// Sigma (1x3): Rx = Sigma q.
-    pub sigma: Vec3,
+    pub limits: Limits<LimitsOf<A::Point>>,
+    /// Sigma (n): Rx = Sigma q.
+    pub sigma: VectorOf<A::Point>,
     /// Sample period, s.
     pub dt: f64,
     /// Ramps in and out.
     pub ramp: RampConfig,
 }
 
+impl<A: ArmModel> Clone for Problem<'_, A> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+
+impl<A: ArmModel> Copy for Problem<'_, A> {}
+
 impl<'a> Problem<'a> {
-    /// The problem of `path` on `arm` under the search settings (margin, Sigma, dt, ramps).
+    /// The problem of `path` on the Table I arm under the search settings (margin, Sigma, dt,
+    /// ramps).
     pub fn new(arm: &'a Arm, path: &'a HandPath, config: &SearchConfig) -> Problem<'a> {
+        Problem::of(arm, path, config, Vec3::from(config.sigma))
+    }
+}
+
+impl<'a, A: ArmModel> Problem<'a, A> {
+    /// The problem of `path` on any arm with its Sigma, under the search settings (margin,
+    /// dt, ramps).
+    pub fn of(
+        arm: &'a A,
+        path: &'a HandPath,
+        config: &SearchConfig,
+        sigma: VectorOf<A::Point>,
+    ) -> Problem<'a, A> {
         Problem {
             arm,
             path,
-            limits: Limits::new(arm, config.margin),
-            sigma: Vec3::from(config.sigma),
+            limits: limits_of(arm, config.margin),
+            sigma,
             dt: config.dt,
             ramp: config.ramp,
         }
@@ -45,7 +68,7 @@ impl<'a> Problem<'a> {
     }
 
     /// The stepper of (10) on branch `elbow` along `track`.
-    pub fn stepper<'t>(&self, track: &'t Track, elbow: Elbow) -> Stepper<'t>
+    pub fn stepper<'t>(&self, track: &'t Track, elbow: Elbow) -> Stepper<'t, A>
     where
         'a: 't,
     {

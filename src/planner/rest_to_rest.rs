@@ -5,7 +5,8 @@
 //! computes its viable sets over all of it, so that a speed counts only with ramps from and to
 //! rest that keep the limits — the ramps are part of the problem, not fitted afterwards.
 
-use super::motion::{ramp_samples, rest, sample, unwrap_q1, Motion};
+use super::model::{ArmModel, ModelPoint, VectorOf};
+use super::motion::{ramp_samples, rest, sample, unwrap_q, Motion};
 use super::problem::Problem;
 use super::step::Node;
 use super::track::{Profile, Track};
@@ -81,7 +82,7 @@ impl Profile for Trapezoid {
 impl RestToRest {
     /// The track at hand speed sd (m/s) with ramps at about a_in and a_out (m/s^2, rounded to
     /// whole samples of the problem's dt); the path's part as [`Problem::track`] samples it.
-    pub fn new(problem: &Problem, sd: f64, a_in: f64, a_out: f64) -> RestToRest {
+    pub fn new<A: ArmModel>(problem: &Problem<A>, sd: f64, a_in: f64, a_out: f64) -> RestToRest {
         let dt = problem.dt;
         let n_path = Track::constant_speed_intervals(problem.path, sd, dt);
         let (n_in, a_in) = ramp_samples(sd, a_in, dt);
@@ -133,7 +134,12 @@ impl RestToRest {
     /// The motion of `nodes` (one per sample, at rest at the first and the last) with `ras`
     /// (rad/s^2, one per interval): held at rest for `hold` samples before and `hold + 1` after
     /// (as [`super::motion::generate`] lays it out).
-    pub fn motion(&self, nodes: &[Node], ras: &[f64], hold: usize) -> Motion {
+    pub fn motion<P: ModelPoint>(
+        &self,
+        nodes: &[Node<P>],
+        ras: &[f64],
+        hold: usize,
+    ) -> Motion<VectorOf<P>> {
         let samples = &self.track.samples;
         let mut out = vec![rest(Phase::RampIn, samples[0].s, &nodes[0]); hold];
         for (k, ra) in ras.iter().enumerate() {
@@ -142,7 +148,7 @@ impl RestToRest {
         let last = ras.len();
         let rest_out = rest(Phase::RampOut, samples[last].s, &nodes[last]);
         out.extend(std::iter::repeat_n(rest_out, hold + 1));
-        unwrap_q1(&mut out);
+        unwrap_q::<P::Config>(&mut out);
         Motion {
             samples: out,
             ramp_in_acceleration: self.a_in,

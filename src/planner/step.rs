@@ -5,32 +5,38 @@
 //! ([`Choice`]) that keeps |tau| <= tau_lim at the interval's start, at its end (Ra still held),
 //! on both sides of every acceleration jump inside it, and |qd| <= qd_lim at its end.
 
+use super::model::{ArmModel, LimitsOf, ModelConfig, ModelPoint, VectorOf};
 use super::stop::Binding;
 use super::track::Track;
-use crate::arm::{Arm, Elbow, Vec3};
-use crate::redundancy::{state_rate, Bounds, Configuration, RedundantPoint, TaskPoint};
+use crate::arm::{Arm, Elbow};
+use crate::redundancy::{Bounds, RedundantPoint, TaskPoint};
 use nalgebra::{Matrix2, Vector2};
 
 /// Below this joint speed (rad/s) at an acceleration jump inside an interval, the joint may be
 /// reversing there: its Coulomb friction is taken with both signs.
 pub const AMBIGUOUS_SPEED: f64 = 0.02;
 
-/// Planning limits: Table I's tau_lim scaled by (1 - margin), and qd_lim.
+/// Planning limits: the arm's tau_lim scaled by (1 - margin), and qd_lim (n each).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Limits {
+pub struct Limits<L = [f64; 3]> {
     /// Torque limits used while planning, N m.
-    pub torque: [f64; 3],
+    pub torque: L,
     /// Joint velocity limits, rad/s.
-    pub velocity: [f64; 3],
+    pub velocity: L,
 }
 
 impl Limits {
-    /// tau_lim (1 - margin) and qd_lim of the arm.
+    /// tau_lim (1 - margin) and qd_lim of the Table I arm.
     pub fn new(arm: &Arm, margin: f64) -> Limits {
-        Limits {
-            torque: arm.torque_limit.map(|t| t * (1.0 - margin)),
-            velocity: arm.velocity_limit,
-        }
+        limits_of(arm, margin)
+    }
+}
+
+/// tau_lim (1 - margin) and qd_lim of any arm.
+pub fn limits_of<A: ArmModel>(arm: &A, margin: f64) -> Limits<LimitsOf<A::Point>> {
+    Limits {
+        torque: arm.scaled(&arm.torque_limit(), 1.0 - margin),
+        velocity: arm.velocity_limit(),
     }
 }
 
@@ -45,13 +51,13 @@ pub struct State {
 
 /// A state at sample k that satisfies the velocity limits and has some admissible Ra.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Node {
+pub struct Node<P = RedundantPoint> {
     /// Sample index.
     pub k: usize,
     /// The state.
     pub x: State,
     /// Kinematics and dynamics there, for the interval that starts at k.
-    pub point: RedundantPoint,
+    pub point: P,
 }
 
 /// How to pick Ra inside the admissible interval [F, G].
@@ -70,50 +76,87 @@ pub enum Choice {
 
 /// One interval taken.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Step {
+pub struct Step<P = RedundantPoint> {
     /// Ra held over the interval, rad/s^2.
     pub ra: f64,
     /// Admissible interval of Ra over the interval, rad/s^2.
     pub bounds: Bounds,
     /// The state reached at k + 1.
-    pub next: Node,
+    pub next: Node<P>,
 }
 
+/// A backward step: the node it starts from and the step to the node it was asked for.
+pub type BackStep<P> = (Node<P>, Step<P>);
+
 /// Steps along a track on one elbow branch under given limits.
-#[derive(Debug, Clone, Copy)]
-pub struct Stepper<'a> {
+#[derive(Debug)]
+pub struct Stepper<'a, A: ArmModel = Arm> {
     /// The arm.
-    pub arm: &'a Arm,
-    /// Sigma (1x3).
-    pub sigma: Vec3,
+    pub arm: &'a A,
+    /// Sigma (n).
+    pub sigma: VectorOf<A::Point>,
     /// Planning limits.
-    pub limits: Limits,
+    pub limits: Limits<LimitsOf<A::Point>>,
     /// Elbow branch of the inverse kinematics (4).
     pub elbow: Elbow,
     /// The sampled hand motion.
     pub track: &'a Track,
 }
 
-impl<'a> Stepper<'a> {
+impl<A: ArmModel> Clone for Stepper<'_, A> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+
+impl<A: ArmModel> Copy for Stepper<'_, A> {}
+
+impl<'a, A: ArmModel> Stepper<'a, A> {
     /// The same stepper (arm, Sigma, limits, branch) along another track.
-    pub fn on<'t>(&self, track: &'t Track) -> Stepper<'t>
+    pub fn on<'t>(&self, track: &'t Track) -> Stepper<'t, A>
     where
         'a: 't,
     {
         Stepper { track, ..*self }
     }
 
-    fn config(&self, task: &TaskPoint, rx: f64) -> Option<Configuration> {
-        Configuration::new(self.arm, &self.sigma, &task.r, rx, self.elbow).ok()
+    /// The configuration at arc length s (m) with the hand at task.r and Sigma . q = rx.
+    pub fn config(&self, s: f64, task: &TaskPoint, rx: f64) -> Option<A::Config> {
+        self.arm
+            .configuration(&self.sigma, s, &task.r, rx, self.elbow)
+            .ok()
+    }
+
+    /// The point of state (config's Rx, rv) under `task`.
+    pub fn point(&self, config: A::Config, task: &TaskPoint, rv: f64) -> A::Point {
+        self.arm.point(&self.sigma, config, task, rv)
+    }
+
+    /// (10) without the dynamics at `config`, hand velocity rd (m/s), Rv and Ra.
+    pub fn state_rate(
+        &self,
+        config: &A::Config,
+        rd: &crate::arm::Vec2,
+        rv: f64,
+        ra: f64,
+    ) -> [f64; 2] {
+        self.arm.state_rate(&self.sigma, config, rd, rv, ra)
+    }
+
+    /// Whether every |qd_i| of `point` keeps its limit.
+    pub fn velocity_ok(&self, point: &A::Point) -> bool {
+        let qd = point.qd();
+        (0..self.arm.joints()).all(|i| qd[i].abs() <= self.limits.velocity[i])
     }
 
     /// The node at sample k for state x, or `None` when x is outside the operational area
     /// (unreachable, singular, a velocity limit broken, or no Ra keeps the torques inside).
-    pub fn node(&self, k: usize, x: State) -> Option<Node> {
-        let task = self.track.samples.get(k)?.task;
-        let config = self.config(&task, x.rx)?;
-        let point = RedundantPoint::from_config(self.arm, &self.sigma, config, &task, x.rv);
-        let ok_v = (0..3).all(|i| point.qd[i].abs() <= self.limits.velocity[i]);
+    pub fn node(&self, k: usize, x: State) -> Option<Node<A::Point>> {
+        let sample = self.track.samples.get(k)?;
+        let task = sample.task;
+        let config = self.config(sample.s, &task, x.rx)?;
+        let point = self.point(config, &task, x.rv);
+        let ok_v = self.velocity_ok(&point);
         (ok_v && point.torque_bounds(&self.limits.torque).feasible()).then_some(Node {
             k,
             x,
@@ -125,7 +168,7 @@ impl<'a> Stepper<'a> {
     /// state there, or `None` when the motion leaves the workspace.
     fn integrate(
         &self,
-        from: &Node,
+        from: &Node<A::Point>,
         ra: f64,
         fraction: f64,
         task_end: &TaskPoint,
@@ -136,8 +179,8 @@ impl<'a> Stepper<'a> {
             rx: from.x.rx + h * k1[0],
             rv: from.x.rv + h * k1[1],
         };
-        let config = self.config(task_end, pred.rx)?;
-        let k2 = state_rate(self.arm, &self.sigma, &config, &task_end.rd, pred.rv, ra);
+        let config = self.config(self.s_at(from.k, fraction), task_end, pred.rx)?;
+        let k2 = self.state_rate(&config, &task_end.rd, pred.rv, ra);
         Some(State {
             rx: from.x.rx + 0.5 * h * (k1[0] + k2[0]),
             rv: from.x.rv + 0.5 * h * (k1[1] + k2[1]),
@@ -147,12 +190,15 @@ impl<'a> Stepper<'a> {
     /// Torque bounds (13) at a point inside an interval, where the state is interpolated: a
     /// joint slower than [`AMBIGUOUS_SPEED`] may be on either side of a reversal, so its Coulomb
     /// friction is taken with both signs.
-    fn robust_bounds(&self, p: &RedundantPoint) -> Bounds {
+    fn robust_bounds(&self, p: &A::Point) -> Bounds {
         let mut b = p.torque_bounds(&self.limits.torque);
-        for i in (0..3).filter(|&i| p.qd[i].abs() < AMBIGUOUS_SPEED) {
+        let qd = p.qd();
+        for i in (0..self.arm.joints()).filter(|&i| qd[i].abs() < AMBIGUOUS_SPEED) {
             for sign in [-1.0, 1.0] {
                 b = b.intersect(
-                    &p.with_coulomb_sign(self.arm, i, sign)
+                    &self
+                        .arm
+                        .with_coulomb_sign(p, i, sign)
                         .torque_bounds(&self.limits.torque),
                 );
             }
@@ -160,15 +206,22 @@ impl<'a> Stepper<'a> {
         b
     }
 
+    /// The arc length a `fraction` of interval k along the track, m.
+    fn s_at(&self, k: usize, fraction: f64) -> f64 {
+        let samples = &self.track.samples;
+        let s0 = samples[k].s;
+        let s1 = samples.get(k + 1).map_or(s0, |n| n.s);
+        s0 + fraction * (s1 - s0)
+    }
+
     /// Ra bounds from the torque limits at a point inside the interval, both sides of a jump.
-    fn jump_bounds(&self, from: &Node, ra: f64) -> Option<Bounds> {
+    fn jump_bounds(&self, from: &Node<A::Point>, ra: f64) -> Option<Bounds> {
         let sample = &self.track.samples[from.k];
         let mut b = Bounds::unbounded();
         for jump in &sample.jumps {
             let x = self.integrate(from, ra, jump.fraction, &jump.task)?;
-            let config = self.config(&jump.task, x.rx)?;
-            let after =
-                RedundantPoint::from_config(self.arm, &self.sigma, config, &jump.task, x.rv);
+            let config = self.config(self.s_at(from.k, jump.fraction), &jump.task, x.rx)?;
+            let after = self.point(config, &jump.task, x.rv);
             let before = after.with_hand_acceleration(jump.rdd_before);
             b = b
                 .intersect(&self.robust_bounds(&after))
@@ -180,7 +233,7 @@ impl<'a> Stepper<'a> {
     /// Everything about interval k from `from` with Ra held at `ra`: the admissible interval
     /// over it (torque at start, end and jumps; velocity at the end, linearised in Ra), the end
     /// state and point, and whether the end state keeps the velocity limits.
-    fn trial(&self, from: &Node, ra: f64, b0: &Bounds) -> Option<Trial> {
+    fn trial(&self, from: &Node<A::Point>, ra: f64, b0: &Bounds) -> Option<Trial<A::Point>> {
         let next_sample = self.track.samples.get(from.k + 1)?;
         let end_task = TaskPoint {
             rdd: next_sample.rdd_left,
@@ -188,8 +241,8 @@ impl<'a> Stepper<'a> {
         };
         let lim = &self.limits;
         let x1 = self.integrate(from, ra, 1.0, &end_task)?;
-        let config = self.config(&end_task, x1.rx)?;
-        let end = RedundantPoint::from_config(self.arm, &self.sigma, config, &end_task, x1.rv);
+        let config = self.config(next_sample.s, &end_task, x1.rx)?;
+        let end = self.point(config, &end_task, x1.rv);
         // (14) at the end, linearised in Ra: Rv1 moves by dt per unit Ra
         let vb = config.velocity_bounds(&end_task.rd, &lim.velocity);
         let dt = self.track.dt;
@@ -209,7 +262,11 @@ impl<'a> Stepper<'a> {
     /// The Ra keeping the torque limits over interval k from `from` with Ra = `ra` held (at
     /// the start, the end and both sides of every jump), rad/s^2, and the state reached at
     /// k + 1; `None` when the motion leaves the workspace or k is the last sample.
-    pub fn interval_torque_bounds(&self, from: &Node, ra: f64) -> Option<(Bounds, State)> {
+    pub fn interval_torque_bounds(
+        &self,
+        from: &Node<A::Point>,
+        ra: f64,
+    ) -> Option<(Bounds, State)> {
         let b0 = from.point.torque_bounds(&self.limits.torque);
         let t = self.trial(from, ra, &b0)?;
         Some((t.torque, t.x1))
@@ -219,7 +276,7 @@ impl<'a> Stepper<'a> {
     /// interval; `None` when no Ra keeps the limits over the interval. The admissible interval
     /// depends (weakly) on Ra through the end state, so Ra = pick(bounds(Ra)) is solved by the
     /// secant method.
-    pub fn step(&self, from: &Node, choice: Choice) -> Option<Step> {
+    pub fn step(&self, from: &Node<A::Point>, choice: Choice) -> Option<Step<A::Point>> {
         let lim = &self.limits;
         let b0 = from.point.torque_bounds(&lim.torque);
         if !b0.feasible() {
@@ -275,7 +332,7 @@ impl<'a> Stepper<'a> {
     /// The node at sample k from which `choice` steps exactly to `to` (at k + 1): the backward
     /// step used to grow paths towards s0 from a terminal edge state. Newton's method on the
     /// one-step map with a finite-difference Jacobian.
-    pub fn step_back(&self, to: &Node, choice: Choice) -> Option<(Node, Step)> {
+    pub fn step_back(&self, to: &Node<A::Point>, choice: Choice) -> Option<BackStep<A::Point>> {
         self.step_back_with(to, choice, &mut None)
     }
 
@@ -286,10 +343,10 @@ impl<'a> Stepper<'a> {
     /// evaluations.
     pub fn step_back_with(
         &self,
-        to: &Node,
+        to: &Node<A::Point>,
         choice: Choice,
         jacobian: &mut Option<Matrix2<f64>>,
-    ) -> Option<(Node, Step)> {
+    ) -> Option<BackStep<A::Point>> {
         let k = to.k.checked_sub(1)?;
         let dt = self.track.dt;
         // predictor x_k = x_k+1 - dt f(x_k+1, Ra), Ra as the choice would pick it at `to`
@@ -331,7 +388,7 @@ impl<'a> Stepper<'a> {
     }
 
     /// The Ra `choice` picks at `node` within its start bounds (a predictor only).
-    fn pick_at(&self, node: &Node, choice: Choice) -> f64 {
+    fn pick_at(&self, node: &Node<A::Point>, choice: Choice) -> f64 {
         let b = node.point.torque_bounds(&self.limits.torque);
         if !b.feasible() {
             return 0.0;
@@ -344,7 +401,7 @@ impl<'a> Stepper<'a> {
     }
 
     /// The node at k from state x and the step `choice` takes from it.
-    fn back_trial(&self, k: usize, x: State, choice: Choice) -> Option<(Node, Step)> {
+    fn back_trial(&self, k: usize, x: State, choice: Choice) -> Option<BackStep<A::Point>> {
         let node = self.node(k, x)?;
         let step = self.step(&node, choice)?;
         Some((node, step))
@@ -354,12 +411,12 @@ impl<'a> Stepper<'a> {
     fn newton_back(
         &self,
         k: usize,
-        to: &Node,
+        to: &Node<A::Point>,
         choice: Choice,
         mut x: State,
         inv: Matrix2<f64>,
         iterations: usize,
-    ) -> Option<(Node, Step)> {
+    ) -> Option<BackStep<A::Point>> {
         for _ in 0..iterations {
             let (node, step) = self.back_trial(k, x, choice)?;
             if back_converged(&step, to) {
@@ -372,7 +429,7 @@ impl<'a> Stepper<'a> {
 }
 
 /// One Newton update x - J^-1 (step(x) - to) of a backward step's start state.
-fn newton_update(x: State, step: &Step, to: &Node, inv: &Matrix2<f64>) -> State {
+fn newton_update<P>(x: State, step: &Step<P>, to: &Node<P>, inv: &Matrix2<f64>) -> State {
     let d = inv * Vector2::new(step.next.x.rx - to.x.rx, step.next.x.rv - to.x.rv);
     State {
         rx: x.rx - d[0],
@@ -381,27 +438,27 @@ fn newton_update(x: State, step: &Step, to: &Node, inv: &Matrix2<f64>) -> State 
 }
 
 /// Whether a backward step landed on `to`: |Rx| within 1e-12 rad, |Rv| within 1e-10 rad/s.
-fn back_converged(step: &Step, to: &Node) -> bool {
+fn back_converged<P>(step: &Step<P>, to: &Node<P>) -> bool {
     (step.next.x.rx - to.x.rx).abs() < 1e-12 && (step.next.x.rv - to.x.rv).abs() < 1e-10
 }
 
 /// One evaluation of an interval at a trial Ra.
-struct Trial {
+struct Trial<P> {
     bounds: Bounds,
     torque: Bounds,
     x1: State,
-    end: RedundantPoint,
+    end: P,
     v_ok: bool,
 }
 
-impl Stepper<'_> {
+impl<A: ArmModel> Stepper<'_, A> {
     /// Which limits bind at `node` when no step can be taken from it: the joints whose torque
     /// limits set F_tau and G_tau over the interval, or the velocity limit.
-    pub fn diagnose(&self, node: &Node) -> Binding {
+    pub fn diagnose(&self, node: &Node<A::Point>) -> Binding {
         let b0 = node.point.torque_bounds(&self.limits.torque);
         let vb = node
             .point
-            .config
+            .config()
             .velocity_bounds(&self.track.samples[node.k].task.rd, &self.limits.velocity);
         let v_margin = (vb.hi - node.x.rv).min(node.x.rv - vb.lo);
         if v_margin < 0.05 * vb.width().max(1e-9) {

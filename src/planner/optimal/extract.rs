@@ -8,6 +8,7 @@
 use super::grid::{bin_position, bin_rx, lookup, Viability};
 use crate::arm::Elbow;
 use crate::planner::chain::Chain;
+use crate::planner::model::{ArmModel, ModelPoint, VectorOf};
 use crate::planner::motion::{last_interval, Generated};
 use crate::planner::problem::Problem;
 use crate::planner::rest_to_rest::RestToRest;
@@ -44,7 +45,12 @@ fn starts(v: &Viability) -> Vec<(usize, State)> {
 /// The Ra to try from `node`: the AIMS inside the next viable interval at the Rx it reaches,
 /// the natural motion (Ra = 0) when it lands inside, and the admissible extremes G_tau and
 /// F_tau (where the set is thin, only they reach it). None when the next set is empty there.
-fn candidates(st: &Stepper, v: &Viability, e: usize, node: &Node) -> Vec<Choice> {
+fn candidates<A: ArmModel>(
+    st: &Stepper<A>,
+    v: &Viability,
+    e: usize,
+    node: &Node<A::Point>,
+) -> Vec<Choice> {
     let dt = st.track.dt;
     let r = node.point.state_derivative(0.0);
     // Rx' = Rx + dt Sigma qd does not depend on Ra (10)
@@ -69,7 +75,7 @@ fn candidates(st: &Stepper, v: &Viability, e: usize, node: &Node) -> Vec<Choice>
 
 /// The step of the last interval that ends at rest (Rv = 0 to 1e-12 rad/s), Ra by the secant
 /// method from the Ra that (10) predicts: Rv' = Rv + dt (r_v + Ra) = 0.
-fn to_rest(st: &Stepper, node: &Node) -> Option<Step> {
+fn to_rest<A: ArmModel>(st: &Stepper<A>, node: &Node<A::Point>) -> Option<Step<A::Point>> {
     let r = node.point.state_derivative(0.0);
     let guess = -node.x.rv / st.track.dt - r[1];
     let rv_of = |ra: f64| st.step(node, Choice::Value(ra)).map(|s| s.next.x.rv);
@@ -78,27 +84,32 @@ fn to_rest(st: &Stepper, node: &Node) -> Option<Step> {
 }
 
 /// A motion found by the extraction: a node per sample and the Ra held on each interval.
-struct Extracted {
+struct Extracted<P> {
     e: usize,
-    nodes: Vec<Node>,
+    nodes: Vec<Node<P>>,
     ras: Vec<f64>,
 }
 
 /// One state of the beam: its branch (index into `Elbow::BOTH`), its node, the state of the
 /// previous sample it came from (index into the previous layer) and the Ra it came with.
 #[derive(Debug, Clone, Copy)]
-struct Kept {
+struct Kept<P> {
     e: usize,
-    node: Node,
+    node: Node<P>,
     parent: usize,
     ra: f64,
 }
+
+/// A child with its placement ([`placement`]).
+type Placed<P> = ((f64, i64), Kept<P>);
+/// The best child per (branch, Rx bin, Rv slot), with its room.
+type Best<P> = std::collections::BTreeMap<(usize, i64, i64), (f64, Kept<P>)>;
 
 /// Where `node` lies in its own viable interval: how far inside (rad/s; -inf outside the set),
 /// the beam keeping the states with the most room, which the sets' approximation errs least
 /// about; and which of RV_SLOTS equal parts of the interval its Rv lies in (the beam keeps one
 /// state per part: states low and high in the interval go on apart).
-fn placement(v: &Viability, e: usize, node: &Node) -> (f64, i64) {
+fn placement<P>(v: &Viability, e: usize, node: &Node<P>) -> (f64, i64) {
     let c = lookup(&v.sets[node.k][e], node.x.rx);
     if c.is_empty() {
         return (f64::NEG_INFINITY, 0);
@@ -115,15 +126,19 @@ fn placement(v: &Viability, e: usize, node: &Node) -> (f64, i64) {
 /// The children of one layer of the beam: every candidate step of every state (the last
 /// interval solved to end at rest), at most one per Rx bin and branch (the most room), the
 /// [`BEAM`] with the most room.
-fn next_layer(steppers: &[Stepper; 2], v: &Viability, layer: &[Kept]) -> Vec<Kept> {
+fn next_layer<A: ArmModel>(
+    steppers: &[Stepper<A>; 2],
+    v: &Viability,
+    layer: &[Kept<A::Point>],
+) -> Vec<Kept<A::Point>> {
     use rayon::prelude::*;
     let n = steppers[0].track.intervals();
-    let children: Vec<((f64, i64), Kept)> = layer
+    let children: Vec<Placed<A::Point>> = layer
         .par_iter()
         .enumerate()
         .flat_map_iter(|(parent, kept)| {
             let (st, node) = (&steppers[kept.e], &kept.node);
-            let steps: Vec<Step> = if node.k + 1 == n {
+            let steps: Vec<Step<A::Point>> = if node.k + 1 == n {
                 to_rest(st, node).into_iter().collect()
             } else {
                 let choices = candidates(st, v, kept.e, node);
@@ -140,7 +155,7 @@ fn next_layer(steppers: &[Stepper; 2], v: &Viability, layer: &[Kept]) -> Vec<Kep
             })
         })
         .collect();
-    let mut best: std::collections::BTreeMap<(usize, i64, i64), (f64, Kept)> = Default::default();
+    let mut best: Best<A::Point> = Default::default();
     for ((r, slot), c) in children {
         let bin = bin_position(c.node.x.rx, v.sets[c.node.k][c.e].len()).floor() as i64;
         let key = (c.e, bin, slot);
@@ -148,16 +163,20 @@ fn next_layer(steppers: &[Stepper; 2], v: &Viability, layer: &[Kept]) -> Vec<Kep
             best.insert(key, (r, c));
         }
     }
-    let mut out: Vec<(f64, Kept)> = best.into_values().collect();
+    let mut out: Vec<(f64, Kept<A::Point>)> = best.into_values().collect();
     out.sort_by(|a, b| b.0.total_cmp(&a.0));
     out.into_iter().take(BEAM).map(|(_, c)| c).collect()
 }
 
 /// The beam search forwards from the rest starts to the end at rest; `None` when the beam
 /// empties (no kept state has a step into the next set).
-fn search(steppers: &[Stepper; 2], v: &Viability, starts: &[(usize, State)]) -> Option<Extracted> {
+fn search<A: ArmModel>(
+    steppers: &[Stepper<A>; 2],
+    v: &Viability,
+    starts: &[(usize, State)],
+) -> Option<Extracted<A::Point>> {
     let n = steppers[0].track.intervals();
-    let first: Vec<Kept> = starts
+    let first: Vec<Kept<A::Point>> = starts
         .iter()
         .filter_map(|&(e, x)| {
             let node = steppers[e].node(0, x)?;
@@ -206,12 +225,18 @@ const DEPTH_STARTS: usize = 12;
 /// out or every branch fails. A sample whose candidates all fail sends the search back one
 /// sample, then twice as far at every further failure short of the deepest sample reached (a
 /// bad choice is usually made well before the sample where it shows).
-fn depth_first(st: &Stepper, v: &Viability, e: usize, start: State) -> Option<Extracted> {
+fn depth_first<A: ArmModel>(
+    st: &Stepper<A>,
+    v: &Viability,
+    e: usize,
+    start: State,
+) -> Option<Extracted<A::Point>> {
     let n = st.track.intervals();
     let mut budget = BUDGET_PER_SAMPLE * n;
     // per depth: the node, its candidates and the next one to try
     let first = st.node(0, start)?;
-    let mut stack: Vec<(Node, Vec<Choice>, usize)> = vec![(first, candidates(st, v, e, &first), 0)];
+    let mut stack: Vec<(Node<A::Point>, Vec<Choice>, usize)> =
+        vec![(first, candidates(st, v, e, &first), 0)];
     let mut ras: Vec<f64> = Vec::with_capacity(n);
     let (mut deepest, mut jump) = (0, 1);
     while let Some((node, cands, next)) = stack.last_mut() {
@@ -255,7 +280,11 @@ fn depth_first(st: &Stepper, v: &Viability, e: usize, start: State) -> Option<Ex
 /// from the rest starts, else a depth-first search from the best of them (every step taken by
 /// the stepper, limits held over every interval), with its motion: the chain is its part on
 /// the path.
-pub fn extract(problem: &Problem, whole: &RestToRest, v: &Viability) -> Option<Generated> {
+pub fn extract<A: ArmModel>(
+    problem: &Problem<A>,
+    whole: &RestToRest,
+    v: &Viability,
+) -> Option<Generated<VectorOf<A::Point>>> {
     let track = &whole.track;
     let hold = (problem.ramp.hold / problem.dt).round() as usize;
     let steppers = Elbow::BOTH.map(|elbow| problem.stepper(track, elbow));

@@ -14,6 +14,7 @@ mod reach;
 pub mod viability;
 
 use super::chain::Stats;
+use super::model::{ArmModel, VectorOf};
 use super::motion::Found;
 use super::problem::Problem;
 use super::rest_to_rest::{Leg, RestToRest};
@@ -41,7 +42,7 @@ const MAX_REFINE: usize = 8;
 /// the centre to 1/16 bin: on the frame at margin 0.1 the highest speed with sets was about
 /// 0.2835 m/s at 64 bins, as with uniform 256 bins; uniform 128, 256, 512, 1024 bins gave
 /// 0.2825, 0.2835, 0.2850, 0.2860 m/s, uniform 64 bins less than 0.268.)
-pub fn viability(problem: &Problem, track: &Track, bins: usize) -> Viability {
+pub fn viability<A: ArmModel>(problem: &Problem<A>, track: &Track, bins: usize) -> Viability {
     let n = track.intervals();
     let mut sets: Vec<[Vec<Cell>; 2]> = vec![[Vec::new(), Vec::new()]; n + 1];
     let steppers = Elbow::BOTH.map(|elbow| problem.stepper(track, elbow));
@@ -97,7 +98,11 @@ struct Sets {
 /// ramp's acceleration is halved (up to [`RAMP_HALVINGS`] times) and the sets computed again.
 /// Otherwise where the viable set emptied (the last sample, going back from the end, whose set
 /// is empty), or that it holds no state at rest at the start.
-fn sets_at(problem: &Problem, sd: f64, bins: usize) -> std::result::Result<Sets, Failure> {
+fn sets_at<A: ArmModel>(
+    problem: &Problem<A>,
+    sd: f64,
+    bins: usize,
+) -> std::result::Result<Sets, Failure> {
     let a = problem.ramp.acceleration;
     let (mut a_in, mut a_out) = (a, a);
     let floor = a / 2f64.powi(RAMP_HALVINGS as i32);
@@ -154,12 +159,12 @@ const SHRINK: f64 = 0.85;
 /// resolution), and the motion extracted through them; where the extraction fails (the sets
 /// are an approximation on a grid), the speed is lowered by the resolution up to
 /// [`EXTRACTION_STEPS`] times.
-pub fn optimal(
-    problem: &Problem,
+pub fn optimal<A: ArmModel>(
+    problem: &Problem<A>,
     config: &super::config::SearchConfig,
     bins: usize,
     progress: &dyn super::progress::Progress,
-) -> crate::Result<Found> {
+) -> crate::Result<Found<VectorOf<A::Point>>> {
     let mut stats = Stats::default();
     let mut try_at = |sd: f64| {
         stats.speeds += 1;

@@ -4,6 +4,7 @@
 
 use super::grid::lookup;
 use crate::arm::Elbow;
+use crate::planner::model::ArmModel;
 use crate::planner::problem::Problem;
 use crate::planner::rest_to_rest::RestToRest;
 
@@ -23,8 +24,8 @@ pub struct ProfilePoint {
 /// The profile of a rest-to-rest motion along `whole` on `problem` (its limits, Sigma and dt)
 /// with `bins` Rx bins: `rx`, `rv` are the motion's redundant states at the track's samples
 /// (rad, rad/s; as many as the track has, extra ones are ignored) on branch `elbow`.
-pub fn profile(
-    problem: &Problem,
+pub fn profile<A: ArmModel>(
+    problem: &Problem<A>,
     whole: &RestToRest,
     bins: usize,
     elbow: Elbow,

@@ -4,8 +4,9 @@
 //! admissible Ra closes (regula falsi).
 
 use super::grid::{lookup, Cell};
+use crate::planner::model::{ArmModel, ModelConfig, ModelPoint};
 use crate::planner::step::{Node, State, Stepper};
-use crate::redundancy::{Bounds, Configuration, RedundantPoint};
+use crate::redundancy::Bounds;
 
 /// Rv samples across [F_v, G_v] per bin where the ends cannot be solved for directly.
 pub const RV_SAMPLES: usize = 16;
@@ -51,28 +52,31 @@ pub(super) enum Side {
     Both,
 }
 
-pub(super) fn successor(
-    st: &Stepper,
-    config: &Configuration,
+pub(super) fn successor<A: ArmModel>(
+    st: &Stepper<A>,
+    config: &A::Config,
     k: usize,
     rv: f64,
     next: &[Cell],
     side: Side,
 ) -> Successor {
     let task = st.track.samples[k].task;
-    let point = RedundantPoint::from_config(st.arm, &st.sigma, *config, &task, rv);
+    let point = st.point(*config, &task, rv);
     let b0 = point.torque_bounds(&st.limits.torque);
-    let v_ok = (0..3).all(|i| point.qd[i].abs() <= st.limits.velocity[i]);
+    let v_ok = st.velocity_ok(&point);
     let dt = st.track.dt;
     let r = point.state_derivative(0.0);
     let node = Node {
         k,
-        x: State { rx: config.rx, rv },
+        x: State {
+            rx: config.rx(),
+            rv,
+        },
         point,
     };
     // Rv' = Rv + dt (r_v + Ra) by (10); the stepper's end state moves by dt per unit Ra
     let euler = |ra: f64| State {
-        rx: config.rx + dt * r[0],
+        rx: config.rx() + dt * r[0],
         rv: rv + dt * (r[1] + ra),
     };
     // a motion that leaves the workspace within the interval: the start bounds stand in (the
@@ -131,9 +135,9 @@ pub(super) const CHEAP_MARGIN: f64 = 1e-2;
 /// taken as `side` says, its reach allowed to miss the next interval by `margin` (rad/s):
 /// viable with `Side::Both` and 0; with `Side::Cheap` (bounds at the interval's start, Euler's
 /// end state) and [`CHEAP_MARGIN`], a necessary test that costs no step of the stepper.
-pub(super) fn reaches_next(
-    st: &Stepper,
-    (config, k): (&Configuration, usize),
+pub(super) fn reaches_next<A: ArmModel>(
+    st: &Stepper<A>,
+    (config, k): (&A::Config, usize),
     rv: f64,
     next: &[Cell],
     (side, margin): (Side, f64),
@@ -226,9 +230,9 @@ pub(super) fn secant(
 /// first with the
 /// cheap successor, then with the stepper's. Each end comes with whether the state there keeps
 /// the limits itself; `None` when an iterate leaves the next set.
-pub(super) fn touching_ends(
-    st: &Stepper,
-    config: &Configuration,
+pub(super) fn touching_ends<A: ArmModel>(
+    st: &Stepper<A>,
+    config: &A::Config,
     k: usize,
     next: &[Cell],
     start: Cell,
@@ -258,9 +262,9 @@ pub(super) fn touching_ends(
 /// Where the admissible Ra closes (G_tau = F_tau over the interval) between an Rv inside,
 /// where it is open, and one outside: regula falsi (Illinois) on the width G_tau - F_tau, the
 /// last Rv found inside; `None` when the two do not bracket it.
-pub(super) fn torque_end(
-    st: &Stepper,
-    config: &Configuration,
+pub(super) fn torque_end<A: ArmModel>(
+    st: &Stepper<A>,
+    config: &A::Config,
     k: usize,
     next: &[Cell],
     inside: f64,
@@ -298,7 +302,12 @@ pub(super) fn torque_end(
 
 /// The first and last sampled Rv within the velocity bounds `vb` where (Rx, Rv) at sample k
 /// keeps the limits itself (rad/s); `None` when none does.
-pub(super) fn keeping_limits(st: &Stepper, k: usize, rx: f64, vb: &Bounds) -> Option<(f64, f64)> {
+pub(super) fn keeping_limits<A: ArmModel>(
+    st: &Stepper<A>,
+    k: usize,
+    rx: f64,
+    vb: &Bounds,
+) -> Option<(f64, f64)> {
     let keeps = |rv: f64| st.node(k, State { rx, rv }).is_some();
     sampled(vb.lo, vb.hi, &keeps)
 }

@@ -21,8 +21,9 @@ use super::reach::{
     bisect, keeping_limits, reaches_next, sampled, torque_end, touching_ends, Side, CHEAP_MARGIN,
     WARM,
 };
+use crate::planner::model::{ArmModel, ModelConfig};
 use crate::planner::step::Stepper;
-use crate::redundancy::{state_rate, Bounds, Configuration};
+use crate::redundancy::Bounds;
 
 /// Bisection steps for an end set by the state's own limits (when regula falsi fails).
 const END_REFINE: usize = 10;
@@ -31,9 +32,10 @@ const END_NUDGE: f64 = 1e-6;
 
 /// The viable interval of one bin at sample k (`next` = None: the last sample, where every
 /// state that keeps the limits is viable).
-fn bin_cell(st: &Stepper, k: usize, rx: f64, next: Option<&[Cell]>) -> Cell {
-    let task = st.track.samples[k].task;
-    let Ok(config) = Configuration::new(st.arm, &st.sigma, &task.r, rx, st.elbow) else {
+fn bin_cell<A: ArmModel>(st: &Stepper<A>, k: usize, rx: f64, next: Option<&[Cell]>) -> Cell {
+    let sample = &st.track.samples[k];
+    let task = sample.task;
+    let Some(config) = st.config(sample.s, &task, rx) else {
         return Cell::EMPTY;
     };
     let vb = config.velocity_bounds(&task.rd, &st.limits.velocity);
@@ -107,17 +109,20 @@ fn bin_cell(st: &Stepper, k: usize, rx: f64, next: Option<&[Cell]>) -> Cell {
 /// The next set's intervals at the Rx reached in one interval from (sample k, Rx) with Rv at
 /// the low end, the middle and the high end of the velocity bounds `vb`: Rx + dt Sigma qd,
 /// affine in Rv (10). All empty: no Rv here reaches the next set.
-fn reached(
-    st: &Stepper,
+fn reached<A: ArmModel>(
+    st: &Stepper<A>,
     k: usize,
-    config: &Configuration,
+    config: &A::Config,
     vb: &Bounds,
     next: &[Cell],
 ) -> [Cell; 3] {
     let rd = st.track.samples[k].task.rd;
     let dt = st.track.dt;
-    let rate = |rv: f64| state_rate(st.arm, &st.sigma, config, &rd, rv, 0.0)[0];
-    let (a, b) = (config.rx + dt * rate(vb.lo), config.rx + dt * rate(vb.hi));
+    let rate = |rv: f64| st.state_rate(config, &rd, rv, 0.0)[0];
+    let (a, b) = (
+        config.rx() + dt * rate(vb.lo),
+        config.rx() + dt * rate(vb.hi),
+    );
     [a, 0.5 * (a + b), b].map(|x| lookup(next, x))
 }
 
@@ -153,7 +158,11 @@ fn held_back(set: &[Cell]) -> Vec<Cell> {
 
 /// The cells of the last sample of a rest-to-rest track on both branches: the hand at rest, so
 /// Rv = 0 (qd = U Rv = 0) wherever the arm can be at that Rx within the limits.
-pub fn rest_cells(steppers: &[Stepper; 2], k: usize, bins: usize) -> [Vec<Cell>; 2] {
+pub fn rest_cells<A: ArmModel>(
+    steppers: &[Stepper<A>; 2],
+    k: usize,
+    bins: usize,
+) -> [Vec<Cell>; 2] {
     use crate::planner::step::State;
     steppers.each_ref().map(|st| {
         (0..bins)
@@ -177,8 +186,8 @@ pub fn rest_cells(steppers: &[Stepper; 2], k: usize, bins: usize) -> [Vec<Cell>;
 /// the cells of k + 1 on any bins, None at the last sample) on `bins` bins per branch: all bins
 /// of both in one parallel pass (those [`within_reach`] of no cell of `next` empty without
 /// evaluation), then the fronts of the cells next to an empty bin in another.
-pub fn sample_cells(
-    steppers: &[Stepper; 2],
+pub fn sample_cells<A: ArmModel>(
+    steppers: &[Stepper<A>; 2],
     k: usize,
     bins: usize,
     next: Option<&[Vec<Cell>; 2]>,
@@ -226,7 +235,13 @@ const LOOKUP_STEPS: usize = 16;
 const EDGE_BRACKET: f64 = 0.125;
 
 /// Cell i of sample k (`cells`: sample k's cells) with its fronts towards empty neighbours.
-fn with_edges(st: &Stepper, k: usize, cells: &[Cell], i: usize, next: &[Cell]) -> Cell {
+fn with_edges<A: ArmModel>(
+    st: &Stepper<A>,
+    k: usize,
+    cells: &[Cell],
+    i: usize,
+    next: &[Cell],
+) -> Cell {
     let bins = cells.len();
     let mut cell = cells[i];
     if cell.is_empty() {
@@ -260,7 +275,15 @@ fn with_edges(st: &Stepper, k: usize, cells: &[Cell], i: usize, next: &[Cell]) -
 /// guess falls, widened to the neighbour's centre when its outer end is still inside, or from
 /// the centre to the neighbour's when there is no guess), then bisected to EDGE_RESOLUTION on
 /// whether the interval at that Rx against `next` is empty or another piece.
-fn edge(st: &Stepper, k: usize, cell: &Cell, x: f64, h: f64, dir: f64, next: &[Cell]) -> Front {
+fn edge<A: ArmModel>(
+    st: &Stepper<A>,
+    k: usize,
+    cell: &Cell,
+    x: f64,
+    h: f64,
+    dir: f64,
+    next: &[Cell],
+) -> Front {
     let at = |t: f64| x + dir * t * h;
     let probe = |t: f64, last: (f64, f64)| {
         let c = bin_cell(st, k, at(t), Some(next));
@@ -306,8 +329,8 @@ fn edge(st: &Stepper, k: usize, cell: &Cell, x: f64, h: f64, dir: f64, next: &[C
 /// spacings from x within (0, 1]: the next set's edge on its lookup, moved back by the drift
 /// dt Sigma qd of a state there (so an edge that stays keeps its place rather than the grid's);
 /// `None` when the next set is empty at x or the guess falls at the centre or beyond reach.
-fn edge_guess(
-    st: &Stepper,
+fn edge_guess<A: ArmModel>(
+    st: &Stepper<A>,
     k: usize,
     cell: &Cell,
     x: f64,
@@ -321,8 +344,9 @@ fn edge_guess(
         return None;
     }
     let t_next = bisect(&on_next, 0.0, 1.0, LOOKUP_STEPS);
-    let task = st.track.samples[k].task;
-    let config = Configuration::new(st.arm, &st.sigma, &task.r, x, st.elbow).ok()?;
+    let sample = &st.track.samples[k];
+    let task = sample.task;
+    let config = st.config(sample.s, &task, x)?;
     // Rv at the middle of the next interval there (of the cell's own where it is empty)
     let n = lookup(next, at(t_next));
     let rv = if n.is_empty() {
@@ -331,7 +355,7 @@ fn edge_guess(
         0.5 * (n.lo + n.hi)
     };
     // drift dt Sigma qd (10), rad
-    let drift = st.track.dt * state_rate(st.arm, &st.sigma, &config, &task.rd, rv, 0.0)[0];
+    let drift = st.track.dt * st.state_rate(&config, &task.rd, rv, 0.0)[0];
     // t = t_next - dir drift / h, spacings
     let guess = t_next - dir * drift / h;
     (guess.is_finite() && guess > 0.0).then_some(guess.min(1.0))
@@ -340,8 +364,8 @@ fn edge_guess(
 /// Which of `bins` bins can reach `next` at all in one interval: those whose centre lies within
 /// one of next's bin spacings (the farthest a lookup reaches beyond a non-empty cell) plus the
 /// largest drift dt |Sigma qd| <= dt sum |Sigma_i| qd_lim,i of a state of sample k.
-fn within_reach(st: &Stepper, next: &[Cell], bins: usize) -> Vec<bool> {
-    let drift: f64 = (0..3)
+fn within_reach<A: ArmModel>(st: &Stepper<A>, next: &[Cell], bins: usize) -> Vec<bool> {
+    let drift: f64 = (0..st.arm.joints())
         .map(|i| st.sigma[i].abs() * st.limits.velocity[i])
         .sum::<f64>()
         * st.track.dt;
