@@ -151,6 +151,15 @@ pub enum Error {
         /// Joints n.
         joints: usize,
     },
+    /// No configuration of the start key's branch near this point and Rx (the arm follows one
+    /// branch, by continuity).
+    #[error("no configuration of the start key's branch near s = {s:.4} m, Rx = {rx:.4} rad")]
+    OffBranch {
+        /// Arc length, m.
+        s: f64,
+        /// Rx, rad.
+        rx: f64,
+    },
     /// Newton's inverse kinematics did not reach the hand target and Rx.
     #[error("inverse kinematics did not converge in {iterations} iterations (residual {residual:.3e}): the point may be out of reach or the start too far from it")]
     IkNotConverged {

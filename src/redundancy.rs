@@ -8,7 +8,7 @@
 
 use crate::arm::{Arm, Elbow, Mat23, Pose, Vec2, Vec3};
 use crate::error::{Error, Result};
-use nalgebra::{Matrix2, Matrix3x2};
+use nalgebra::{Matrix2, Matrix3x2, SMatrix, SVector};
 
 /// Pseudo-inverse shape: 3 x 2.
 pub type Mat32 = Matrix3x2<f64>;
@@ -311,29 +311,48 @@ pub fn state_rate(
     ]
 }
 
-/// Everything (6), (10), (13) and (18) need at one path point for one redundant state (Rx, Rv).
+/// What a point needs of its configuration: J+ mapped to the path's plane (N x 2: the joint
+/// velocity per unit hand velocity along the path's x and y) and the unit null vector U (N).
+pub trait PointConfig<const N: usize> {
+    /// J+ in the path's plane (N x 2), rad/m.
+    fn jpinv(&self) -> SMatrix<f64, N, 2>;
+    /// U (N), Sigma . U > 0.
+    fn u(&self) -> SVector<f64, N>;
+}
+
+impl PointConfig<3> for Configuration {
+    fn jpinv(&self) -> Mat32 {
+        self.jpinv
+    }
+    fn u(&self) -> Vec3 {
+        self.u
+    }
+}
+
+/// Everything (6), (10), (13) and (18) need at one path point for one redundant state (Rx, Rv),
+/// for an arm of N joints with configuration type C.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RedundantPoint {
+pub struct Point<C, const N: usize> {
     /// Configuration quantities from (4).
-    pub config: Configuration,
+    pub config: C,
     /// Redundant velocity Rv, rad/s.
     pub rv: f64,
-    /// Joint velocity qd (3) from (5), rad/s.
-    pub qd: Vec3,
-    /// Udot (3), 1/s.
-    pub udot: Vec3,
-    /// Hand acceleration rdd (2) this point was built for, m/s^2.
+    /// Joint velocity qd (N) from (5), rad/s.
+    pub qd: SVector<f64, N>,
+    /// Udot (N), 1/s.
+    pub udot: SVector<f64, N>,
+    /// Hand acceleration rdd (2, in the path's plane) this point was built for, m/s^2.
     pub rdd: Vec2,
-    /// M J+ (3x2), to move the point to another hand acceleration cheaply.
-    pub m_jpinv: Mat32,
-    /// Joint acceleration at Ra = 0, J+ (rdd - Jdot qd) (3), rad/s^2.
-    pub qdd0: Vec3,
-    /// Torque per unit Ra, M U (3), N m s^2/rad; (16).
-    pub m_u: Vec3,
-    /// tau_J = M J+ (rdd - Jdot qd) + H (3), N m; (16).
-    pub tau_j: Vec3,
-    /// Friction d(qd) (3), N m.
-    pub friction: Vec3,
+    /// M J+ (N x 2), to move the point to another hand acceleration cheaply.
+    pub m_jpinv: SMatrix<f64, N, 2>,
+    /// Joint acceleration at Ra = 0, J+ (rdd - Jdot qd) (N), rad/s^2.
+    pub qdd0: SVector<f64, N>,
+    /// Torque per unit Ra, M U (N), N m s^2/rad; (16).
+    pub m_u: SVector<f64, N>,
+    /// tau_J = M J+ (rdd - Jdot qd) + H (+ g) (N), N m; (16).
+    pub tau_j: SVector<f64, N>,
+    /// Friction d(qd) (N), N m.
+    pub friction: SVector<f64, N>,
     /// Sigma·U, the (1,2) entry of the matrix of (10).
     pub sigma_u: f64,
     /// Sigma J+ rd, first entry of H_R in (10), rad/s.
@@ -343,6 +362,9 @@ pub struct RedundantPoint {
     /// Udot^T J+ rd, second entry of H_R in (10), rad/s^2.
     pub udot_jpinv_rd: f64,
 }
+
+/// The Table I arm's point.
+pub type RedundantPoint = Point<Configuration, 3>;
 
 impl RedundantPoint {
     /// Builds the point for hand motion `task`, redundant pose `rx` (rad) and velocity `rv`
@@ -394,42 +416,50 @@ impl RedundantPoint {
         }
     }
 
+    /// The same state with joint i's Coulomb friction taken with sign `sign` (+1 or -1), for a
+    /// joint whose velocity is too close to zero for its sign to be trusted.
+    pub fn with_coulomb_sign(&self, arm: &Arm, i: usize, sign: f64) -> RedundantPoint {
+        self.with_friction_sign(i, sign, arm.coulomb[i], arm.viscous[i])
+    }
+}
+
+impl<C: PointConfig<N> + Copy, const N: usize> Point<C, N> {
     /// The same state under another hand acceleration rdd (2, m/s^2), e.g. just after a
     /// curvature jump: qdd0 and tau_J move by J+ drdd and M J+ drdd.
-    pub fn with_hand_acceleration(&self, rdd: Vec2) -> RedundantPoint {
+    pub fn with_hand_acceleration(&self, rdd: Vec2) -> Point<C, N> {
         let delta = rdd - self.rdd;
-        RedundantPoint {
+        Point {
             rdd,
-            qdd0: self.qdd0 + self.config.jpinv * delta,
+            qdd0: self.qdd0 + self.config.jpinv() * delta,
             tau_j: self.tau_j + self.m_jpinv * delta,
             ..*self
         }
     }
 
-    /// The same state with joint i's Coulomb friction taken with sign `sign` (+1 or -1), for a
-    /// joint whose velocity is too close to zero for its sign to be trusted.
-    pub fn with_coulomb_sign(&self, arm: &Arm, i: usize, sign: f64) -> RedundantPoint {
+    /// The same state with joint i's friction d_i = c sign + b qd_i (Coulomb c with `sign`,
+    /// viscous b; N m, N m s/rad).
+    pub fn with_friction_sign(&self, i: usize, sign: f64, c: f64, b: f64) -> Point<C, N> {
         let mut friction = self.friction;
         // d_i = c_i sign + b_i qd_i
-        friction[i] = arm.coulomb[i] * sign + arm.viscous[i] * self.qd[i];
-        RedundantPoint { friction, ..*self }
+        friction[i] = c * sign + b * self.qd[i];
+        Point { friction, ..*self }
     }
 
     /// (6): qdd = J+ (rdd - Jdot qd) + U Ra (3), rad/s^2.
-    pub fn joint_acceleration(&self, ra: f64) -> Vec3 {
-        self.qdd0 + self.config.u * ra
+    pub fn joint_acceleration(&self, ra: f64) -> SVector<f64, N> {
+        self.qdd0 + self.config.u() * ra
     }
 
     /// (1) with (16): tau = M U Ra + tau_J + d(qd) (3), N m.
-    pub fn torque(&self, ra: f64) -> Vec3 {
+    pub fn torque(&self, ra: f64) -> SVector<f64, N> {
         self.m_u * ra + self.tau_j + self.friction
     }
 
     /// (13): the Ra interval [F_tau, G_tau] (rad/s^2) keeping |tau_i| <= tau_lim_i.
-    pub fn torque_bounds(&self, tau_lim: &[f64; 3]) -> Bounds {
+    pub fn torque_bounds(&self, tau_lim: &[f64; N]) -> Bounds {
         let offset = self.tau_j + self.friction;
         let mut b = Bounds::unbounded();
-        for i in 0..3 {
+        for i in 0..N {
             b.clip(i, self.m_u[i], offset[i], tau_lim[i]);
         }
         b
@@ -440,10 +470,10 @@ impl RedundantPoint {
     /// tau_J (16) leaves the friction d out: with it, the minimiser would spin the self-motion up
     /// to cancel Coulomb friction with inertia. The paper writes W = diag(tau_lim); a
     /// normalisation divides by the limit.
-    pub fn min_torque_norm_ra(&self, tau_lim: &[f64; 3]) -> f64 {
+    pub fn min_torque_norm_ra(&self, tau_lim: &[f64; N]) -> f64 {
         let offset = self.tau_j;
         let (mut num, mut den) = (0.0, 0.0);
-        for i in 0..3 {
+        for i in 0..N {
             let w2 = 1.0 / (tau_lim[i] * tau_lim[i]);
             num += self.m_u[i] * w2 * offset[i];
             den += self.m_u[i] * w2 * self.m_u[i];

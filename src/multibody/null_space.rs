@@ -20,41 +20,53 @@ pub struct NullSpace {
     pub u: DVector<f64>,
 }
 
-/// The generalised cross product of J's m = n - 1 rows (n): entry i is (-1)^i det(J without
-/// column i), orthogonal to every row, of length the volume they span.
-fn cross(j: &DMatrix<f64>) -> DVector<f64> {
-    let n = j.ncols();
-    DVector::from_fn(n, |i, _| {
-        let minor = j.clone().remove_column(i);
-        let sign = if i % 2 == 0 { 1.0 } else { -1.0 };
-        sign * minor.determinant()
-    })
-}
-
 impl NullSpace {
     /// J+ and U of J (m x n, m = n - 1) with Sigma (n) at q (n, rad; only to describe a
     /// failure): refused when J loses rank or when [J; Sigma] is singular (Sigma . U ~ 0).
+    /// J+ = J^T (J J^T)^-1 by Cholesky; U from the null-space projector I - J+ J = U U^T (its
+    /// column with the largest diagonal entry, normalised: that entry is at least 1/n).
     pub fn new(j: &DMatrix<f64>, sigma: &[f64], q: &[f64]) -> Result<NullSpace> {
+        let n = j.ncols();
         let jjt = j * j.transpose();
-        let singular = |sigma_min: f64| Error::Singular {
-            q: q.to_vec(),
-            sigma_min,
+        let singular = || {
+            // the smallest singular value, for the message only
+            let lambda = jjt.clone().symmetric_eigenvalues().min();
+            Error::Singular {
+                q: q.to_vec(),
+                sigma_min: lambda.max(0.0).sqrt(),
+            }
         };
-        let eig = jjt.clone().symmetric_eigenvalues();
-        let lambda_min = eig.iter().copied().fold(f64::INFINITY, f64::min);
-        // NaN fails too
-        if lambda_min.is_nan() || lambda_min <= SINGULAR_TOL * SINGULAR_TOL {
-            return Err(singular(lambda_min.max(0.0).sqrt()));
+        let chol = jjt.clone().cholesky().ok_or_else(singular)?;
+        // every pivot of the factor above the tolerance: no direction lost
+        if chol
+            .l_dirty()
+            .diagonal()
+            .iter()
+            .any(|d| d.is_nan() || d.abs() <= SINGULAR_TOL)
+        {
+            return Err(singular());
         }
-        let inv = jjt
-            .cholesky()
-            .ok_or_else(|| singular(lambda_min.max(0.0).sqrt()))?
-            .inverse();
-        let c = cross(j);
+        // J+ = J^T (J J^T)^-1 = ((J J^T)^-1 J)^T
+        let jpinv = chol.solve(j).transpose();
+        // I - J+ J = U U^T
+        let projector = DMatrix::identity(n, n) - &jpinv * j;
+        let (c, _) =
+            projector
+                .diagonal()
+                .iter()
+                .enumerate()
+                .fold((0, f64::NEG_INFINITY), |best, (i, d)| {
+                    if *d > best.1 {
+                        (i, *d)
+                    } else {
+                        best
+                    }
+                });
+        let col = projector.column(c).into_owned();
+        let norm = col.norm();
         let sigma = DVector::from_column_slice(sigma);
-        let norm = c.norm();
         let sigma_u = if norm > 0.0 {
-            sigma.dot(&c) / norm
+            sigma.dot(&col) / norm
         } else {
             0.0
         };
@@ -65,8 +77,8 @@ impl NullSpace {
             });
         }
         Ok(NullSpace {
-            jpinv: j.transpose() * inv,
-            u: c * (sigma_u.signum() / norm),
+            jpinv,
+            u: col * (sigma_u.signum() / norm),
         })
     }
 

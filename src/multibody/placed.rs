@@ -97,48 +97,76 @@ impl<'a> PlacedRobot<'a> {
     /// that Rx: the branch the planner follows. Refused where the inverse kinematics loses the
     /// way or a joint leaves its range, naming the point.
     pub fn follow(&self, path: &HandPath, step: f64) -> Result<Followed> {
-        let chain = &self.robot.chain;
+        let (rx, q0) = self.at_path_start(path)?;
+        let n = (path.length / step).ceil().max(1.0) as usize;
+        let s: Vec<f64> = (0..=n).map(|i| path.length * i as f64 / n as f64).collect();
+        let (followed, failure) = self.march(path, rx, q0, &s);
+        match failure {
+            Some(e) => Err(e),
+            None => Ok(followed),
+        }
+    }
+
+    /// The start key's Rx and its q moved to the path's start (refused, naming the point,
+    /// when the inverse kinematics loses the way there).
+    pub fn at_path_start(&self, path: &HandPath) -> Result<(f64, Vec<f64>)> {
         let key = self.robot.start.clone().ok_or_else(|| Error::ModelField {
             field: "key start".into(),
             reason: "missing: following the path needs the start configuration".into(),
         })?;
         let rx: f64 = self.robot.sigma.iter().zip(&key).map(|(s, q)| s * q).sum();
         let f0 = path.point(0.0).f;
-        let refuse = |s: f64, f: Vec2, why: String| Error::Unreachable {
-            s,
-            x: f.x,
-            y: f.y,
-            reason: why,
-        };
-        let mut q = self.approach(&key, rx, &f0).map_err(|e| {
-            refuse(
-                0.0,
-                f0,
-                format!("not reached from the start key by continuity: {e}"),
-            )
-        })?;
-        let n = (path.length / step).ceil().max(1.0) as usize;
+        let q0 = self
+            .approach(&key, rx, &f0)
+            .map_err(|e| Error::Unreachable {
+                s: 0.0,
+                x: f0.x,
+                y: f0.y,
+                reason: format!("not reached from the start key by continuity: {e}"),
+            })?;
+        Ok((rx, q0))
+    }
+
+    /// From q (at the path's point of s[0]) through the arc lengths `s` in turn at Rx = rx, each
+    /// solve warm-started from the last: the configurations as far as they go, and why they
+    /// stop when they do (the inverse kinematics loses the way, or a joint leaves its range).
+    pub fn march(
+        &self,
+        path: &HandPath,
+        rx: f64,
+        mut q: Vec<f64>,
+        s: &[f64],
+    ) -> (Followed, Option<Error>) {
         let mut out = Followed {
-            s: Vec::with_capacity(n + 1),
-            q: Vec::with_capacity(n + 1),
+            s: Vec::with_capacity(s.len()),
+            q: Vec::with_capacity(s.len()),
             most_iterations: 0,
         };
-        for i in 0..=n {
-            let s = path.length * i as f64 / n as f64;
-            let f = path.point(s).f;
-            let solved = self
-                .solve(&f, rx, &q)
-                .map_err(|e| refuse(s, f, format!("the inverse kinematics loses the way: {e}")))?;
-            if let Some(j) = chain.out_of_range(&solved.q) {
+        for &si in s {
+            let f = path.point(si).f;
+            let refuse = |why: String| Error::Unreachable {
+                s: si,
+                x: f.x,
+                y: f.y,
+                reason: why,
+            };
+            let solved = match self.solve(&f, rx, &q) {
+                Ok(solved) => solved,
+                Err(e) => {
+                    let why = format!("the inverse kinematics loses the way: {e}");
+                    return (out, Some(refuse(why)));
+                }
+            };
+            if let Some(j) = self.robot.chain.out_of_range(&solved.q) {
                 let why = format!("joint {} leaves its range ({:.4} rad)", j + 1, solved.q[j]);
-                return Err(refuse(s, f, why));
+                return (out, Some(refuse(why)));
             }
             out.most_iterations = out.most_iterations.max(solved.iterations);
             q = solved.q;
-            out.s.push(s);
+            out.s.push(si);
             out.q.push(q.clone());
         }
-        Ok(out)
+        (out, None)
     }
 
     /// From the key's q to the path's start f0 at Rx = rx: the hand's target moved in a

@@ -8,7 +8,7 @@ use super::robot::Robot;
 use super::task::Task;
 use crate::error::Result;
 use crate::redundancy::Bounds;
-use nalgebra::DVector;
+use nalgebra::{DMatrix, DVector};
 
 /// Everything (6), (10), (13) need at one path point for one redundant state.
 #[derive(Debug, Clone, PartialEq)]
@@ -31,6 +31,8 @@ pub struct RedundantState {
     pub tau_j: DVector<f64>,
     /// Friction d(qd) = c sign(qd) + b qd (n), N m.
     pub friction: DVector<f64>,
+    /// The inertia matrix M(q) (n x n), kg m^2.
+    pub mass: DMatrix<f64>,
     /// Sigma . U, rad/rad.
     pub sigma_u: f64,
     /// Sigma . J+ rd, rad/s.
@@ -76,6 +78,7 @@ impl Robot {
             // (16) with gravity: tau_J = M qdd0 + C qd + g
             tau_j: &m * &qdd0 + chain.bias(q, qd.as_slice()),
             friction,
+            mass: m,
             sigma_u: sigma.dot(&ns.u),
             sigma_jpinv_rd: sigma.dot(&jpinv_rd),
             udot_u: udot.dot(&ns.u),
@@ -85,6 +88,32 @@ impl Robot {
             udot,
             qdd0,
         })
+    }
+}
+
+impl Robot {
+    /// (10) without the dynamics: d/dt [Rx, Rv] = [Sigma . qd, Udot . qd + Ra] (rad/s,
+    /// rad/s^2) at q (n, rad) with task velocity rd (m) and Rv, Ra, where qd = J+ rd + U Rv
+    /// and Udot = -J+ Jdot U.
+    pub fn state_rate(
+        &self,
+        task: &Task,
+        q: &[f64],
+        rd: &DVector<f64>,
+        rv: f64,
+        ra: f64,
+    ) -> Result<[f64; 2]> {
+        let p = self.chain.placement(q);
+        let ns =
+            super::null_space::NullSpace::new(&self.chain.task_jacobian(task, &p), &self.sigma, q)?;
+        let jpinv_rd = &ns.jpinv * rd;
+        let qd = &jpinv_rd + &ns.u * rv;
+        let udot = ns.u_dot(&self.chain.task_jacobian_dot(task, &p, qd.as_slice()));
+        let sigma = DVector::from_column_slice(&self.sigma);
+        Ok([
+            sigma.dot(&ns.u) * rv + sigma.dot(&jpinv_rd),
+            udot.dot(&ns.u) * rv + udot.dot(&jpinv_rd) + ra,
+        ])
     }
 }
 

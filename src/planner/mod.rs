@@ -22,6 +22,7 @@ pub mod progress;
 pub mod rest_to_rest;
 pub mod search;
 pub mod sections;
+pub mod spatial;
 pub mod speed;
 pub mod step;
 pub mod stop;

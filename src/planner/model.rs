@@ -5,7 +5,10 @@
 
 use crate::arm::{Arm, Elbow, Vec2, Vec3};
 use crate::error::Result;
-use crate::redundancy::{state_rate, Bounds, Configuration, RedundantPoint, TaskPoint};
+use crate::redundancy::{
+    state_rate, Bounds, Configuration, Point, PointConfig, RedundantPoint, TaskPoint,
+};
+use nalgebra::SVector;
 use std::fmt::Debug;
 use std::ops::{Index, IndexMut};
 
@@ -126,34 +129,37 @@ impl ModelConfig for Configuration {
     }
 }
 
-impl ModelPoint for RedundantPoint {
-    type Config = Configuration;
-    fn config(&self) -> &Configuration {
+impl<C, const N: usize> ModelPoint for Point<C, N>
+where
+    C: ModelConfig<Vector = SVector<f64, N>, Limits = [f64; N]> + PointConfig<N>,
+{
+    type Config = C;
+    fn config(&self) -> &C {
         &self.config
     }
-    fn qd(&self) -> Vec3 {
+    fn qd(&self) -> SVector<f64, N> {
         self.qd
     }
     fn sigma_u(&self) -> f64 {
         self.sigma_u
     }
-    fn torque_bounds(&self, tau_lim: &[f64; 3]) -> Bounds {
-        RedundantPoint::torque_bounds(self, tau_lim)
+    fn torque_bounds(&self, tau_lim: &[f64; N]) -> Bounds {
+        Point::torque_bounds(self, tau_lim)
     }
-    fn torque(&self, ra: f64) -> Vec3 {
-        RedundantPoint::torque(self, ra)
+    fn torque(&self, ra: f64) -> SVector<f64, N> {
+        Point::torque(self, ra)
     }
-    fn joint_acceleration(&self, ra: f64) -> Vec3 {
-        RedundantPoint::joint_acceleration(self, ra)
+    fn joint_acceleration(&self, ra: f64) -> SVector<f64, N> {
+        Point::joint_acceleration(self, ra)
     }
     fn state_derivative(&self, ra: f64) -> [f64; 2] {
-        RedundantPoint::state_derivative(self, ra)
+        Point::state_derivative(self, ra)
     }
-    fn min_torque_norm_ra(&self, tau_lim: &[f64; 3]) -> f64 {
-        RedundantPoint::min_torque_norm_ra(self, tau_lim)
+    fn min_torque_norm_ra(&self, tau_lim: &[f64; N]) -> f64 {
+        Point::min_torque_norm_ra(self, tau_lim)
     }
-    fn with_hand_acceleration(&self, rdd: Vec2) -> RedundantPoint {
-        RedundantPoint::with_hand_acceleration(self, rdd)
+    fn with_hand_acceleration(&self, rdd: Vec2) -> Self {
+        Point::with_hand_acceleration(self, rdd)
     }
 }
 
