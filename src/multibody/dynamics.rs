@@ -16,7 +16,12 @@ impl Chain {
 
     /// The bias C(q, qd) qd + g(q) (n, N m): MuJoCo's qfrc_bias.
     pub fn bias(&self, q: &[f64], qd: &[f64]) -> DVector<f64> {
-        self.inverse_dynamics(q, qd, &vec![0.0; self.dof()])
+        self.bias_at(&self.placement(q), qd)
+    }
+
+    /// The bias at a placement (n, N m).
+    pub fn bias_at(&self, p: &Placement, qd: &[f64]) -> DVector<f64> {
+        self.newton_euler(p, qd, &vec![0.0; self.dof()], -self.gravity)
     }
 
     /// The gravity torque g(q) (n, N m).
@@ -70,7 +75,11 @@ impl Chain {
     /// acceleration from rest; joint j <= k feels the moment of its inertial reaction about a_j:
     /// M_jk = z_j . (I_k* z_k + (c_k* - a_j) x m_k* (z_k x (c_k* - a_k))); armature on the diagonal.
     pub fn mass_matrix(&self, q: &[f64]) -> DMatrix<f64> {
-        let p = self.placement(q);
+        self.mass_matrix_at(&self.placement(q))
+    }
+
+    /// M at a placement (n x n), kg m^2.
+    pub fn mass_matrix_at(&self, p: &Placement) -> DMatrix<f64> {
         let n = self.dof();
         let mut m = DMatrix::zeros(n, n);
         let mut composite = Mass::zero();

@@ -3,6 +3,7 @@
 //! error; Rx - Sigma . q], from a start nearby (the previous sample's q along the path, which
 //! keeps the solution on the branch it started on), with a backtracking line search.
 
+use super::kinematics::Placement;
 use super::task::Task;
 use super::{Chain, V3};
 use crate::error::{Error, Result};
@@ -24,6 +25,8 @@ pub struct Solved {
     pub iterations: usize,
     /// |[task error; Rx error]| at q.
     pub residual: f64,
+    /// Where the links are at q.
+    pub placement: Placement,
 }
 
 impl Chain {
@@ -35,11 +38,12 @@ impl Chain {
         target: &V3,
         rx: f64,
         q: &[f64],
-    ) -> DVector<f64> {
+    ) -> (DVector<f64>, Placement) {
         let p = self.placement(q);
         let e = self.task_error(task, &p, target);
         let sq: f64 = sigma.iter().zip(q).map(|(s, x)| s * x).sum();
-        DVector::from_iterator(e.len() + 1, e.iter().copied().chain([rx - sq]))
+        let r = DVector::from_iterator(e.len() + 1, e.iter().copied().chain([rx - sq]));
+        (r, p)
     }
 
     /// q (n, rad) with the hand at `target` (3, m) for `task` and Sigma . q = rx (rad), by
@@ -61,19 +65,20 @@ impl Chain {
             });
         }
         let mut q = start.to_vec();
-        let mut e = self.ik_residual(task, sigma, target, rx, &q);
+        let (mut e, mut placement) = self.ik_residual(task, sigma, target, rx, &q);
         for iterations in 0..=MAX_ITERATIONS {
             if e.norm() <= TOLERANCE {
                 return Ok(Solved {
                     q,
                     iterations,
                     residual: e.norm(),
+                    placement,
                 });
             }
             if iterations == MAX_ITERATIONS {
                 break;
             }
-            let j = self.task_jacobian(task, &self.placement(&q));
+            let j = self.task_jacobian(task, &placement);
             // A = [J; Sigma^T] (n x n)
             let a = DMatrix::from_fn(n, n, |r, c| if r < n - 1 { j[(r, c)] } else { sigma[c] });
             let Some(dq) = a.lu().solve(&e) else {
@@ -84,15 +89,15 @@ impl Chain {
             let mut next = None;
             for _ in 0..=LINE_SEARCH {
                 let trial: Vec<f64> = q.iter().zip(dq.iter()).map(|(x, d)| x + t * d).collect();
-                let et = self.ik_residual(task, sigma, target, rx, &trial);
+                let (et, pt) = self.ik_residual(task, sigma, target, rx, &trial);
                 if et.norm() < e.norm() {
-                    next = Some((trial, et));
+                    next = Some((trial, et, pt));
                     break;
                 }
                 t *= 0.5;
             }
-            let Some((trial, et)) = next else { break };
-            (q, e) = (trial, et);
+            let Some((trial, et, pt)) = next else { break };
+            (q, e, placement) = (trial, et, pt);
         }
         Err(Error::IkNotConverged {
             iterations: MAX_ITERATIONS,

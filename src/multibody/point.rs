@@ -91,32 +91,6 @@ impl Robot {
     }
 }
 
-impl Robot {
-    /// (10) without the dynamics: d/dt [Rx, Rv] = [Sigma . qd, Udot . qd + Ra] (rad/s,
-    /// rad/s^2) at q (n, rad) with task velocity rd (m) and Rv, Ra, where qd = J+ rd + U Rv
-    /// and Udot = -J+ Jdot U.
-    pub fn state_rate(
-        &self,
-        task: &Task,
-        q: &[f64],
-        rd: &DVector<f64>,
-        rv: f64,
-        ra: f64,
-    ) -> Result<[f64; 2]> {
-        let p = self.chain.placement(q);
-        let ns =
-            super::null_space::NullSpace::new(&self.chain.task_jacobian(task, &p), &self.sigma, q)?;
-        let jpinv_rd = &ns.jpinv * rd;
-        let qd = &jpinv_rd + &ns.u * rv;
-        let udot = ns.u_dot(&self.chain.task_jacobian_dot(task, &p, qd.as_slice()));
-        let sigma = DVector::from_column_slice(&self.sigma);
-        Ok([
-            sigma.dot(&ns.u) * rv + sigma.dot(&jpinv_rd),
-            udot.dot(&ns.u) * rv + udot.dot(&jpinv_rd) + ra,
-        ])
-    }
-}
-
 impl RedundantState {
     /// (6): qdd = qdd0 + U Ra (n), rad/s^2.
     pub fn joint_acceleration(&self, ra: f64) -> DVector<f64> {

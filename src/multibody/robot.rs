@@ -132,13 +132,6 @@ impl Robot {
         Ok(robot)
     }
 
-    /// J+ and U of `task`'s Jacobian at q (n, rad): an error when J loses rank or [J; Sigma]
-    /// is singular.
-    pub fn null_space_at_task(&self, task: &Task, q: &[f64]) -> Result<NullSpace> {
-        let p = self.chain.placement(q);
-        NullSpace::new(&self.chain.task_jacobian(task, &p), &self.sigma, q)
-    }
-
     /// The task with the hand's orientation at q (for `pose`), its Jacobian's J+ and U there:
     /// an error when J loses rank or [J; Sigma] is singular.
     pub fn null_space_at(&self, q: &[f64]) -> Result<NullSpace> {

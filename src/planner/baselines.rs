@@ -7,6 +7,7 @@
 
 use super::chain::{Chain, Stats};
 use super::config::SearchConfig;
+use super::model::{ArmModel, VectorOf};
 use super::motion::{first_with_ramps, Found, Generated, RAMP_TRIES};
 use super::problem::{start_grid, Problem};
 use super::progress::Progress;
@@ -28,7 +29,11 @@ pub fn starts() -> Vec<(Elbow, f64)> {
 
 /// Intervals the Ra = 0 motion completes from each start (elbow, Rx rad) in `starts` on
 /// `track` (starting at its sample 0 with Rv = 0), and the track's interval count.
-pub fn reach_on(problem: &Problem, track: &Track, starts: &[(Elbow, f64)]) -> (Vec<usize>, usize) {
+pub fn reach_on<A: ArmModel>(
+    problem: &Problem<A>,
+    track: &Track,
+    starts: &[(Elbow, f64)],
+) -> (Vec<usize>, usize) {
     let n = track.intervals();
     let reached = starts
         .par_iter()
@@ -55,7 +60,10 @@ pub fn reach_on(problem: &Problem, track: &Track, starts: &[(Elbow, f64)]) -> (V
 /// path and whose ramps from and to rest keep the limits (of the first
 /// [`RAMP_TRIES`] that complete); otherwise how far the best start got, or that the ramps
 /// failed.
-fn best_start(problem: &Problem, sd: f64) -> std::result::Result<Generated, Failure> {
+fn best_start<A: ArmModel>(
+    problem: &Problem<A>,
+    sd: f64,
+) -> std::result::Result<Generated<VectorOf<A::Point>>, Failure> {
     let starts = starts();
     let (reached, n) = reach_on(problem, &problem.track(sd), &starts);
     let chains: Vec<Chain> = starts
@@ -88,7 +96,11 @@ fn best_start(problem: &Problem, sd: f64) -> std::result::Result<Generated, Fail
 /// The fastest Ra = 0 motion (its chain and generated motion): halve the speed until some
 /// start completes the path (ramps included), then bisect. Counts no search (no edge states,
 /// no connections).
-pub fn ra0(problem: &Problem, config: &SearchConfig, progress: &dyn Progress) -> Result<Found> {
+pub fn ra0<A: ArmModel>(
+    problem: &Problem<A>,
+    config: &SearchConfig,
+    progress: &dyn Progress,
+) -> Result<Found<VectorOf<A::Point>>> {
     let schedule = Schedule::Stepped {
         initial: config.initial_speed,
         step: config.speed_step,

@@ -6,6 +6,8 @@
 use super::model::{ArmModel, ModelConfig};
 use crate::arm::{Elbow, Vec2};
 use crate::error::{Error, Result};
+use crate::multibody::kinematics::Placement;
+use crate::multibody::null_space::NullSpace;
 use crate::multibody::placed::PlacedRobot;
 use crate::multibody::robot::Robot;
 use crate::path::HandPath;
@@ -30,6 +32,10 @@ pub struct SpatialConfig<const N: usize> {
     pub jpinv: SMatrix<f64, N, 2>,
     /// U (N), Sigma . U > 0.
     pub u: SVector<f64, N>,
+    /// J+ (N x m, m = N - 1, in an N x N matrix whose last columns are zero), rad/m.
+    pub jpinv_task: SMatrix<f64, N, N>,
+    /// M(q) (N x N), kg m^2.
+    pub mass: SMatrix<f64, N, N>,
 }
 
 impl<const N: usize> PointConfig<N> for SpatialConfig<N> {
@@ -73,13 +79,45 @@ impl<const N: usize> ModelConfig for SpatialConfig<N> {
 struct Seeds {
     s0: f64,
     rx0: f64,
-    rows: Vec<(i64, Vec<Vec<f64>>)>,
+    rows: Vec<(i64, Vec<Seed>)>,
+}
+
+/// One configuration of the table and its rate along Rx at fixed hand pose.
+#[derive(Debug, Clone, PartialEq)]
+struct Seed {
+    /// q (n), rad.
+    q: Vec<f64>,
+    /// dq/dRx = U / (Sigma . U) (n): the self-motion per unit of Rx.
+    dq_drx: Vec<f64>,
+}
+
+impl Seed {
+    /// The seed at q (its hand on `f`), or `None` where [J; Sigma] is singular.
+    fn at(placed: &PlacedRobot, q: Vec<f64>) -> Option<Seed> {
+        let robot = placed.robot;
+        let p = robot.chain.placement(&q);
+        let ns = NullSpace::new(
+            &robot.chain.task_jacobian(&placed.task, &p),
+            &robot.sigma,
+            &q,
+        )
+        .ok()?;
+        let sigma_u: f64 = robot
+            .sigma
+            .iter()
+            .zip(ns.u.iter())
+            .map(|(a, b)| a * b)
+            .sum();
+        let dq_drx = ns.u.iter().map(|u| u / sigma_u).collect();
+        Some(Seed { q, dq_drx })
+    }
 }
 
 impl Seeds {
-    /// The seed nearest (s, rx), or `None` when rx lies beyond the row's reach by more than
-    /// a spacing.
-    fn near(&self, s: f64, rx: f64) -> Option<&[f64]> {
+    /// The start for Newton at (s, rx): the nearest seed moved along the self-motion to rx
+    /// (q + (rx - rx_j) dq/dRx), or `None` when rx lies beyond the row's reach by more than a
+    /// spacing.
+    fn near(&self, s: f64, rx: f64) -> Option<Vec<f64>> {
         let i = ((s - self.s0) / SEED_DS)
             .round()
             .clamp(0.0, (self.rows.len() - 1) as f64);
@@ -92,7 +130,16 @@ impl Seeds {
         } else {
             j
         };
-        qs.get(usize::try_from(j).ok()?).map(Vec::as_slice)
+        let seed = qs.get(usize::try_from(j).ok()?)?;
+        let rx_j = self.rx0 + (lo + j) as f64 * SEED_DRX;
+        let d = rx - rx_j;
+        Some(
+            seed.q
+                .iter()
+                .zip(&seed.dq_drx)
+                .map(|(q, r)| q + d * r)
+                .collect(),
+        )
     }
 }
 
@@ -179,13 +226,7 @@ fn seeds(placed: &PlacedRobot, path: &HandPath) -> Result<Seeds> {
 }
 
 /// One row of the seed table: from q (at s, Rx = rx0) along Rx both ways.
-fn across(
-    placed: &PlacedRobot,
-    path: &HandPath,
-    s: f64,
-    rx0: f64,
-    q: &[f64],
-) -> (i64, Vec<Vec<f64>>) {
+fn across(placed: &PlacedRobot, path: &HandPath, s: f64, rx0: f64, q: &[f64]) -> (i64, Vec<Seed>) {
     let f = path.point(s).f;
     let most = (std::f64::consts::PI / SEED_DRX) as i64;
     let walk = |dir: i64| {
@@ -199,15 +240,21 @@ fn across(
             if placed.robot.chain.out_of_range(&solved.q).is_some() {
                 break;
             }
-            last = solved.q;
-            out.push(last.clone());
+            let Some(seed) = Seed::at(placed, solved.q) else {
+                break;
+            };
+            last = seed.q.clone();
+            out.push(seed);
         }
         out
     };
     let (up, mut down) = (walk(1), walk(-1));
     let lo = -(down.len() as i64);
     down.reverse();
-    down.push(q.to_vec());
+    let Some(seed) = Seed::at(placed, q.to_vec()) else {
+        return (0, Vec::new());
+    };
+    down.push(seed);
     down.extend(up);
     (lo, down)
 }
@@ -243,16 +290,25 @@ impl<const N: usize> ArmModel for SpatialArm<'_, N> {
             return Err(off());
         }
         let seed = self.seeds.near(s, rx).ok_or_else(off)?;
-        let q = self.placed.solve(r, rx, seed)?.q;
-        if self.robot().chain.out_of_range(&q).is_some() {
+        let solved = self.placed.solve(r, rx, &seed)?;
+        let (q, p) = (solved.q, solved.placement);
+        let chain = &self.robot().chain;
+        if chain.out_of_range(&q).is_some() {
             return Err(off());
         }
-        let ns = self.robot().null_space_at_task(&self.placed.task, &q)?;
+        let j = chain.task_jacobian(&self.placed.task, &p);
+        let ns = NullSpace::new(&j, &self.robot().sigma, &q)?;
+        let mut jpinv_task = SMatrix::<f64, N, N>::zeros();
+        for (c, col) in ns.jpinv.column_iter().enumerate() {
+            jpinv_task.set_column(c, &SVector::<f64, N>::from_iterator(col.iter().copied()));
+        }
         Ok(SpatialConfig {
             rx,
             q: SVector::from_column_slice(&q),
             jpinv: SMatrix::from_iterator((&ns.jpinv * &self.t).iter().copied()),
             u: fixed(&ns.u),
+            jpinv_task,
+            mass: SMatrix::from_iterator(chain.mass_matrix_at(&p).iter().copied()),
         })
     }
 
@@ -263,31 +319,38 @@ impl<const N: usize> ArmModel for SpatialArm<'_, N> {
         task: &TaskPoint,
         rv: f64,
     ) -> Self::Point {
-        let (rd, rdd) = (&self.t * task.rd, &self.t * task.rdd);
-        let q = config.q.as_slice();
-        let st = self
-            .robot()
-            .redundant_state(&self.placed.task, q, &rd, &rdd, rv);
-        let Ok(st) = st else {
-            // the configuration was solved at this q: not reached; a point no Ra admits
-            return nan_point(config, task.rdd, rv);
-        };
-        let m_jpinv = SMatrix::<f64, N, N>::from_iterator(st.mass.iter().copied()) * config.jpinv;
+        let robot = self.robot();
+        let (m, u) = (config.mass, config.u);
+        let jpinv_rd = config.jpinv * task.rd;
+        // (5): qd = J+ rd + U Rv
+        let qd = jpinv_rd + u * rv;
+        let (p, jdot) = self.jdot(&config, &qd);
+        // Udot = -J+ Jdot U; (6) at Ra = 0: qdd0 = J+ rdd - J+ Jdot qd
+        let udot = -(config.jpinv_task * pad(&(&jdot * DVector::from_column_slice(u.as_slice()))));
+        let qdd0 = config.jpinv * task.rdd
+            - config.jpinv_task * pad(&(&jdot * DVector::from_column_slice(qd.as_slice())));
+        let bias = robot.chain.bias_at(&p, qd.as_slice());
+        let sigma = self.sigma();
+        // d_i = c_i sign(qd_i) + b_i qd_i
+        let friction = SVector::from_fn(|i, _| {
+            robot.coulomb[i] * crate::arm::sign(qd[i]) + robot.viscous[i] * qd[i]
+        });
         Point {
             config,
             rv,
-            qd: fixed(&st.qd),
-            udot: fixed(&st.udot),
+            qd,
+            udot,
             rdd: task.rdd,
-            m_jpinv,
-            qdd0: fixed(&st.qdd0),
-            m_u: fixed(&st.m_u),
-            tau_j: fixed(&st.tau_j),
-            friction: fixed(&st.friction),
-            sigma_u: st.sigma_u,
-            sigma_jpinv_rd: st.sigma_jpinv_rd,
-            udot_u: st.udot_u,
-            udot_jpinv_rd: st.udot_jpinv_rd,
+            m_jpinv: m * config.jpinv,
+            qdd0,
+            m_u: m * u,
+            // (16) with gravity: tau_J = M qdd0 + C qd + g
+            tau_j: m * qdd0 + fixed(&bias),
+            friction,
+            sigma_u: sigma.dot(&u),
+            sigma_jpinv_rd: sigma.dot(&jpinv_rd),
+            udot_u: udot.dot(&u),
+            udot_jpinv_rd: udot.dot(&jpinv_rd),
         }
     }
 
@@ -299,10 +362,17 @@ impl<const N: usize> ArmModel for SpatialArm<'_, N> {
         rv: f64,
         ra: f64,
     ) -> [f64; 2] {
-        let rd = &self.t * rd;
-        self.robot()
-            .state_rate(&self.placed.task, config.q.as_slice(), &rd, rv, ra)
-            .unwrap_or([f64::NAN; 2])
+        let jpinv_rd = config.jpinv * rd;
+        let qd = jpinv_rd + config.u * rv;
+        let (_, jdot) = self.jdot(config, &qd);
+        let u = DVector::from_column_slice(config.u.as_slice());
+        let udot = -(config.jpinv_task * pad(&(&jdot * u)));
+        let sigma = self.sigma();
+        // (10): [Sigma U Rv + Sigma J+ rd, Udot U Rv + Udot J+ rd + Ra]
+        [
+            sigma.dot(&config.u) * rv + sigma.dot(&jpinv_rd),
+            udot.dot(&config.u) * rv + udot.dot(&jpinv_rd) + ra,
+        ]
     }
 
     fn with_coulomb_sign(&self, p: &Self::Point, i: usize, sign: f64) -> Self::Point {
@@ -311,27 +381,19 @@ impl<const N: usize> ArmModel for SpatialArm<'_, N> {
     }
 }
 
-/// A point whose torque is NaN: its torque bounds admit no Ra.
-fn nan_point<const N: usize>(
-    config: SpatialConfig<N>,
-    rdd: Vec2,
-    rv: f64,
-) -> Point<SpatialConfig<N>, N> {
-    let nan = SVector::from_element(f64::NAN);
-    Point {
-        config,
-        rv,
-        qd: nan,
-        udot: nan,
-        rdd,
-        m_jpinv: SMatrix::from_element(f64::NAN),
-        qdd0: nan,
-        m_u: nan,
-        tau_j: nan,
-        friction: nan,
-        sigma_u: f64::NAN,
-        sigma_jpinv_rd: f64::NAN,
-        udot_u: f64::NAN,
-        udot_jpinv_rd: f64::NAN,
+impl<const N: usize> SpatialArm<'_, N> {
+    /// The placement at the configuration's q and the task's Jdot (m x N) along qd.
+    fn jdot(&self, config: &SpatialConfig<N>, qd: &SVector<f64, N>) -> (Placement, DMatrix<f64>) {
+        let chain = &self.robot().chain;
+        let p = chain.placement(config.q.as_slice());
+        let jdot = chain.task_jacobian_dot(&self.placed.task, &p, qd.as_slice());
+        (p, jdot)
     }
+}
+
+/// An m-vector (m <= N) padded with zeros to N.
+fn pad<const N: usize>(v: &DVector<f64>) -> SVector<f64, N> {
+    let mut out = SVector::<f64, N>::zeros();
+    out.iter_mut().zip(v.iter()).for_each(|(o, x)| *o = *x);
+    out
 }
