@@ -133,8 +133,9 @@ pub enum Error {
         /// Sigma·U, which must stay away from zero.
         sigma_u: f64,
     },
-    /// A model the planner reads (an arm with one redundant DOF) but cannot plan yet.
-    #[error("{}: a {joints}-joint arm with a {task} task; `plan --info` reads it and follows the path from its start key, but planning, `sim` and `validate` take the 3-joint planar arm only so far", model.display())]
+    /// A model the planner reads (an arm with one redundant DOF) but a command or option does
+    /// not take yet.
+    #[error("{}: a {joints}-joint arm with a {task} task; `plan` (optimal, ra0) and `plan --info` take it, {what} only the 3-joint planar arm so far", model.display())]
     ArmNotPlannable {
         /// The model file.
         model: std::path::PathBuf,
@@ -142,6 +143,16 @@ pub enum Error {
         joints: usize,
         /// The task's name.
         task: &'static str,
+        /// What does not take it.
+        what: &'static str,
+    },
+    /// A method built for the Table I arm asked of another arm.
+    #[error("--method {method} is the paper's search, built for the 3-joint planar arm; on a {joints}-joint arm use --method optimal (the default) or ra0")]
+    MethodNotForArm {
+        /// The method's name.
+        method: &'static str,
+        /// Joints n.
+        joints: usize,
     },
     /// The task and the arm do not leave exactly one redundant degree of freedom.
     #[error("the task has {task_rows} coordinates and the arm {joints} joints: exactly one redundant degree of freedom is needed (joints = coordinates + 1, and Sigma with one value per joint)")]

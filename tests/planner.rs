@@ -171,7 +171,7 @@ fn the_check_fails_on_perturbed_plans() {
     let mut bad_rv = good.clone();
     bad_rv.rv[k] -= 1e-6;
     let mut other_sigma = good.clone();
-    other_sigma.sigma = [1.0, 1.0, 2.0];
+    other_sigma.sigma = vec![1.0, 1.0, 2.0];
     let mut steep_ramp = good.clone();
     steep_ramp.ramp_acceleration[0] *= 2.0;
     let mut soft_stop = good.clone();

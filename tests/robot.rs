@@ -203,19 +203,31 @@ fn a_path_out_of_the_iiwas_reach_is_refused_with_its_point() {
 }
 
 #[test]
-fn plan_refuses_the_iiwa_path_by_name_and_info_follows_it() {
+fn plan_options_for_the_planar_arm_refuse_the_iiwa_by_name_and_info_follows_it() {
     let root = common::root();
-    let run = common::run_bin(
-        "plan",
-        &["paths/iiwa_frame.json", "-o", "/nonexistent/x.json"],
-        &root,
-    );
+    let run = common::run_bin("plan", &["paths/iiwa_frame.json", "--bound"], &root);
     assert_eq!(run.code, Some(2), "{}", run.stderr);
     assert!(
         run.stderr.contains("7-joint arm with a pose task"),
         "{}",
         run.stderr
     );
+    assert!(
+        run.stderr.contains("--bound and --table2 take only"),
+        "{}",
+        run.stderr
+    );
+    let run = common::run_bin(
+        "plan",
+        &["paths/iiwa_frame.json", "--method", "optimal", "--sets"],
+        &root,
+    );
+    assert_eq!(run.code, Some(2), "{}", run.stderr);
+    assert!(run.stderr.contains("--sets takes only"), "{}", run.stderr);
+    // a destination refused before any planning (a folder)
+    let run = common::run_bin("plan", &["paths/iiwa_frame.json", "-o", "paths"], &root);
+    assert_eq!(run.code, Some(2), "{}", run.stderr);
+    assert!(run.stderr.contains("it is a folder"), "{}", run.stderr);
     let info = common::run_bin("plan", &["paths/iiwa_frame.json", "--info"], &root);
     assert_eq!(info.code, Some(0), "{}", info.stderr);
     assert!(

@@ -96,3 +96,87 @@ fn iiwa_configurations_and_torques_match_mujoco() {
     }
     assert!(checked > 50, "only {checked} of 100 points on the branch");
 }
+
+/// A short piece of the iiwa's path: a 20 mm line, a 10 mm corner, a 20 mm line.
+fn short_path() -> HandPath {
+    let text = std::fs::read_to_string(common::root().join("paths/iiwa_frame.json")).unwrap();
+    let mut spec: serde_json::Value = serde_json::from_str(&text).unwrap();
+    spec["segments"] = serde_json::json!([
+        {"line": 0.02}, {"arc": {"radius": 0.01, "angle_deg": 90}}, {"line": 0.02}
+    ]);
+    HandPath::from_json(&spec.to_string(), "short iiwa path").unwrap()
+}
+
+#[test]
+fn iiwa_plans_pass_the_mujoco_check_and_a_perturbed_one_fails() {
+    use redundant_plan::planner::{
+        checked_plan_spatial, plan_spatial, Method, PlannerConfig, Quiet,
+    };
+    let (_, robot, _) = setup();
+    let path = short_path();
+    let file = common::root().join("models/iiwa14.xml");
+    let mut speeds = Vec::new();
+    for method in [Method::Optimal, Method::Ra0] {
+        let config = PlannerConfig {
+            method,
+            bins: 16,
+            ..PlannerConfig::default()
+        };
+        let planned = plan_spatial::<7>(&robot, &path, &config, &Quiet).unwrap();
+        let (plan, report) = checked_plan_spatial(&planned, &config, &file, &path).unwrap();
+        assert_eq!(plan.joints(), 7);
+        assert!(
+            report.tau_error < 1e-8 && report.path_deviation_m < 1e-6,
+            "{report:?}"
+        );
+        // the plan keeps the limits it was planned for
+        assert!(
+            report.torque_ratio.iter().all(|r| *r <= 0.9 + 1e-6),
+            "{report:?}"
+        );
+        assert!(
+            report.velocity_ratio.iter().all(|r| *r <= 1.0 + 1e-9),
+            "{report:?}"
+        );
+        speeds.push(plan.hand_speed);
+        if method == Method::Optimal {
+            let check = redundant_plan::plan::spatial_check::check_spatial;
+            let mut bent = plan.clone();
+            let k = plan.len() / 2;
+            bent.tau[k][1] += 0.1;
+            let e = check(&bent, &file).unwrap_err().to_string();
+            assert!(e.contains("differs from inverse dynamics"), "{e}");
+            let mut off = plan.clone();
+            off.q[k][0] += 1e-4;
+            // the interval into sample k is judged first
+            let e = check(&off, &file).unwrap_err().to_string();
+            assert!(
+                e.contains(&format!("q does not integrate qd at sample {}", k - 1)),
+                "{e}"
+            );
+            let mut all_off = plan.clone();
+            all_off.q.iter_mut().for_each(|q| q[0] += 1e-4);
+            let e = check(&all_off, &file).unwrap_err().to_string();
+            assert!(e.contains("nozzle off the path at sample 0"), "{e}");
+        }
+    }
+    // the spare DOF cannot make the plan slower than Ra = 0's
+    assert!(
+        speeds[0] >= speeds[1] - 1e-3,
+        "optimal {} against ra0 {}",
+        speeds[0],
+        speeds[1]
+    );
+}
+
+#[test]
+fn the_paper_methods_are_refused_on_the_iiwa() {
+    use redundant_plan::planner::{plan_spatial, Method, PlannerConfig, Quiet};
+    let (_, robot, _) = setup();
+    let config = PlannerConfig {
+        method: Method::Proposed,
+        ..PlannerConfig::default()
+    };
+    let e = plan_spatial::<7>(&robot, &short_path(), &config, &Quiet).unwrap_err();
+    assert!(e.to_string().contains("--method optimal"), "{e}");
+}

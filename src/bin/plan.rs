@@ -250,11 +250,13 @@ fn write_sets(
     plan: &Plan,
     out: &[OutFile; 2],
 ) -> Result<(), Error> {
+    let defaults = SearchConfig::default();
     let search = SearchConfig {
         margin: plan.torque_margin,
-        sigma: plan.sigma,
+        // the plan was made on this (3-joint) arm
+        sigma: plan.sigma.as_slice().try_into().unwrap_or(defaults.sigma),
         dt: plan.dt,
-        ..SearchConfig::default()
+        ..defaults
     };
     let problem = planner::Problem::new(arm, path, &search);
     let [a_in, a_out] = plan.ramp_acceleration;
@@ -285,10 +287,79 @@ fn model_of(cli: &Cli, path: &HandPath) -> PathBuf {
     path.model_file(cli.model.as_deref())
 }
 
-/// The planar 3R arm of `file`; another arm the model declares is refused by name.
-fn planar_arm(file: &Path) -> Result<Arm, Error> {
+/// The planar 3R arm of `file`; another arm the model declares is refused by name (`what`: the
+/// option that takes only the planar arm, with its verb).
+fn planar_arm(file: &Path, what: &'static str) -> Result<Arm, Error> {
     let model = Model::from_xml(file)?;
-    Arm::from_model(&model).map_err(|e| not_plannable(&model, file, e))
+    Arm::from_model(&model).map_err(|e| not_plannable(&model, file, e, what))
+}
+
+/// `plan` on an arm other than the Table I arm (`planar`: why that one refused the model):
+/// optimal or ra0, the plan checked by MuJoCo and written, its summary printed.
+fn run_plan_spatial(
+    cli: &Cli,
+    (model, file): (&Model, &Path),
+    path: &HandPath,
+    planar: Error,
+) -> Result<ExitCode, Error> {
+    let robot = Robot::from_model(model)
+        .map_err(|_| not_plannable(model, file, planar, "planning takes"))?;
+    let n = robot.chain.dof();
+    let only_planar = [
+        (cli.sets, "--sets takes"),
+        (cli.convergence, "--convergence takes"),
+    ];
+    if let Some((_, flag)) = only_planar.iter().find(|(on, _)| *on) {
+        return Err(Error::ArmNotPlannable {
+            model: file.to_path_buf(),
+            joints: n,
+            task: robot.task.name(),
+            what: flag,
+        });
+    }
+    let out = OutFile::new(&cli.output)?;
+    let config = config_of(cli, cli.method);
+    let progress = SpeedProgress::new(cli.quiet);
+    let t0 = Instant::now();
+    let planned = match n {
+        7 => planner::plan_spatial::<7>(&robot, path, &config, &progress),
+        _ => Err(Error::ArmNotPlannable {
+            model: file.to_path_buf(),
+            joints: n,
+            task: robot.task.name(),
+            what: "planning (built for 3 and 7 joints) takes",
+        }),
+    };
+    progress.finish();
+    let planned = planned?;
+    let secs = t0.elapsed().as_secs_f64();
+    let (plan, r) = planner::checked_plan_spatial(&planned, &config, file, path)?;
+    plan.write_to(&out)?;
+    println!(
+        "method {}: {:.4} m/s constant hand speed, planned in {secs:.2} s ({n} joints, {})",
+        plan.method,
+        plan.hand_speed,
+        file.display()
+    );
+    println!(
+        "  check by MuJoCo passed: nozzle within {:.2e} m of the path, axis within {:.1e} rad, speed error {:.1e}, tau error {:.1e} N m",
+        r.path_deviation_m, r.axis_error_rad, r.speed_error, r.tau_error
+    );
+    let list = |v: &[f64]| {
+        v.iter()
+            .map(|x| format!("{x:.3}"))
+            .collect::<Vec<_>>()
+            .join(" / ")
+    };
+    println!("  peak |tau|/limit per joint: {}", list(&r.torque_ratio));
+    println!("  peak |qd|/limit per joint: {}", list(&r.velocity_ratio));
+    println!(
+        "  {} samples ({:.3} s with ramps) written to {}",
+        plan.len(),
+        plan.len() as f64 * plan.dt,
+        cli.output.display()
+    );
+    Ok(ExitCode::SUCCESS)
 }
 
 /// `--info` on an arm other than the planar 3R one: what its model declares, and the path
@@ -396,7 +467,10 @@ fn run(cli: &Cli, mode: Mode) -> Result<ExitCode, Error> {
     };
     let setup = || -> Result<(Arm, HandPath), Error> {
         let path = read()?;
-        Ok((planar_arm(&model_of(cli, &path))?, path))
+        Ok((
+            planar_arm(&model_of(cli, &path), "--bound and --table2 take")?,
+            path,
+        ))
     };
     let planning = |(arm, path)| -> Result<(Arm, HandPath), Error> {
         planner::check_config(&config_of(cli, cli.method))?;
@@ -424,8 +498,16 @@ fn run(cli: &Cli, mode: Mode) -> Result<ExitCode, Error> {
             run_table2(cli, &arm, &path)
         }
         Mode::Plan => {
-            let (arm, path) = planning(setup()?)?;
-            run_plan(cli, &arm, &path)
+            let path = read()?;
+            let file = model_of(cli, &path);
+            let model = Model::from_xml(&file)?;
+            match Arm::from_model(&model) {
+                Ok(arm) => {
+                    let (arm, path) = planning((arm, path))?;
+                    run_plan(cli, &arm, &path)
+                }
+                Err(planar) => run_plan_spatial(cli, (&model, &file), &path, planar),
+            }
         }
     }
 }

@@ -234,7 +234,8 @@ fn run(cli: &Cli) -> Result<(), Error> {
     let (path, _) = redundant_plan::cad::read_path(&cli.path, None)?;
     let model_file = path.model_file(cli.model.as_deref());
     let model = redundant_plan::mujoco::Model::from_xml(&model_file)?;
-    let arm = Arm::from_model(&model).map_err(|e| not_plannable(&model, &model_file, e))?;
+    let arm = Arm::from_model(&model)
+        .map_err(|e| not_plannable(&model, &model_file, e, "`validate` takes"))?;
     let harness = match &cli.config {
         Some(f) => HarnessConfig::from_file(f)?,
         None => HarnessConfig::default(),

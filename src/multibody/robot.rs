@@ -146,15 +146,22 @@ impl Robot {
     }
 }
 
-/// The error for a model that is not the planar 3R arm (`planar`: why `arm::Arm` refused it):
-/// [`Error::ArmNotPlannable`] when it is another arm with one redundant DOF, the reason it is
-/// not when it has other than 3 joints, else `planar`'s.
-pub fn not_plannable(model: &Model, file: &std::path::Path, planar: Error) -> Error {
+/// The error for a model that is not the planar 3R arm (`planar`: why `arm::Arm` refused it)
+/// where `what_not` (a command or option) takes only that arm: [`Error::ArmNotPlannable`]
+/// when it is another arm with one redundant DOF, the reason it is not when it has other than
+/// 3 joints, else `planar`'s.
+pub fn not_plannable(
+    model: &Model,
+    file: &std::path::Path,
+    planar: Error,
+    what_not: &'static str,
+) -> Error {
     match Robot::from_model(model) {
         Ok(r) if r.task != TaskKind::Planar || r.chain.dof() != 3 => Error::ArmNotPlannable {
             model: file.to_path_buf(),
             joints: r.chain.dof(),
             task: r.task.name(),
+            what: what_not,
         },
         Err(e) if model.njnt() != 3 => e,
         _ => planar,

@@ -199,11 +199,12 @@ fn at_rest(plan: &Plan, k: usize) -> bool {
 }
 
 /// |x| <= tol, false for a NaN (U at a singular J must fail a check, not pass it).
-fn within(x: f64, tol: f64) -> bool {
+pub(super) fn within(x: f64, tol: f64) -> bool {
     x.abs() <= tol
 }
 
-fn v3(a: &[f64; 3]) -> Vec3 {
+/// A row of a validated 3-joint plan (see `run`).
+fn v3(a: &[f64]) -> Vec3 {
     Vec3::new(a[0], a[1], a[2])
 }
 
@@ -228,6 +229,8 @@ pub fn check_consistency(
 /// [`check`] with the limits judged or (`limits` false) taken as infinite.
 fn run(plan: &Plan, arm: &Arm, model_file: &std::path::Path, limits: bool) -> Result<CheckReport> {
     plan.check_model(model_file)?;
+    // the Table I arm's check: 3 values in every row (see `v3`)
+    plan.require_joints(3)?;
     let path = HandPath::from_spec(plan.path.clone())?;
     let mut model = Model::from_xml(model_file)?;
     model.disable_frictionloss();

@@ -2,6 +2,7 @@
 //! writes and the simulator reads. Arrays are per sample, sample k at t = k dt.
 
 pub mod check;
+pub mod spatial_check;
 
 use crate::error::{Error, Result};
 use crate::output::OutFile;
@@ -79,7 +80,7 @@ pub struct Plan {
     /// Fraction of tau_lim held back while planning.
     pub torque_margin: f64,
     /// Sigma (1x3).
-    pub sigma: [f64; 3],
+    pub sigma: Vec<f64>,
     /// Elbow branch of the whole motion.
     pub elbow: crate::arm::Elbow,
     /// Sample period, s.
@@ -99,13 +100,13 @@ pub struct Plan {
     /// Phase of each sample.
     pub phase: Vec<Phase>,
     /// Joint angles, rad.
-    pub q: Vec<[f64; 3]>,
+    pub q: Vec<Vec<f64>>,
     /// Joint velocities, rad/s.
-    pub qd: Vec<[f64; 3]>,
+    pub qd: Vec<Vec<f64>>,
     /// Joint accelerations, rad/s^2.
-    pub qdd: Vec<[f64; 3]>,
+    pub qdd: Vec<Vec<f64>>,
     /// Planned joint torques of (1), N m.
-    pub tau: Vec<[f64; 3]>,
+    pub tau: Vec<Vec<f64>>,
     /// Redundant pose, rad.
     pub rx: Vec<f64>,
     /// Redundant velocity, rad/s.
@@ -137,6 +138,22 @@ impl Plan {
     /// Number of samples.
     pub fn len(&self) -> usize {
         self.t.len()
+    }
+
+    /// Joints n (Sigma's length; every row of q, qd, qdd, tau has n values once validated).
+    pub fn joints(&self) -> usize {
+        self.sigma.len()
+    }
+
+    /// Refuses a plan for another number of joints than `n`.
+    pub fn require_joints(&self, n: usize) -> Result<()> {
+        if self.joints() == n {
+            return Ok(());
+        }
+        Err(bad(
+            "sigma",
+            format!("the plan is for {} joints, this arm has {n}", self.joints()),
+        ))
     }
 
     /// Whether the plan has no samples.
@@ -246,6 +263,22 @@ impl Plan {
         for (name, len) in lens {
             if len != n {
                 return Err(bad(name, format!("has {len} samples, t has {n}")));
+            }
+        }
+        let joints = self.joints();
+        if joints == 0 {
+            return Err(bad("sigma", "needs one value per joint, got none".into()));
+        }
+        let rows = [
+            ("q", &self.q),
+            ("qd", &self.qd),
+            ("qdd", &self.qdd),
+            ("tau", &self.tau),
+        ];
+        for (name, v) in rows {
+            if let Some(k) = v.iter().position(|row| row.len() != joints) {
+                let why = format!("sample {k} has {} values, sigma {joints}", v[k].len());
+                return Err(bad(name, why));
             }
         }
         let scalars = [

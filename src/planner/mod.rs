@@ -45,9 +45,11 @@ pub use stop::{Binding, Failure, Stop};
 
 /// A planned motion and how it was found.
 #[derive(Debug, Clone)]
-pub struct Planned {
+pub struct Planned<V = crate::arm::Vec3> {
     /// The motion, ramps included.
-    pub motion: Motion,
+    pub motion: Motion<V>,
+    /// Sigma (n): Rx = Sigma q.
+    pub sigma: Vec<f64>,
     /// Constant hand speed reached, m/s.
     pub speed: f64,
     /// Elbow branch.
@@ -89,6 +91,7 @@ pub fn plan(
     // every method generated its motion (ramps included) when it accepted the chain
     Ok(Planned {
         motion,
+        sigma: config.search.sigma.to_vec(),
         speed: chain.speed,
         elbow: chain.elbow,
         sections,
@@ -96,7 +99,7 @@ pub fn plan(
     })
 }
 
-impl Planned {
+impl<V: std::ops::Index<usize, Output = f64>> Planned<V> {
     /// The plan file of this motion (samples every dt from t = 0), for `config`, the model
     /// file it was planned on and its path.
     pub fn plan_file(
@@ -108,7 +111,8 @@ impl Planned {
         let planned = self;
         let samples = &planned.motion.samples;
         let dt = config.search.dt;
-        let arr = |v: &crate::arm::Vec3| [v[0], v[1], v[2]];
+        let n = self.sigma.len();
+        let arr = |v: &V| (0..n).map(|i| v[i]).collect::<Vec<f64>>();
         Ok(Plan {
             format: plan::FORMAT.to_string(),
             model: plan::ModelRef {
@@ -118,7 +122,7 @@ impl Planned {
             method: config.method.name().to_string(),
             hand_speed: planned.speed,
             torque_margin: config.search.margin,
-            sigma: config.search.sigma,
+            sigma: self.sigma.clone(),
             elbow: planned.elbow,
             dt,
             path: path.spec.clone(),
@@ -153,5 +157,53 @@ pub fn checked_plan(
 ) -> Result<(Plan, CheckReport)> {
     let plan = planned.plan_file(config, model_file, path)?;
     let report = check(&plan, arm, model_file)?;
+    Ok((plan, report))
+}
+
+/// Plans the fastest constant-hand-speed motion of an N-joint arm read from its model
+/// (`optimal` or `ra0`; the paper's methods are built for the Table I arm) along `path`.
+pub fn plan_spatial<const N: usize>(
+    robot: &crate::multibody::robot::Robot,
+    path: &HandPath,
+    config: &PlannerConfig,
+    progress: &dyn Progress,
+) -> Result<Planned<nalgebra::SVector<f64, N>>> {
+    check_config(config)?;
+    let arm = spatial::SpatialArm::<N>::new(robot, path)?;
+    let problem = Problem::of(&arm, path, &config.search, arm.sigma());
+    let found = match config.method {
+        Method::Ra0 => baselines::ra0(&problem, &config.search, progress)?,
+        Method::Optimal => optimal::optimal(&problem, &config.search, config.bins, progress)?,
+        Method::Proposed | Method::Previous => {
+            return Err(crate::Error::MethodNotForArm {
+                method: config.method.name(),
+                joints: N,
+            })
+        }
+    };
+    let Found {
+        generated: Generated { chain, motion },
+        stats,
+    } = found;
+    Ok(Planned {
+        motion,
+        sigma: robot.sigma.clone(),
+        speed: chain.speed,
+        elbow: chain.elbow,
+        sections: sections::whole(path),
+        stats,
+    })
+}
+
+/// The plan file of an N-joint arm's planned motion once it has passed the independent check
+/// by MuJoCo ([`crate::plan::spatial_check`]), with the check's report.
+pub fn checked_plan_spatial<const N: usize>(
+    planned: &Planned<nalgebra::SVector<f64, N>>,
+    config: &PlannerConfig,
+    model_file: &Path,
+    path: &HandPath,
+) -> Result<(Plan, crate::plan::spatial_check::SpatialReport)> {
+    let plan = planned.plan_file(config, model_file, path)?;
+    let report = crate::plan::spatial_check::check_spatial(&plan, model_file)?;
     Ok((plan, report))
 }

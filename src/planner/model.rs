@@ -104,6 +104,8 @@ pub trait ArmModel: Sync {
     ) -> [f64; 2];
     /// The point with joint i's Coulomb friction taken with `sign` (+1 or -1).
     fn with_coulomb_sign(&self, p: &Self::Point, i: usize, sign: f64) -> Self::Point;
+    /// The torque holding the arm at rest at `config` (n, N m): gravity's, g(q).
+    fn rest_torque(&self, config: &Self::Config) -> VectorOf<Self::Point>;
 }
 
 impl ModelConfig for Configuration {
@@ -210,5 +212,9 @@ impl ArmModel for Arm {
     }
     fn with_coulomb_sign(&self, p: &RedundantPoint, i: usize, sign: f64) -> RedundantPoint {
         p.with_coulomb_sign(self, i, sign)
+    }
+    fn rest_torque(&self, _config: &Configuration) -> Vec3 {
+        // the arm moves in a horizontal plane: gravity exerts no joint torque
+        Vec3::zeros()
     }
 }

@@ -282,20 +282,22 @@ pub(super) fn sample<P: ModelPoint>(
     }
 }
 
-/// A sample at rest at `node`'s pose: qd = qdd = 0, tau = 0 (no motion, sign(0) = 0).
-pub(super) fn rest<P: ModelPoint>(
+/// A sample at rest at `node`'s pose: qd = qdd = 0, tau = g(q) (gravity's alone: no motion,
+/// sign(0) = 0).
+pub(super) fn rest<A: ArmModel>(
+    arm: &A,
     phase: Phase,
     s: f64,
-    node: &Node<P>,
-) -> MotionSample<VectorOf<P>> {
-    let zeros = P::Config::zeros();
+    node: &Node<A::Point>,
+) -> MotionSample<VectorOf<A::Point>> {
+    let zeros = A::Config::zeros();
     MotionSample {
         phase,
         s,
         q: node.point.config().q(),
         qd: zeros,
         qdd: zeros,
-        tau: zeros,
+        tau: arm.rest_torque(node.point.config()),
         rx: node.x.rx,
         rv: 0.0,
         ra: 0.0,
@@ -346,11 +348,11 @@ pub fn generate<A: ArmModel>(
         dt: problem.dt,
         hold,
     };
-    let mut out = whole.ramp_in(&into);
+    let mut out = whole.ramp_in(problem.arm, &into);
     for ((node, sample_k), ra) in nodes.iter().zip(&track.samples).zip(&chain.ras) {
         out.push(sample(Phase::Path, sample_k.s, node, *ra));
     }
-    out.extend(whole.ramp_out(&out_of, s_n));
+    out.extend(whole.ramp_out(problem.arm, &out_of, s_n));
     unwrap_q::<A::Config>(&mut out);
     Ok(Motion {
         samples: out,
@@ -370,10 +372,14 @@ struct Whole {
 impl Whole {
     /// The samples at rest, then the ramp-in's samples (s = s0 + a t^2 / 2 from s0 = -sd^2/(2a)
     /// behind the path's start), up to the path's first sample.
-    fn ramp_in<P: ModelPoint>(&self, ramp: &RampMotion<P>) -> Vec<MotionSample<VectorOf<P>>> {
+    fn ramp_in<A: ArmModel>(
+        &self,
+        arm: &A,
+        ramp: &RampMotion<A::Point>,
+    ) -> Vec<MotionSample<VectorOf<A::Point>>> {
         let (dt, a) = (self.dt, ramp.acceleration);
         let in_s0 = -0.5 * self.sd * (ramp.ras.len() as f64 * dt);
-        let mut out = vec![rest(Phase::RampIn, in_s0, &ramp.nodes[0]); self.hold];
+        let mut out = vec![rest(arm, Phase::RampIn, in_s0, &ramp.nodes[0]); self.hold];
         // s = s0 + a t^2 / 2
         let track_s = |i: usize| in_s0 + 0.5 * a * (i as f64 * dt).powi(2);
         for (i, ra) in ramp.ras.iter().enumerate() {
@@ -384,11 +390,12 @@ impl Whole {
 
     /// The ramp-out's samples from the path's last sample at s_n (m) (s = s_n + sd t - a t^2 / 2),
     /// then the samples at rest.
-    fn ramp_out<P: ModelPoint>(
+    fn ramp_out<A: ArmModel>(
         &self,
-        ramp: &RampMotion<P>,
+        arm: &A,
+        ramp: &RampMotion<A::Point>,
         s_n: f64,
-    ) -> Vec<MotionSample<VectorOf<P>>> {
+    ) -> Vec<MotionSample<VectorOf<A::Point>>> {
         let (dt, a, sd) = (self.dt, ramp.acceleration, self.sd);
         // s = s_n + sd t - a t^2 / 2
         let track_s = |t: f64| s_n + sd * t - 0.5 * a * t * t;
@@ -398,7 +405,12 @@ impl Whole {
             out.push(sample(phase, track_s(i as f64 * dt), &ramp.nodes[i], *ra));
         }
         let t_out = ramp.ras.len() as f64 * dt;
-        let rest_out = rest(Phase::RampOut, track_s(t_out), &ramp.nodes[ramp.ras.len()]);
+        let rest_out = rest(
+            arm,
+            Phase::RampOut,
+            track_s(t_out),
+            &ramp.nodes[ramp.ras.len()],
+        );
         out.extend(std::iter::repeat_n(rest_out, self.hold + 1));
         out
     }

@@ -5,7 +5,7 @@
 //! computes its viable sets over all of it, so that a speed counts only with ramps from and to
 //! rest that keep the limits — the ramps are part of the problem, not fitted afterwards.
 
-use super::model::{ArmModel, ModelPoint, VectorOf};
+use super::model::{ArmModel, VectorOf};
 use super::motion::{ramp_samples, rest, sample, unwrap_q, Motion};
 use super::problem::Problem;
 use super::step::Node;
@@ -134,21 +134,22 @@ impl RestToRest {
     /// The motion of `nodes` (one per sample, at rest at the first and the last) with `ras`
     /// (rad/s^2, one per interval): held at rest for `hold` samples before and `hold + 1` after
     /// (as [`super::motion::generate`] lays it out).
-    pub fn motion<P: ModelPoint>(
+    pub fn motion<A: ArmModel>(
         &self,
-        nodes: &[Node<P>],
+        arm: &A,
+        nodes: &[Node<A::Point>],
         ras: &[f64],
         hold: usize,
-    ) -> Motion<VectorOf<P>> {
+    ) -> Motion<VectorOf<A::Point>> {
         let samples = &self.track.samples;
-        let mut out = vec![rest(Phase::RampIn, samples[0].s, &nodes[0]); hold];
+        let mut out = vec![rest(arm, Phase::RampIn, samples[0].s, &nodes[0]); hold];
         for (k, ra) in ras.iter().enumerate() {
             out.push(sample(self.phase(k), samples[k].s, &nodes[k], *ra));
         }
         let last = ras.len();
-        let rest_out = rest(Phase::RampOut, samples[last].s, &nodes[last]);
+        let rest_out = rest(arm, Phase::RampOut, samples[last].s, &nodes[last]);
         out.extend(std::iter::repeat_n(rest_out, hold + 1));
-        unwrap_q::<P::Config>(&mut out);
+        unwrap_q::<A::Config>(&mut out);
         Motion {
             samples: out,
             ramp_in_acceleration: self.a_in,

@@ -375,6 +375,10 @@ impl<const N: usize> ArmModel for SpatialArm<'_, N> {
         ]
     }
 
+    fn rest_torque(&self, config: &SpatialConfig<N>) -> SVector<f64, N> {
+        fixed(&self.robot().chain.gravity_torque(config.q.as_slice()))
+    }
+
     fn with_coulomb_sign(&self, p: &Self::Point, i: usize, sign: f64) -> Self::Point {
         let r = self.robot();
         p.with_friction_sign(i, sign, r.coulomb[i], r.viscous[i])

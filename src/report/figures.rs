@@ -138,7 +138,7 @@ fn path_panel(arm: &Arm, plan: &Plan, path: &HandPath, out: &Outcome) -> Panel {
     let sticks = (0..plan.q.len())
         .step_by(every)
         .map(|k| {
-            let joints = arm.joint_positions(&Vec3::from(plan.q[k]));
+            let joints = arm.joint_positions(&Vec3::from_column_slice(&plan.q[k]));
             joints.iter().map(|p| (p.x, p.y)).collect()
         })
         .collect();
@@ -156,7 +156,10 @@ fn path_panel(arm: &Arm, plan: &Plan, path: &HandPath, out: &Outcome) -> Panel {
             line(
                 "plan",
                 true,
-                plan.q.iter().map(|q| xy(&Vec3::from(*q))).collect(),
+                plan.q
+                    .iter()
+                    .map(|q| xy(&Vec3::from_column_slice(q)))
+                    .collect(),
             ),
             line("response", false, rec.q.iter().map(xy).collect()),
         ],
@@ -180,7 +183,15 @@ pub fn hand_svg(dir: &Path, arm: &Arm, plan: &Plan, out: &Outcome) -> Result<()>
                 "plan",
                 true,
                 (0..n)
-                    .map(|k| (rec.t[k], speed(&plan.q[k].into(), &plan.qd[k].into())))
+                    .map(|k| {
+                        (
+                            rec.t[k],
+                            speed(
+                                &Vec3::from_column_slice(&plan.q[k]),
+                                &Vec3::from_column_slice(&plan.qd[k]),
+                            ),
+                        )
+                    })
                     .collect(),
             ),
             line(

@@ -180,8 +180,8 @@ fn fig8_csv(dir: &Path, plan: &Plan, out: &Outcome, half: usize) -> Result<()> {
 /// hand.csv (Fig. 9): the hand's position and speed, reference against response.
 fn hand_csv(dir: &Path, arm: &Arm, plan: &Plan, out: &Outcome) -> Result<()> {
     let rec = &out.record;
-    let q_ref = |k: usize| crate::arm::Vec3::from(plan.q[k]);
-    let qd_ref = |k: usize| crate::arm::Vec3::from(plan.qd[k]);
+    let q_ref = |k: usize| crate::arm::Vec3::from_column_slice(&plan.q[k]);
+    let qd_ref = |k: usize| crate::arm::Vec3::from_column_slice(&plan.qd[k]);
     let header = [
         "t_s",
         "phase",

@@ -58,7 +58,8 @@ impl Reference {
 
     /// From a plan file's arrays.
     pub fn from_plan(plan: &crate::plan::Plan) -> Reference {
-        let v = |a: &[[f64; 3]]| a.iter().map(|x| Vec3::new(x[0], x[1], x[2])).collect();
+        // rows of a validated plan for this arm (3 values each)
+        let v = |a: &[Vec<f64>]| a.iter().map(|x| Vec3::new(x[0], x[1], x[2])).collect();
         Reference {
             dt: plan.dt,
             q: v(&plan.q),

@@ -302,6 +302,6 @@ pub fn extract<A: ArmModel>(
         start: nodes[whole.n_in].x,
         ras: ras[on_path].to_vec(),
     };
-    let motion = whole.motion(&nodes, &ras, hold);
+    let motion = whole.motion(problem.arm, &nodes, &ras, hold);
     Some(Generated { chain, motion })
 }

@@ -1,0 +1,248 @@
+//! The independent check of a plan for an arm beyond the Table I arm (any n), by MuJoCo alone:
+//! at every sample the nozzle tip (`site_xpos`) on the path placed by its work frame and the
+//! nozzle's axis along the frame's -z (`site_xmat`), the hand speed |Jp qd| (`mj_jacSite`)
+//! constant on the path, the planned torque equal to MuJoCo's inverse dynamics (`mj_inverse`,
+//! Coulomb rows off, damping from `qfrc_passive`) plus c sign(qd), and the torque, velocity
+//! and range limits; between samples, q and qd integrating qd and qdd (trapezoid rule).
+//! It reads the planner's nothing: the limits and friction come from the model's own fields.
+
+use super::check::{tol, within};
+use super::{Phase, Plan};
+use crate::error::{Error, Result};
+use crate::mujoco::{Data, Model, ObjType};
+use crate::path::{HandPath, WorkFrame};
+use nalgebra::{DVector, Vector3};
+
+/// What the check measured.
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize)]
+pub struct SpatialReport {
+    /// Max nozzle-tip distance from the path, m.
+    pub path_deviation_m: f64,
+    /// Max angle between the nozzle's axis and the frame's -z, rad.
+    pub axis_error_rad: f64,
+    /// Max relative hand-speed error in the path phase.
+    pub speed_error: f64,
+    /// Max |plan tau - MuJoCo tau|, N m.
+    pub tau_error: f64,
+    /// Max trapezoid residual of q against qd, rad/s.
+    pub q_fd_error: f64,
+    /// Peak |tau| / tau_lim per joint at the samples.
+    pub torque_ratio: Vec<f64>,
+    /// Peak |qd| / qd_lim per joint.
+    pub velocity_ratio: Vec<f64>,
+}
+
+fn fail(what: &'static str, plan: &Plan, k: usize, detail: String) -> Error {
+    Error::Check {
+        what,
+        k,
+        t: plan.t[k],
+        detail,
+    }
+}
+
+fn numeric(model: &Model, name: &str, n: usize) -> Result<Vec<f64>> {
+    match model.numeric(name) {
+        Some(v) if v.len() == n => Ok(v.to_vec()),
+        _ => Err(Error::ModelField {
+            field: format!("numeric {name}"),
+            reason: format!("needs {n} values"),
+        }),
+    }
+}
+
+/// The model's own limits and friction, per joint.
+struct Joints {
+    tau_lim: Vec<f64>,
+    qd_lim: Vec<f64>,
+    coulomb: Vec<f64>,
+    viscous: Vec<f64>,
+    ranges: Vec<Option<(f64, f64)>>,
+}
+
+impl Joints {
+    fn of(model: &Model) -> Result<Joints> {
+        let n = model.nv();
+        let range = |i: usize| {
+            let r = model.jnt_range();
+            (model.jnt_limited()[i] != 0).then(|| (r[2 * i], r[2 * i + 1]))
+        };
+        Ok(Joints {
+            tau_lim: numeric(model, "torque_limit", n)?,
+            qd_lim: numeric(model, "velocity_limit", n)?,
+            coulomb: model.dof_frictionloss().to_vec(),
+            viscous: model.dof_damping().to_vec(),
+            ranges: (0..n).map(range).collect(),
+        })
+    }
+}
+
+/// What the check walks the plan with.
+struct Checker<'a, 'm> {
+    plan: &'a Plan,
+    path: HandPath,
+    frame: WorkFrame,
+    site: usize,
+    joints: Joints,
+    data: Data<'m>,
+    r: SpatialReport,
+}
+
+/// Checks `plan` against the model file it names (`model_file`): the report, or the first
+/// check that failed.
+pub fn check_spatial(plan: &Plan, model_file: &std::path::Path) -> Result<SpatialReport> {
+    plan.check_model(model_file)?;
+    let mut model = Model::from_xml(model_file)?;
+    let n = model.nv();
+    plan.require_joints(n)?;
+    let joints = Joints::of(&model)?;
+    let site = model
+        .name2id(ObjType::Site, "hand")
+        .ok_or_else(|| Error::ModelField {
+            field: "site hand".into(),
+            reason: "missing".into(),
+        })?;
+    // no Coulomb rows: mj_inverse then holds M qacc + C qd + g - damping - limit rows
+    model.disable_frictionloss();
+    let mut c = Checker {
+        plan,
+        path: HandPath::from_spec(plan.path.clone())?,
+        frame: plan.path.frame.unwrap_or(WorkFrame::BASE),
+        site,
+        joints,
+        data: Data::new(&model),
+        r: SpatialReport {
+            torque_ratio: vec![0.0; n],
+            velocity_ratio: vec![0.0; n],
+            ..SpatialReport::default()
+        },
+    };
+    for k in 0..plan.len() {
+        c.pose(k)?;
+        c.torques(k)?;
+        c.integration(k)?;
+    }
+    Ok(c.r)
+}
+
+impl Checker<'_, '_> {
+    /// Sample k's nozzle: its tip on the path, its axis along the frame's -z, and the hand
+    /// speed on the path phase.
+    fn pose(&mut self, k: usize) -> Result<()> {
+        let plan = self.plan;
+        self.data.qpos_mut().copy_from_slice(&plan.q[k]);
+        self.data.qvel_mut().copy_from_slice(&plan.qd[k]);
+        self.data.forward()?;
+        let tip = Vector3::from(self.data.site_xpos(self.site).unwrap_or([f64::NAN; 3]));
+        let dev = (tip - self.frame.place(&self.path.point(plan.s[k]).f)).norm();
+        self.r.path_deviation_m = self.r.path_deviation_m.max(dev);
+        if !within(dev, tol::PATH) {
+            let detail = format!("{dev:.3e} m from f(s = {:.5} m)", plan.s[k]);
+            return Err(fail("nozzle off the path", plan, k, detail));
+        }
+        let x = self.data.site_xmat(self.site).unwrap_or([f64::NAN; 9]);
+        let down = -self.frame.rotation().column(2).into_owned();
+        let angle = Vector3::new(x[2], x[5], x[8])
+            .dot(&down)
+            .clamp(-1.0, 1.0)
+            .acos();
+        self.r.axis_error_rad = self.r.axis_error_rad.max(angle);
+        if !within(angle, 1e-6) {
+            let detail = format!("{angle:.3e} rad off");
+            return Err(fail(
+                "nozzle not perpendicular to the work plane",
+                plan,
+                k,
+                detail,
+            ));
+        }
+        if plan.phase[k] == Phase::Path {
+            let (jp, _) = self.data.site_jacobian(self.site).unwrap_or_default();
+            let speed = (jp * DVector::from_column_slice(&plan.qd[k])).norm();
+            let e = (speed - plan.hand_speed).abs() / plan.hand_speed;
+            self.r.speed_error = self.r.speed_error.max(e);
+            if !within(e, tol::SPEED) {
+                let detail = format!("{speed:.6} m/s vs {:.6} m/s", plan.hand_speed);
+                return Err(fail("hand speed not constant", plan, k, detail));
+            }
+        }
+        Ok(())
+    }
+
+    /// Sample k's torque against MuJoCo's inverse dynamics plus the friction, and the torque,
+    /// velocity and range limits.
+    fn torques(&mut self, k: usize) -> Result<()> {
+        let plan = self.plan;
+        let (q, qd) = (&plan.q[k], &plan.qd[k]);
+        self.data.qacc_mut().copy_from_slice(&plan.qdd[k]);
+        self.data.inverse()?;
+        let j = &self.joints;
+        let held = 1.0 - plan.torque_margin;
+        for i in 0..q.len() {
+            let d = &self.data;
+            let rigid = d.qfrc_inverse()[i] + d.qfrc_passive()[i] + d.qfrc_constraint()[i];
+            // d_i = c_i sign(qd_i) + b_i qd_i
+            let want = rigid + j.coulomb[i] * crate::arm::sign(qd[i]) + j.viscous[i] * qd[i];
+            let tau = plan.tau[k][i];
+            self.r.tau_error = self.r.tau_error.max((tau - want).abs());
+            self.r.torque_ratio[i] = self.r.torque_ratio[i].max(tau.abs() / j.tau_lim[i]);
+            self.r.velocity_ratio[i] = self.r.velocity_ratio[i].max(qd[i].abs() / j.qd_lim[i]);
+            let joint = i + 1;
+            let broken = if !within(tau - want, tol::TAU * (1.0 + want.abs())) {
+                Some((
+                    "planned torque differs from inverse dynamics",
+                    format!("joint {joint}: plan {tau:.6} vs MuJoCo {want:.6} N m"),
+                ))
+            } else if tau.abs() > j.tau_lim[i] * held + tol::INTERVAL {
+                Some((
+                    "torque limit broken",
+                    format!(
+                        "joint {joint}: {tau:.4} N m, limit {:.4}",
+                        j.tau_lim[i] * held
+                    ),
+                ))
+            } else if qd[i].abs() > j.qd_lim[i] * (1.0 + 1e-9) {
+                Some((
+                    "velocity limit broken",
+                    format!(
+                        "joint {joint}: {:.4} rad/s, limit {:.4}",
+                        qd[i], j.qd_lim[i]
+                    ),
+                ))
+            } else if j.ranges[i].is_some_and(|(lo, hi)| !(lo..=hi).contains(&q[i])) {
+                Some((
+                    "joint range left",
+                    format!("joint {joint}: {:.4} rad", q[i]),
+                ))
+            } else {
+                None
+            };
+            if let Some((what, detail)) = broken {
+                return Err(fail(what, plan, k, detail));
+            }
+        }
+        Ok(())
+    }
+
+    /// Interval k: (q_k+1 - q_k) / dt against (qd_k + qd_k+1) / 2.
+    fn integration(&mut self, k: usize) -> Result<()> {
+        let plan = self.plan;
+        if k + 1 >= plan.len() {
+            return Ok(());
+        }
+        let (q0, q1, v0, v1) = (&plan.q[k], &plan.q[k + 1], &plan.qd[k], &plan.qd[k + 1]);
+        let e = (0..q0.len())
+            .map(|i| ((q1[i] - q0[i]) / plan.dt - 0.5 * (v0[i] + v1[i])).abs())
+            .fold(0.0, f64::max);
+        self.r.q_fd_error = self.r.q_fd_error.max(e);
+        if !within(e, tol::Q_FD_JUMP) {
+            return Err(fail(
+                "q does not integrate qd",
+                plan,
+                k,
+                format!("{e:.3e} rad/s"),
+            ));
+        }
+        Ok(())
+    }
+}
