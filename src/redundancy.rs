@@ -395,25 +395,19 @@ impl RedundantPoint {
         let udot = null_vector_dot(&config.j, &jdot, &config.u);
         // (6) at Ra = 0: qdd0 = J+ (rdd - Jdot qd)
         let qdd0 = config.jpinv * (task.rdd - jdot * qd);
-        let m = arm.mass_matrix_of(&pose);
-        let jpinv_rd = config.jpinv * task.rd;
-        RedundantPoint {
+        let parts = PointParts {
             rv,
             qd,
             udot,
             rdd: task.rdd,
-            m_jpinv: m * config.jpinv,
+            mass: arm.mass_matrix_of(&pose),
             qdd0,
-            m_u: m * config.u,
-            // (16): tau_J = M J+ (rdd - Jdot qd) + H
-            tau_j: m * qdd0 + arm.coriolis_of(&pose, &qd),
+            bias: arm.coriolis_of(&pose, &qd),
             friction: arm.friction(&qd),
-            sigma_u: sigma.dot(&config.u),
-            sigma_jpinv_rd: sigma.dot(&jpinv_rd),
-            udot_u: udot.dot(&config.u),
-            udot_jpinv_rd: udot.dot(&jpinv_rd),
-            config,
-        }
+            sigma: *sigma,
+            jpinv_rd: config.jpinv * task.rd,
+        };
+        Point::assemble(config, parts)
     }
 
     /// The same state with joint i's Coulomb friction taken with sign `sign` (+1 or -1), for a
@@ -423,7 +417,55 @@ impl RedundantPoint {
     }
 }
 
+/// What a point is assembled from, for an arm of N joints.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PointParts<const N: usize> {
+    /// Rv, rad/s.
+    pub rv: f64,
+    /// qd (N) by (5), rad/s.
+    pub qd: SVector<f64, N>,
+    /// Udot (N), 1/s.
+    pub udot: SVector<f64, N>,
+    /// The hand acceleration (2, path plane), m/s^2.
+    pub rdd: Vec2,
+    /// M(q) (N x N), kg m^2.
+    pub mass: SMatrix<f64, N, N>,
+    /// J+ (rdd - Jdot qd) (N), rad/s^2.
+    pub qdd0: SVector<f64, N>,
+    /// C(q, qd) qd + g(q) (N), N m.
+    pub bias: SVector<f64, N>,
+    /// d(qd) (N), N m.
+    pub friction: SVector<f64, N>,
+    /// Sigma (N).
+    pub sigma: SVector<f64, N>,
+    /// J+ rd (N), rad/s.
+    pub jpinv_rd: SVector<f64, N>,
+}
+
 impl<C: PointConfig<N> + Copy, const N: usize> Point<C, N> {
+    /// The point of `config` from its parts: M J+, M U, (16) tau_J = M qdd0 + C qd + g, and
+    /// the entries of (10).
+    pub fn assemble(config: C, p: PointParts<N>) -> Point<C, N> {
+        let (m, u) = (p.mass, config.u());
+        Point {
+            rv: p.rv,
+            qd: p.qd,
+            udot: p.udot,
+            rdd: p.rdd,
+            m_jpinv: m * config.jpinv(),
+            qdd0: p.qdd0,
+            m_u: m * u,
+            // (16): tau_J = M J+ (rdd - Jdot qd) + H (+ g)
+            tau_j: m * p.qdd0 + p.bias,
+            friction: p.friction,
+            sigma_u: p.sigma.dot(&u),
+            sigma_jpinv_rd: p.sigma.dot(&p.jpinv_rd),
+            udot_u: p.udot.dot(&u),
+            udot_jpinv_rd: p.udot.dot(&p.jpinv_rd),
+            config,
+        }
+    }
+
     /// The same state under another hand acceleration rdd (2, m/s^2), e.g. just after a
     /// curvature jump: qdd0 and tau_J move by J+ drdd and M J+ drdd.
     pub fn with_hand_acceleration(&self, rdd: Vec2) -> Point<C, N> {

@@ -84,19 +84,26 @@ pub fn plan(
             search::search(&problem, &sections, &config.search, progress)?
         }
     };
-    let Found {
-        generated: Generated { chain, motion },
-        stats,
-    } = found;
-    // every method generated its motion (ramps included) when it accepted the chain
-    Ok(Planned {
-        motion,
-        sigma: config.search.sigma.to_vec(),
-        speed: chain.speed,
-        elbow: chain.elbow,
-        sections,
-        stats,
-    })
+    Ok(Planned::of(found, config.search.sigma.to_vec(), sections))
+}
+
+impl<V> Planned<V> {
+    /// What a method found (every method generated its motion, ramps included, when it
+    /// accepted the chain), with Sigma (n) and the sections used.
+    fn of(found: Found<V>, sigma: Vec<f64>, sections: Vec<Section>) -> Planned<V> {
+        let Found {
+            generated: Generated { chain, motion },
+            stats,
+        } = found;
+        Planned {
+            motion,
+            sigma,
+            speed: chain.speed,
+            elbow: chain.elbow,
+            sections,
+            stats,
+        }
+    }
 }
 
 impl<V: std::ops::Index<usize, Output = f64>> Planned<V> {
@@ -181,18 +188,11 @@ pub fn plan_spatial<const N: usize>(
             })
         }
     };
-    let Found {
-        generated: Generated { chain, motion },
-        stats,
-    } = found;
-    Ok(Planned {
-        motion,
-        sigma: robot.sigma.clone(),
-        speed: chain.speed,
-        elbow: chain.elbow,
-        sections: sections::whole(path),
-        stats,
-    })
+    Ok(Planned::of(
+        found,
+        robot.sigma.clone(),
+        sections::whole(path),
+    ))
 }
 
 /// The plan file of an N-joint arm's planned motion once it has passed the independent check

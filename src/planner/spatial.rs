@@ -11,7 +11,7 @@ use crate::multibody::null_space::NullSpace;
 use crate::multibody::placed::PlacedRobot;
 use crate::multibody::robot::Robot;
 use crate::path::HandPath;
-use crate::redundancy::{Bounds, Point, PointConfig, TaskPoint};
+use crate::redundancy::{Bounds, Point, PointConfig, PointParts, TaskPoint};
 use nalgebra::{DMatrix, DVector, SMatrix, SVector};
 
 /// Arc-length spacing of the seed table, m.
@@ -320,7 +320,7 @@ impl<const N: usize> ArmModel for SpatialArm<'_, N> {
         rv: f64,
     ) -> Self::Point {
         let robot = self.robot();
-        let (m, u) = (config.mass, config.u);
+        let u = config.u;
         let jpinv_rd = config.jpinv * task.rd;
         // (5): qd = J+ rd + U Rv
         let qd = jpinv_rd + u * rv;
@@ -330,28 +330,23 @@ impl<const N: usize> ArmModel for SpatialArm<'_, N> {
         let qdd0 = config.jpinv * task.rdd
             - config.jpinv_task * pad(&(&jdot * DVector::from_column_slice(qd.as_slice())));
         let bias = robot.chain.bias_at(&p, qd.as_slice());
-        let sigma = self.sigma();
         // d_i = c_i sign(qd_i) + b_i qd_i
         let friction = SVector::from_fn(|i, _| {
             robot.coulomb[i] * crate::arm::sign(qd[i]) + robot.viscous[i] * qd[i]
         });
-        Point {
-            config,
+        let parts = PointParts {
             rv,
             qd,
             udot,
             rdd: task.rdd,
-            m_jpinv: m * config.jpinv,
+            mass: config.mass,
             qdd0,
-            m_u: m * u,
-            // (16) with gravity: tau_J = M qdd0 + C qd + g
-            tau_j: m * qdd0 + fixed(&bias),
+            bias: fixed(&bias),
             friction,
-            sigma_u: sigma.dot(&u),
-            sigma_jpinv_rd: sigma.dot(&jpinv_rd),
-            udot_u: udot.dot(&u),
-            udot_jpinv_rd: udot.dot(&jpinv_rd),
-        }
+            sigma: self.sigma(),
+            jpinv_rd,
+        };
+        Point::assemble(config, parts)
     }
 
     fn state_rate(
