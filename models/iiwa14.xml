@@ -10,7 +10,7 @@
   Not copied: meshes, sphere collision geoms, contact excludes, the position actuators
     (gainprm 2000 / biasprm 0 -2000 -200), the light, integrator="implicitfast" (needs MuJoCo
     >= 2.3.3) and autolimits (ranges are written with limited="true" instead).
-  Added here (assumptions, see NOTES.md): primitive visual geoms, the nozzle body and its
+  Added here (assumptions, stated beside each below and in the README, "Your own arm"): primitive visual geoms, the nozzle body and its
     `hand` site, joint friction/damping, motors, limits as custom numeric data, the keyframe.
 
   Geoms are visual only (contype/conaffinity 0) and carry no mass (inertiafromgeom="false").
@@ -114,7 +114,7 @@
     </body>
   </worldbody>
 
-  <!-- Motors: range is the data-sheet maximum torque (= torque_limit); see NOTES.md. -->
+  <!-- Motors: range is the data-sheet maximum torque (= torque_limit); arm3.xml's are 3x its planning limit, but these are already the arm's maxima. -->
   <actuator>
     <motor name="m1" joint="joint1" ctrlrange="-320 320" forcerange="-320 320"/>
     <motor name="m2" joint="joint2" ctrlrange="-320 320" forcerange="-320 320"/>
@@ -128,7 +128,7 @@
   <keyframe>
     <!-- Elbow-up, wrist-bent, non-singular pose (q2, q4, q6 far from 0, all within range):
          nozzle tip `hand` at (0.55, 0, 0.25) m in the base frame, nozzle axis along -z.
-         Solved by Newton iteration on q2, q4, q6 with q1 = q3 = q5 = q7 = 0 (ik.c). -->
+         Solved by Newton iteration on q2, q4, q6 with q1 = q3 = q5 = q7 = 0. -->
     <key name="start" qpos="0 0.573011 0 -1.631679 0 0.936903 0"/>
   </keyframe>
 </mujoco>

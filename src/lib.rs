@@ -1,9 +1,11 @@
-//! Fastest constant-hand-speed motion of a redundant planar arm along a hand path
-//! (Okabe & Aiyama), validated in a MuJoCo simulation-in-the-loop harness.
+//! Fastest constant-hand-speed motion of a redundant arm along a hand path (Okabe & Aiyama),
+//! validated in a MuJoCo simulation-in-the-loop harness.
 //!
-//! Conventions (see `DESIGN.md`): SI units; relative joint angles; the arm moves in a horizontal
-//! plane (no gravity torque); n = 3 joints, m = 2 task coordinates (the tip of link 3);
-//! Sigma = [1, 1, 1] so the redundant pose Rx = q1 + q2 + q3 is the hand's orientation.
+//! Conventions (see `DESIGN.md`): SI units; relative joint angles. The Table I arm moves in a
+//! horizontal plane (no gravity torque): n = 3 joints, m = 2 task coordinates (the tip of
+//! link 3), Sigma = [1, 1, 1] so the redundant pose Rx = q1 + q2 + q3 is the hand's
+//! orientation. Other arms with one redundant DOF declare their task, Sigma and start
+//! configuration in their model (`multibody::robot`; README, "Your own arm").
 
 pub mod arm;
 pub mod cad;

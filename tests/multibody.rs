@@ -257,3 +257,28 @@ fn out_of_reach_and_wrong_redundancy_are_refused() {
         .unwrap_err();
     assert!(e.to_string().contains("exactly one redundant"), "{e}");
 }
+
+#[test]
+fn rotation_vectors_hold_near_the_identity_and_near_a_half_turn() {
+    use redundant_plan::multibody::task::rotation_vector;
+    let axis = nalgebra::Vector3::new(0.3, -0.5, 0.81).normalize();
+    for theta in [
+        0.0,
+        1e-8,
+        0.7,
+        2.5,
+        std::f64::consts::PI - 1e-8,
+        std::f64::consts::PI,
+    ] {
+        let r = nalgebra::Rotation3::from_axis_angle(&nalgebra::Unit::new_normalize(axis), theta);
+        let v = rotation_vector(r.matrix());
+        let want = axis * theta;
+        let err = if theta == std::f64::consts::PI {
+            // at exactly a half turn the axis's sign is free
+            (v - want).norm().min((v + want).norm())
+        } else {
+            (v - want).norm()
+        };
+        assert!(err < 1e-7, "theta {theta}: {v} against {want}");
+    }
+}

@@ -266,3 +266,46 @@ fn work_frames_are_validated() {
     .to_string();
     assert!(e.contains("frame"), "{e}");
 }
+
+#[test]
+fn a_turned_work_frame_places_the_path_and_the_nozzle() {
+    use redundant_plan::path::WorkFrame;
+    let f = WorkFrame {
+        origin: [0.5, 0.1, 0.3],
+        rpy_deg: [30.0, -20.0, 45.0],
+    };
+    let (r, p, y) = (
+        30f64.to_radians(),
+        (-20f64).to_radians(),
+        45f64.to_radians(),
+    );
+    let rx = nalgebra::Matrix3::new(1.0, 0.0, 0.0, 0.0, r.cos(), -r.sin(), 0.0, r.sin(), r.cos());
+    let ry = nalgebra::Matrix3::new(p.cos(), 0.0, p.sin(), 0.0, 1.0, 0.0, -p.sin(), 0.0, p.cos());
+    let rz = nalgebra::Matrix3::new(y.cos(), -y.sin(), 0.0, y.sin(), y.cos(), 0.0, 0.0, 0.0, 1.0);
+    let want = rz * ry * rx;
+    assert!((f.rotation() - want).norm() < 1e-12);
+    let placed = f.place(&nalgebra::Vector2::new(0.02, -0.01));
+    let expect =
+        nalgebra::Vector3::new(0.5, 0.1, 0.3) + want * nalgebra::Vector3::new(0.02, -0.01, 0.0);
+    assert!((placed - expect).norm() < 1e-12);
+    // the nozzle into the plane, its x along the projection of the one given
+    let hand = f.hand_rotation(&nalgebra::Vector3::new(1.0, 0.0, 0.0));
+    assert!((hand.column(2) + want.column(2)).norm() < 1e-12);
+    assert!(hand.column(0).dot(&want.column(2)).abs() < 1e-12);
+    assert!((hand.determinant() - 1.0).abs() < 1e-12);
+    // and the iiwa follows its path on a plane tilted by 10 degrees, the nozzle perpendicular
+    let (_, robot) = load("iiwa14.xml");
+    let text = std::fs::read_to_string(common::root().join("paths/iiwa_frame.json")).unwrap();
+    let tilted = text.replace(
+        r#""rpy_deg": [0.0, 0.0, 0.0]"#,
+        r#""rpy_deg": [0.0, 10.0, 0.0]"#,
+    );
+    assert_ne!(tilted, text);
+    let path = HandPath::from_json(&tilted, "tilted").unwrap();
+    let placed = PlacedRobot::new(&robot, path.spec.frame);
+    let followed = placed.follow(&path, 2e-3).unwrap();
+    let last = followed.q.last().unwrap();
+    let hand = robot.chain.hand_frame(&robot.chain.placement(last));
+    let normal = path.spec.frame.unwrap().rotation().column(2).into_owned();
+    assert!((hand.rot.column(2) + normal).norm() < 1e-9);
+}

@@ -154,6 +154,20 @@ fn iiwa_plans_pass_the_mujoco_check_and_a_perturbed_one_fails() {
                 e.contains(&format!("q does not integrate qd at sample {}", k - 1)),
                 "{e}"
             );
+            // qd bent by 1 mm/s inside the path phase: the interval into it fails its qdd
+            let kp = plan
+                .phase
+                .iter()
+                .position(|p| *p == redundant_plan::plan::Phase::Path)
+                .unwrap()
+                + 10;
+            let mut fast = plan.clone();
+            fast.qd[kp][3] += 1e-3;
+            let e = check(&fast, &file).unwrap_err().to_string();
+            assert!(
+                e.contains(&format!("qd does not integrate qdd at sample {}", kp - 1)),
+                "{e}"
+            );
             let mut all_off = plan.clone();
             all_off.q.iter_mut().for_each(|q| q[0] += 1e-4);
             let e = check(&all_off, &file).unwrap_err().to_string();
@@ -179,4 +193,17 @@ fn the_paper_methods_are_refused_on_the_iiwa() {
     };
     let e = plan_spatial::<7>(&robot, &short_path(), &config, &Quiet).unwrap_err();
     assert!(e.to_string().contains("--method optimal"), "{e}");
+}
+
+#[test]
+fn configurations_beyond_the_seed_table_are_refused() {
+    let (_, robot, path) = setup();
+    let arm = SpatialArm::<7>::new(&robot, &path).unwrap();
+    let sigma = arm.sigma();
+    let s = path.length + 1.0;
+    let far = path.point(s).f;
+    let e = arm
+        .configuration(&sigma, s, &far, 0.0, Elbow::Positive)
+        .unwrap_err();
+    assert!(e.to_string().contains("start key's branch"), "{e}");
 }

@@ -302,8 +302,20 @@ fn run_plan_spatial(
     path: &HandPath,
     planar: Error,
 ) -> Result<ExitCode, Error> {
-    let robot = Robot::from_model(model)
-        .map_err(|_| not_plannable(model, file, planar, "planning takes"))?;
+    let robot = match Robot::from_model(model) {
+        Ok(r) if r.chain.dof() == 7 => r,
+        // the closed form's reason: a 3-joint model it refused is no other arm
+        Ok(r) if r.chain.dof() == 3 => return Err(planar),
+        Ok(r) => {
+            return Err(Error::ArmNotPlannable {
+                model: file.to_path_buf(),
+                joints: r.chain.dof(),
+                task: r.task.name(),
+                what: "planning (built for 3 and 7 joints) takes",
+            })
+        }
+        Err(_) => return Err(not_plannable(model, file, planar, "planning takes")),
+    };
     let n = robot.chain.dof();
     let only_planar = [
         (cli.sets, "--sets takes"),
@@ -321,15 +333,7 @@ fn run_plan_spatial(
     let config = config_of(cli, cli.method);
     let progress = SpeedProgress::new(cli.quiet);
     let t0 = Instant::now();
-    let planned = match n {
-        7 => planner::plan_spatial::<7>(&robot, path, &config, &progress),
-        _ => Err(Error::ArmNotPlannable {
-            model: file.to_path_buf(),
-            joints: n,
-            task: robot.task.name(),
-            what: "planning (built for 3 and 7 joints) takes",
-        }),
-    };
+    let planned = planner::plan_spatial::<7>(&robot, path, &config, &progress);
     progress.finish();
     let planned = planned?;
     let secs = t0.elapsed().as_secs_f64();
@@ -380,8 +384,14 @@ fn info_robot(model: &Model, file: &Path, path: &HandPath) -> Result<ExitCode, E
 fn run_check(cli: &Cli, file: &Path) -> Result<ExitCode, Error> {
     let plan = Plan::read(file)?;
     let model = plan.locate_model(file, cli.model.as_deref())?;
-    let (_, arm) = Arm::from_file(&model)?;
-    Ok(match check(&plan, &arm, &model) {
+    // the Table I arm's plans by its check, any other arm's by MuJoCo alone
+    let report = match Arm::from_file(&model) {
+        Ok((_, arm)) => check(&plan, &arm, &model).and_then(|r| json(&r)),
+        Err(_) => {
+            redundant_plan::plan::spatial_check::check_spatial(&plan, &model).and_then(|r| json(&r))
+        }
+    };
+    Ok(match report {
         Ok(r) => {
             println!(
                 "{}: check passed ({:.4} m/s, {} samples)",
@@ -389,7 +399,7 @@ fn run_check(cli: &Cli, file: &Path) -> Result<ExitCode, Error> {
                 plan.hand_speed,
                 plan.len()
             );
-            println!("{}", serde_json::to_string_pretty(&r).unwrap_or_default());
+            println!("{r}");
             ExitCode::SUCCESS
         }
         Err(e @ Error::Check { .. }) => {
@@ -398,6 +408,11 @@ fn run_check(cli: &Cli, file: &Path) -> Result<ExitCode, Error> {
         }
         Err(e) => return Err(e),
     })
+}
+
+/// A check's report as pretty JSON.
+fn json(r: &impl serde::Serialize) -> Result<String, Error> {
+    Ok(serde_json::to_string_pretty(r).unwrap_or_default())
 }
 
 /// `--bound`: the pointwise upper bound along the path into bound.csv and .svg.
@@ -459,6 +474,10 @@ fn run(cli: &Cli, mode: Mode) -> Result<ExitCode, Error> {
     // the check reads its arm from the plan; every other mode reads the model and the path,
     // and the planning modes check the settings before any output or planning
     let read = || -> Result<HandPath, Error> {
+        // a model named by --model is refused before the path is read
+        if let Some(file) = &cli.model {
+            Model::from_xml(file)?;
+        }
         let (path, imported) = cad::read_path(&cli.path, cli.fillet)?;
         if !cli.quiet {
             report_import(cli, &imported);
@@ -482,8 +501,11 @@ fn run(cli: &Cli, mode: Mode) -> Result<ExitCode, Error> {
             let path = read()?;
             let file = model_of(cli, &path);
             let model = Model::from_xml(&file)?;
-            let Ok(arm) = Arm::from_model(&model) else {
-                return info_robot(&model, &file, &path);
+            let arm = match Arm::from_model(&model) {
+                Ok(arm) => arm,
+                // a 3-joint model the closed form refused is no other arm: its reason
+                Err(planar) if model.njnt() == 3 => return Err(planar),
+                Err(_) => return info_robot(&model, &file, &path),
             };
             print!("{}", report::arm_summary(&arm, &file.display().to_string()));
             print!("{}", report::path_summary(&path, &arm));

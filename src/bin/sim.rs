@@ -117,14 +117,14 @@ fn run(cli: &Cli) -> Result<ExitCode, Error> {
     let (model_file, (model, arm), plan) = match &plan_out {
         Some(out) => {
             let model_file = cli.model.clone().unwrap_or_else(|| DEFAULT_MODEL.into());
-            let loaded = Arm::from_file(&model_file)?;
+            let loaded = arm_of(&model_file)?;
             let plan = plan_default(&model_file, &loaded.1, out)?;
             (model_file, loaded, plan)
         }
         None => {
             let plan = Plan::read(&plan_file)?;
             let model_file = plan.locate_model(&plan_file, cli.model.as_deref())?;
-            (model_file.clone(), Arm::from_file(&model_file)?, plan)
+            (model_file.clone(), arm_of(&model_file)?, plan)
         }
     };
     // an inconsistent plan is refused (exit 2); its limits are what the simulation judges
@@ -146,7 +146,7 @@ fn run_fig6(cli: &Cli, config: &HarnessConfig) -> Result<ExitCode, Error> {
         .unwrap_or_else(|| PathBuf::from("results/fig6"));
     let out_dir = OutDir::new(&dir, &run_files())?;
     let model_file = cli.model.clone().unwrap_or_else(|| DEFAULT_MODEL.into());
-    let (model, arm) = Arm::from_file(&model_file)?;
+    let (model, arm) = arm_of(&model_file)?;
     let scenario = Fig6Config {
         point: cli.point,
         ..Fig6Config::default()
@@ -212,6 +212,16 @@ fn gate(arm: &Arm, failure: Option<OverLimit>) -> ExitCode {
             ExitCode::from(1)
         }
     }
+}
+
+/// The Table I arm of `file` with its model; another arm the model declares is refused by
+/// name.
+fn arm_of(file: &Path) -> Result<(redundant_plan::mujoco::Model, Arm), Error> {
+    let model = redundant_plan::mujoco::Model::from_xml(file)?;
+    let arm = Arm::from_model(&model).map_err(|e| {
+        redundant_plan::multibody::robot::not_plannable(&model, file, e, "`sim` takes")
+    })?;
+    Ok((model, arm))
 }
 
 fn main() -> ExitCode {

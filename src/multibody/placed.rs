@@ -5,7 +5,7 @@
 
 use super::ik::Solved;
 use super::robot::Robot;
-use super::task::{Task, TaskKind};
+use super::task::{rotation_vector, Task, TaskKind};
 use super::V3;
 use crate::arm::Vec2;
 use crate::error::{Error, Result};
@@ -178,9 +178,7 @@ impl<'a> PlacedRobot<'a> {
         // the turn w with R_to = R_from exp(w), zero for a planar task
         let turn = match self.task {
             Task::Planar => V3::zeros(),
-            Task::Pose { rot } => {
-                Rotation3::from_matrix_unchecked(from.rot.transpose() * rot).scaled_axis()
-            }
+            Task::Pose { rot } => rotation_vector(&(from.rot.transpose() * rot)),
         };
         let steps = ((to - from.pos).norm() / APPROACH_STEP)
             .max(turn.norm() / 0.1)

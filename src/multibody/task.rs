@@ -6,7 +6,7 @@
 
 use super::kinematics::Placement;
 use super::{Chain, M3, V3};
-use nalgebra::{DMatrix, DVector, Rotation3};
+use nalgebra::{DMatrix, DVector};
 
 /// The kind of task a model declares (`<text name="task">`): the orientation of a `Pose`
 /// task is set by the path's work plane.
@@ -113,10 +113,13 @@ fn stack(task: &Task, jp: &DMatrix<f64>, jr: &DMatrix<f64>) -> DMatrix<f64> {
     }
 }
 
-/// The rotation vector theta a of a rotation matrix (3, rad), from its skew part
-/// v = vee(R - R^T) / 2 = sin(theta) a and cos(theta) = (tr R - 1) / 2: accurate near the
-/// identity, where the trace alone loses half the digits (the Newton steps stalled at 1e-8).
-fn rotation_vector(r: &M3) -> V3 {
+/// The rotation vector theta a of a rotation matrix (3, rad), theta in [0, pi]: from its skew
+/// part v = vee(R - R^T) / 2 = sin(theta) a and cos(theta) = (tr R - 1) / 2 (accurate near the
+/// identity, where the trace alone loses half the digits: the Newton steps stalled at 1e-8);
+/// beyond 120 degrees, where v fades towards the half turn, the axis from the symmetric part:
+/// (R + R^T) / 4 - cos(theta) I / 2 = (1 - cos(theta)) a a^T / 2, its column with the largest
+/// diagonal entry normalised, signed by v.
+pub fn rotation_vector(r: &M3) -> V3 {
     let v = 0.5
         * V3::new(
             r[(2, 1)] - r[(1, 2)],
@@ -124,16 +127,24 @@ fn rotation_vector(r: &M3) -> V3 {
             r[(1, 0)] - r[(0, 1)],
         );
     let (s, c) = (v.norm(), 0.5 * (r.trace() - 1.0));
-    if s > 1e-6 || c > 0.0 {
-        // theta = atan2(sin, cos); theta / sin -> 1 at the identity
-        let theta = s.atan2(c);
-        if s > 0.0 {
-            v * (theta / s)
-        } else {
-            v
-        }
-    } else {
-        // near a half turn the skew part vanishes: the axis from the symmetric part
-        Rotation3::from_matrix_unchecked(*r).scaled_axis()
+    // theta = atan2(sin, cos)
+    let theta = s.atan2(c);
+    if c > -0.5 {
+        // theta / sin -> 1 at the identity
+        return if s > 0.0 { v * (theta / s) } else { v };
     }
+    // (R + R^T) / 4 - c I / 2 = (1 - c) a a^T / 2
+    let b = 0.25 * (r + r.transpose()) - 0.5 * c * M3::identity();
+    let i = (0..3).fold(0, |m, i| if b[(i, i)] > b[(m, m)] { i } else { m });
+    let mut a = b.column(i).into_owned();
+    let norm = a.norm();
+    if norm == 0.0 {
+        return V3::zeros();
+    }
+    a /= norm;
+    // the axis's sign is v's (any sign at exactly a half turn)
+    if a.dot(&v) < 0.0 {
+        a = -a;
+    }
+    a * theta
 }

@@ -11,7 +11,7 @@ use super::{Phase, Plan};
 use crate::error::{Error, Result};
 use crate::mujoco::{Data, Model, ObjType};
 use crate::path::{HandPath, WorkFrame};
-use nalgebra::{DVector, Vector3};
+use nalgebra::{DMatrix, DVector, Vector3};
 
 /// What the check measured.
 #[derive(Debug, Clone, Default, PartialEq, serde::Serialize)]
@@ -26,6 +26,8 @@ pub struct SpatialReport {
     pub tau_error: f64,
     /// Max trapezoid residual of q against qd, rad/s.
     pub q_fd_error: f64,
+    /// Max residual of qd against qdd, relative to max |qdd|.
+    pub qd_fd_error: f64,
     /// Peak |tau| / tau_lim per joint at the samples.
     pub torque_ratio: Vec<f64>,
     /// Peak |qd| / qd_lim per joint.
@@ -63,6 +65,15 @@ struct Joints {
 impl Joints {
     fn of(model: &Model) -> Result<Joints> {
         let n = model.nv();
+        if model.njnt() != n {
+            return Err(Error::ModelField {
+                field: "joint".into(),
+                reason: format!(
+                    "needs one hinge per degree of freedom, got {} joints for {n}",
+                    model.njnt()
+                ),
+            });
+        }
         let range = |i: usize| {
             let r = model.jnt_range();
             (model.jnt_limited()[i] != 0).then(|| (r[2 * i], r[2 * i + 1]))
@@ -85,6 +96,10 @@ struct Checker<'a, 'm> {
     site: usize,
     joints: Joints,
     data: Data<'m>,
+    /// Arc lengths where the path's curvature jumps, m.
+    jumps: Vec<f64>,
+    /// max |qdd| over the plan (at least 1), rad/s^2: the scale of the qd residuals.
+    qdd_max: f64,
     r: SpatialReport,
 }
 
@@ -104,9 +119,17 @@ pub fn check_spatial(plan: &Plan, model_file: &std::path::Path) -> Result<Spatia
         })?;
     // no Coulomb rows: mj_inverse then holds M qacc + C qd + g - damping - limit rows
     model.disable_frictionloss();
+    let path = HandPath::from_spec(plan.path.clone())?;
+    let qdd_max = plan
+        .qdd
+        .iter()
+        .flatten()
+        .fold(1.0f64, |m, x| m.max(x.abs()));
     let mut c = Checker {
         plan,
-        path: HandPath::from_spec(plan.path.clone())?,
+        jumps: path.curvature_jumps(),
+        qdd_max,
+        path,
         frame: plan.path.frame.unwrap_or(WorkFrame::BASE),
         site,
         joints,
@@ -117,6 +140,16 @@ pub fn check_spatial(plan: &Plan, model_file: &std::path::Path) -> Result<Spatia
             ..SpatialReport::default()
         },
     };
+    for k in [0, plan.len() - 1] {
+        if !plan.qd[k].iter().all(|v| within(*v, 1e-12)) {
+            return Err(fail(
+                "not at rest",
+                plan,
+                k,
+                format!("qd = {:?}", plan.qd[k]),
+            ));
+        }
+    }
     for k in 0..plan.len() {
         c.pose(k)?;
         c.torques(k)?;
@@ -224,25 +257,88 @@ impl Checker<'_, '_> {
         Ok(())
     }
 
-    /// Interval k: (q_k+1 - q_k) / dt against (qd_k + qd_k+1) / 2.
+    /// Interval k: (q_k+1 - q_k) / dt against (qd_k + qd_k+1) / 2 (to [`tol::Q_FD`], or
+    /// [`tol::Q_FD_JUMP`] across a curvature jump), and (qd_k+1 - qd_k) / dt against
+    /// (qdd_k + qdd_end) / 2, qdd_end = qdd_k+1 - U_k+1 (Ra_k+1 - Ra_k) the acceleration at the
+    /// interval's end with Ra_k still held (to [`tol::QD_FD`] of max |qdd| inside the path
+    /// phase; on the ramps against qdd_k alone, to [`tol::RAMP_QD_FD`]; not across a curvature
+    /// jump, where the acceleration jumps inside the interval).
     fn integration(&mut self, k: usize) -> Result<()> {
         let plan = self.plan;
         if k + 1 >= plan.len() {
             return Ok(());
         }
+        let n = plan.q[k].len();
         let (q0, q1, v0, v1) = (&plan.q[k], &plan.q[k + 1], &plan.qd[k], &plan.qd[k + 1]);
-        let e = (0..q0.len())
+        let jump = self
+            .jumps
+            .iter()
+            .any(|&s| s > plan.s[k] && s <= plan.s[k + 1]);
+        let e = (0..n)
             .map(|i| ((q1[i] - q0[i]) / plan.dt - 0.5 * (v0[i] + v1[i])).abs())
             .fold(0.0, f64::max);
         self.r.q_fd_error = self.r.q_fd_error.max(e);
-        if !within(e, tol::Q_FD_JUMP) {
-            return Err(fail(
-                "q does not integrate qd",
-                plan,
-                k,
-                format!("{e:.3e} rad/s"),
-            ));
+        let q_tol = if jump { tol::Q_FD_JUMP } else { tol::Q_FD };
+        if !within(e, q_tol) {
+            let detail = format!("{e:.3e} rad/s");
+            return Err(fail("q does not integrate qd", plan, k, detail));
+        }
+        // inside the path phase: its last sample is the ramp-out's first, where the hand's
+        // acceleration jumps (sdd from 0 to -a)
+        let on_path = (k..(k + 3).min(plan.len())).all(|i| plan.phase[i] == Phase::Path)
+            && k + 2 < plan.len();
+        if jump {
+            // the hand's acceleration jumps inside: no rule of one interval holds qd there (the
+            // torques on both sides are judged at the samples)
+            return Ok(());
+        }
+        let (qdd0, qdd1) = (&plan.qdd[k], &plan.qdd[k + 1]);
+        let e = if on_path {
+            let u = self.null_vector(q1)?;
+            let dra = plan.ra[k + 1] - plan.ra[k];
+            (0..n)
+                .map(|i| ((v1[i] - v0[i]) / plan.dt - 0.5 * (qdd0[i] + qdd1[i] - u[i] * dra)).abs())
+                .fold(0.0, f64::max)
+                / self.qdd_max
+        } else {
+            (0..n)
+                .map(|i| ((v1[i] - v0[i]) / plan.dt - qdd0[i]).abs())
+                .fold(0.0, f64::max)
+                / self.qdd_max
+        };
+        self.r.qd_fd_error = self.r.qd_fd_error.max(e);
+        let qd_tol = if on_path && !jump {
+            tol::QD_FD
+        } else {
+            tol::RAMP_QD_FD
+        };
+        if !within(e, qd_tol) {
+            let detail = format!("{e:.3e} of max |qdd|");
+            return Err(fail("qd does not integrate qdd", plan, k, detail));
         }
         Ok(())
+    }
+
+    /// U (n) at q from MuJoCo's Jacobian of the task (the hand's x, y for a planar task, its
+    /// position and orientation for a pose task): the generalised cross product of its m = n - 1
+    /// rows (entry i: (-1)^i det(J without column i)), normalised, Sigma . U > 0.
+    fn null_vector(&mut self, q: &[f64]) -> Result<DVector<f64>> {
+        self.data.qpos_mut().copy_from_slice(q);
+        self.data.forward()?;
+        let (jp, jr) = self.data.site_jacobian(self.site).unwrap_or_default();
+        let n = q.len();
+        let rows = n - 1;
+        let j = DMatrix::from_fn(
+            rows,
+            n,
+            |r, c| if r < 3 { jp[(r, c)] } else { jr[(r - 3, c)] },
+        );
+        let c = DVector::from_fn(n, |i, _| {
+            let sign = if i % 2 == 0 { 1.0 } else { -1.0 };
+            sign * j.clone().remove_column(i).determinant()
+        });
+        let sigma = DVector::from_column_slice(&self.plan.sigma);
+        let u = c.normalize();
+        Ok(if sigma.dot(&u) < 0.0 { -u } else { u })
     }
 }

@@ -19,7 +19,7 @@ pub const SEED_DS: f64 = 2e-3;
 /// Rx spacing of the seed table, rad.
 pub const SEED_DRX: f64 = 0.02;
 /// How far the seed table reaches beyond the path's ends (the ramps' straight extensions), m.
-pub const SEED_EXTENSION: f64 = 0.1;
+pub const SEED_EXTENSION: f64 = 0.15;
 
 /// A configuration of the N-joint arm at a path point for one Rx.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -92,7 +92,7 @@ struct Seed {
 }
 
 impl Seed {
-    /// The seed at q (its hand on `f`), or `None` where [J; Sigma] is singular.
+    /// The seed at q, or `None` where [J; Sigma] is singular.
     fn at(placed: &PlacedRobot, q: Vec<f64>) -> Option<Seed> {
         let robot = placed.robot;
         let p = robot.chain.placement(&q);
@@ -118,10 +118,16 @@ impl Seeds {
     /// (q + (rx - rx_j) dq/dRx), or `None` when rx lies beyond the row's reach by more than a
     /// spacing.
     fn near(&self, s: f64, rx: f64) -> Option<Vec<f64>> {
-        let i = ((s - self.s0) / SEED_DS)
-            .round()
-            .clamp(0.0, (self.rows.len() - 1) as f64);
+        // the row at s, none beyond the table's ends (a seed far away may sit on another
+        // branch)
+        let i = ((s - self.s0) / SEED_DS).round();
+        if !(0.0..self.rows.len() as f64).contains(&i) {
+            return None;
+        }
         let (lo, qs) = self.rows.get(i as usize)?;
+        if qs.is_empty() {
+            return None;
+        }
         let j = ((rx - self.rx0) / SEED_DRX).round() as i64 - lo;
         // one spacing beyond either end: that end's seed
         let last = qs.len() as i64 - 1;
