@@ -172,7 +172,7 @@ pub enum Error {
         rx: f64,
     },
     /// Newton's inverse kinematics did not reach the hand target and Rx.
-    #[error("inverse kinematics did not converge in {iterations} iterations (residual {residual:.3e}): the point may be out of reach or the start too far from it")]
+    #[error("inverse kinematics did not converge (stopped after {iterations} iterations at residual {residual:.3e}): the point may be out of reach or the start too far from it")]
     IkNotConverged {
         /// Newton iterations taken.
         iterations: usize,

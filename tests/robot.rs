@@ -1,15 +1,13 @@
 //! An arm with one redundant DOF read from its model (src/multibody/robot.rs) and its redundant
-//! state (point.rs) on the KUKA LBR iiwa 14: what the model declares, what is refused, the
-//! identities (5), (6) and (10) for n = 7, and the planner's torque against MuJoCo.
+//! on its path (placed.rs) on the KUKA LBR iiwa 14: what the model declares, what is refused,
+//! the path followed from the start key, and the work frame.
 
 mod common;
 
-use common::Rng;
-use nalgebra::DVector;
 use redundant_plan::mujoco::{Data, Model, ObjType};
 use redundant_plan::multibody::placed::PlacedRobot;
 use redundant_plan::multibody::robot::Robot;
-use redundant_plan::multibody::task::{Task, TaskKind};
+use redundant_plan::multibody::task::TaskKind;
 use redundant_plan::path::HandPath;
 
 fn iiwa_text() -> String {
@@ -68,85 +66,6 @@ fn models_without_one_redundant_dof_or_with_singular_sigma_are_refused() {
     let short = iiwa_with(r#"data="0 0 1 0 0 0 0""#, r#"data="0 0 1""#);
     let e = Robot::from_model(&short).unwrap_err().to_string();
     assert!(e.contains("numeric sigma") && e.contains("needs 7"), "{e}");
-}
-
-/// Largest |a - b| over the entries divided by the largest |b|.
-fn relative(a: &[f64], b: &[f64]) -> f64 {
-    let scale = b.iter().fold(0.0f64, |m, x| m.max(x.abs())).max(1e-300);
-    a.iter()
-        .zip(b)
-        .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
-        / scale
-}
-
-#[test]
-fn iiwa14_redundant_state_identities_and_torque_match_mujoco() {
-    let (_, robot) = load("iiwa14.xml");
-    let mut model = Model::from_xml(&common::root().join("models/iiwa14.xml")).unwrap();
-    // no Coulomb rows: mj_inverse then holds M qacc + C qd + g - damping
-    model.disable_frictionloss();
-    let mut data = Data::new(&model);
-    let start = robot.start.clone().unwrap();
-    let mut rng = Rng::new(31);
-    let (mut worst_id, mut worst_tau) = (0.0f64, 0.0f64);
-    for _ in 0..200 {
-        let q: Vec<f64> = start.iter().map(|h| h + rng.uniform(-0.5, 0.5)).collect();
-        let p = robot.chain.placement(&q);
-        let task = Task::Pose {
-            rot: robot.chain.hand_frame(&p).rot,
-        };
-        let rd = DVector::from_fn(6, |_, _| rng.uniform(-0.3, 0.3));
-        let rdd = DVector::from_fn(6, |_, _| rng.uniform(-3.0, 3.0));
-        let (rv, ra) = (rng.uniform(-1.0, 1.0), rng.uniform(-10.0, 10.0));
-        let st = robot.redundant_state(&task, &q, &rd, &rdd, rv).unwrap();
-        let qdd = st.joint_acceleration(ra);
-        let j = robot.chain.task_jacobian(&task, &p);
-        let jdot_qd = robot.chain.task_jdot_qd(&task, &p, st.qd.as_slice());
-        let sigma = DVector::from_column_slice(&robot.sigma);
-        // J qd = rd, U . qd = Rv, J qdd + Jdot qd = rdd, U . qdd = Ra, (10)'s Rxdot = Sigma . qd
-        // and Rvdot = Udot . qd + Ra
-        let d = st.state_derivative(ra);
-        for e in [
-            (&j * &st.qd - &rd).amax(),
-            (st.u.dot(&st.qd) - rv).abs(),
-            (&j * &qdd + jdot_qd - &rdd).amax(),
-            (st.u.dot(&qdd) - ra).abs(),
-            (d[0] - sigma.dot(&st.qd)).abs(),
-            (d[1] - st.udot.dot(&st.qd) - ra).abs(),
-        ] {
-            worst_id = worst_id.max(e);
-        }
-        // (13): at each end of the interval, the joint that sets it is at its limit
-        let b = st.torque_bounds(&robot.torque_limit);
-        for (ra_end, joint) in [(b.lo, b.lo_joint), (b.hi, b.hi_joint)] {
-            let i = joint.unwrap();
-            let tau = st.torque(ra_end)[i];
-            assert!((tau.abs() - robot.torque_limit[i]).abs() < 1e-9 * robot.torque_limit[i]);
-        }
-        data.qpos_mut().copy_from_slice(&q);
-        data.qvel_mut().copy_from_slice(st.qd.as_slice());
-        data.qacc_mut().copy_from_slice(qdd.as_slice());
-        data.inverse().unwrap();
-        let n = q.len();
-        // the rigid-body part and the viscous part, each against MuJoCo
-        let rigid: Vec<f64> = (0..n)
-            .map(|i| data.qfrc_inverse()[i] + data.qfrc_passive()[i] + data.qfrc_constraint()[i])
-            .collect();
-        let ours: Vec<f64> = (0..n).map(|i| st.m_u[i] * ra + st.tau_j[i]).collect();
-        let viscous: Vec<f64> = (0..n).map(|i| -data.qfrc_passive()[i]).collect();
-        let ours_viscous: Vec<f64> = (0..n)
-            .map(|i| st.friction[i] - robot.coulomb[i] * st.qd[i].signum())
-            .collect();
-        worst_tau = worst_tau
-            .max(relative(&ours, &rigid))
-            .max(relative(&ours_viscous, &viscous));
-    }
-    eprintln!("identities {worst_id:.1e}, torque {worst_tau:.1e} relative");
-    assert!(worst_id < 1e-9, "identities off by {worst_id:e}");
-    assert!(
-        worst_tau < 1e-12,
-        "torque off MuJoCo's by {worst_tau:e} relative"
-    );
 }
 
 fn iiwa_path(frame_origin: &str) -> HandPath {

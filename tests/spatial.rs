@@ -72,6 +72,31 @@ fn iiwa_configurations_and_torques_match_mujoco() {
         let p = arm.point(&sigma, c, &task, rv);
         let (qd, qdd, tau) = (p.qd(), p.joint_acceleration(ra), p.torque(ra));
         let rate = arm.state_rate(&sigma, &c, &task.rd, rv, ra);
+        // (5), (6), (10) for n = 7: J qd = T rd and U . qd = Rv (J from MuJoCo), U . qdd = Ra,
+        // Rvdot = Udot . qd + Ra, and U a unit null vector with Sigma . U > 0
+        let (jp, jr) = data.site_jacobian(site).unwrap();
+        let qd_d = nalgebra::DVector::from_column_slice(qd.as_slice());
+        let (v, w) = (&jp * &qd_d, &jr * &qd_d);
+        let rd3 = arm.placed.task_rates(&task.rd);
+        let hand = (0..3)
+            .map(|i| (v[i] - rd3[i]).abs() + w[i].abs())
+            .fold(0.0, f64::max);
+        assert!(hand < 1e-9, "J qd off the hand's velocity by {hand:e}");
+        let u = c.u;
+        let ju = ((&jp * nalgebra::DVector::from_column_slice(u.as_slice())).norm()
+            + (&jr * nalgebra::DVector::from_column_slice(u.as_slice())).norm())
+        .max((u.norm() - 1.0).abs());
+        assert!(
+            ju < 1e-9 && u[2] > 0.0,
+            "U: J U, |U| - 1 = {ju:e}, Sigma . U = {}",
+            u[2]
+        );
+        assert!((u.dot(&qd) - rv).abs() < 1e-9 && (u.dot(&qdd) - ra).abs() < 1e-9);
+        assert!(
+            (rate[1] - p.udot.dot(&qd) - ra).abs() < 1e-9,
+            "Rv rate {}",
+            rate[1]
+        );
         assert!(
             (rate[0] - qd[2]).abs() < 1e-9,
             "Rx rate {} against Sigma . qd {}",

@@ -96,7 +96,13 @@ impl Chain {
                 }
                 t *= 0.5;
             }
-            let Some((trial, et, pt)) = next else { break };
+            let Some((trial, et, pt)) = next else {
+                // no step along Newton's direction lowers the residual: stalled
+                return Err(Error::IkNotConverged {
+                    iterations,
+                    residual: e.norm(),
+                });
+            };
             (q, e, placement) = (trial, et, pt);
         }
         Err(Error::IkNotConverged {

@@ -14,7 +14,6 @@ pub mod ik;
 pub mod kinematics;
 pub mod null_space;
 pub mod placed;
-pub mod point;
 pub mod robot;
 pub mod task;
 
