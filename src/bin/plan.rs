@@ -287,13 +287,6 @@ fn model_of(cli: &Cli, path: &HandPath) -> PathBuf {
     path.model_file(cli.model.as_deref())
 }
 
-/// The planar 3R arm of `file`; another arm the model declares is refused by name (`what`: the
-/// option that takes only the planar arm, with its verb).
-fn planar_arm(file: &Path, what: &'static str) -> Result<Arm, Error> {
-    let model = Model::from_xml(file)?;
-    Arm::from_model(&model).map_err(|e| not_plannable(&model, file, e, what))
-}
-
 /// `plan` on an arm other than the Table I arm (`planar`: why that one refused the model):
 /// optimal or ra0, the plan checked by MuJoCo and written, its summary printed.
 fn run_plan_spatial(
@@ -473,23 +466,26 @@ fn report_import(cli: &Cli, imported: &cad::Imported) {
 fn run(cli: &Cli, mode: Mode) -> Result<ExitCode, Error> {
     // the check reads its arm from the plan; every other mode reads the model and the path,
     // and the planning modes check the settings before any output or planning
-    let read = || -> Result<HandPath, Error> {
-        // a model named by --model is refused before the path is read
-        if let Some(file) = &cli.model {
-            Model::from_xml(file)?;
-        }
+    // the path and the model, each read once: a model named by --model before the path (it is
+    // refused first), else the path's own after it
+    let read = || -> Result<(HandPath, PathBuf, Model), Error> {
+        let given = cli.model.as_ref().map(|f| Model::from_xml(f)).transpose()?;
         let (path, imported) = cad::read_path(&cli.path, cli.fillet)?;
         if !cli.quiet {
             report_import(cli, &imported);
         }
-        Ok(path)
+        let file = model_of(cli, &path);
+        let model = match given {
+            Some(m) => m,
+            None => Model::from_xml(&file)?,
+        };
+        Ok((path, file, model))
     };
     let setup = || -> Result<(Arm, HandPath), Error> {
-        let path = read()?;
-        Ok((
-            planar_arm(&model_of(cli, &path), "--bound and --table2 take")?,
-            path,
-        ))
+        let (path, file, model) = read()?;
+        let what = "--bound and --table2 take";
+        let arm = Arm::from_model(&model).map_err(|e| not_plannable(&model, &file, e, what))?;
+        Ok((arm, path))
     };
     let planning = |(arm, path)| -> Result<(Arm, HandPath), Error> {
         planner::check_config(&config_of(cli, cli.method))?;
@@ -498,9 +494,7 @@ fn run(cli: &Cli, mode: Mode) -> Result<ExitCode, Error> {
     match mode {
         Mode::Check(file) => run_check(cli, &file),
         Mode::Info => {
-            let path = read()?;
-            let file = model_of(cli, &path);
-            let model = Model::from_xml(&file)?;
+            let (path, file, model) = read()?;
             let arm = match Arm::from_model(&model) {
                 Ok(arm) => arm,
                 // a 3-joint model the closed form refused is no other arm: its reason
@@ -520,9 +514,7 @@ fn run(cli: &Cli, mode: Mode) -> Result<ExitCode, Error> {
             run_table2(cli, &arm, &path)
         }
         Mode::Plan => {
-            let path = read()?;
-            let file = model_of(cli, &path);
-            let model = Model::from_xml(&file)?;
+            let (path, file, model) = read()?;
             match Arm::from_model(&model) {
                 Ok(arm) => {
                     let (arm, path) = planning((arm, path))?;

@@ -96,7 +96,8 @@ pub struct Chain {
     pub gravity: V3,
 }
 
-fn field(name: impl Into<String>, reason: impl Into<String>) -> Error {
+/// The model's field `name` refused for `reason`.
+pub(super) fn field(name: impl Into<String>, reason: impl Into<String>) -> Error {
     Error::ModelField {
         field: name.into(),
         reason: reason.into(),

@@ -110,11 +110,13 @@ impl<'a> PlacedRobot<'a> {
     /// The start key's Rx and its q moved to the path's start (refused, naming the point,
     /// when the inverse kinematics loses the way there).
     pub fn at_path_start(&self, path: &HandPath) -> Result<(f64, Vec<f64>)> {
-        let key = self.robot.start.clone().ok_or_else(|| Error::ModelField {
-            field: "key start".into(),
-            reason: "missing: following the path needs the start configuration".into(),
+        let key = self.robot.start.clone().ok_or_else(|| {
+            super::field(
+                "key start",
+                "missing: following the path needs the start configuration",
+            )
         })?;
-        let rx: f64 = self.robot.sigma.iter().zip(&key).map(|(s, q)| s * q).sum();
+        let rx = self.robot.rx(&key);
         let f0 = path.point(0.0).f;
         let q0 = self
             .approach(&key, rx, &f0)

@@ -8,7 +8,7 @@
 
 use super::null_space::NullSpace;
 use super::task::{Task, TaskKind};
-use super::Chain;
+use super::{field, Chain};
 use crate::error::{Error, Result};
 use crate::mujoco::Model;
 
@@ -34,13 +34,6 @@ pub struct Robot {
     pub coulomb: Vec<f64>,
     /// Viscous friction per joint (n), N m s/rad.
     pub viscous: Vec<f64>,
-}
-
-fn field(name: impl Into<String>, reason: impl Into<String>) -> Error {
-    Error::ModelField {
-        field: name.into(),
-        reason: reason.into(),
-    }
 }
 
 /// The custom numeric `name` with n values, each passing `ok` (described by `what`).
@@ -130,6 +123,11 @@ impl Robot {
             robot.null_space_at(q)?;
         }
         Ok(robot)
+    }
+
+    /// Rx = Sigma . q (rad) of q (n, rad).
+    pub fn rx(&self, q: &[f64]) -> f64 {
+        self.sigma.iter().zip(q).map(|(s, x)| s * x).sum()
     }
 
     /// The task with the hand's orientation at q (for `pose`), its Jacobian's J+ and U there:

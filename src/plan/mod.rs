@@ -234,6 +234,27 @@ impl Plan {
         })
     }
 
+    /// Every row of q, qd, qdd and tau with one value per joint (Sigma's length, at least 1).
+    fn validate_rows(&self) -> Result<()> {
+        let joints = self.joints();
+        if joints == 0 {
+            return Err(bad("sigma", "needs one value per joint, got none".into()));
+        }
+        let rows = [
+            ("q", &self.q),
+            ("qd", &self.qd),
+            ("qdd", &self.qdd),
+            ("tau", &self.tau),
+        ];
+        for (name, v) in rows {
+            if let Some(k) = v.iter().position(|row| row.len() != joints) {
+                let why = format!("sample {k} has {} values, sigma {joints}", v[k].len());
+                return Err(bad(name, why));
+            }
+        }
+        Ok(())
+    }
+
     /// Format tag, equal array lengths, finite values, dt > 0, t = k dt.
     pub fn validate_structure(&self) -> Result<()> {
         if self.format != FORMAT {
@@ -265,22 +286,7 @@ impl Plan {
                 return Err(bad(name, format!("has {len} samples, t has {n}")));
             }
         }
-        let joints = self.joints();
-        if joints == 0 {
-            return Err(bad("sigma", "needs one value per joint, got none".into()));
-        }
-        let rows = [
-            ("q", &self.q),
-            ("qd", &self.qd),
-            ("qdd", &self.qdd),
-            ("tau", &self.tau),
-        ];
-        for (name, v) in rows {
-            if let Some(k) = v.iter().position(|row| row.len() != joints) {
-                let why = format!("sample {k} has {} values, sigma {joints}", v[k].len());
-                return Err(bad(name, why));
-            }
-        }
+        self.validate_rows()?;
         let scalars = [
             ("t", &self.t),
             ("s", &self.s),

@@ -92,12 +92,11 @@ struct Seed {
 }
 
 impl Seed {
-    /// The seed at q, or `None` where [J; Sigma] is singular.
-    fn at(placed: &PlacedRobot, q: Vec<f64>) -> Option<Seed> {
+    /// The seed at q (the links placed at `p`), or `None` where [J; Sigma] is singular.
+    fn at(placed: &PlacedRobot, q: Vec<f64>, p: &Placement) -> Option<Seed> {
         let robot = placed.robot;
-        let p = robot.chain.placement(&q);
         let ns = NullSpace::new(
-            &robot.chain.task_jacobian(&placed.task, &p),
+            &robot.chain.task_jacobian(&placed.task, p),
             &robot.sigma,
             &q,
         )
@@ -246,7 +245,7 @@ fn across(placed: &PlacedRobot, path: &HandPath, s: f64, rx0: f64, q: &[f64]) ->
             if placed.robot.chain.out_of_range(&solved.q).is_some() {
                 break;
             }
-            let Some(seed) = Seed::at(placed, solved.q) else {
+            let Some(seed) = Seed::at(placed, solved.q, &solved.placement) else {
                 break;
             };
             last = seed.q.clone();
@@ -257,7 +256,7 @@ fn across(placed: &PlacedRobot, path: &HandPath, s: f64, rx0: f64, q: &[f64]) ->
     let (up, mut down) = (walk(1), walk(-1));
     let lo = -(down.len() as i64);
     down.reverse();
-    let Some(seed) = Seed::at(placed, q.to_vec()) else {
+    let Some(seed) = Seed::at(placed, q.to_vec(), &placed.robot.chain.placement(q)) else {
         return (0, Vec::new());
     };
     down.push(seed);
@@ -284,7 +283,7 @@ impl<const N: usize> ArmModel for SpatialArm<'_, N> {
 
     fn configuration(
         &self,
-        _sigma: &SVector<f64, N>,
+        sigma: &SVector<f64, N>,
         s: f64,
         r: &Vec2,
         rx: f64,
@@ -303,7 +302,7 @@ impl<const N: usize> ArmModel for SpatialArm<'_, N> {
             return Err(off());
         }
         let j = chain.task_jacobian(&self.placed.task, &p);
-        let ns = NullSpace::new(&j, &self.robot().sigma, &q)?;
+        let ns = NullSpace::new(&j, sigma.as_slice(), &q)?;
         let mut jpinv_task = SMatrix::<f64, N, N>::zeros();
         for (c, col) in ns.jpinv.column_iter().enumerate() {
             jpinv_task.set_column(c, &SVector::<f64, N>::from_iterator(col.iter().copied()));
@@ -320,7 +319,7 @@ impl<const N: usize> ArmModel for SpatialArm<'_, N> {
 
     fn point(
         &self,
-        _sigma: &SVector<f64, N>,
+        sigma: &SVector<f64, N>,
         config: SpatialConfig<N>,
         task: &TaskPoint,
         rv: f64,
@@ -331,8 +330,8 @@ impl<const N: usize> ArmModel for SpatialArm<'_, N> {
         // (5): qd = J+ rd + U Rv
         let qd = jpinv_rd + u * rv;
         let (p, jdot) = self.jdot(&config, &qd);
-        // Udot = -J+ Jdot U; (6) at Ra = 0: qdd0 = J+ rdd - J+ Jdot qd
-        let udot = -(config.jpinv_task * pad(&(&jdot * DVector::from_column_slice(u.as_slice()))));
+        let udot = udot(&config, &jdot);
+        // (6) at Ra = 0: qdd0 = J+ rdd - J+ Jdot qd
         let qdd0 = config.jpinv * task.rdd
             - config.jpinv_task * pad(&(&jdot * DVector::from_column_slice(qd.as_slice())));
         let bias = robot.chain.bias_at(&p, qd.as_slice());
@@ -349,7 +348,7 @@ impl<const N: usize> ArmModel for SpatialArm<'_, N> {
             qdd0,
             bias: fixed(&bias),
             friction,
-            sigma: self.sigma(),
+            sigma: *sigma,
             jpinv_rd,
         };
         Point::assemble(config, parts)
@@ -357,7 +356,7 @@ impl<const N: usize> ArmModel for SpatialArm<'_, N> {
 
     fn state_rate(
         &self,
-        _sigma: &SVector<f64, N>,
+        sigma: &SVector<f64, N>,
         config: &SpatialConfig<N>,
         rd: &Vec2,
         rv: f64,
@@ -366,9 +365,7 @@ impl<const N: usize> ArmModel for SpatialArm<'_, N> {
         let jpinv_rd = config.jpinv * rd;
         let qd = jpinv_rd + config.u * rv;
         let (_, jdot) = self.jdot(config, &qd);
-        let u = DVector::from_column_slice(config.u.as_slice());
-        let udot = -(config.jpinv_task * pad(&(&jdot * u)));
-        let sigma = self.sigma();
+        let udot = udot(config, &jdot);
         // (10): [Sigma U Rv + Sigma J+ rd, Udot U Rv + Udot J+ rd + Ra]
         [
             sigma.dot(&config.u) * rv + sigma.dot(&jpinv_rd),
@@ -394,6 +391,11 @@ impl<const N: usize> SpatialArm<'_, N> {
         let jdot = chain.task_jacobian_dot(&self.placed.task, &p, qd.as_slice());
         (p, jdot)
     }
+}
+
+/// Udot = -J+ Jdot U (N, 1/s) at a configuration, given Jdot (m x N) along the joint velocity.
+fn udot<const N: usize>(config: &SpatialConfig<N>, jdot: &DMatrix<f64>) -> SVector<f64, N> {
+    -(config.jpinv_task * pad(&(jdot * DVector::from_column_slice(config.u.as_slice()))))
 }
 
 /// An m-vector (m <= N) padded with zeros to N.

@@ -52,10 +52,7 @@ pub fn robot_summary(robot: &Robot, model_file: &str) -> String {
 /// its nearest approach to its range.
 pub fn follow_summary(robot: &Robot, followed: &Followed) -> String {
     let mut out = String::new();
-    let rx: f64 = followed
-        .q
-        .first()
-        .map_or(0.0, |q| robot.sigma.iter().zip(q).map(|(s, x)| s * x).sum());
+    let rx = followed.q.first().map_or(0.0, |q| robot.rx(q));
     let spacing = followed.s.get(1).map_or(0.0, |s| s * 1e3);
     let _ = writeln!(
         out,
