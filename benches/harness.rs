@@ -32,6 +32,7 @@ fn main() {
     let per_tick = (harness.host_period / model.timestep()).round() as usize;
     let (mut bare, mut full) = (Vec::new(), Vec::new());
     let mut steps = 0;
+    let sim_arm = redundant_plan::sim::arm::SimArm::planar(&arm);
     for _ in 0..runs {
         let t0 = Instant::now();
         let mut data = Data::new(&model);
@@ -44,7 +45,7 @@ fn main() {
         }
         bare.push(t0.elapsed().as_secs_f64());
         let t0 = Instant::now();
-        let out = run(&model, &arm, &harness, &reference).expect("runs");
+        let out = run(&model, &sim_arm, &harness, &reference).expect("runs");
         full.push(t0.elapsed().as_secs_f64());
         steps = out.steps;
     }

@@ -47,6 +47,14 @@
     <!-- Rx = Sigma . q = q3: the upper arm's turn, which carries the elbow around the
          shoulder-wrist line (the self-motion's main joint at the start pose). -->
     <numeric name="sigma" data="0 0 1 0 0 0 0"/>
+    <!-- The harness's velocity-loop gains (sim, validate), an ASSUMPTION: a loop bandwidth of
+         200 rad/s on the joint's own inertia at the start key, kp = 200 M_jj (M from the chain:
+         2.130 2.922 0.884 0.889 0.0236 0.0243 0.00101 kg m^2), ki = 20 kp (the ratio arm3's
+         gains have). Measured on the shipped path's optimal plan (sim, README "Your own arm"):
+         bandwidths 100 / 200 / 400 rad/s keep the hand within 0.44 / 0.25 / 0.28 mm of the path;
+         at 1000 rad/s joints 2 and 3 chatter up to the motors' peak. -->
+    <numeric name="servo_kp" data="426 584 177 178 4.71 4.86 0.202"/>
+    <numeric name="servo_ki" data="8520 11690 3540 3560 94.2 97.2 4.04"/>
   </custom>
 
   <!--
@@ -114,15 +122,18 @@
     </body>
   </worldbody>
 
-  <!-- Motors: range is the data-sheet maximum torque (= torque_limit); arm3.xml's are 3x its planning limit, but these are already the arm's maxima. -->
+  <!-- Motors: range is the harness's motor peak torque, 1.5x the data-sheet maximum
+       (torque_limit), as arm3.xml's motors peak above its planning limit: the servo saturates
+       above tau_lim, so the harness gate (peak |tau| <= tau_lim) measures what a plan demands
+       instead of being met by clipping. A real iiwa's drives stop at the data-sheet figure. -->
   <actuator>
-    <motor name="m1" joint="joint1" ctrlrange="-320 320" forcerange="-320 320"/>
-    <motor name="m2" joint="joint2" ctrlrange="-320 320" forcerange="-320 320"/>
-    <motor name="m3" joint="joint3" ctrlrange="-176 176" forcerange="-176 176"/>
-    <motor name="m4" joint="joint4" ctrlrange="-176 176" forcerange="-176 176"/>
-    <motor name="m5" joint="joint5" ctrlrange="-110 110" forcerange="-110 110"/>
-    <motor name="m6" joint="joint6" ctrlrange="-40 40" forcerange="-40 40"/>
-    <motor name="m7" joint="joint7" ctrlrange="-40 40" forcerange="-40 40"/>
+    <motor name="m1" joint="joint1" ctrlrange="-480 480" forcerange="-480 480"/>
+    <motor name="m2" joint="joint2" ctrlrange="-480 480" forcerange="-480 480"/>
+    <motor name="m3" joint="joint3" ctrlrange="-264 264" forcerange="-264 264"/>
+    <motor name="m4" joint="joint4" ctrlrange="-264 264" forcerange="-264 264"/>
+    <motor name="m5" joint="joint5" ctrlrange="-165 165" forcerange="-165 165"/>
+    <motor name="m6" joint="joint6" ctrlrange="-60 60" forcerange="-60 60"/>
+    <motor name="m7" joint="joint7" ctrlrange="-60 60" forcerange="-60 60"/>
   </actuator>
 
   <keyframe>

@@ -212,7 +212,8 @@ impl Arm {
             arm.viscous[i] = model.dof_damping()[i];
         }
         check_physics(&arm)?;
-        arm.peak_torque = actuator_peaks(model)?;
+        let peaks = actuator_peaks(model, 3)?;
+        arm.peak_torque = [peaks[0], peaks[1], peaks[2]];
         Ok(arm)
     }
 }
@@ -239,30 +240,31 @@ fn check_physics(arm: &Arm) -> Result<()> {
     Ok(())
 }
 
-/// Peak torque per joint from the actuators' force ranges, N m (one motor per joint, gear 1).
-fn actuator_peaks(model: &Model) -> Result<[f64; 3]> {
-    if model.nu() != 3 {
+/// Peak torque per joint from the actuators' force ranges (n values), N m: one motor per
+/// joint, gear 1, a symmetric range.
+pub fn actuator_peaks(model: &Model, n: usize) -> Result<Vec<f64>> {
+    if model.nu() != n {
         return Err(field(
             "actuator",
             format!("need one motor per joint, got {}", model.nu()),
         ));
     }
     let (range, gear) = (model.actuator_forcerange(), model.actuator_gear());
-    let mut peak = [0.0; 3];
-    for (i, p) in peak.iter_mut().enumerate() {
-        let (lo, hi) = (range[2 * i], range[2 * i + 1]);
-        if (gear[6 * i] - 1.0).abs() > 1e-12 || hi <= 0.0 || (lo + hi).abs() > 1e-12 {
-            return Err(field(
-                format!("actuator {}", i + 1),
-                format!(
-                    "need gear 1 and a symmetric forcerange, got gear {} range [{lo}, {hi}]",
-                    gear[6 * i]
-                ),
-            ));
-        }
-        *p = hi;
-    }
-    Ok(peak)
+    (0..n)
+        .map(|i| {
+            let (lo, hi) = (range[2 * i], range[2 * i + 1]);
+            if (gear[6 * i] - 1.0).abs() > 1e-12 || hi <= 0.0 || (lo + hi).abs() > 1e-12 {
+                return Err(field(
+                    format!("actuator {}", i + 1),
+                    format!(
+                        "need gear 1 and a symmetric forcerange, got gear {} range [{lo}, {hi}]",
+                        gear[6 * i]
+                    ),
+                ));
+            }
+            Ok(hi)
+        })
+        .collect()
 }
 
 /// Link directions and joint positions of a configuration, computed once and shared by the

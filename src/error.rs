@@ -154,6 +154,13 @@ pub enum Error {
         /// Joints n.
         joints: usize,
     },
+    /// A harness for an arm with no velocity-loop gains: neither its settings nor its model
+    /// give them (only the Table I arm has defaults).
+    #[error("no velocity-loop gains for this {joints}-joint arm: declare <numeric name=\"servo_kp\"> and <numeric name=\"servo_ki\"> in its model, or velocity_kp and velocity_ki in the harness settings (--config)")]
+    ServoGainsMissing {
+        /// Joints n.
+        joints: usize,
+    },
     /// The task and the arm do not leave exactly one redundant degree of freedom.
     #[error("the task has {task_rows} coordinates and the arm {joints} joints: exactly one redundant degree of freedom is needed (joints = coordinates + 1, and Sigma with one value per joint)")]
     RedundancyDegree {

@@ -6,11 +6,13 @@
 use crate::arm::Arm;
 use crate::error::{Error, Result};
 use crate::mujoco::Model;
+use crate::multibody::robot::Robot;
 use crate::path::HandPath;
 use crate::plan::Plan;
 use crate::planner::speed::{fastest, Schedule};
 use crate::planner::Quiet;
 use crate::planner::{plan, PlannerConfig};
+use crate::sim::arm::SimArm;
 use crate::sim::config::HarnessConfig;
 use crate::sim::harness::Outcome;
 use crate::sim::scenario::{fig8, Fig8Summary};
@@ -24,8 +26,8 @@ pub struct Trial {
     pub margin: f64,
     /// Speed planned at it, m/s (None when planning failed).
     pub speed: Option<f64>,
-    /// Simulated peak |tau| / tau_lim per joint.
-    pub peak_torque_ratio: Option<[f64; 3]>,
+    /// Simulated peak |tau| / tau_lim per joint (n).
+    pub peak_torque_ratio: Option<Vec<f64>>,
     /// Whether the simulated torques stayed within tau_lim.
     pub pass: bool,
 }
@@ -69,6 +71,15 @@ struct Run {
     summary: Fig8Summary,
 }
 
+/// The arm a margin search plans for, as the planner reads it.
+#[derive(Debug, Clone, Copy)]
+pub enum Planning<'a> {
+    /// The Table I arm (closed forms): every method.
+    Table1(&'a Arm),
+    /// A 7-joint arm from its model's chain: `optimal` and `ra0`.
+    Chain(&'a Robot),
+}
+
 /// What a margin search plans and simulates: the model (and its file, recorded in the plans),
 /// the arm read from it, the path, the planner settings whose margin is searched, and the
 /// harness.
@@ -77,7 +88,7 @@ pub struct Setup<'a> {
     /// The MuJoCo model the harness simulates.
     pub model: &'a Model,
     /// The arm read from it.
-    pub arm: &'a Arm,
+    pub arm: Planning<'a>,
     /// The model's file.
     pub model_file: &'a Path,
     /// The hand path.
@@ -91,6 +102,7 @@ pub struct Setup<'a> {
 /// What every margin trial shares, and the trials so far.
 struct Trials<'a> {
     setup: Setup<'a>,
+    sim_arm: SimArm,
     progress: &'a dyn Fn(&Trial),
     done: Vec<Trial>,
 }
@@ -103,9 +115,13 @@ impl Trials<'_> {
         let t = Trial {
             margin,
             speed: r.as_ref().map(|x| x.plan.hand_speed),
-            peak_torque_ratio: r
-                .as_ref()
-                .map(|x| [0, 1, 2].map(|j| x.summary.joints[j].peak_torque_ratio)),
+            peak_torque_ratio: r.as_ref().map(|x| {
+                x.summary
+                    .joints
+                    .iter()
+                    .map(|j| j.peak_torque_ratio)
+                    .collect()
+            }),
             pass: r.as_ref().is_some_and(|x| x.summary.pass),
         };
         (self.progress)(&t);
@@ -124,13 +140,22 @@ impl Trials<'_> {
         } = self.setup;
         let mut config = *base;
         config.search.margin = margin;
-        let planned = match plan(arm, path, &config, &Quiet) {
+        let planned = match arm {
+            Planning::Table1(arm) => plan(arm, path, &config, &Quiet).and_then(|p| {
+                crate::planner::checked_plan(&p, &config, arm, model_file, path).map(|c| c.0)
+            }),
+            Planning::Chain(robot) => {
+                crate::planner::plan_spatial::<7>(robot, path, &config, &Quiet).and_then(|p| {
+                    crate::planner::checked_plan_spatial(&p, &config, model_file, path).map(|c| c.0)
+                })
+            }
+        };
+        let p = match planned {
             Ok(p) => p,
             Err(Error::Infeasible { .. }) => return Ok(None),
             Err(e) => return Err(e),
         };
-        let (p, _) = crate::planner::checked_plan(&planned, &config, arm, model_file, path)?;
-        let (outcome, summary) = fig8(model, arm, &p, harness)?;
+        let (outcome, summary) = fig8(model, &self.sim_arm, &p, harness)?;
         Ok(Some(Run {
             plan: p,
             outcome,
@@ -157,6 +182,7 @@ pub fn validate(
     check_range(range, resolution)?;
     let mut trials = Trials {
         setup: *setup,
+        sim_arm: SimArm::from_model(setup.model, setup.path.spec.frame)?,
         progress,
         done: Vec::new(),
     };

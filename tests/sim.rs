@@ -13,6 +13,7 @@ use redundant_plan::planner::{plan, PlannerConfig};
 use redundant_plan::planner::{Quiet, SearchConfig};
 use redundant_plan::report::simfiles::write_fig8;
 use redundant_plan::report::simfiles::FIG8_FILES;
+use redundant_plan::sim::arm::SimArm;
 use redundant_plan::sim::config::HarnessConfig;
 use redundant_plan::sim::observer::{quantise, Tracker3};
 use redundant_plan::sim::scenario::{fig6, fig8, Fig6Config};
@@ -49,7 +50,7 @@ fn ideal_servo_reproduces_the_planned_torque() {
     // planner's dynamics on the real trajectory, plus the velocity loop's small corrections
     let (m, arm) = model();
     let p = default_plan();
-    let (out, _) = fig8(&m, &arm, p, &HarnessConfig::ideal()).unwrap();
+    let (out, _) = fig8(&m, &SimArm::planar(&arm), p, &HarnessConfig::ideal()).unwrap();
     let rel: Vec<f64> = (0..3)
         .map(|j| {
             let (mut e2, mut r2) = (0.0, 0.0);
@@ -71,13 +72,25 @@ fn ideal_servo_reproduces_the_planned_torque() {
 #[test]
 fn the_gate_passes_the_default_plan_and_trips_on_margin_zero_or_a_slow_current_loop() {
     let (m, arm) = model();
-    let (_, ok) = fig8(&m, &arm, default_plan(), &HarnessConfig::default()).unwrap();
+    let (_, ok) = fig8(
+        &m,
+        &SimArm::planar(&arm),
+        default_plan(),
+        &HarnessConfig::default(),
+    )
+    .unwrap();
     assert!(
         ok.pass,
         "default plan at the default margin must pass: {:?}",
         ok.joints
     );
-    let (out, _) = fig8(&m, &arm, default_plan(), &HarnessConfig::default()).unwrap();
+    let (out, _) = fig8(
+        &m,
+        &SimArm::planar(&arm),
+        default_plan(),
+        &HarnessConfig::default(),
+    )
+    .unwrap();
     for (j, s) in ok.joints.iter().enumerate() {
         // the summary's peaks are the record's: the largest per-tick peak over the run
         let peak = out.record.tau_peak.iter().map(|t| t[j]).fold(0.0, f64::max);
@@ -91,7 +104,13 @@ fn the_gate_passes_the_default_plan_and_trips_on_margin_zero_or_a_slow_current_l
         let planned = arm.torque_limit[j] * (1.0 - default_plan().torque_margin);
         assert!((s.overshoot_above_planned - (peak / planned - 1.0)).abs() < 1e-12);
     }
-    let (_, zero) = fig8(&m, &arm, &make(0.0), &HarnessConfig::default()).unwrap();
+    let (_, zero) = fig8(
+        &m,
+        &SimArm::planar(&arm),
+        &make(0.0),
+        &HarnessConfig::default(),
+    )
+    .unwrap();
     assert!(
         !zero.pass,
         "a margin-0 plan at its top speed must trip the gate: {:?}",
@@ -101,7 +120,7 @@ fn the_gate_passes_the_default_plan_and_trips_on_margin_zero_or_a_slow_current_l
         current_lag: 5e-3,
         ..HarnessConfig::default()
     };
-    let (lag_out, lag) = fig8(&m, &arm, default_plan(), &slow).unwrap();
+    let (lag_out, lag) = fig8(&m, &SimArm::planar(&arm), default_plan(), &slow).unwrap();
     assert!(
         !lag.pass,
         "a 5 ms current loop must trip the gate: {:?}",
@@ -178,8 +197,8 @@ fn same_plan_and_config_give_byte_identical_files() {
         .collect();
     for d in &dirs {
         std::fs::create_dir_all(d).unwrap();
-        let (out, s) = fig8(&m, &arm, p, &HarnessConfig::default()).unwrap();
-        write_fig8(d, (&arm, p), &out, &s, &[]).unwrap();
+        let (out, s) = fig8(&m, &SimArm::planar(&arm), p, &HarnessConfig::default()).unwrap();
+        write_fig8(d, (&SimArm::planar(&arm), p), &out, &s, &[]).unwrap();
     }
     for f in FIG8_FILES {
         let a = std::fs::read(dirs[0].join(f)).unwrap();
@@ -350,7 +369,7 @@ fn the_optimal_plan_on_the_frame_passes_the_gate_at_the_default_margin() {
     let p = planned
         .plan_file(&config, &common::model_path(), &path)
         .unwrap();
-    let (_, s) = fig8(&m, &arm, &p, &HarnessConfig::default()).unwrap();
+    let (_, s) = fig8(&m, &SimArm::planar(&arm), &p, &HarnessConfig::default()).unwrap();
     assert!(
         s.pass,
         "optimal plan at {} m/s: {:?}",
@@ -364,15 +383,20 @@ fn a_reference_of_unequal_lengths_is_an_error_not_a_panic() {
     let (m, arm) = model();
     let mut reference = Reference::from_plan(default_plan());
     reference.tau.pop();
-    let err = run(&m, &arm, &HarnessConfig::default(), &reference)
-        .unwrap_err()
-        .to_string();
+    let err = run(
+        &m,
+        &SimArm::planar(&arm),
+        &HarnessConfig::default(),
+        &reference,
+    )
+    .unwrap_err()
+    .to_string();
     assert!(err.contains("reference tau: expected"), "{err}");
     let empty = Reference {
         q: Vec::new(),
         ..reference
     };
-    assert!(run(&m, &arm, &HarnessConfig::default(), &empty).is_err());
+    assert!(run(&m, &SimArm::planar(&arm), &HarnessConfig::default(), &empty).is_err());
 }
 
 #[test]

@@ -14,7 +14,7 @@ fn validate_frame(range: [f64; 2], resolution: f64) -> redundant_plan::Result<Va
     let path = HandPath::from_file(&common::root().join("paths/frame.json")).unwrap();
     let setup = Setup {
         model: &model,
-        arm: &arm,
+        arm: redundant_plan::validate::Planning::Table1(&arm),
         model_file: &common::model_path(),
         path: &path,
         base: &PlannerConfig::default(),
@@ -51,6 +51,7 @@ fn validated_plan_passes_and_a_slightly_faster_one_does_not() {
     let dir = std::env::temp_dir().join(format!("rp-curve-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let (_, arm) = common::load();
+    let arm = redundant_plan::sim::arm::SimArm::planar(&arm);
     let files = (&arm, &v.plan);
     redundant_plan::report::simfiles::write_fig8(&dir, files, &v.outcome, &v.summary, &v.trials)
         .unwrap();
@@ -76,7 +77,10 @@ fn validated_plan_passes_and_a_slightly_faster_one_does_not() {
             .expect("the trial's row on the page");
         let speed = t.speed.expect("every margin tried planned");
         assert!(common::page::shows(&row[1], speed), "{row:?}");
-        let peaks = t.peak_torque_ratio.expect("every margin tried planned");
+        let peaks = t
+            .peak_torque_ratio
+            .as_ref()
+            .expect("every margin tried planned");
         assert!(
             (0..3).all(|j| common::page::shows(&row[2 + j], peaks[j])),
             "{row:?}"

@@ -5,7 +5,7 @@ use redundant_plan::arm::Arm;
 use redundant_plan::cad;
 use redundant_plan::mujoco::Model;
 use redundant_plan::multibody::placed::PlacedRobot;
-use redundant_plan::multibody::robot::{not_plannable, Robot};
+use redundant_plan::multibody::robot::{not_plannable, robot_for_planning, Robot};
 use redundant_plan::output::OutFile;
 use redundant_plan::path::HandPath;
 use redundant_plan::plan::{check::check, Plan};
@@ -295,20 +295,7 @@ fn run_plan_spatial(
     path: &HandPath,
     planar: Error,
 ) -> Result<ExitCode, Error> {
-    let robot = match Robot::from_model(model) {
-        Ok(r) if r.chain.dof() == 7 => r,
-        // the closed form's reason: a 3-joint model it refused is no other arm
-        Ok(r) if r.chain.dof() == 3 => return Err(planar),
-        Ok(r) => {
-            return Err(Error::ArmNotPlannable {
-                model: file.to_path_buf(),
-                joints: r.chain.dof(),
-                task: r.task.name(),
-                what: "planning (built for 3 and 7 joints) takes",
-            })
-        }
-        Err(_) => return Err(not_plannable(model, file, planar, "planning takes")),
-    };
+    let robot = robot_for_planning(model, file, planar)?;
     let n = robot.chain.dof();
     let only_planar = [
         (cli.sets, "--sets takes"),

@@ -5,11 +5,13 @@ use redundant_plan::arm::{Arm, DEFAULT_MODEL};
 use redundant_plan::output::{OutDir, OutFile};
 use redundant_plan::path::HandPath;
 use redundant_plan::plan::check::check_consistency;
+use redundant_plan::plan::spatial_check::check_spatial;
 use redundant_plan::plan::Plan;
 use redundant_plan::planner::checked_plan;
 use redundant_plan::planner::{self, PlannerConfig};
 use redundant_plan::report::progress::SpeedProgress;
 use redundant_plan::report::simfiles::{run_files, write_fig6, write_fig8};
+use redundant_plan::sim::arm::SimArm;
 use redundant_plan::sim::config::HarnessConfig;
 use redundant_plan::sim::scenario::{fig6, fig8, Fig6Config, Fig8Summary, OverLimit};
 use redundant_plan::Error;
@@ -114,28 +116,39 @@ fn run(cli: &Cli) -> Result<ExitCode, Error> {
         .unwrap_or_else(|| PathBuf::from("results").join(name));
     let out_dir = OutDir::new(&out_dir, &run_files())?;
     // the plan given is read once; the one planned here is used as made
-    let (model_file, (model, arm), plan) = match &plan_out {
+    let (model_file, model, plan) = match &plan_out {
         Some(out) => {
             let model_file = cli.model.clone().unwrap_or_else(|| DEFAULT_MODEL.into());
-            let loaded = arm_of(&model_file)?;
-            let plan = plan_default(&model_file, &loaded.1, out)?;
-            (model_file, loaded, plan)
+            let (model, arm) = arm_of(&model_file)?;
+            let plan = plan_default(&model_file, &arm, out)?;
+            (model_file, model, plan)
         }
         None => {
             let plan = Plan::read(&plan_file)?;
             let model_file = plan.locate_model(&plan_file, cli.model.as_deref())?;
-            (model_file.clone(), arm_of(&model_file)?, plan)
+            let model = redundant_plan::mujoco::Model::from_xml(&model_file)?;
+            (model_file, model, plan)
         }
     };
-    // an inconsistent plan is refused (exit 2); its limits are what the simulation judges
-    check_consistency(&plan, &arm, &model_file).map_err(|e| Error::InFile {
+    let arm = SimArm::from_model(&model, plan.path.frame)?;
+    consistent(&plan, &arm, &model_file).map_err(|e| Error::InFile {
         path: plan_file.clone(),
         source: Box::new(e),
     })?;
     let (out, summary) = fig8(&model, &arm, &plan, &config)?;
     let dir = out_dir.write(|tmp| write_fig8(tmp, (&arm, &plan), &out, &summary, &[]))?;
     print_fig8(&plan, &summary, &dir);
-    Ok(gate(&arm, summary.failure))
+    Ok(gate(&arm.torque_limit, summary.failure))
+}
+
+/// An inconsistent plan is refused (exit 2): for the Table I arm by the check's consistency
+/// part (its limits are what the simulation judges), for other arms by the whole MuJoCo check
+/// (`plan::spatial_check`, limits included).
+fn consistent(plan: &Plan, arm: &SimArm, model_file: &Path) -> Result<(), Error> {
+    match arm.planar_arm() {
+        Some(arm) => check_consistency(plan, arm, model_file).map(|_| ()),
+        None => check_spatial(plan, model_file).map(|_| ()),
+    }
 }
 
 /// The fig6 scenario: the hand held still at --point.
@@ -163,7 +176,7 @@ fn run_fig6(cli: &Cli, config: &HarnessConfig) -> Result<ExitCode, Error> {
         summary.peak_torque_ratio[2]
     );
     println!("files in {}", dir.display());
-    Ok(gate(&arm, summary.failure))
+    Ok(gate(&arm.torque_limit, summary.failure))
 }
 
 /// The fig8 run's lines on stdout.
@@ -192,9 +205,9 @@ fn print_fig8(plan: &Plan, summary: &Fig8Summary, dir: &Path) {
     println!("  files in {}", dir.display());
 }
 
-/// The torque gate: exit 0 with PASS when no joint left tau_lim, else exit 1 with one line
-/// naming the joint, its torque (N m) and the time (s).
-fn gate(arm: &Arm, failure: Option<OverLimit>) -> ExitCode {
+/// The torque gate: exit 0 with PASS when no joint left tau_lim (N m, per joint), else exit 1
+/// with one line naming the joint, its torque (N m) and the time (s).
+fn gate(torque_limit: &[f64], failure: Option<OverLimit>) -> ExitCode {
     match failure {
         None => {
             println!("PASS: every joint's torque stays within tau_lim");
@@ -207,7 +220,7 @@ fn gate(arm: &Arm, failure: Option<OverLimit>) -> ExitCode {
         }) => {
             eprintln!(
                 "FAIL: joint {joint} torque {torque_nm:.4} N m exceeds tau_lim {:.3} N m at t = {time_s:.3} s",
-                arm.torque_limit[joint - 1]
+                torque_limit[joint - 1]
             );
             ExitCode::from(1)
         }

@@ -2,14 +2,15 @@
 
 use clap::Parser;
 use redundant_plan::arm::Arm;
-use redundant_plan::multibody::robot::not_plannable;
+use redundant_plan::multibody::robot::{not_plannable, robot_for_planning, Robot};
 use redundant_plan::output::{OutDir, OutFile};
 use redundant_plan::path::HandPath;
 use redundant_plan::planner::{Method, PlannerConfig};
 use redundant_plan::report::methods::MethodRow;
 use redundant_plan::report::simfiles::{run_files, write_fig8};
+use redundant_plan::sim::arm::SimArm;
 use redundant_plan::sim::config::HarnessConfig;
-use redundant_plan::validate::{validate, Setup, Trial};
+use redundant_plan::validate::{validate, Planning, Setup, Trial};
 use redundant_plan::Error;
 use redundant_plan::Refusal;
 use std::path::PathBuf;
@@ -181,7 +182,7 @@ fn validated_rows(
             };
             let setup = Setup {
                 model,
-                arm,
+                arm: Planning::Table1(arm),
                 model_file,
                 path,
                 base: &base,
@@ -234,19 +235,34 @@ fn run(cli: &Cli) -> Result<(), Error> {
     let (path, _) = redundant_plan::cad::read_path(&cli.path, None)?;
     let model_file = path.model_file(cli.model.as_deref());
     let model = redundant_plan::mujoco::Model::from_xml(&model_file)?;
-    let arm = Arm::from_model(&model)
-        .map_err(|e| not_plannable(&model, &model_file, e, "`validate` takes"))?;
     let harness = match &cli.config {
         Some(f) => HarnessConfig::from_file(f)?,
         None => HarnessConfig::default(),
     };
-    if cli.methods {
-        return methods_table(cli, (&model, &model_file), &arm, &harness);
+    // the Table I arm by its closed forms; a 7-joint arm by its chain (optimal and ra0)
+    let (arm, robot): (Arm, Robot);
+    let planning = match Arm::from_model(&model) {
+        Ok(a) => {
+            arm = a;
+            Planning::Table1(&arm)
+        }
+        Err(planar) if cli.methods => {
+            let what = "`validate --methods` takes";
+            return Err(not_plannable(&model, &model_file, planar, what));
+        }
+        Err(planar) => {
+            robot = robot_for_planning(&model, &model_file, planar)?;
+            Planning::Chain(&robot)
+        }
+    };
+    if let (true, Planning::Table1(arm)) = (cli.methods, planning) {
+        return methods_table(cli, (&model, &model_file), arm, &harness);
     }
+    let sim_arm = SimArm::from_model(&model, path.spec.frame)?;
     let range = [cli.margins[0], cli.margins[1]];
     let bar = margin_bar(range, cli.resolution);
     let show = |t: &Trial| {
-        let line = match (t.speed, t.peak_torque_ratio) {
+        let line = match (t.speed, &t.peak_torque_ratio) {
             (Some(v), Some(r)) => format!(
                 "margin {:.4}: {v:.4} m/s, simulated peak |tau|/tau_lim {}: {}",
                 t.margin,
@@ -271,7 +287,7 @@ fn run(cli: &Cli) -> Result<(), Error> {
     let (out, dir) = destinations(&cli.output)?;
     let setup = Setup {
         model: &model,
-        arm: &arm,
+        arm: planning,
         model_file: &model_file,
         path: &path,
         base: &base,
@@ -285,7 +301,7 @@ fn run(cli: &Cli) -> Result<(), Error> {
     // the plan staged, the folder swapped in, then the plan renamed: a failure leaves neither
     let staged = out.stage(v.plan.to_json()?.as_bytes())?;
     let dir =
-        dir.write(|tmp| write_fig8(tmp, (&arm, &v.plan), &v.outcome, &v.summary, &v.trials))?;
+        dir.write(|tmp| write_fig8(tmp, (&sim_arm, &v.plan), &v.outcome, &v.summary, &v.trials))?;
     staged.commit()?;
     let r: Vec<f64> = v
         .summary
@@ -293,7 +309,12 @@ fn run(cli: &Cli) -> Result<(), Error> {
         .iter()
         .map(|j| j.peak_torque_ratio)
         .collect();
-    println!("validated speed {:.4} m/s at margin {:.4}; simulated peak |tau|/tau_lim {:.3} / {:.3} / {:.3}", v.plan.hand_speed, v.plan.torque_margin, r[0], r[1], r[2]);
+    println!(
+        "validated speed {:.4} m/s at margin {:.4}; simulated peak |tau|/tau_lim {}",
+        v.plan.hand_speed,
+        v.plan.torque_margin,
+        peaks(&r)
+    );
     print_curve(&v);
     println!(
         "{} margins tried (curve.csv); plan {}, results in {}",
@@ -323,9 +344,10 @@ fn margin_bar(range: [f64; 2], resolution: f64) -> Option<indicatif::ProgressBar
     Some(bar)
 }
 
-/// Peak |tau| / tau_lim per joint, as "a / b / c".
-fn peaks(r: [f64; 3]) -> String {
-    format!("{:.3} / {:.3} / {:.3}", r[0], r[1], r[2])
+/// Peak |tau| / tau_lim per joint, as "a / b / c" (three decimals each).
+fn peaks(r: &[f64]) -> String {
+    let each: Vec<String> = r.iter().map(|x| format!("{x:.3}")).collect();
+    each.join(" / ")
 }
 
 /// The harness gate's verdict on a trial.
@@ -342,7 +364,7 @@ fn gate(t: &Trial) -> &'static str {
 fn print_curve(v: &redundant_plan::validate::Validated) {
     println!("margin  speed [m/s]  simulated peak |tau|/tau_lim  gate");
     for t in &redundant_plan::validate::by_margin(&v.trials) {
-        match (t.speed, t.peak_torque_ratio) {
+        match (t.speed, &t.peak_torque_ratio) {
             (Some(s), Some(r)) => {
                 println!(
                     "{:.4}  {s:.4}       {}          {}",

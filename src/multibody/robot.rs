@@ -36,8 +36,9 @@ pub struct Robot {
     pub viscous: Vec<f64>,
 }
 
-/// The custom numeric `name` with n values, each passing `ok` (described by `what`).
-fn numeric(
+/// The custom numeric `name` with n values, each passing `ok` (described by `what`); `None`
+/// when the model has none.
+pub(crate) fn numeric(
     model: &Model,
     name: &str,
     n: usize,
@@ -163,5 +164,23 @@ pub fn not_plannable(
         },
         Err(e) if model.njnt() != 3 => e,
         _ => planar,
+    }
+}
+
+/// The arm of a model the closed form refused (`planar`: why) as the spatial planner takes it:
+/// 7 joints (the planner is built for 3 and 7); a 3-joint model gets the closed form's reason,
+/// other joint counts [`Error::ArmNotPlannable`], a model that is no arm with one redundant
+/// DOF its own reason.
+pub fn robot_for_planning(model: &Model, file: &std::path::Path, planar: Error) -> Result<Robot> {
+    match Robot::from_model(model) {
+        Ok(r) if r.chain.dof() == 7 => Ok(r),
+        Ok(r) if r.chain.dof() == 3 => Err(planar),
+        Ok(r) => Err(Error::ArmNotPlannable {
+            model: file.to_path_buf(),
+            joints: r.chain.dof(),
+            task: r.task.name(),
+            what: "planning (built for 3 and 7 joints) takes",
+        }),
+        Err(_) => Err(not_plannable(model, file, planar, "planning takes")),
     }
 }

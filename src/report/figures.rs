@@ -6,10 +6,10 @@
 //! to its nearest point, along s in micrometres) and fig6.svg.
 
 use super::plots::{Figure, Key, Panel, Series};
-use crate::arm::{Arm, Vec3};
 use crate::error::Result;
 use crate::path::HandPath;
 use crate::plan::{Phase, Plan};
+use crate::sim::arm::SimArm;
 use crate::sim::harness::Outcome;
 use crate::sim::scenario::Fig6Reference;
 use std::path::Path;
@@ -43,7 +43,7 @@ fn section_marks(plan: &Plan) -> Vec<f64> {
 }
 
 /// The joint panels of fig8.svg, row by row: angle, speed, torque, response - plan.
-fn joint_panels(arm: &Arm, plan: &Plan, out: &Outcome) -> Vec<Panel> {
+fn joint_panels(arm: &SimArm, plan: &Plan, out: &Outcome) -> Vec<Panel> {
     let rec = &out.record;
     let t = &rec.t;
     let col = |v: &dyn Fn(usize) -> f64| (0..t.len()).map(|k| (t[k], v(k))).collect::<Vec<_>>();
@@ -60,7 +60,7 @@ fn joint_panels(arm: &Arm, plan: &Plan, out: &Outcome) -> Vec<Panel> {
         vec![line("plan", true, col(p)), line("response", false, col(r))]
     };
     let mut ps = Vec::new();
-    for j in 0..3 {
+    for j in 0..arm.joints() {
         let series = pair(&|k| plan.q[k][j], &|k| rec.q[k][j]);
         ps.push(panel(
             format!("joint {} angle [rad]", j + 1),
@@ -68,7 +68,7 @@ fn joint_panels(arm: &Arm, plan: &Plan, out: &Outcome) -> Vec<Panel> {
             vec![],
         ));
     }
-    for j in 0..3 {
+    for j in 0..arm.joints() {
         let lim = arm.velocity_limit[j];
         let series = pair(&|k| plan.qd[k][j], &|k| rec.qd_est[k][j]);
         let near = plan.qd.iter().any(|v| v[j].abs() > 0.5 * lim);
@@ -76,7 +76,7 @@ fn joint_panels(arm: &Arm, plan: &Plan, out: &Outcome) -> Vec<Panel> {
         let title = format!("joint {} speed [rad/s] (the observer's)", j + 1);
         ps.push(panel(title, series, limits));
     }
-    for j in 0..3 {
+    for j in 0..arm.joints() {
         let lim = arm.torque_limit[j];
         let series = pair(&|k| plan.tau[k][j], &|k| rec.tau[k][j]);
         ps.push(panel(
@@ -85,7 +85,7 @@ fn joint_panels(arm: &Arm, plan: &Plan, out: &Outcome) -> Vec<Panel> {
             vec![-lim, lim],
         ));
     }
-    for j in 0..3 {
+    for j in 0..arm.joints() {
         // the room between the planned bound and tau_lim: margin * tau_lim
         let room = plan.torque_margin * arm.torque_limit[j];
         let series = vec![line(
@@ -106,14 +106,14 @@ fn joint_panels(arm: &Arm, plan: &Plan, out: &Outcome) -> Vec<Panel> {
 }
 
 /// fig8.svg (the paper's Fig. 8).
-pub fn fig8_svg(dir: &Path, arm: &Arm, plan: &Plan, out: &Outcome) -> Result<()> {
+pub fn fig8_svg(dir: &Path, arm: &SimArm, plan: &Plan, out: &Outcome) -> Result<()> {
     let title = format!(
         "Fig. 8: {} plan at {:.4} m/s, margin {}: plan and simulated response",
         plan.method, plan.hand_speed, plan.torque_margin
     );
     Figure {
         title: &title,
-        grid: (4, 3),
+        grid: (4, arm.joints()),
         row_heights: &[220, 220, 260, 170],
         x_label: "t [s]",
         panels: &joint_panels(arm, plan, out),
@@ -128,19 +128,16 @@ pub fn fig8_svg(dir: &Path, arm: &Arm, plan: &Plan, out: &Outcome) -> Result<()>
 
 /// The hand path panel: plan and response in the plane at equal scales, the arm every
 /// [`STICK_PERIOD`] along the plan, the section boundaries circled.
-fn path_panel(arm: &Arm, plan: &Plan, path: &HandPath, out: &Outcome) -> Panel {
+fn path_panel(arm: &SimArm, plan: &Plan, path: &HandPath, out: &Outcome) -> Panel {
     let rec = &out.record;
-    let xy = |q: &Vec3| {
-        let p = arm.forward_kinematics(q);
+    let xy = |q: &Vec<f64>| {
+        let p = arm.hand(q);
         (p.x, p.y)
     };
     let every = ((STICK_PERIOD / plan.dt).round() as usize).max(1);
     let sticks = (0..plan.q.len())
         .step_by(every)
-        .map(|k| {
-            let joints = arm.joint_positions(&Vec3::from_column_slice(&plan.q[k]));
-            joints.iter().map(|p| (p.x, p.y)).collect()
-        })
+        .map(|k| arm.stick(&plan.q[k]))
         .collect();
     let dots = section_marks(plan)
         .into_iter()
@@ -153,14 +150,7 @@ fn path_panel(arm: &Arm, plan: &Plan, path: &HandPath, out: &Outcome) -> Panel {
         title: "hand path (x, y) [m], the arm every 50 ms".into(),
         x_label: Some("x [m]".into()),
         series: vec![
-            line(
-                "plan",
-                true,
-                plan.q
-                    .iter()
-                    .map(|q| xy(&Vec3::from_column_slice(q)))
-                    .collect(),
-            ),
+            line("plan", true, plan.q.iter().map(xy).collect()),
             line("response", false, rec.q.iter().map(xy).collect()),
         ],
         sticks,
@@ -171,10 +161,10 @@ fn path_panel(arm: &Arm, plan: &Plan, path: &HandPath, out: &Outcome) -> Panel {
 }
 
 /// hand.svg (the paper's Fig. 9, with the arm and the deviation along s).
-pub fn hand_svg(dir: &Path, arm: &Arm, plan: &Plan, out: &Outcome) -> Result<()> {
+pub fn hand_svg(dir: &Path, arm: &SimArm, plan: &Plan, out: &Outcome) -> Result<()> {
     let rec = &out.record;
     let path = HandPath::from_spec(plan.path.clone())?;
-    let speed = |q: &Vec3, qd: &Vec3| (arm.jacobian(q) * qd).norm();
+    let speed = |q: &[f64], qd: &[f64]| arm.hand_speed(q, qd);
     let n = rec.t.len();
     let sp = Panel {
         title: "hand speed [m/s]".into(),
@@ -183,15 +173,7 @@ pub fn hand_svg(dir: &Path, arm: &Arm, plan: &Plan, out: &Outcome) -> Result<()>
                 "plan",
                 true,
                 (0..n)
-                    .map(|k| {
-                        (
-                            rec.t[k],
-                            speed(
-                                &Vec3::from_column_slice(&plan.q[k]),
-                                &Vec3::from_column_slice(&plan.qd[k]),
-                            ),
-                        )
-                    })
+                    .map(|k| (rec.t[k], speed(&plan.q[k], &plan.qd[k])))
                     .collect(),
             ),
             line(
@@ -207,9 +189,11 @@ pub fn hand_svg(dir: &Path, arm: &Arm, plan: &Plan, out: &Outcome) -> Result<()>
     };
     let on_path = |k: &usize| plan.phase[*k] == Phase::Path;
     // the distance to the path's nearest point (across it), not to where the plan is along it
+    // in the plane to the nearest point, and off the plane (z: 0 for the planar arm)
     let across = |k: usize| {
-        let p = arm.forward_kinematics(&rec.q[k]);
-        (plan.s[k], path.nearest(p, plan.s[k]).1 * 1e6)
+        let p = arm.hand(&rec.q[k]);
+        let d = path.nearest(crate::arm::Vec2::new(p.x, p.y), plan.s[k]).1;
+        (plan.s[k], (d * d + p.z * p.z).sqrt() * 1e6)
     };
     let dev = Panel {
         title: "the hand's distance from the path [µm]".into(),

@@ -240,7 +240,7 @@ fn hand_facts(summary: &Fig8Summary) -> Vec<Fact> {
 }
 
 /// The rows of the margins `validate` tried, by margin.
-fn trial_rows(trials: &[Trial]) -> Vec<Row> {
+fn trial_rows(trials: &[Trial], joints: usize) -> Vec<Row> {
     crate::validate::by_margin(trials)
         .iter()
         .map(|t| {
@@ -248,11 +248,10 @@ fn trial_rows(trials: &[Trial]) -> Vec<Row> {
                 format!("{:.4}", t.margin),
                 t.speed.map_or("no plan".into(), |v| format!("{v:.4}")),
             ];
-            cells.extend(
-                t.peak_torque_ratio
-                    .map_or([None; 3], |r| r.map(Some))
-                    .map(|r| r.map_or(String::new(), |x| format!("{x:.4}"))),
-            );
+            match &t.peak_torque_ratio {
+                Some(r) => cells.extend(r.iter().map(|x| format!("{x:.4}"))),
+                None => cells.extend(vec![String::new(); joints]),
+            }
             Row {
                 flagged: !t.pass,
                 cells,
@@ -317,9 +316,9 @@ pub fn write_fig8_page(
         trial_joints: if trials.is_empty() {
             vec![]
         } else {
-            vec![1, 2, 3]
+            (1..=summary.joints.len()).collect()
         },
-        trials: trial_rows(trials),
+        trials: trial_rows(trials, summary.joints.len()),
         facts,
         figures,
         files: folder_files(dir)?,

@@ -2,9 +2,9 @@
 //! SVG plots of the same, written into the staging folder of a [`crate::output::OutDir`] (which
 //! swaps it in whole, so a failed run leaves no partial output).
 
-use crate::arm::Arm;
 use crate::error::{io, Error, Result};
 use crate::plan::Plan;
+use crate::sim::arm::SimArm;
 use crate::sim::harness::Outcome;
 use crate::sim::scenario::{Fig6Reference, Fig6Summary, Fig8Summary};
 use std::path::Path;
@@ -62,33 +62,21 @@ pub const CURVE_FILE: &str = "curve.csv";
 /// curve.csv: every margin `validate` tried, by margin: the planned speed (m/s, empty when no
 /// motion was feasible), the simulated peak |tau| / tau_lim per joint and whether the gate
 /// passed.
-pub fn write_curve(dir: &Path, trials: &[crate::validate::Trial]) -> Result<()> {
+pub fn write_curve(dir: &Path, joints: usize, trials: &[crate::validate::Trial]) -> Result<()> {
     let sorted = crate::validate::by_margin(trials);
-    let header = [
-        "margin",
-        "speed_m_per_s",
-        "peak_ratio_1",
-        "peak_ratio_2",
-        "peak_ratio_3",
-        "pass",
-    ]
-    .map(String::from);
+    let mut header = vec!["margin".to_string(), "speed_m_per_s".to_string()];
+    header.extend((1..=joints).map(|j| format!("peak_ratio_{j}")));
+    header.push("pass".into());
     let rows = sorted.iter().map(|t| {
-        let peaks = t
-            .peak_torque_ratio
-            .map_or([String::new(), String::new(), String::new()], |r| {
-                r.map(|x| format!("{x:.4}"))
-            });
+        let peaks = match &t.peak_torque_ratio {
+            Some(r) => r.iter().map(|x| format!("{x:.4}")).collect(),
+            None => vec![String::new(); joints],
+        };
         let speed = t.speed.map_or(String::new(), |v| format!("{v:.4}"));
-        let [p1, p2, p3] = peaks;
-        vec![
-            format!("{:.4}", t.margin),
-            speed,
-            p1,
-            p2,
-            p3,
-            t.pass.to_string(),
-        ]
+        let mut row = vec![format!("{:.4}", t.margin), speed];
+        row.extend(peaks);
+        row.push(t.pass.to_string());
+        row
     });
     write_csv(&dir.join(CURVE_FILE), &header, rows)
 }
@@ -101,7 +89,7 @@ fn f(x: f64) -> String {
 /// `validate` tried (none from `sim`) curve.csv, and last report.html over all of them.
 pub fn write_fig8(
     dir: &Path,
-    (arm, plan): (&Arm, &Plan),
+    (arm, plan): (&SimArm, &Plan),
     out: &Outcome,
     summary: &Fig8Summary,
     trials: &[crate::validate::Trial],
@@ -112,7 +100,7 @@ pub fn write_fig8(
     super::figures::fig8_svg(dir, arm, plan, out)?;
     super::figures::hand_svg(dir, arm, plan, out)?;
     if !trials.is_empty() {
-        write_curve(dir, trials)?;
+        write_curve(dir, arm.joints(), trials)?;
     }
     super::page::write_fig8_page(dir, plan, summary, trials)
 }
@@ -130,7 +118,8 @@ fn phase_name(plan: &Plan, k: usize) -> String {
 fn fig8_csv(dir: &Path, plan: &Plan, out: &Outcome, half: usize) -> Result<()> {
     let rec = &out.record;
     let n = rec.t.len();
-    let smoothed: Vec<Vec<(f64, f64)>> = (0..3)
+    let joints = rec.q.first().map_or(0, Vec::len);
+    let smoothed: Vec<Vec<(f64, f64)>> = (0..joints)
         .map(|j| {
             crate::sim::observer::smooth(
                 &rec.q.iter().map(|q| q[j]).collect::<Vec<_>>(),
@@ -140,7 +129,7 @@ fn fig8_csv(dir: &Path, plan: &Plan, out: &Outcome, half: usize) -> Result<()> {
         })
         .collect();
     let mut header = vec!["t_s".to_string(), "phase".to_string()];
-    for j in 1..=3 {
+    for j in 1..=joints {
         let mut cols = vec![
             "q{j}_ref_rad",
             "q{j}_rad",
@@ -177,39 +166,36 @@ fn fig8_csv(dir: &Path, plan: &Plan, out: &Outcome, half: usize) -> Result<()> {
     write_csv(&dir.join("fig8.csv"), &header, rows)
 }
 
-/// hand.csv (Fig. 9): the hand's position and speed, reference against response.
-fn hand_csv(dir: &Path, arm: &Arm, plan: &Plan, out: &Outcome) -> Result<()> {
+/// hand.csv (Fig. 9): the hand's position in the work frame (x, y in the path's plane; z off
+/// it, for arms other than the planar Table I arm) and speed, reference against response.
+fn hand_csv(dir: &Path, arm: &SimArm, plan: &Plan, out: &Outcome) -> Result<()> {
     let rec = &out.record;
-    let q_ref = |k: usize| crate::arm::Vec3::from_column_slice(&plan.q[k]);
-    let qd_ref = |k: usize| crate::arm::Vec3::from_column_slice(&plan.qd[k]);
-    let header = [
-        "t_s",
-        "phase",
-        "x_ref_m",
-        "y_ref_m",
-        "x_m",
-        "y_m",
-        "speed_ref_m_s",
-        "speed_m_s",
-    ]
-    .map(String::from);
+    let spatial = arm.planar_arm().is_none();
+    let mut header: Vec<String> = ["t_s", "phase", "x_ref_m", "y_ref_m"]
+        .map(String::from)
+        .to_vec();
+    if spatial {
+        header.push("z_ref_m".into());
+    }
+    header.extend(["x_m", "y_m"].map(String::from));
+    if spatial {
+        header.push("z_m".into());
+    }
+    header.extend(["speed_ref_m_s", "speed_m_s"].map(String::from));
+    let coordinates = |p: nalgebra::Vector3<f64>| {
+        let mut c = vec![f(p.x), f(p.y)];
+        if spatial {
+            c.push(f(p.z));
+        }
+        c
+    };
     let rows = (0..rec.t.len()).map(|k| {
-        let (r, p) = (
-            arm.forward_kinematics(&q_ref(k)),
-            arm.forward_kinematics(&rec.q[k]),
-        );
-        let v_ref = (arm.jacobian(&q_ref(k)) * qd_ref(k)).norm();
-        let v = (arm.jacobian(&rec.q[k]) * rec.qd[k]).norm();
-        vec![
-            f(rec.t[k]),
-            phase_name(plan, k),
-            f(r.x),
-            f(r.y),
-            f(p.x),
-            f(p.y),
-            f(v_ref),
-            f(v),
-        ]
+        let mut row = vec![f(rec.t[k]), phase_name(plan, k)];
+        row.extend(coordinates(arm.hand(&plan.q[k])));
+        row.extend(coordinates(arm.hand(&rec.q[k])));
+        row.push(f(arm.hand_speed(&plan.q[k], &plan.qd[k])));
+        row.push(f(arm.hand_speed(&rec.q[k], &rec.qd[k])));
+        row
     });
     write_csv(&dir.join("hand.csv"), &header, rows)
 }

@@ -1,6 +1,7 @@
 //! Every parameter of the simulation-in-the-loop harness, with documented defaults; read from a
 //! TOML file (`sim --config servo.toml`, unknown keys refused) and echoed into the summary.
 
+use super::arm::SimArm;
 use crate::error::{Error, Result};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -15,11 +16,14 @@ pub struct HarnessConfig {
     pub position_gain: f64,
     /// Send the plan's torque to the servo as feed-forward.
     pub feed_forward: bool,
-    /// Velocity-loop proportional gain per joint, N m s/rad (joint 3 chatters above about
-    /// 2 M33 / dt = 0.6 at a 0.1 ms servo loop).
-    pub velocity_kp: [f64; 3],
-    /// Velocity-loop integral gain per joint, N m/rad.
-    pub velocity_ki: [f64; 3],
+    /// Velocity-loop proportional gain per joint (n), N m s/rad; unset: the model's
+    /// `servo_kp`, or for a 3-joint model without one [`TABLE1_KP`].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub velocity_kp: Option<Vec<f64>>,
+    /// Velocity-loop integral gain per joint (n), N m/rad; unset: the model's `servo_ki`, or
+    /// for a 3-joint model without one [`TABLE1_KI`].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub velocity_ki: Option<Vec<f64>>,
     /// Bandwidth of the servo's own speed estimate (tracking loop on its encoder), rad/s.
     pub servo_speed_bandwidth: f64,
     /// Time constant of the current loop: torque follows the demand with this first-order lag,
@@ -34,14 +38,20 @@ pub struct HarnessConfig {
     pub smoother_half_window: usize,
 }
 
+/// The Table I arm's velocity-loop proportional gains, N m s/rad (joint 3 chatters above about
+/// 2 M33 / dt = 0.6 at a 0.1 ms servo loop).
+pub const TABLE1_KP: [f64; 3] = [1.0, 0.3, 0.03];
+/// The Table I arm's velocity-loop integral gains, N m/rad.
+pub const TABLE1_KI: [f64; 3] = [20.0, 6.0, 0.6];
+
 impl Default for HarnessConfig {
     fn default() -> Self {
         HarnessConfig {
             host_period: 1e-3,
             position_gain: 30.0,
             feed_forward: true,
-            velocity_kp: [1.0, 0.3, 0.03],
-            velocity_ki: [20.0, 6.0, 0.6],
+            velocity_kp: None,
+            velocity_ki: None,
             servo_speed_bandwidth: 3000.0,
             current_lag: 2e-4,
             encoder_counts: 1 << 17,
@@ -128,9 +138,10 @@ impl HarnessConfig {
         ];
         crate::error::check_settings(&checks)?;
         for (name, gains) in [
-            ("velocity_kp", self.velocity_kp),
-            ("velocity_ki", self.velocity_ki),
+            ("velocity_kp", &self.velocity_kp),
+            ("velocity_ki", &self.velocity_ki),
         ] {
+            let gains = gains.as_deref().unwrap_or_default();
             if let Some(g) = gains.iter().find(|g| !(g.is_finite() && **g >= 0.0)) {
                 return Err(Error::Setting {
                     name,
@@ -140,5 +151,36 @@ impl HarnessConfig {
             }
         }
         Ok(())
+    }
+
+    /// These settings with the velocity-loop gains of `arm` (n joints) filled in where unset:
+    /// the model's own, else for 3 joints the Table I arm's; gains not of n values refused.
+    pub fn for_arm(&self, arm: &SimArm) -> Result<HarnessConfig> {
+        let n = arm.joints();
+        let (kp, ki) = match (arm.servo_gains.clone(), n) {
+            (Some((kp, ki)), _) => (Some(kp), Some(ki)),
+            (None, 3) => (Some(TABLE1_KP.to_vec()), Some(TABLE1_KI.to_vec())),
+            (None, _) => (None, None),
+        };
+        let mut out = self.clone();
+        out.velocity_kp = out.velocity_kp.or(kp);
+        out.velocity_ki = out.velocity_ki.or(ki);
+        for (what, gains) in [
+            ("velocity_kp", &out.velocity_kp),
+            ("velocity_ki", &out.velocity_ki),
+        ] {
+            match gains {
+                Some(g) if g.len() == n => {}
+                Some(g) => {
+                    return Err(Error::Length {
+                        what,
+                        expected: n,
+                        got: g.len(),
+                    })
+                }
+                None => return Err(Error::ServoGainsMissing { joints: n }),
+            }
+        }
+        Ok(out)
     }
 }

@@ -6,38 +6,50 @@
 //! motor's peak torque. The encoder quantises the angles; the host's observer estimates qd and
 //! qdd from them.
 
+use super::arm::SimArm;
 use super::config::HarnessConfig;
 use super::observer::{quantise, Tracker2, Tracker3};
-use crate::arm::{Arm, Vec3};
 use crate::error::{Error, Result};
 use crate::mujoco::{Data, Model};
 
-/// What the host follows: samples every `dt` of q, qd, qdd and the planned torque.
+/// What the host follows: samples every `dt` of q, qd, qdd and the planned torque, each a row
+/// of n joint values.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Reference {
     /// Sample period, s (equal to the host period).
     pub dt: f64,
-    /// Joint angles, rad.
-    pub q: Vec<Vec3>,
-    /// Joint velocities, rad/s.
-    pub qd: Vec<Vec3>,
-    /// Joint accelerations, rad/s^2.
-    pub qdd: Vec<Vec3>,
-    /// Planned torques, N m.
-    pub tau: Vec<Vec3>,
+    /// Joint angles (samples x n), rad.
+    pub q: Vec<Vec<f64>>,
+    /// Joint velocities (samples x n), rad/s.
+    pub qd: Vec<Vec<f64>>,
+    /// Joint accelerations (samples x n), rad/s^2.
+    pub qdd: Vec<Vec<f64>>,
+    /// Planned torques (samples x n), N m.
+    pub tau: Vec<Vec<f64>>,
 }
 
 impl Reference {
-    /// Equal, non-zero lengths of q, qd, qdd and tau, and a model of 3 joints and 3 motors.
-    fn check_lengths(&self, model: &Model) -> Result<()> {
+    /// Equal, non-zero lengths of q, qd, qdd and tau, rows of `joints` values, and a model of
+    /// that many joints and motors.
+    fn check_lengths(&self, model: &Model, joints: usize) -> Result<()> {
         let n = self.q.len();
+        let row = |rows: &[Vec<f64>]| {
+            rows.iter()
+                .map(Vec::len)
+                .find(|&l| l != joints)
+                .unwrap_or(joints)
+        };
         let checks = [
-            ("model nq", 3, model.nq()),
-            ("model nv", 3, model.nv()),
-            ("model nu (actuators)", 3, model.nu()),
+            ("model nq", joints, model.nq()),
+            ("model nv", joints, model.nv()),
+            ("model nu (actuators)", joints, model.nu()),
             ("reference qd", n, self.qd.len()),
             ("reference qdd", n, self.qdd.len()),
             ("reference tau", n, self.tau.len()),
+            ("reference q row", joints, row(&self.q)),
+            ("reference qd row", joints, row(&self.qd)),
+            ("reference qdd row", joints, row(&self.qdd)),
+            ("reference tau row", joints, row(&self.tau)),
         ];
         if n == 0 {
             return Err(Error::Length {
@@ -58,36 +70,34 @@ impl Reference {
 
     /// From a plan file's arrays.
     pub fn from_plan(plan: &crate::plan::Plan) -> Reference {
-        // rows of a validated plan for this arm (3 values each)
-        let v = |a: &[Vec<f64>]| a.iter().map(|x| Vec3::new(x[0], x[1], x[2])).collect();
         Reference {
             dt: plan.dt,
-            q: v(&plan.q),
-            qd: v(&plan.qd),
-            qdd: v(&plan.qdd),
-            tau: v(&plan.tau),
+            q: plan.q.clone(),
+            qd: plan.qd.clone(),
+            qdd: plan.qdd.clone(),
+            tau: plan.tau.clone(),
         }
     }
 }
 
-/// Per host tick, what the controller saw and what the arm did.
+/// Per host tick, what the controller saw and what the arm did; rows of n joint values.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Record {
     /// Tick times, s.
     pub t: Vec<f64>,
-    /// True joint angles, rad.
-    pub q: Vec<Vec3>,
-    /// True joint velocities, rad/s.
-    pub qd: Vec<Vec3>,
-    /// Observer's speed estimate from the quantised angles, rad/s.
-    pub qd_est: Vec<Vec3>,
-    /// Observer's acceleration estimate, rad/s^2.
-    pub qdd_est: Vec<Vec3>,
+    /// True joint angles (ticks x n), rad.
+    pub q: Vec<Vec<f64>>,
+    /// True joint velocities (ticks x n), rad/s.
+    pub qd: Vec<Vec<f64>>,
+    /// Observer's speed estimate from the quantised angles (ticks x n), rad/s.
+    pub qd_est: Vec<Vec<f64>>,
+    /// Observer's acceleration estimate (ticks x n), rad/s^2.
+    pub qdd_est: Vec<Vec<f64>>,
     /// Mean motor torque over the tick that starts here (what the arm received while the
-    /// tick's command was held), N m.
-    pub tau: Vec<Vec3>,
-    /// Peak |motor torque| within the tick (over its physics steps), N m.
-    pub tau_peak: Vec<Vec3>,
+    /// tick's command was held; ticks x n), N m.
+    pub tau: Vec<Vec<f64>>,
+    /// Peak |motor torque| within the tick (over its physics steps; ticks x n), N m.
+    pub tau_peak: Vec<Vec<f64>>,
 }
 
 /// The outcome of one run.
@@ -95,10 +105,10 @@ pub struct Record {
 pub struct Outcome {
     /// The per-tick record.
     pub record: Record,
-    /// Peak |motor torque| over the whole run per joint, N m.
-    pub peak_torque: [f64; 3],
-    /// Time of each peak, s.
-    pub peak_time: [f64; 3],
+    /// Peak |motor torque| over the whole run per joint (n), N m.
+    pub peak_torque: Vec<f64>,
+    /// Time of each peak (n), s.
+    pub peak_time: Vec<f64>,
     /// Physics steps taken.
     pub steps: usize,
 }
@@ -129,23 +139,26 @@ struct Loop {
 }
 
 impl Loop {
-    /// The three joints' servo settings from the harness settings, the arm's motor peaks and
-    /// the physics step h (s).
-    fn per_joint(config: &HarnessConfig, arm: &Arm, h: f64) -> [Loop; 3] {
+    /// Every joint's servo settings from the harness settings (their gains filled in for the
+    /// arm, [`HarnessConfig::for_arm`]), the arm's motor peaks and the physics step h (s).
+    fn per_joint(config: &HarnessConfig, arm: &SimArm, h: f64) -> Vec<Loop> {
         // 1 - exp(-h / lag): the share of the gap a first-order lag closes in one step
         let lag = if config.current_lag > 0.0 {
             1.0 - (-h / config.current_lag).exp()
         } else {
             1.0
         };
-        [0, 1, 2].map(|j| Loop {
-            kp: config.velocity_kp[j],
-            ki: config.velocity_ki[j],
-            peak: arm.peak_torque[j],
-            lag,
-            h,
-            counts: config.encoder_counts,
-        })
+        let gains = |g: &Option<Vec<f64>>, j: usize| g.as_ref().map_or(0.0, |g| g[j]);
+        (0..arm.joints())
+            .map(|j| Loop {
+                kp: gains(&config.velocity_kp, j),
+                ki: gains(&config.velocity_ki, j),
+                peak: arm.peak_torque[j],
+                lag,
+                h,
+                counts: config.encoder_counts,
+            })
+            .collect()
     }
 }
 
@@ -187,70 +200,97 @@ fn steps_per_tick(model: &Model, config: &HarnessConfig, reference: &Reference) 
     Ok(per_tick)
 }
 
-/// Runs `reference` on the model with the harness `config`. The arm starts at rest at the
-/// reference's first pose.
+/// What a host tick sees and sends: the measured angles (n, rad, quantised) and, held for the
+/// tick, the speed command v_cmd = qd_ref + k (q_ref - q_meas) (n, rad/s) and the
+/// feed-forward torque (n, N m).
+fn host_tick(
+    config: &HarnessConfig,
+    reference: &Reference,
+    k: usize,
+    qpos: &[f64],
+) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+    let q_meas: Vec<f64> = qpos
+        .iter()
+        .map(|&q| quantise(q, config.encoder_counts))
+        .collect();
+    // "perfect following": v_cmd = qd_ref + k (q_ref - q_meas)
+    let v_cmd = (0..q_meas.len())
+        .map(|j| reference.qd[k][j] + config.position_gain * (reference.q[k][j] - q_meas[j]))
+        .collect();
+    let ff = if config.feed_forward {
+        reference.tau[k].clone()
+    } else {
+        vec![0.0; q_meas.len()]
+    };
+    (q_meas, v_cmd, ff)
+}
+
+/// Runs `reference` on the model with the harness `config` (its gains filled in for `arm`,
+/// [`HarnessConfig::for_arm`]). The arm starts at rest at the reference's first pose.
 pub fn run(
     model: &Model,
-    arm: &Arm,
+    arm: &SimArm,
     config: &HarnessConfig,
     reference: &Reference,
 ) -> Result<Outcome> {
     config.validate()?;
+    let config = &config.for_arm(arm)?;
     let h = model.timestep();
     let per_tick = steps_per_tick(model, config, reference)?;
-    reference.check_lengths(model)?;
+    let nj = arm.joints();
+    reference.check_lengths(model, nj)?;
     let n = reference.q.len();
-    let q0 = reference.q.first().copied().unwrap_or_else(Vec3::zeros);
+    let q0 = reference.q[0].clone();
     let mut data = Data::new(model);
-    data.qpos_mut().copy_from_slice(q0.as_slice());
+    data.qpos_mut().copy_from_slice(&q0);
     data.qvel_mut().fill(0.0);
     data.forward()?;
     let loops = Loop::per_joint(config, arm, h);
-    let mut servos = [0, 1, 2].map(|j| Servo {
-        speed: Tracker2::new(config.servo_speed_bandwidth, q0[j]),
-        integral: 0.0,
-        torque: 0.0,
-    });
-    let mut observers = [0, 1, 2].map(|j| Tracker3::new(config.observer_bandwidth, q0[j]));
+    let mut servos: Vec<Servo> = q0
+        .iter()
+        .map(|&q| Servo {
+            speed: Tracker2::new(config.servo_speed_bandwidth, q),
+            integral: 0.0,
+            torque: 0.0,
+        })
+        .collect();
+    let mut observers: Vec<Tracker3> = q0
+        .iter()
+        .map(|&q| Tracker3::new(config.observer_bandwidth, q))
+        .collect();
     let mut rec = Record::default();
-    let (mut peak, mut peak_time) = ([0.0f64; 3], [0.0f64; 3]);
+    let (mut peak, mut peak_time) = (vec![0.0f64; nj], vec![0.0f64; nj]);
     for k in 0..n {
-        let q_meas = Vec3::from_fn(|j, _| quantise(data.qpos()[j], config.encoder_counts));
+        let (q_meas, v_cmd, ff) = host_tick(config, reference, k, data.qpos());
         if k > 0 {
-            for (j, o) in observers.iter_mut().enumerate() {
-                o.update(q_meas[j], config.host_period);
+            for (o, q) in observers.iter_mut().zip(&q_meas) {
+                o.update(*q, config.host_period);
             }
         }
         rec.t.push(k as f64 * config.host_period);
-        rec.q.push(Vec3::from_column_slice(data.qpos()));
-        rec.qd.push(Vec3::from_column_slice(data.qvel()));
-        rec.qd_est.push(Vec3::from_fn(|j, _| observers[j].v));
-        rec.qdd_est.push(Vec3::from_fn(|j, _| observers[j].a));
-        // host: "perfect following" speed command, held for the tick
-        let v_cmd = reference.qd[k] + config.position_gain * (reference.q[k] - q_meas);
-        let ff = if config.feed_forward {
-            reference.tau[k]
-        } else {
-            Vec3::zeros()
-        };
-        let (mut tick_peak, mut tick_sum) = (Vec3::zeros(), Vec3::zeros());
+        rec.q.push(data.qpos().to_vec());
+        rec.qd.push(data.qvel().to_vec());
+        rec.qd_est.push(observers.iter().map(|o| o.v).collect());
+        rec.qdd_est.push(observers.iter().map(|o| o.a).collect());
+        let (mut tick_peak, mut tick_sum) = (vec![0.0; nj], vec![0.0; nj]);
         for _ in 0..per_tick {
             for (j, s) in servos.iter_mut().enumerate() {
                 let torque = s.update(&loops[j], data.qpos()[j], v_cmd[j], ff[j]);
                 data.ctrl_mut()[j] = torque;
-                tick_peak[j] = tick_peak[j].max(torque.abs());
+                tick_peak[j] = f64::max(tick_peak[j], torque.abs());
                 tick_sum[j] += torque;
             }
             data.step()?;
         }
-        for j in 0..3 {
+        for j in 0..nj {
             if tick_peak[j] > peak[j] {
                 peak[j] = tick_peak[j];
                 peak_time[j] = k as f64 * config.host_period;
             }
         }
         rec.tau_peak.push(tick_peak);
-        rec.tau.push(tick_sum / per_tick as f64);
+        rec.tau
+            .push(tick_sum.iter().map(|x| x / per_tick as f64).collect());
     }
     Ok(Outcome {
         record: rec,

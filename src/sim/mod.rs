@@ -2,6 +2,7 @@
 //! controller and speed-mode servos, and the paper's Fig. 6 and Fig. 8 reproduced from it.
 //! The simulator reads plans, not planner internals.
 
+pub mod arm;
 pub mod config;
 pub mod harness;
 pub mod observer;

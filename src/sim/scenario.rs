@@ -2,6 +2,7 @@
 //! hand still while a bang-bang redundant acceleration drives pure self-motion (Section V-A),
 //! and compares Rx, Rv, Ra estimated by (7), (19), (20) with their references.
 
+use super::arm::SimArm;
 use super::config::HarnessConfig;
 use super::harness::{run, Outcome, Record, Reference};
 use super::observer::quantise;
@@ -73,8 +74,8 @@ pub struct OverLimit {
 }
 
 /// The gate: the first joint whose peak |tau| exceeds tau_lim.
-fn first_over_limit(arm: &Arm, out: &Outcome) -> Option<OverLimit> {
-    (0..3)
+fn first_over_limit(arm: &SimArm, out: &Outcome) -> Option<OverLimit> {
+    (0..arm.joints())
         .find(|&j| out.peak_torque[j] > arm.torque_limit[j])
         .map(|j| OverLimit {
             joint: j + 1,
@@ -84,27 +85,42 @@ fn first_over_limit(arm: &Arm, out: &Outcome) -> Option<OverLimit> {
 }
 
 /// The simulated hand's distance from the path point the plan is at, per sample (m): |f(q) -
-/// r(s_k)| (on the ramps, on the path's straight extensions).
-pub fn hand_deviation(arm: &Arm, plan: &Plan, path: &HandPath, rec: &Record) -> Vec<f64> {
+/// (r(s_k), 0)| in the work frame (on the ramps, on the path's straight extensions).
+pub fn hand_deviation(arm: &SimArm, plan: &Plan, path: &HandPath, rec: &Record) -> Vec<f64> {
     (0..rec.t.len())
-        .map(|k| (arm.forward_kinematics(&rec.q[k]) - path.point(plan.s[k]).f).norm())
+        .map(|k| {
+            let r = path.point(plan.s[k]).f;
+            (arm.hand(&rec.q[k]) - nalgebra::Vector3::new(r.x, r.y, 0.0)).norm()
+        })
         .collect()
 }
 
-/// Runs a plan and measures it against its reference and the limits.
+/// The creep band of joint j (0-based), rad/s: the Table I arm's [`CREEP_BAND`]; for other
+/// arms 1e-3 of the joint's speed limit.
+fn creep_band(arm: &SimArm, j: usize) -> f64 {
+    match arm.planar_arm() {
+        Some(_) => CREEP_BAND[j],
+        None => 1e-3 * arm.velocity_limit[j],
+    }
+}
+
+/// Runs a plan and measures it against its reference and the limits (the harness settings'
+/// gains filled in for the arm, [`HarnessConfig::for_arm`], and echoed so).
 pub fn fig8(
     model: &Model,
-    arm: &Arm,
+    arm: &SimArm,
     plan: &Plan,
     config: &HarnessConfig,
 ) -> Result<(Outcome, Fig8Summary)> {
+    let config = &config.for_arm(arm)?;
     let reference = Reference::from_plan(plan);
     let out = run(model, arm, config, &reference)?;
     let path = HandPath::from_spec(plan.path.clone())?;
     let rec = &out.record;
     let n = rec.t.len();
     let mut joints = Vec::new();
-    for (j, band) in CREEP_BAND.iter().enumerate() {
+    for j in 0..arm.joints() {
+        let band = &creep_band(arm, j);
         let errs: Vec<f64> = (0..n)
             .map(|k| (rec.q[k][j] - reference.q[k][j]).abs())
             .collect();
@@ -129,7 +145,7 @@ pub fn fig8(
     let speed_err: Vec<f64> = (0..n)
         .filter(|&k| plan.phase[k] == Phase::Path)
         .map(|k| {
-            ((arm.jacobian(&rec.q[k]) * rec.qd[k]).norm() - plan.hand_speed).abs() / plan.hand_speed
+            (arm.hand_speed(&rec.q[k], &rec.qd[k]) - plan.hand_speed).abs() / plan.hand_speed
                 * 100.0
         })
         .collect();
@@ -235,10 +251,12 @@ pub fn fig6_reference(arm: &Arm, c: &Fig6Config, dt: f64) -> Result<Fig6Referenc
         out.rx.push(rx);
         out.rv.push(rv);
         out.ra.push(ra);
-        out.joints.q.push(p.config.q());
-        out.joints.qd.push(p.qd);
-        out.joints.qdd.push(p.joint_acceleration(ra));
-        out.joints.tau.push(p.torque(ra));
+        out.joints.q.push(p.config.q().as_slice().to_vec());
+        out.joints.qd.push(p.qd.as_slice().to_vec());
+        out.joints
+            .qdd
+            .push(p.joint_acceleration(ra).as_slice().to_vec());
+        out.joints.tau.push(p.torque(ra).as_slice().to_vec());
         // RK4 of (10) over one sample with Ra held
         let f = |x: [f64; 2]| point(x[0], x[1]).map(|p| p.state_derivative(ra));
         let k1 = f([rx, rv])?;
@@ -280,9 +298,13 @@ pub fn fig6_estimates(arm: &Arm, out: &Outcome, counts: u64) -> Result<Vec<[f64;
     let rec = &out.record;
     (0..rec.t.len())
         .map(|k| {
-            let q = rec.q[k].map(|x| quantise(x, counts));
+            let q = Vec3::from_iterator(rec.q[k].iter().map(|&x| quantise(x, counts)));
             let u = null_vector(&arm.jacobian(&q), &sigma, &q)?;
-            Ok([sigma.dot(&q), u.dot(&rec.qd_est[k]), u.dot(&rec.qdd_est[k])])
+            let (qd, qdd) = (
+                Vec3::from_column_slice(&rec.qd_est[k]),
+                Vec3::from_column_slice(&rec.qdd_est[k]),
+            );
+            Ok([sigma.dot(&q), u.dot(&qd), u.dot(&qdd)])
         })
         .collect()
 }
@@ -294,8 +316,10 @@ pub fn fig6(
     scenario: &Fig6Config,
     config: &HarnessConfig,
 ) -> Result<(Fig6Reference, Outcome, Vec<[f64; 3]>, Fig6Summary)> {
+    let sim_arm = SimArm::planar(arm);
+    let config = &config.for_arm(&sim_arm)?;
     let reference = fig6_reference(arm, scenario, config.host_period)?;
-    let out = run(model, arm, config, &reference.joints)?;
+    let out = run(model, &sim_arm, config, &reference.joints)?;
     let est = fig6_estimates(arm, &out, config.encoder_counts)?;
     let rel = |i: usize, r: &[f64]| {
         let range = r.iter().copied().fold(f64::NEG_INFINITY, f64::max)
@@ -310,7 +334,7 @@ pub fn fig6(
         rms / range.max(1e-12)
     };
     let peak_torque_ratio = [0, 1, 2].map(|j| out.peak_torque[j] / arm.torque_limit[j]);
-    let failure = first_over_limit(arm, &out);
+    let failure = first_over_limit(&sim_arm, &out);
     let summary = Fig6Summary {
         rx_rms_rel: rel(0, &reference.rx),
         rv_rms_rel: rel(1, &reference.rv),

@@ -1,0 +1,139 @@
+//! The harness on the KUKA iiwa (7 joints, a pose task): the hand as the harness measures it
+//! agrees with MuJoCo's site; the default plan of the shipped path passes the torque gate with
+//! the hand on the path; the gate fails when the servo gains make the loop chatter; an arm
+//! without servo gains is refused by name; the results folder has n joints' columns.
+
+mod common;
+
+use common::Rng;
+use redundant_plan::mujoco::{Data, Model, ObjType};
+use redundant_plan::path::HandPath;
+use redundant_plan::plan::Plan;
+use redundant_plan::planner::{checked_plan_spatial, plan_spatial, Method, PlannerConfig, Quiet};
+use redundant_plan::sim::arm::SimArm;
+use redundant_plan::sim::config::HarnessConfig;
+use redundant_plan::sim::scenario::fig8;
+use std::sync::OnceLock;
+
+fn setup() -> (Model, SimArm, HandPath) {
+    let root = common::root();
+    let model = Model::from_xml(&root.join("models/iiwa14.xml")).unwrap();
+    let path = HandPath::from_file(&root.join("paths/iiwa_frame.json")).unwrap();
+    let arm = SimArm::from_model(&model, path.spec.frame).unwrap();
+    (model, arm, path)
+}
+
+/// The shipped iiwa path planned with the default settings (optimal, margin 0.1, 64 bins).
+fn default_plan() -> &'static Plan {
+    static P: OnceLock<Plan> = OnceLock::new();
+    P.get_or_init(|| {
+        let root = common::root();
+        let model = Model::from_xml(&root.join("models/iiwa14.xml")).unwrap();
+        let robot = redundant_plan::multibody::robot::Robot::from_model(&model).unwrap();
+        let path = HandPath::from_file(&root.join("paths/iiwa_frame.json")).unwrap();
+        // the command line's default method (the library's is the paper's own)
+        let config = PlannerConfig {
+            method: Method::Optimal,
+            ..PlannerConfig::default()
+        };
+        let planned = plan_spatial::<7>(&robot, &path, &config, &Quiet).unwrap();
+        let file = root.join("models/iiwa14.xml");
+        checked_plan_spatial(&planned, &config, &file, &path)
+            .unwrap()
+            .0
+    })
+}
+
+#[test]
+fn the_hand_the_harness_measures_is_mujocos_site_in_the_work_frame() {
+    let (model, arm, path) = setup();
+    let frame = path.spec.frame.unwrap();
+    let (rot, origin) = (frame.rotation(), nalgebra::Vector3::from(frame.origin));
+    let site = model.name2id(ObjType::Site, "hand").unwrap();
+    let mut data = Data::new(&model);
+    let mut rng = Rng::new(7);
+    for _ in 0..200 {
+        let q: Vec<f64> = (0..7).map(|_| rng.uniform(-2.0, 2.0)).collect();
+        let qd: Vec<f64> = (0..7).map(|_| rng.uniform(-1.0, 1.0)).collect();
+        data.qpos_mut().copy_from_slice(&q);
+        data.forward().unwrap();
+        let x = nalgebra::Vector3::from(data.site_xpos(site).unwrap());
+        let want = rot.transpose() * (x - origin);
+        assert!((arm.hand(&q) - want).norm() < 1e-12, "{q:?}");
+        let (jp, _) = data.site_jacobian(site).unwrap();
+        let speed = (jp * nalgebra::DVector::from_column_slice(&qd)).norm();
+        assert!((arm.hand_speed(&q, &qd) - speed).abs() < 1e-12 * speed.max(1.0));
+    }
+    assert_eq!(arm.joints(), 7);
+    // the motors peak above the planning limit: the gate is not met by clipping
+    assert!((0..7).all(|j| arm.peak_torque[j] > arm.torque_limit[j]));
+}
+
+#[test]
+fn the_iiwa_default_plan_passes_the_gate_with_the_hand_on_the_path() {
+    let (model, arm, _) = setup();
+    let plan = default_plan();
+    let (out, s) = fig8(&model, &arm, plan, &HarnessConfig::default()).unwrap();
+    assert!(s.pass, "{:?}", s.failure);
+    assert_eq!(s.joints.len(), 7);
+    assert!(s.joints.iter().all(|j| j.peak_torque_ratio <= 1.0));
+    // measured 0.25 mm and 0.45 % RMS at 0.3305 m/s (kp = 200 M_jj)
+    assert!(s.max_hand_deviation_mm < 0.5, "{}", s.max_hand_deviation_mm);
+    assert!(
+        s.hand_speed_error_rms_pct < 1.0,
+        "{}",
+        s.hand_speed_error_rms_pct
+    );
+    // the gains the model declares are the ones run and echoed
+    assert_eq!(s.config.velocity_kp.as_ref().unwrap().len(), 7);
+    assert_eq!(out.peak_torque.len(), 7);
+    // the results folder: 7 joints' columns, the hand in the work frame with z
+    let dir = std::env::temp_dir().join(format!("rp-iiwa-sim-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    redundant_plan::report::simfiles::write_fig8(&dir, (&arm, plan), &out, &s, &[]).unwrap();
+    let fig8_csv = std::fs::read_to_string(dir.join("fig8.csv")).unwrap();
+    assert!(fig8_csv.lines().next().unwrap().contains("tau7_Nm"));
+    let hand = std::fs::read_to_string(dir.join("hand.csv")).unwrap();
+    let header = hand.lines().next().unwrap();
+    assert!(
+        header.contains("z_ref_m") && header.contains(",z_m,"),
+        "{header}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn the_gate_fails_when_the_servo_loop_chatters() {
+    let (model, arm, _) = setup();
+    // five times the model's gains: a 1000 rad/s loop, where joints 2 and 3 chatter
+    let (kp, ki) = arm.servo_gains.clone().unwrap();
+    let loud = HarnessConfig {
+        velocity_kp: Some(kp.iter().map(|g| 5.0 * g).collect()),
+        velocity_ki: Some(ki.iter().map(|g| 5.0 * g).collect()),
+        ..HarnessConfig::default()
+    };
+    let (_, s) = fig8(&model, &arm, default_plan(), &loud).unwrap();
+    let f = s.failure.expect("a chattering loop must fail the gate");
+    assert!(!s.pass && f.torque_nm > arm.torque_limit[f.joint - 1]);
+}
+
+#[test]
+fn an_arm_without_servo_gains_or_with_the_wrong_count_is_refused() {
+    let (model, mut arm, _) = setup();
+    let short = HarnessConfig {
+        velocity_kp: Some(vec![1.0; 3]),
+        ..HarnessConfig::default()
+    };
+    let e = fig8(&model, &arm, default_plan(), &short).unwrap_err();
+    assert!(
+        e.to_string()
+            .contains("velocity_kp: expected 7 values, got 3"),
+        "{e}"
+    );
+    arm.servo_gains = None;
+    let e = HarnessConfig::default().for_arm(&arm).unwrap_err();
+    assert!(
+        matches!(e, redundant_plan::Error::ServoGainsMissing { joints: 7 }),
+        "{e}"
+    );
+}
