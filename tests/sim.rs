@@ -423,3 +423,21 @@ fn fig6_gates_on_the_torque_limits_too() {
     assert!(tau > arm.torque_limit[j - 1] && (tau - out.peak_torque[j - 1]).abs() < 1e-12);
     assert!((t - out.peak_time[j - 1]).abs() < 1e-12);
 }
+
+#[test]
+fn servo_gains_of_the_wrong_count_are_refused_before_anything_is_planned_or_written() {
+    let dir = std::env::temp_dir().join(format!("rp-gains-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("bad.toml"), "velocity_kp = [1.0, 0.3]\n").unwrap();
+    let model = common::model_path();
+    let args = ["--config", "bad.toml", "--model", model.to_str().unwrap()];
+    let r = common::run_bin("sim", &args, &dir);
+    assert_eq!(r.code, Some(2), "{}", r.stderr);
+    assert!(
+        r.stderr.contains("bad.toml") && r.stderr.contains("velocity_kp: expected 3 values, got 2"),
+        "{}",
+        r.stderr
+    );
+    assert!(!dir.join("results").exists(), "nothing planned or written");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -76,7 +76,6 @@ fn the_iiwa_default_plan_passes_the_gate_with_the_hand_on_the_path() {
     let (out, s) = fig8(&model, &arm, plan, &HarnessConfig::default()).unwrap();
     assert!(s.pass, "{:?}", s.failure);
     assert_eq!(s.joints.len(), 7);
-    assert!(s.joints.iter().all(|j| j.peak_torque_ratio <= 1.0));
     // measured 0.25 mm and 0.45 % RMS at 0.3305 m/s (kp = 200 M_jj)
     assert!(s.max_hand_deviation_mm < 0.5, "{}", s.max_hand_deviation_mm);
     assert!(
@@ -85,7 +84,9 @@ fn the_iiwa_default_plan_passes_the_gate_with_the_hand_on_the_path() {
         s.hand_speed_error_rms_pct
     );
     // the gains the model declares are the ones run and echoed
-    assert_eq!(s.config.velocity_kp.as_ref().unwrap().len(), 7);
+    let (kp, ki) = arm.servo_gains.clone().unwrap();
+    assert_eq!(s.config.velocity_kp, Some(kp));
+    assert_eq!(s.config.velocity_ki, Some(ki));
     assert_eq!(out.peak_torque.len(), 7);
     // the results folder: 7 joints' columns, the hand in the work frame with z
     let dir = std::env::temp_dir().join(format!("rp-iiwa-sim-{}", std::process::id()));
@@ -136,4 +137,40 @@ fn an_arm_without_servo_gains_or_with_the_wrong_count_is_refused() {
         matches!(e, redundant_plan::Error::ServoGainsMissing { joints: 7 }),
         "{e}"
     );
+}
+
+#[test]
+fn sim_runs_an_iiwa_plan_from_the_command_line_and_refuses_fig6_on_it() {
+    let root = common::root();
+    let dir = std::env::temp_dir().join(format!("rp-iiwa-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let plan_file = dir.join("iiwa.json");
+    std::fs::write(&plan_file, default_plan().to_json().unwrap()).unwrap();
+    let model = root.join("models/iiwa14.xml");
+    let (p, m, out) = (
+        plan_file.to_str().unwrap(),
+        model.to_str().unwrap(),
+        dir.join("run"),
+    );
+    let r = common::run_bin(
+        "sim",
+        &[p, "--model", m, "--out", out.to_str().unwrap()],
+        &dir,
+    );
+    assert_eq!(r.code, Some(0), "{}{}", r.stdout, r.stderr);
+    assert!(
+        r.stdout.contains("joint 7: peak |tau|/tau_lim"),
+        "{}",
+        r.stdout
+    );
+    assert!(r.stdout.contains("PASS"), "{}", r.stdout);
+    assert!(out.join("report.html").is_file() && out.join("fig8.svg").is_file());
+    let r = common::run_bin("sim", &["--scenario", "fig6", "--model", m], &dir);
+    assert_eq!(r.code, Some(2), "{}", r.stderr);
+    assert!(r.stderr.contains("7-joint arm"), "{}", r.stderr);
+    assert!(
+        !dir.join("results").exists(),
+        "a refused run writes nothing"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -119,7 +119,10 @@ fn run(cli: &Cli) -> Result<ExitCode, Error> {
     let (model_file, model, plan) = match &plan_out {
         Some(out) => {
             let model_file = cli.model.clone().unwrap_or_else(|| DEFAULT_MODEL.into());
-            let (model, arm) = arm_of(&model_file)?;
+            let (model, arm) = arm_of(&model_file, "`sim` without a plan file takes")?;
+            // the harness settings judged for this arm before anything is planned or written
+            let sim_arm = SimArm::from_model(&model, None)?;
+            config.for_arm_from(&sim_arm, cli.config.as_deref())?;
             let plan = plan_default(&model_file, &arm, out)?;
             (model_file, model, plan)
         }
@@ -131,6 +134,7 @@ fn run(cli: &Cli) -> Result<ExitCode, Error> {
         }
     };
     let arm = SimArm::from_model(&model, plan.path.frame)?;
+    let config = config.for_arm_from(&arm, cli.config.as_deref())?;
     consistent(&plan, &arm, &model_file).map_err(|e| Error::InFile {
         path: plan_file.clone(),
         source: Box::new(e),
@@ -159,7 +163,8 @@ fn run_fig6(cli: &Cli, config: &HarnessConfig) -> Result<ExitCode, Error> {
         .unwrap_or_else(|| PathBuf::from("results/fig6"));
     let out_dir = OutDir::new(&dir, &run_files())?;
     let model_file = cli.model.clone().unwrap_or_else(|| DEFAULT_MODEL.into());
-    let (model, arm) = arm_of(&model_file)?;
+    let (model, arm) = arm_of(&model_file, "`sim --scenario fig6` takes")?;
+    let config = &config.for_arm_from(&SimArm::from_model(&model, None)?, cli.config.as_deref())?;
     let scenario = Fig6Config {
         point: cli.point,
         ..Fig6Config::default()
@@ -228,12 +233,11 @@ fn gate(torque_limit: &[f64], failure: Option<OverLimit>) -> ExitCode {
 }
 
 /// The Table I arm of `file` with its model; another arm the model declares is refused by
-/// name.
-fn arm_of(file: &Path) -> Result<(redundant_plan::mujoco::Model, Arm), Error> {
+/// name, as what `what` (a command) does not take.
+fn arm_of(file: &Path, what: &'static str) -> Result<(redundant_plan::mujoco::Model, Arm), Error> {
     let model = redundant_plan::mujoco::Model::from_xml(file)?;
-    let arm = Arm::from_model(&model).map_err(|e| {
-        redundant_plan::multibody::robot::not_plannable(&model, file, e, "`sim` takes")
-    })?;
+    let arm = Arm::from_model(&model)
+        .map_err(|e| redundant_plan::multibody::robot::not_plannable(&model, file, e, what))?;
     Ok((model, arm))
 }
 

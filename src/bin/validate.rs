@@ -230,6 +230,60 @@ fn destinations(output: &std::path::Path) -> Result<(OutFile, OutDir), Error> {
     Ok((file, OutDir::new(&output.with_extension(""), &run_files())?))
 }
 
+/// The arm read from the model as the planner takes it: the Table I arm by its closed forms
+/// (every method), a 7-joint arm by its chain (optimal and ra0).
+enum Loaded {
+    Table1(Arm),
+    Chain(Robot),
+}
+
+impl Loaded {
+    /// The model's arm; for `--methods` (`methods`) only the Table I arm.
+    fn of(
+        model: &redundant_plan::mujoco::Model,
+        file: &std::path::Path,
+        methods: bool,
+    ) -> Result<Loaded, Error> {
+        match Arm::from_model(model) {
+            Ok(arm) => Ok(Loaded::Table1(arm)),
+            Err(planar) if methods => Err(not_plannable(
+                model,
+                file,
+                planar,
+                "`validate --methods` takes",
+            )),
+            Err(planar) => Ok(Loaded::Chain(robot_for_planning(model, file, planar)?)),
+        }
+    }
+
+    fn planning(&self) -> Planning<'_> {
+        match self {
+            Loaded::Table1(arm) => Planning::Table1(arm),
+            Loaded::Chain(robot) => Planning::Chain(robot),
+        }
+    }
+}
+
+/// One margin tried, as a line above the bar (on a terminal) or on stderr.
+fn show_trial(bar: Option<&indicatif::ProgressBar>, t: &Trial) {
+    let line = match (t.speed, &t.peak_torque_ratio) {
+        (Some(v), Some(r)) => format!(
+            "margin {:.4}: {v:.4} m/s, simulated peak |tau|/tau_lim {}: {}",
+            t.margin,
+            peaks(r),
+            gate(t)
+        ),
+        _ => format!("margin {:.4}: no plan", t.margin),
+    };
+    match bar {
+        Some(b) => {
+            b.println(line);
+            b.inc(1);
+        }
+        None => eprintln!("{line}"),
+    }
+}
+
 fn run(cli: &Cli) -> Result<(), Error> {
     // a G-code or DXF path as `plan` reads it (without --fillet: corners are refused)
     let (path, _) = redundant_plan::cad::read_path(&cli.path, None)?;
@@ -239,46 +293,16 @@ fn run(cli: &Cli) -> Result<(), Error> {
         Some(f) => HarnessConfig::from_file(f)?,
         None => HarnessConfig::default(),
     };
-    // the Table I arm by its closed forms; a 7-joint arm by its chain (optimal and ra0)
-    let (arm, robot): (Arm, Robot);
-    let planning = match Arm::from_model(&model) {
-        Ok(a) => {
-            arm = a;
-            Planning::Table1(&arm)
-        }
-        Err(planar) if cli.methods => {
-            let what = "`validate --methods` takes";
-            return Err(not_plannable(&model, &model_file, planar, what));
-        }
-        Err(planar) => {
-            robot = robot_for_planning(&model, &model_file, planar)?;
-            Planning::Chain(&robot)
-        }
-    };
-    if let (true, Planning::Table1(arm)) = (cli.methods, planning) {
+    let loaded = Loaded::of(&model, &model_file, cli.methods)?;
+    if let (true, Planning::Table1(arm)) = (cli.methods, loaded.planning()) {
         return methods_table(cli, (&model, &model_file), arm, &harness);
     }
+    // the harness settings judged for this arm before anything is planned
     let sim_arm = SimArm::from_model(&model, path.spec.frame)?;
+    let harness = harness.for_arm_from(&sim_arm, cli.config.as_deref())?;
     let range = [cli.margins[0], cli.margins[1]];
     let bar = margin_bar(range, cli.resolution);
-    let show = |t: &Trial| {
-        let line = match (t.speed, &t.peak_torque_ratio) {
-            (Some(v), Some(r)) => format!(
-                "margin {:.4}: {v:.4} m/s, simulated peak |tau|/tau_lim {}: {}",
-                t.margin,
-                peaks(r),
-                gate(t)
-            ),
-            _ => format!("margin {:.4}: no plan", t.margin),
-        };
-        match &bar {
-            Some(b) => {
-                b.println(line);
-                b.inc(1);
-            }
-            None => eprintln!("{line}"),
-        }
-    };
+    let show = |t: &Trial| show_trial(bar.as_ref(), t);
     let base = PlannerConfig {
         method: cli.method,
         ..PlannerConfig::default()
@@ -287,7 +311,7 @@ fn run(cli: &Cli) -> Result<(), Error> {
     let (out, dir) = destinations(&cli.output)?;
     let setup = Setup {
         model: &model,
-        arm: planning,
+        arm: loaded.planning(),
         model_file: &model_file,
         path: &path,
         base: &base,

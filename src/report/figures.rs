@@ -189,10 +189,10 @@ pub fn hand_svg(dir: &Path, arm: &SimArm, plan: &Plan, out: &Outcome) -> Result<
     };
     let on_path = |k: &usize| plan.phase[*k] == Phase::Path;
     // the distance to the path's nearest point (across it), not to where the plan is along it
-    // in the plane to the nearest point, and off the plane (z: 0 for the planar arm)
     let across = |k: usize| {
         let p = arm.hand(&rec.q[k]);
         let d = path.nearest(crate::arm::Vec2::new(p.x, p.y), plan.s[k]).1;
+        // sqrt(d^2 + z^2): d in the plane to the nearest point, z off it (0 for the planar arm)
         (plan.s[k], (d * d + p.z * p.z).sqrt() * 1e6)
     };
     let dev = Panel {

@@ -119,9 +119,7 @@ impl SimArm {
             }
             Kinematics::Chain { robot, origin, rot } => {
                 let chain = &robot.chain;
-                let x = chain.hand_frame(&chain.placement(q)).pos;
-                // work-frame coordinates: R^T (x - origin)
-                rot.transpose() * (x - origin)
+                to_work(origin, rot, &chain.hand_frame(&chain.placement(q)).pos)
             }
         }
     }
@@ -153,7 +151,7 @@ impl SimArm {
                 let chain = &robot.chain;
                 let p = chain.placement(q);
                 let local = |x: &Vector3<f64>| {
-                    let w = rot.transpose() * (x - origin);
+                    let w = to_work(origin, rot, x);
                     (w.x, w.y)
                 };
                 let mut points: Vec<(f64, f64)> = p.anchors.iter().map(local).collect();
@@ -162,4 +160,10 @@ impl SimArm {
             }
         }
     }
+}
+
+/// A base-frame point x (3, m) in the work frame of `origin` (3, m) and `rot` (frame -> base,
+/// 3x3): R^T (x - origin).
+fn to_work(origin: &Vector3<f64>, rot: &Matrix3<f64>, x: &Vector3<f64>) -> Vector3<f64> {
+    rot.transpose() * (x - origin)
 }

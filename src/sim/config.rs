@@ -153,6 +153,18 @@ impl HarnessConfig {
         Ok(())
     }
 
+    /// [`HarnessConfig::for_arm`], a wrong gain count named with the settings file it came
+    /// from (`file`, when the settings were read from one).
+    pub fn for_arm_from(&self, arm: &SimArm, file: Option<&Path>) -> Result<HarnessConfig> {
+        self.for_arm(arm).map_err(|e| match (e, file) {
+            (e @ Error::Length { .. }, Some(f)) => Error::InFile {
+                path: f.to_path_buf(),
+                source: Box::new(e),
+            },
+            (e, _) => e,
+        })
+    }
+
     /// These settings with the velocity-loop gains of `arm` (n joints) filled in where unset:
     /// the model's own, else for 3 joints the Table I arm's; gains not of n values refused.
     pub fn for_arm(&self, arm: &SimArm) -> Result<HarnessConfig> {

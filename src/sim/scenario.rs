@@ -316,7 +316,8 @@ pub fn fig6(
     scenario: &Fig6Config,
     config: &HarnessConfig,
 ) -> Result<(Fig6Reference, Outcome, Vec<[f64; 3]>, Fig6Summary)> {
-    let sim_arm = SimArm::planar(arm);
+    // the model's own servo gains, if it declares them
+    let sim_arm = SimArm::from_model(model, None)?;
     let config = &config.for_arm(&sim_arm)?;
     let reference = fig6_reference(arm, scenario, config.host_period)?;
     let out = run(model, &sim_arm, config, &reference.joints)?;
