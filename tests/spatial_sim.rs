@@ -140,7 +140,7 @@ fn an_arm_without_servo_gains_or_with_the_wrong_count_is_refused() {
 }
 
 #[test]
-fn sim_runs_an_iiwa_plan_from_the_command_line_and_refuses_fig6_on_it() {
+fn sim_runs_an_iiwa_plan_and_fig6_from_the_command_line() {
     let root = common::root();
     let dir = std::env::temp_dir().join(format!("rp-iiwa-cli-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
@@ -166,11 +166,61 @@ fn sim_runs_an_iiwa_plan_from_the_command_line_and_refuses_fig6_on_it() {
     assert!(r.stdout.contains("PASS"), "{}", r.stdout);
     assert!(out.join("report.html").is_file() && out.join("fig8.svg").is_file());
     let r = common::run_bin("sim", &["--scenario", "fig6", "--model", m], &dir);
-    assert_eq!(r.code, Some(2), "{}", r.stderr);
-    assert!(r.stderr.contains("7-joint arm"), "{}", r.stderr);
-    assert!(
-        !dir.join("results").exists(),
-        "a refused run writes nothing"
-    );
+    assert_eq!(r.code, Some(0), "{}", r.stderr);
+    let peaks = r
+        .stdout
+        .split("peak |tau|/tau_lim ")
+        .nth(1)
+        .unwrap_or_default();
+    assert_eq!(peaks.split(" / ").count(), 7, "{}", r.stdout);
+    assert!(dir.join("results/fig6/fig6.svg").is_file());
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn fig6_on_the_iiwa_swings_the_elbow_with_the_hand_still() {
+    use redundant_plan::sim::scenario::fig6_chain;
+    use redundant_plan::sim::self_motion::SelfMotionConfig;
+    let (model, _, _) = setup();
+    let robot = redundant_plan::multibody::robot::Robot::from_model(&model).unwrap();
+    let (reference, out, _, s) = fig6_chain(
+        &model,
+        &robot,
+        &SelfMotionConfig::default(),
+        &HarnessConfig::default(),
+    )
+    .unwrap();
+    // the hand where the start key puts it, by MuJoCo's site: exactly in the reference, within
+    // 0.1 mm in the simulated run
+    let site = model.name2id(ObjType::Site, "hand").unwrap();
+    let mut data = Data::new(&model);
+    let mut hand = |q: &[f64]| {
+        data.qpos_mut().copy_from_slice(q);
+        data.forward().unwrap();
+        nalgebra::Vector3::from(data.site_xpos(site).unwrap())
+    };
+    let key = hand(robot.start.as_ref().unwrap());
+    let worst = |qs: &[Vec<f64>], hand: &mut dyn FnMut(&[f64]) -> nalgebra::Vector3<f64>| {
+        qs.iter()
+            .map(|q| (hand(q) - key).norm())
+            .fold(0.0, f64::max)
+    };
+    let still = worst(&reference.joints.q, &mut hand);
+    assert!(still < 1e-9, "reference hand moved {still} m");
+    let run = worst(&out.record.q, &mut hand);
+    assert!(run < 1e-4, "simulated hand moved {run} m");
+    // the elbow swings: Rx moves by more than 0.05 rad (measured 0.083)
+    let swing = reference
+        .rx
+        .iter()
+        .copied()
+        .fold(f64::NEG_INFINITY, f64::max)
+        - reference.rx.iter().copied().fold(f64::INFINITY, f64::min);
+    assert!(swing > 0.05, "{swing}");
+    // estimates from the encoders: measured 0.0003 / 0.004 / 0.146 of each range
+    assert!(
+        s.rx_rms_rel < 0.01 && s.rv_rms_rel < 0.02 && s.ra_rms_rel < 0.3,
+        "{s:?}"
+    );
+    assert!(s.pass && s.peak_torque_ratio.len() == 7, "{s:?}");
 }

@@ -2,6 +2,7 @@
 
 use clap::{Parser, ValueEnum};
 use redundant_plan::arm::{Arm, DEFAULT_MODEL};
+use redundant_plan::multibody::robot::Robot;
 use redundant_plan::output::{OutDir, OutFile};
 use redundant_plan::path::HandPath;
 use redundant_plan::plan::check::check_consistency;
@@ -13,7 +14,8 @@ use redundant_plan::report::progress::SpeedProgress;
 use redundant_plan::report::simfiles::{run_files, write_fig6, write_fig8};
 use redundant_plan::sim::arm::SimArm;
 use redundant_plan::sim::config::HarnessConfig;
-use redundant_plan::sim::scenario::{fig6, fig8, Fig6Config, Fig8Summary, OverLimit};
+use redundant_plan::sim::scenario::{fig6, fig6_chain, fig8, Fig6Config, Fig8Summary, OverLimit};
+use redundant_plan::sim::self_motion::SelfMotionConfig;
 use redundant_plan::Error;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -42,7 +44,8 @@ struct Cli {
     /// Which experiment.
     #[arg(long, value_enum, default_value = "fig8")]
     scenario: Scenario,
-    /// fig6: hand point held still, "x,y" in m.
+    /// fig6 on the Table I arm: hand point held still, "x,y" in m (an arm from its chain holds
+    /// its start key's pose).
     #[arg(long, value_name = "X,Y", default_value = "0.25,0.0", value_parser = parse_point)]
     point: [f64; 2],
     /// Arm model (MJCF). Default: the plan's own model (as recorded, found relative to the
@@ -155,7 +158,8 @@ fn consistent(plan: &Plan, arm: &SimArm, model_file: &Path) -> Result<(), Error>
     }
 }
 
-/// The fig6 scenario: the hand held still at --point.
+/// The fig6 scenario: the hand held still at --point (the Table I arm) or at the start key's
+/// pose (a chain arm), the elbow swung by a bang-bang redundant acceleration.
 fn run_fig6(cli: &Cli, config: &HarnessConfig) -> Result<ExitCode, Error> {
     let dir = cli
         .out
@@ -163,25 +167,37 @@ fn run_fig6(cli: &Cli, config: &HarnessConfig) -> Result<ExitCode, Error> {
         .unwrap_or_else(|| PathBuf::from("results/fig6"));
     let out_dir = OutDir::new(&dir, &run_files())?;
     let model_file = cli.model.clone().unwrap_or_else(|| DEFAULT_MODEL.into());
-    let (model, arm) = arm_of(&model_file, "`sim --scenario fig6` takes")?;
-    let config = &config.for_arm_from(&SimArm::from_model(&model, None)?, cli.config.as_deref())?;
-    let scenario = Fig6Config {
-        point: cli.point,
-        ..Fig6Config::default()
+    let model = redundant_plan::mujoco::Model::from_xml(&model_file)?;
+    let sim_arm = SimArm::from_model(&model, None)?;
+    let config = &config.for_arm_from(&sim_arm, cli.config.as_deref())?;
+    let (reference, out, est, summary) = match sim_arm.planar_arm() {
+        Some(arm) => {
+            let scenario = Fig6Config {
+                point: cli.point,
+                ..Fig6Config::default()
+            };
+            fig6(&model, arm, &scenario, config)?
+        }
+        None => {
+            let robot = Robot::from_model(&model)?;
+            fig6_chain(&model, &robot, &SelfMotionConfig::default(), config)?
+        }
     };
-    let (reference, out, est, summary) = fig6(&model, &arm, &scenario, config)?;
     let dir = out_dir.write(|tmp| write_fig6(tmp, &reference, &out, &est, &summary))?;
+    let peaks: Vec<String> = summary
+        .peak_torque_ratio
+        .iter()
+        .map(|r| format!("{r:.3}"))
+        .collect();
     println!(
-        "fig6: RMS error / range: Rx {:.3}, Rv {:.3}, Ra {:.3}; peak |tau|/tau_lim {:.3} / {:.3} / {:.3}",
+        "fig6: RMS error / range: Rx {:.3}, Rv {:.3}, Ra {:.3}; peak |tau|/tau_lim {}",
         summary.rx_rms_rel,
         summary.rv_rms_rel,
         summary.ra_rms_rel,
-        summary.peak_torque_ratio[0],
-        summary.peak_torque_ratio[1],
-        summary.peak_torque_ratio[2]
+        peaks.join(" / ")
     );
     println!("files in {}", dir.display());
-    Ok(gate(&arm.torque_limit, summary.failure))
+    Ok(gate(&sim_arm.torque_limit, summary.failure))
 }
 
 /// The fig8 run's lines on stdout.

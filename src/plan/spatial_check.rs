@@ -261,8 +261,24 @@ impl Checker<'_, '_> {
     /// [`tol::Q_FD_JUMP`] across a curvature jump), and (qd_k+1 - qd_k) / dt against
     /// (qdd_k + qdd_end) / 2, qdd_end = qdd_k+1 - U_k+1 (Ra_k+1 - Ra_k) the acceleration at the
     /// interval's end with Ra_k still held (to [`tol::QD_FD`] of max |qdd| inside the path
-    /// phase; on the ramps against qdd_k alone, to [`tol::RAMP_QD_FD`]; not across a curvature
-    /// jump, where the acceleration jumps inside the interval).
+    /// phase, plus the rule's own error on a turn, [`Checker::turning_error`]; on the ramps
+    /// against qdd_k alone, to [`tol::RAMP_QD_FD`]; not across a curvature jump, where the
+    /// acceleration jumps inside the interval).
+    /// The trapezoid rule's own error over interval k on a turn, relative to max |qdd|: the
+    /// joints' accelerations turn with the hand's tangent at omega = v kappa (kappa the larger
+    /// |curvature| at the interval's ends), and for qdd ~ A sin(omega t) the rule's error is
+    /// A (omega dt)^2 / 12. 2.3e-3 on a 2 mm arc at 0.33 m/s and 1 ms; 9e-5 on the iiwa's 10 mm
+    /// corners.
+    fn turning_error(&self, k: usize) -> f64 {
+        let plan = self.plan;
+        let kappa = [plan.s[k], plan.s[k + 1]]
+            .map(|s| self.path.point(s).curvature.abs())
+            .into_iter()
+            .fold(0.0, f64::max);
+        // (omega dt)^2 / 12 with omega = v kappa
+        (plan.hand_speed * kappa * plan.dt).powi(2) / 12.0
+    }
+
     fn integration(&mut self, k: usize) -> Result<()> {
         let plan = self.plan;
         if k + 1 >= plan.len() {
@@ -308,7 +324,7 @@ impl Checker<'_, '_> {
         };
         self.r.qd_fd_error = self.r.qd_fd_error.max(e);
         let qd_tol = if on_path && !jump {
-            tol::QD_FD
+            tol::QD_FD + self.turning_error(k)
         } else {
             tol::RAMP_QD_FD
         };

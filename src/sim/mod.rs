@@ -7,3 +7,4 @@ pub mod config;
 pub mod harness;
 pub mod observer;
 pub mod scenario;
+pub mod self_motion;

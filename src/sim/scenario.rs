@@ -6,9 +6,11 @@ use super::arm::SimArm;
 use super::config::HarnessConfig;
 use super::harness::{run, Outcome, Record, Reference};
 use super::observer::quantise;
+use super::self_motion::{self_motion_estimates, self_motion_reference, SelfMotionConfig};
 use crate::arm::{Arm, Elbow, Vec2, Vec3};
 use crate::error::Result;
 use crate::mujoco::Model;
+use crate::multibody::robot::Robot;
 use crate::path::HandPath;
 use crate::plan::Phase;
 use crate::plan::Plan;
@@ -212,13 +214,14 @@ pub struct Fig6Reference {
     pub joints: Reference,
 }
 
-/// Ra_ref at time t (s) of the bang-bang profile.
-fn ra_ref(c: &Fig6Config, t: f64) -> f64 {
-    let u = (t - c.rest) / c.duration;
+/// Ra_ref (rad/s^2) at time t (s) of the bang-bang profile of `amplitude` (rad/s^2) and
+/// `duration` (s) after `rest` (s): +A for T/4, -A for T/2, +A for T/4, 0 outside.
+pub(super) fn bang_bang(amplitude: f64, duration: f64, rest: f64, t: f64) -> f64 {
+    let u = (t - rest) / duration;
     match u {
         u if !(0.0..1.0).contains(&u) => 0.0,
-        u if !(0.25..0.75).contains(&u) => c.amplitude,
-        _ => -c.amplitude,
+        u if !(0.25..0.75).contains(&u) => amplitude,
+        _ => -amplitude,
     }
 }
 
@@ -246,7 +249,7 @@ pub fn fig6_reference(arm: &Arm, c: &Fig6Config, dt: f64) -> Result<Fig6Referenc
         },
     };
     for k in 0..=n {
-        let ra = ra_ref(c, k as f64 * dt);
+        let ra = bang_bang(c.amplitude, c.duration, c.rest, k as f64 * dt);
         let p = point(rx, rv)?;
         out.rx.push(rx);
         out.rv.push(rv);
@@ -269,6 +272,16 @@ pub fn fig6_reference(arm: &Arm, c: &Fig6Config, dt: f64) -> Result<Fig6Referenc
     Ok(out)
 }
 
+/// The settings of a fig6 run, as its summary echoes them.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(untagged)]
+pub enum Fig6Scenario {
+    /// The Table I arm: the hand held at a point of the plane.
+    Planar(Fig6Config),
+    /// A chain arm: the hand held at its start key's pose.
+    Chain(SelfMotionConfig),
+}
+
 /// summary of fig6: RMS error of each estimate relative to the range of its reference.
 #[derive(Debug, Clone, Serialize, PartialEq)]
 pub struct Fig6Summary {
@@ -278,14 +291,14 @@ pub struct Fig6Summary {
     pub rv_rms_rel: f64,
     /// Same for Ra (the estimate may vibrate, as the paper's did).
     pub ra_rms_rel: f64,
-    /// Peak |tau| / tau_lim per joint.
-    pub peak_torque_ratio: [f64; 3],
+    /// Peak |tau| / tau_lim per joint (n).
+    pub peak_torque_ratio: Vec<f64>,
     /// Every joint's peak |tau| within tau_lim.
     pub pass: bool,
     /// The first joint over its limit.
     pub failure: Option<OverLimit>,
     /// Scenario settings.
-    pub scenario: Fig6Config,
+    pub scenario: Fig6Scenario,
     /// Harness settings.
     pub config: HarnessConfig,
 }
@@ -309,7 +322,7 @@ pub fn fig6_estimates(arm: &Arm, out: &Outcome, counts: u64) -> Result<Vec<[f64;
         .collect()
 }
 
-/// Runs fig6 and summarises it.
+/// Runs fig6 on the Table I arm (the hand held at `scenario.point`) and summarises it.
 pub fn fig6(
     model: &Model,
     arm: &Arm,
@@ -322,29 +335,69 @@ pub fn fig6(
     let reference = fig6_reference(arm, scenario, config.host_period)?;
     let out = run(model, &sim_arm, config, &reference.joints)?;
     let est = fig6_estimates(arm, &out, config.encoder_counts)?;
+    let summary = fig6_summary(
+        (&reference, &out, &est),
+        &sim_arm,
+        Fig6Scenario::Planar(*scenario),
+        config,
+    );
+    Ok((reference, out, est, summary))
+}
+
+/// Runs fig6 on a chain arm (the hand held at its start key's pose, the elbow swung by the
+/// bang-bang Ra of `scenario`) and summarises it.
+pub fn fig6_chain(
+    model: &Model,
+    robot: &Robot,
+    scenario: &SelfMotionConfig,
+    config: &HarnessConfig,
+) -> Result<(Fig6Reference, Outcome, Vec<[f64; 3]>, Fig6Summary)> {
+    let sim_arm = SimArm::from_model(model, None)?;
+    let config = &config.for_arm(&sim_arm)?;
+    let reference = self_motion_reference(robot, scenario, config.host_period)?;
+    let out = run(model, &sim_arm, config, &reference.joints)?;
+    let est = self_motion_estimates(robot, &out, config.encoder_counts)?;
+    let summary = fig6_summary(
+        (&reference, &out, &est),
+        &sim_arm,
+        Fig6Scenario::Chain(*scenario),
+        config,
+    );
+    Ok((reference, out, est, summary))
+}
+
+/// The summary of a fig6 run: each estimate's RMS error relative to its reference's range,
+/// the peaks and the gate.
+fn fig6_summary(
+    (reference, out, est): (&Fig6Reference, &Outcome, &[[f64; 3]]),
+    arm: &SimArm,
+    scenario: Fig6Scenario,
+    config: &HarnessConfig,
+) -> Fig6Summary {
     let rel = |i: usize, r: &[f64]| {
         let range = r.iter().copied().fold(f64::NEG_INFINITY, f64::max)
             - r.iter().copied().fold(f64::INFINITY, f64::min);
         let rms = (r
             .iter()
-            .zip(&est)
+            .zip(est)
             .map(|(a, e)| (e[i] - a).powi(2))
             .sum::<f64>()
             / r.len() as f64)
             .sqrt();
         rms / range.max(1e-12)
     };
-    let peak_torque_ratio = [0, 1, 2].map(|j| out.peak_torque[j] / arm.torque_limit[j]);
-    let failure = first_over_limit(&sim_arm, &out);
-    let summary = Fig6Summary {
+    let peak_torque_ratio = (0..arm.joints())
+        .map(|j| out.peak_torque[j] / arm.torque_limit[j])
+        .collect();
+    let failure = first_over_limit(arm, out);
+    Fig6Summary {
         rx_rms_rel: rel(0, &reference.rx),
         rv_rms_rel: rel(1, &reference.rv),
         ra_rms_rel: rel(2, &reference.ra),
         peak_torque_ratio,
         pass: failure.is_none(),
         failure,
-        scenario: *scenario,
+        scenario,
         config: config.clone(),
-    };
-    Ok((reference, out, est, summary))
+    }
 }
