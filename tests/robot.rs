@@ -124,18 +124,14 @@ fn a_path_out_of_the_iiwas_reach_is_refused_with_its_point() {
 #[test]
 fn plan_options_for_the_planar_arm_refuse_the_iiwa_by_name_and_info_follows_it() {
     let root = common::root();
-    let run = common::run_bin("plan", &["paths/iiwa_frame.json", "--bound"], &root);
+    let run = common::run_bin("plan", &["paths/iiwa_frame.json", "--table2"], &root);
     assert_eq!(run.code, Some(2), "{}", run.stderr);
     assert!(
         run.stderr.contains("7-joint arm with a pose task"),
         "{}",
         run.stderr
     );
-    assert!(
-        run.stderr.contains("--bound and --table2 take only"),
-        "{}",
-        run.stderr
-    );
+    assert!(run.stderr.contains("--table2 takes only"), "{}", run.stderr);
     let run = common::run_bin(
         "plan",
         &["paths/iiwa_frame.json", "--method", "optimal", "--sets"],

@@ -199,6 +199,26 @@ fn iiwa_plans_pass_the_mujoco_check_and_a_perturbed_one_fails() {
             assert!(e.contains("nozzle off the path at sample 0"), "{e}");
         }
     }
+    // the pointwise bound (every 5 mm and at the curvature jumps) is above every plan: no
+    // plan outruns what each point alone allows
+    let arm = SpatialArm::<7>::new(&robot, &path).unwrap();
+    let bound =
+        redundant_plan::planner::bound::pointwise_bound_of(&arm, arm.sigma(), &path, 0.1, 5e-3);
+    let least = bound
+        .iter()
+        .min_by(|a, b| a.speed.total_cmp(&b.speed))
+        .unwrap();
+    assert!(
+        speeds.iter().all(|v| *v <= least.speed + 1e-3),
+        "{speeds:?} over {least:?}"
+    );
+    assert!(
+        !matches!(
+            least.binding,
+            redundant_plan::planner::stop::Binding::Workspace
+        ),
+        "{least:?}"
+    );
     // the spare DOF cannot make the plan slower than Ra = 0's
     assert!(
         speeds[0] >= speeds[1] - 1e-3,

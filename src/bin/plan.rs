@@ -9,7 +9,9 @@ use redundant_plan::multibody::robot::{not_plannable, robot_for_planning, Robot}
 use redundant_plan::output::OutFile;
 use redundant_plan::path::HandPath;
 use redundant_plan::plan::{check::check, Plan};
+use redundant_plan::planner::bound::{pointwise_bound, pointwise_bound_of, BoundPoint};
 use redundant_plan::planner::rest_to_rest::RestToRest;
+use redundant_plan::planner::spatial::SpatialArm;
 use redundant_plan::planner::RampConfig;
 use redundant_plan::planner::SearchConfig;
 use redundant_plan::planner::{self, Method, PlannerConfig};
@@ -395,11 +397,15 @@ fn json(r: &impl serde::Serialize) -> Result<String, Error> {
     Ok(serde_json::to_string_pretty(r).unwrap_or_default())
 }
 
-/// `--bound`: the pointwise upper bound along the path into bound.csv and .svg.
-fn run_bound(cli: &Cli, arm: &Arm, path: &HandPath) -> Result<ExitCode, Error> {
+/// `--bound`: the pointwise upper bound along the path (`bound`: computes it every `ds`, m)
+/// into bound.csv and .svg.
+fn run_bound(
+    cli: &Cli,
+    bound: impl FnOnce(f64) -> Result<Vec<BoundPoint>, Error>,
+) -> Result<ExitCode, Error> {
     let out = report::outputs(&results_dir(cli), "bound", ["csv", "svg"])?;
     let t0 = Instant::now();
-    let points = redundant_plan::planner::bound::pointwise_bound(arm, path, cli.margin, 1e-3);
+    let points = bound(1e-3)?;
     let written = report::write_bound(&points, &out)?;
     let worst = points.iter().min_by(|a, b| a.speed.total_cmp(&b.speed));
     if let Some(w) = worst {
@@ -470,7 +476,7 @@ fn run(cli: &Cli, mode: Mode) -> Result<ExitCode, Error> {
     };
     let setup = || -> Result<(Arm, HandPath), Error> {
         let (path, file, model) = read()?;
-        let what = "--bound and --table2 take";
+        let what = "--table2 takes";
         let arm = Arm::from_model(&model).map_err(|e| not_plannable(&model, &file, e, what))?;
         Ok((arm, path))
     };
@@ -493,8 +499,18 @@ fn run(cli: &Cli, mode: Mode) -> Result<ExitCode, Error> {
             Ok(ExitCode::SUCCESS)
         }
         Mode::Bound => {
-            let (arm, path) = planning(setup()?)?;
-            run_bound(cli, &arm, &path)
+            let (path, file, model) = read()?;
+            planner::check_config(&config_of(cli, cli.method))?;
+            match Arm::from_model(&model) {
+                Ok(arm) => run_bound(cli, |ds| Ok(pointwise_bound(&arm, &path, cli.margin, ds))),
+                Err(planar) => {
+                    let robot = robot_for_planning(&model, &file, planar)?;
+                    run_bound(cli, |ds| {
+                        let arm = SpatialArm::<7>::new(&robot, &path)?;
+                        Ok(pointwise_bound_of(&arm, arm.sigma(), &path, cli.margin, ds))
+                    })
+                }
+            }
         }
         Mode::Table2 => {
             let (arm, path) = planning(setup()?)?;

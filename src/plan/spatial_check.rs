@@ -100,6 +100,8 @@ struct Checker<'a, 'm> {
     jumps: Vec<f64>,
     /// max |qdd| over the plan (at least 1), rad/s^2: the scale of the qd residuals.
     qdd_max: f64,
+    /// max |qd| over the plan, rad/s.
+    qd_max: f64,
     r: SpatialReport,
 }
 
@@ -129,6 +131,7 @@ pub fn check_spatial(plan: &Plan, model_file: &std::path::Path) -> Result<Spatia
         plan,
         jumps: path.curvature_jumps(),
         qdd_max,
+        qd_max: plan.qd.iter().flatten().fold(0.0f64, |m, x| m.max(x.abs())),
         path,
         frame: plan.path.frame.unwrap_or(WorkFrame::BASE),
         site,
@@ -264,8 +267,8 @@ impl Checker<'_, '_> {
     /// phase, plus the rule's own error on a turn, [`Checker::turning_error`]; on the ramps
     /// against qdd_k alone, to [`tol::RAMP_QD_FD`]; not across a curvature jump, where the
     /// acceleration jumps inside the interval).
-    /// The trapezoid rule's own error over interval k on a turn, relative to max |qdd|: the
-    /// joints' accelerations turn with the hand's tangent at omega = v kappa (kappa the larger
+    /// The trapezoid rule's own error over interval k on a turn, relative to max |qdd| (and,
+    /// for q against qd, to max |qd|): the joints' rates turn with the hand's tangent at omega = v kappa (kappa the larger
     /// |curvature| at the interval's ends), and for qdd ~ A sin(omega t) the rule's error is
     /// A (omega dt)^2 / 12. 2.3e-3 on a 2 mm arc at 0.33 m/s and 1 ms; 9e-5 on the iiwa's 10 mm
     /// corners.
@@ -294,7 +297,12 @@ impl Checker<'_, '_> {
             .map(|i| ((q1[i] - q0[i]) / plan.dt - 0.5 * (v0[i] + v1[i])).abs())
             .fold(0.0, f64::max);
         self.r.q_fd_error = self.r.q_fd_error.max(e);
-        let q_tol = if jump { tol::Q_FD_JUMP } else { tol::Q_FD };
+        // on a turn the rule's own error, relative as for qdd, scaled by the largest |qd|
+        let q_tol = if jump {
+            tol::Q_FD_JUMP
+        } else {
+            tol::Q_FD + self.turning_error(k) * self.qd_max
+        };
         if !within(e, q_tol) {
             let detail = format!("{e:.3e} rad/s");
             return Err(fail("q does not integrate qd", plan, k, detail));

@@ -5,11 +5,12 @@
 //! (both branches, Rx every 2 degrees, Rv over [F_v, G_v] in 24 steps) refined locally around
 //! the best point, so it is a numerical estimate of the bound, not a proof.
 
-use super::step::Limits;
+use super::model::{ArmModel, LimitsOf, ModelConfig, ModelPoint, VectorOf};
+use super::step::{limits_of, Limits};
 use super::stop::Binding;
 use crate::arm::{Arm, Elbow, Vec3};
 use crate::path::HandPath;
-use crate::redundancy::{Configuration, RedundantPoint, TaskPoint, SIGMA_HAND_ANGLE};
+use crate::redundancy::{TaskPoint, SIGMA_HAND_ANGLE};
 use rayon::prelude::*;
 use serde::Serialize;
 
@@ -32,24 +33,33 @@ pub struct BoundPoint {
     pub binding: Binding,
 }
 
-/// Feasibility margin of a state at speed sd on the path point (side `left`): the torque
-/// interval's width G - F (rad/s^2, negative when empty), or -inf outside the velocity limits.
-fn margin(
-    arm: &Arm,
-    limits: &Limits,
-    task: &TaskPoint,
+/// The limits, Sigma and path an arm's bound is taken under.
+struct Under<'a, A: ArmModel> {
+    arm: &'a A,
+    limits: Limits<LimitsOf<A::Point>>,
+    sigma: VectorOf<A::Point>,
+    path: &'a HandPath,
+}
+
+/// Feasibility margin of a state at path point s under the hand motion `task`: the torque
+/// interval's width G - F (rad/s^2, negative when empty), or -inf outside the velocity limits
+/// or where the arm cannot be.
+fn margin<A: ArmModel>(
+    u: &Under<A>,
+    (s, task): (f64, &TaskPoint),
     elbow: Elbow,
     rx: f64,
     rv: f64,
 ) -> (f64, Binding) {
-    let sigma = Vec3::from(SIGMA_HAND_ANGLE);
-    let Ok(p) = RedundantPoint::new(arm, &sigma, task, rx, rv, elbow) else {
+    let Ok(c) = u.arm.configuration(&u.sigma, s, &task.r, rx, elbow) else {
         return (f64::NEG_INFINITY, Binding::Workspace);
     };
-    if let Some(j) = (0..3).find(|&i| p.qd[i].abs() > limits.velocity[i]) {
+    let p = u.arm.point(&u.sigma, c, task, rv);
+    let qd = p.qd();
+    if let Some(j) = (0..u.arm.joints()).find(|&i| qd[i].abs() > u.limits.velocity[i]) {
         return (f64::NEG_INFINITY, Binding::Velocity { joint: Some(j) });
     }
-    let b = p.torque_bounds(&limits.torque);
+    let b = p.torque_bounds(&u.limits.torque);
     let binding = Binding::Torque {
         lower: b.lo_joint,
         upper: b.hi_joint,
@@ -75,14 +85,8 @@ struct Probe {
 
 /// The best (largest margin) state at speed sd: grid over both branches, then a local
 /// pattern search around the best grid point.
-fn best_margin(
-    arm: &Arm,
-    limits: &Limits,
-    path: &HandPath,
-    s: f64,
-    left: bool,
-    sd: f64,
-) -> (f64, Binding) {
+fn best_margin<A: ArmModel>(u: &Under<A>, s: f64, left: bool, sd: f64) -> (f64, Binding) {
+    let (arm, path) = (u.arm, u.path);
     let pt = if left {
         path.point_left(s)
     } else {
@@ -93,7 +97,6 @@ fn best_margin(
         rd: pt.f1 * sd,
         rdd: pt.f2 * sd * sd,
     };
-    let sigma = Vec3::from(SIGMA_HAND_ANGLE);
     let mut best = Probe {
         margin: f64::NEG_INFINITY,
         binding: Binding::Workspace,
@@ -101,18 +104,25 @@ fn best_margin(
         rx: 0.0,
         rv: 0.0,
     };
+    // the widest empty Rv interval of the joint speeds (rad/s) and the joint setting it
+    let mut closest = (f64::NEG_INFINITY, None);
     for elbow in Elbow::BOTH {
         for rx in super::problem::rx_grid(RX_GRID) {
-            let Ok(c) = Configuration::new(arm, &sigma, &task.r, rx, elbow) else {
+            let Ok(c) = arm.configuration(&u.sigma, s, &task.r, rx, elbow) else {
                 continue;
             };
-            let vb = c.velocity_bounds(&task.rd, &limits.velocity);
+            let vb = c.velocity_bounds(&task.rd, &u.limits.velocity);
             if !vb.feasible() {
+                // no Rv keeps the joint speeds here: the least empty interval names what
+                // binds where no state keeps them
+                if vb.width() > closest.0 {
+                    closest = (vb.width(), vb.lo_joint.or(vb.hi_joint));
+                }
                 continue;
             }
             for j in 0..=RV_GRID {
                 let rv = vb.lo + vb.width() * j as f64 / RV_GRID as f64;
-                let (m, binding) = margin(arm, limits, &task, elbow, rx, rv);
+                let (m, binding) = margin(u, (s, &task), elbow, rx, rv);
                 if m > best.margin {
                     best = Probe {
                         margin: m,
@@ -124,6 +134,9 @@ fn best_margin(
                 }
             }
         }
+    }
+    if best.margin == f64::NEG_INFINITY && closest.0 > f64::NEG_INFINITY {
+        best.binding = Binding::Velocity { joint: closest.1 };
     }
     // pattern search around the best grid point
     let Probe {
@@ -137,7 +150,7 @@ fn best_margin(
     for _ in 0..30 {
         let mut moved = false;
         for (dx, dv) in [(hx, 0.0), (-hx, 0.0), (0.0, hv), (0.0, -hv)] {
-            let (mm, w) = margin(arm, limits, &task, elbow, rx + dx, rv + dv);
+            let (mm, w) = margin(u, (s, &task), elbow, rx + dx, rv + dv);
             if mm > m {
                 (m, why, rx, rv, moved) = (mm, w, rx + dx, rv + dv, true);
             }
@@ -151,8 +164,9 @@ fn best_margin(
 }
 
 /// The highest speed at s (bisection on the sign of the best margin, both sides of a jump).
-fn bound_at(arm: &Arm, limits: &Limits, path: &HandPath, s: f64) -> BoundPoint {
-    let sides: &[bool] = if path
+fn bound_at<A: ArmModel>(u: &Under<A>, s: f64) -> BoundPoint {
+    let sides: &[bool] = if u
+        .path
         .curvature_jumps()
         .iter()
         .any(|&j| (j - s).abs() < 1e-12)
@@ -164,7 +178,7 @@ fn bound_at(arm: &Arm, limits: &Limits, path: &HandPath, s: f64) -> BoundPoint {
     let feasible = |sd: f64| {
         sides
             .iter()
-            .all(|&left| best_margin(arm, limits, path, s, left, sd).0 >= 0.0)
+            .all(|&left| best_margin(u, s, left, sd).0 >= 0.0)
     };
     let (mut lo, mut hi) = (0.0, SPEED_CAP);
     if feasible(hi) {
@@ -184,7 +198,7 @@ fn bound_at(arm: &Arm, limits: &Limits, path: &HandPath, s: f64) -> BoundPoint {
     }
     let binding = sides
         .iter()
-        .map(|&left| best_margin(arm, limits, path, s, left, hi))
+        .map(|&left| best_margin(u, s, left, hi))
         .find(|m| m.0 < 0.0)
         .map_or(Binding::Unnamed, |m| m.1);
     BoundPoint {
@@ -194,16 +208,33 @@ fn bound_at(arm: &Arm, limits: &Limits, path: &HandPath, s: f64) -> BoundPoint {
     }
 }
 
-/// The bound along the path every `ds` (m) and at every curvature jump, under the planning
-/// limits with `margin`.
+/// The bound of the Table I arm along the path every `ds` (m) and at every curvature jump,
+/// under the planning limits with `margin`.
 pub fn pointwise_bound(arm: &Arm, path: &HandPath, margin: f64, ds: f64) -> Vec<BoundPoint> {
-    let limits = Limits::new(arm, margin);
+    pointwise_bound_of(arm, Vec3::from(SIGMA_HAND_ANGLE), path, margin, ds)
+}
+
+/// The bound of any arm (with its Sigma, n) along the path every `ds` (m) and at every
+/// curvature jump, under the planning limits with `margin`. Rx is gridded over the whole turn
+/// on both branches; an arm that cannot be at an (s, Rx) (off its branch or its seed table)
+/// contributes nothing there.
+pub fn pointwise_bound_of<A: ArmModel>(
+    arm: &A,
+    sigma: VectorOf<A::Point>,
+    path: &HandPath,
+    margin: f64,
+    ds: f64,
+) -> Vec<BoundPoint> {
+    let under = Under {
+        arm,
+        limits: limits_of(arm, margin),
+        sigma,
+        path,
+    };
     let n = (path.length / ds).ceil().max(1.0) as usize;
     let mut s: Vec<f64> = (0..=n).map(|k| (k as f64 * ds).min(path.length)).collect();
     s.extend(path.curvature_jumps());
     s.sort_by(f64::total_cmp);
     s.dedup();
-    s.par_iter()
-        .map(|&s| bound_at(arm, &limits, path, s))
-        .collect()
+    s.par_iter().map(|&s| bound_at(&under, s)).collect()
 }
