@@ -6,7 +6,10 @@ use super::arm::SimArm;
 use super::config::HarnessConfig;
 use super::harness::{run, Outcome, Record, Reference};
 use super::observer::quantise;
-use super::self_motion::{self_motion_estimates, self_motion_reference, SelfMotionConfig};
+pub use super::self_motion::Fig6Reference;
+use super::self_motion::{
+    bang_bang, self_motion_estimates, self_motion_reference, SelfMotionConfig,
+};
 use crate::arm::{Arm, Elbow, Vec2, Vec3};
 use crate::error::Result;
 use crate::mujoco::Model;
@@ -197,31 +200,6 @@ impl Default for Fig6Config {
             duration: 0.4,
             rest: 0.1,
         }
-    }
-}
-
-/// The fig6 references: Rx, Rv by integrating (10) with the hand still, Ra, and q, qd, qdd by
-/// (4)-(6), sampled every dt.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Fig6Reference {
-    /// Rx_ref, rad.
-    pub rx: Vec<f64>,
-    /// Rv_ref, rad/s.
-    pub rv: Vec<f64>,
-    /// Ra_ref, rad/s^2.
-    pub ra: Vec<f64>,
-    /// The joint reference for the harness.
-    pub joints: Reference,
-}
-
-/// Ra_ref (rad/s^2) at time t (s) of the bang-bang profile of `amplitude` (rad/s^2) and
-/// `duration` (s) after `rest` (s): +A for T/4, -A for T/2, +A for T/4, 0 outside.
-pub(super) fn bang_bang(amplitude: f64, duration: f64, rest: f64, t: f64) -> f64 {
-    let u = (t - rest) / duration;
-    match u {
-        u if !(0.0..1.0).contains(&u) => 0.0,
-        u if !(0.25..0.75).contains(&u) => amplitude,
-        _ => -amplitude,
     }
 }
 

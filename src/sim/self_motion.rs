@@ -6,13 +6,37 @@
 
 use super::harness::{Outcome, Reference};
 use super::observer::quantise;
-use super::scenario::{bang_bang, Fig6Reference};
 use crate::error::Result;
 use crate::multibody::robot::Robot;
 use crate::multibody::task::{Task, TaskKind};
 use crate::multibody::V3;
 use nalgebra::DVector;
 use serde::Serialize;
+
+/// The fig6 references (either arm): Rx, Rv by integrating (10) with the hand still, Ra, and
+/// q, qd, qdd by (4)-(6), sampled every dt.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Fig6Reference {
+    /// Rx_ref, rad.
+    pub rx: Vec<f64>,
+    /// Rv_ref, rad/s.
+    pub rv: Vec<f64>,
+    /// Ra_ref, rad/s^2.
+    pub ra: Vec<f64>,
+    /// The joint reference for the harness.
+    pub joints: Reference,
+}
+
+/// Ra_ref (rad/s^2) at time t (s) of the bang-bang profile of `amplitude` (rad/s^2) and
+/// `duration` (s) after `rest` (s): +A for T/4, -A for T/2, +A for T/4, 0 outside.
+pub fn bang_bang(amplitude: f64, duration: f64, rest: f64, t: f64) -> f64 {
+    let u = (t - rest) / duration;
+    match u {
+        u if !(0.0..1.0).contains(&u) => 0.0,
+        u if !(0.25..0.75).contains(&u) => amplitude,
+        _ => -amplitude,
+    }
+}
 
 /// Settings of the self-motion scenario on a chain arm.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]

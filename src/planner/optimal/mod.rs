@@ -158,7 +158,8 @@ const SHRINK: f64 = 0.85;
 /// initial speed until feasible and infeasible speeds bracket it, then bisection to the
 /// resolution), and the motion extracted through them; where the extraction fails (the sets
 /// are an approximation on a grid), the speed is lowered by the resolution up to
-/// [`EXTRACTION_STEPS`] times.
+/// [`EXTRACTION_STEPS`] times, and below that searched again on extraction itself
+/// ([`extracted_below`]).
 pub fn optimal<A: ArmModel>(
     problem: &Problem<A>,
     config: &super::config::SearchConfig,
@@ -209,9 +210,53 @@ pub fn optimal<A: ArmModel>(
         });
         progress.outcome(sd, false, Some(&last));
     }
-    Err(crate::Error::Infeasible {
-        speed: top - EXTRACTION_STEPS as f64 * config.resolution,
-        s: last.s,
-        stop: last.stop,
+    let below = top - (EXTRACTION_STEPS + 1) as f64 * config.resolution;
+    let generated = extracted_below(problem, config, bins, below, progress).map_err(|e| {
+        match e {
+            // nothing extracted down to the lowest speed: the last failure of the sets' top
+            crate::Error::Infeasible { speed, .. } => crate::Error::Infeasible {
+                speed,
+                s: last.s,
+                stop: last.stop,
+            },
+            other => other,
+        }
+    })?;
+    stats.speeds += generated.1;
+    Ok(Found {
+        generated: generated.0,
+        stats,
     })
+}
+
+/// Where the sets hold states at speeds no motion is extracted through (they are tested at
+/// the samples, the extraction over every interval: a corner a few samples long can hide a
+/// torque peak between them), the highest speed at or below `first` (m/s) with a motion
+/// extracted: geometric steps down from `first` until one is, then bisection to the
+/// resolution. The motion and the speeds tried.
+fn extracted_below<A: ArmModel>(
+    problem: &Problem<A>,
+    config: &super::config::SearchConfig,
+    bins: usize,
+    first: f64,
+    progress: &dyn super::progress::Progress,
+) -> crate::Result<(super::motion::Generated<VectorOf<A::Point>>, usize)> {
+    let mut tried = 0;
+    let mut attempt = |sd: f64| {
+        tried += 1;
+        progress.speed(sd, 0);
+        let sets = sets_at(problem, sd, bins)?;
+        extract(problem, &sets.whole, &sets.v).ok_or(Failure {
+            s: 0.0,
+            stop: Stop::NotExtracted,
+        })
+    };
+    let schedule = Schedule::Geometric {
+        first,
+        up: GROWTH,
+        down: SHRINK,
+        lowest: config.lowest_speed,
+    };
+    let (_, generated) = fastest_speed(&schedule, config.resolution, progress, &mut attempt)?;
+    Ok((generated, tried))
 }

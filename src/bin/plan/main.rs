@@ -1,11 +1,12 @@
 //! `plan`: the planner's command-line front end.
 
+mod spatial;
+
 use clap::{ArgGroup, CommandFactory, Parser};
 use redundant_plan::arm::Arm;
 use redundant_plan::cad;
 use redundant_plan::mujoco::Model;
-use redundant_plan::multibody::placed::PlacedRobot;
-use redundant_plan::multibody::robot::{not_plannable, robot_for_planning, Robot};
+use redundant_plan::multibody::robot::{not_plannable, robot_for_planning};
 use redundant_plan::output::OutFile;
 use redundant_plan::path::HandPath;
 use redundant_plan::plan::{check::check, Plan};
@@ -289,79 +290,6 @@ fn model_of(cli: &Cli, path: &HandPath) -> PathBuf {
     path.model_file(cli.model.as_deref())
 }
 
-/// `plan` on an arm other than the Table I arm (`planar`: why that one refused the model):
-/// optimal or ra0, the plan checked by MuJoCo and written, its summary printed.
-fn run_plan_spatial(
-    cli: &Cli,
-    (model, file): (&Model, &Path),
-    path: &HandPath,
-    planar: Error,
-) -> Result<ExitCode, Error> {
-    let robot = robot_for_planning(model, file, planar)?;
-    let n = robot.chain.dof();
-    let only_planar = [
-        (cli.sets, "--sets takes"),
-        (cli.convergence, "--convergence takes"),
-    ];
-    if let Some((_, flag)) = only_planar.iter().find(|(on, _)| *on) {
-        return Err(Error::ArmNotPlannable {
-            model: file.to_path_buf(),
-            joints: n,
-            task: robot.task.name(),
-            what: flag,
-        });
-    }
-    let out = OutFile::new(&cli.output)?;
-    let config = config_of(cli, cli.method);
-    let progress = SpeedProgress::new(cli.quiet);
-    let t0 = Instant::now();
-    let planned = planner::plan_spatial::<7>(&robot, path, &config, &progress);
-    progress.finish();
-    let planned = planned?;
-    let secs = t0.elapsed().as_secs_f64();
-    let (plan, r) = planner::checked_plan_spatial(&planned, &config, file, path)?;
-    plan.write_to(&out)?;
-    println!(
-        "method {}: {:.4} m/s constant hand speed, planned in {secs:.2} s ({n} joints, {})",
-        plan.method,
-        plan.hand_speed,
-        file.display()
-    );
-    println!(
-        "  check by MuJoCo passed: nozzle within {:.2e} m of the path, axis within {:.1e} rad, speed error {:.1e}, tau error {:.1e} N m",
-        r.path_deviation_m, r.axis_error_rad, r.speed_error, r.tau_error
-    );
-    let list = |v: &[f64]| {
-        v.iter()
-            .map(|x| format!("{x:.3}"))
-            .collect::<Vec<_>>()
-            .join(" / ")
-    };
-    println!("  peak |tau|/limit per joint: {}", list(&r.torque_ratio));
-    println!("  peak |qd|/limit per joint: {}", list(&r.velocity_ratio));
-    println!(
-        "  {} samples ({:.3} s with ramps) written to {}",
-        plan.len(),
-        plan.len() as f64 * plan.dt,
-        cli.output.display()
-    );
-    Ok(ExitCode::SUCCESS)
-}
-
-/// `--info` on an arm other than the planar 3R one: what its model declares, and the path
-/// followed from its start key (refused where the path leaves its reach).
-fn info_robot(model: &Model, file: &Path, path: &HandPath) -> Result<ExitCode, Error> {
-    let robot = Robot::from_model(model)?;
-    print!(
-        "{}",
-        report::robot::robot_summary(&robot, &file.display().to_string())
-    );
-    let followed = PlacedRobot::new(&robot, path.spec.frame).follow(path, 1e-3)?;
-    print!("{}", report::path_summary_plain(path));
-    print!("{}", report::robot::follow_summary(&robot, &followed));
-    Ok(ExitCode::SUCCESS)
-}
-
 /// `--check`: the independent check of an existing plan (exit 1 when it fails).
 fn run_check(cli: &Cli, file: &Path) -> Result<ExitCode, Error> {
     let plan = Plan::read(file)?;
@@ -492,7 +420,7 @@ fn run(cli: &Cli, mode: Mode) -> Result<ExitCode, Error> {
                 Ok(arm) => arm,
                 // a 3-joint model the closed form refused is no other arm: its reason
                 Err(planar) if model.njnt() == 3 => return Err(planar),
-                Err(_) => return info_robot(&model, &file, &path),
+                Err(_) => return spatial::info_robot(&model, &file, &path),
             };
             print!("{}", report::arm_summary(&arm, &file.display().to_string()));
             print!("{}", report::path_summary(&path, &arm));
@@ -523,7 +451,7 @@ fn run(cli: &Cli, mode: Mode) -> Result<ExitCode, Error> {
                     let (arm, path) = planning((arm, path))?;
                     run_plan(cli, &arm, &path)
                 }
-                Err(planar) => run_plan_spatial(cli, (&model, &file), &path, planar),
+                Err(planar) => spatial::run_plan_spatial(cli, (&model, &file), &path, planar),
             }
         }
     }

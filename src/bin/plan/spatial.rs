@@ -1,0 +1,88 @@
+//! `plan` on an arm beyond the Table I arm (a chain read from its model): planning with
+//! optimal or ra0, checked by MuJoCo alone, and `--info`.
+
+use super::{config_of, Cli};
+use redundant_plan::mujoco::Model;
+use redundant_plan::multibody::placed::PlacedRobot;
+use redundant_plan::multibody::robot::{robot_for_planning, Robot};
+use redundant_plan::output::OutFile;
+use redundant_plan::path::HandPath;
+use redundant_plan::planner;
+use redundant_plan::report::{self, progress::SpeedProgress};
+use redundant_plan::Error;
+use std::path::Path;
+use std::process::ExitCode;
+use std::time::Instant;
+
+/// `plan` on an arm other than the Table I arm (`planar`: why that one refused the model):
+/// optimal or ra0, the plan checked by MuJoCo and written, its summary printed.
+pub(super) fn run_plan_spatial(
+    cli: &Cli,
+    (model, file): (&Model, &Path),
+    path: &HandPath,
+    planar: Error,
+) -> Result<ExitCode, Error> {
+    let robot = robot_for_planning(model, file, planar)?;
+    let n = robot.chain.dof();
+    let only_planar = [
+        (cli.sets, "--sets takes"),
+        (cli.convergence, "--convergence takes"),
+    ];
+    if let Some((_, flag)) = only_planar.iter().find(|(on, _)| *on) {
+        return Err(Error::ArmNotPlannable {
+            model: file.to_path_buf(),
+            joints: n,
+            task: robot.task.name(),
+            what: flag,
+        });
+    }
+    let out = OutFile::new(&cli.output)?;
+    let config = config_of(cli, cli.method);
+    let progress = SpeedProgress::new(cli.quiet);
+    let t0 = Instant::now();
+    let planned = planner::plan_spatial::<7>(&robot, path, &config, &progress);
+    progress.finish();
+    let planned = planned?;
+    let secs = t0.elapsed().as_secs_f64();
+    let (plan, r) = planner::checked_plan_spatial(&planned, &config, file, path)?;
+    plan.write_to(&out)?;
+    println!(
+        "method {}: {:.4} m/s constant hand speed, planned in {secs:.2} s ({n} joints, {})",
+        plan.method,
+        plan.hand_speed,
+        file.display()
+    );
+    println!(
+        "  check by MuJoCo passed: nozzle within {:.2e} m of the path, axis within {:.1e} rad, speed error {:.1e}, tau error {:.1e} N m",
+        r.path_deviation_m, r.axis_error_rad, r.speed_error, r.tau_error
+    );
+    let list = |v: &[f64]| {
+        v.iter()
+            .map(|x| format!("{x:.3}"))
+            .collect::<Vec<_>>()
+            .join(" / ")
+    };
+    println!("  peak |tau|/limit per joint: {}", list(&r.torque_ratio));
+    println!("  peak |qd|/limit per joint: {}", list(&r.velocity_ratio));
+    println!(
+        "  {} samples ({:.3} s with ramps) written to {}",
+        plan.len(),
+        plan.len() as f64 * plan.dt,
+        cli.output.display()
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `--info` on an arm other than the planar 3R one: what its model declares, and the path
+/// followed from its start key (refused where the path leaves its reach).
+pub(super) fn info_robot(model: &Model, file: &Path, path: &HandPath) -> Result<ExitCode, Error> {
+    let robot = Robot::from_model(model)?;
+    print!(
+        "{}",
+        report::robot::robot_summary(&robot, &file.display().to_string())
+    );
+    let followed = PlacedRobot::new(&robot, path.spec.frame).follow(path, 1e-3)?;
+    print!("{}", report::path_summary_plain(path));
+    print!("{}", report::robot::follow_summary(&robot, &followed));
+    Ok(ExitCode::SUCCESS)
+}
