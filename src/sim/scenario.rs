@@ -8,7 +8,7 @@ use super::harness::{run, Outcome, Record, Reference};
 use super::observer::quantise;
 pub use super::self_motion::Fig6Reference;
 use super::self_motion::{
-    bang_bang, self_motion_estimates, self_motion_reference, SelfMotionConfig,
+    bang_bang, rk4_step, self_motion_estimates, self_motion_reference, SelfMotionConfig,
 };
 use crate::arm::{Arm, Elbow, Vec2, Vec3};
 use crate::error::Result;
@@ -214,38 +214,23 @@ pub fn fig6_reference(arm: &Arm, c: &Fig6Config, dt: f64) -> Result<Fig6Referenc
     let n = ((c.duration + 2.0 * c.rest) / dt).round() as usize;
     let point = |rx: f64, rv: f64| RedundantPoint::new(arm, &sigma, &task, rx, rv, c.elbow);
     let (mut rx, mut rv) = (c.rx0, 0.0);
-    let mut out = Fig6Reference {
-        rx: vec![],
-        rv: vec![],
-        ra: vec![],
-        joints: Reference {
-            dt,
-            q: vec![],
-            qd: vec![],
-            qdd: vec![],
-            tau: vec![],
-        },
-    };
+    let mut out = Fig6Reference::empty(dt);
     for k in 0..=n {
         let ra = bang_bang(c.amplitude, c.duration, c.rest, k as f64 * dt);
         let p = point(rx, rv)?;
-        out.rx.push(rx);
-        out.rv.push(rv);
-        out.ra.push(ra);
-        out.joints.q.push(p.config.q().as_slice().to_vec());
-        out.joints.qd.push(p.qd.as_slice().to_vec());
-        out.joints
-            .qdd
-            .push(p.joint_acceleration(ra).as_slice().to_vec());
-        out.joints.tau.push(p.torque(ra).as_slice().to_vec());
+        let (q, qdd, tau) = (p.config.q(), p.joint_acceleration(ra), p.torque(ra));
+        out.push(
+            [rx, rv, ra],
+            [
+                q.as_slice(),
+                p.qd.as_slice(),
+                qdd.as_slice(),
+                tau.as_slice(),
+            ],
+        );
         // RK4 of (10) over one sample with Ra held
         let f = |x: [f64; 2]| point(x[0], x[1]).map(|p| p.state_derivative(ra));
-        let k1 = f([rx, rv])?;
-        let k2 = f([rx + 0.5 * dt * k1[0], rv + 0.5 * dt * k1[1]])?;
-        let k3 = f([rx + 0.5 * dt * k2[0], rv + 0.5 * dt * k2[1]])?;
-        let k4 = f([rx + dt * k3[0], rv + dt * k3[1]])?;
-        rx += dt / 6.0 * (k1[0] + 2.0 * k2[0] + 2.0 * k3[0] + k4[0]);
-        rv += dt / 6.0 * (k1[1] + 2.0 * k2[1] + 2.0 * k3[1] + k4[1]);
+        [rx, rv] = rk4_step([rx, rv], dt, f([rx, rv])?, f)?;
     }
     Ok(out)
 }

@@ -27,6 +27,56 @@ pub struct Fig6Reference {
     pub joints: Reference,
 }
 
+impl Fig6Reference {
+    /// No samples yet, at sample period dt (s).
+    pub fn empty(dt: f64) -> Fig6Reference {
+        Fig6Reference {
+            rx: vec![],
+            rv: vec![],
+            ra: vec![],
+            joints: Reference {
+                dt,
+                q: vec![],
+                qd: vec![],
+                qdd: vec![],
+                tau: vec![],
+            },
+        }
+    }
+
+    /// One sample: the state (Rx rad, Rv rad/s, Ra rad/s^2) and the joints' q, qd, qdd, tau
+    /// (n each; rad, rad/s, rad/s^2, N m).
+    pub fn push(&mut self, state: [f64; 3], joints: [&[f64]; 4]) {
+        let [rx, rv, ra] = state;
+        self.rx.push(rx);
+        self.rv.push(rv);
+        self.ra.push(ra);
+        let [q, qd, qdd, tau] = joints.map(<[f64]>::to_vec);
+        self.joints.q.push(q);
+        self.joints.qd.push(qd);
+        self.joints.qdd.push(qdd);
+        self.joints.tau.push(tau);
+    }
+}
+
+/// One RK4 step of length dt (s) of (10) from x = (Rx, Rv) with Ra held: k1 the rate at x,
+/// `f` the rate at any state.
+pub fn rk4_step(
+    x: [f64; 2],
+    dt: f64,
+    k1: [f64; 2],
+    f: impl Fn([f64; 2]) -> Result<[f64; 2]>,
+) -> Result<[f64; 2]> {
+    let [rx, rv] = x;
+    let k2 = f([rx + 0.5 * dt * k1[0], rv + 0.5 * dt * k1[1]])?;
+    let k3 = f([rx + 0.5 * dt * k2[0], rv + 0.5 * dt * k2[1]])?;
+    let k4 = f([rx + dt * k3[0], rv + dt * k3[1]])?;
+    Ok([
+        rx + dt / 6.0 * (k1[0] + 2.0 * k2[0] + 2.0 * k3[0] + k4[0]),
+        rv + dt / 6.0 * (k1[1] + 2.0 * k2[1] + 2.0 * k3[1] + k4[1]),
+    ])
+}
+
 /// Ra_ref (rad/s^2) at time t (s) of the bang-bang profile of `amplitude` (rad/s^2) and
 /// `duration` (s) after `rest` (s): +A for T/4, -A for T/2, +A for T/4, 0 outside.
 pub fn bang_bang(amplitude: f64, duration: f64, rest: f64, t: f64) -> f64 {
@@ -145,36 +195,17 @@ pub fn self_motion_reference(
     };
     let n = ((c.duration + 2.0 * c.rest) / dt).round() as usize;
     let (mut rx, mut rv, mut q) = (robot.rx(&key), 0.0, key);
-    let mut out = Fig6Reference {
-        rx: vec![],
-        rv: vec![],
-        ra: vec![],
-        joints: Reference {
-            dt,
-            q: vec![],
-            qd: vec![],
-            qdd: vec![],
-            tau: vec![],
-        },
-    };
+    let mut out = Fig6Reference::empty(dt);
     for k in 0..=n {
         let ra = bang_bang(c.amplitude, c.duration, c.rest, k as f64 * dt);
         let p = held.point(rx, rv, ra, &q)?;
-        out.rx.push(rx);
-        out.rv.push(rv);
-        out.ra.push(ra);
-        out.joints.q.push(p.q.clone());
-        out.joints.qd.push(p.qd.as_slice().to_vec());
-        out.joints.qdd.push(p.qdd.as_slice().to_vec());
-        out.joints.tau.push(p.tau.as_slice().to_vec());
+        out.push(
+            [rx, rv, ra],
+            [&p.q, p.qd.as_slice(), p.qdd.as_slice(), p.tau.as_slice()],
+        );
         // RK4 of (10) over one sample with Ra held
         let f = |x: [f64; 2]| held.point(x[0], x[1], ra, &p.q).map(|s| s.rate);
-        let k1 = p.rate;
-        let k2 = f([rx + 0.5 * dt * k1[0], rv + 0.5 * dt * k1[1]])?;
-        let k3 = f([rx + 0.5 * dt * k2[0], rv + 0.5 * dt * k2[1]])?;
-        let k4 = f([rx + dt * k3[0], rv + dt * k3[1]])?;
-        rx += dt / 6.0 * (k1[0] + 2.0 * k2[0] + 2.0 * k3[0] + k4[0]);
-        rv += dt / 6.0 * (k1[1] + 2.0 * k2[1] + 2.0 * k3[1] + k4[1]);
+        [rx, rv] = rk4_step([rx, rv], dt, p.rate, f)?;
         q = p.q;
     }
     Ok(out)
