@@ -252,3 +252,37 @@ fn configurations_beyond_the_seed_table_are_refused() {
         .unwrap_err();
     assert!(e.to_string().contains("start key's branch"), "{e}");
 }
+
+#[test]
+fn a_defect_inside_a_1_mm_corner_still_fails_the_mujoco_check() {
+    use redundant_plan::planner::{checked_plan_spatial, plan_spatial, PlannerConfig, Quiet};
+    // the short path with a 1 mm corner, turned across the reach (as paths/iiwa_tight.json)
+    let text = std::fs::read_to_string(common::root().join("paths/iiwa_tight.json")).unwrap();
+    let mut spec: serde_json::Value = serde_json::from_str(&text).unwrap();
+    spec["segments"] = serde_json::json!([
+        {"line": 0.02}, {"arc": {"radius": 0.001, "angle_deg": 90}}, {"line": 0.02}
+    ]);
+    let path = HandPath::from_json(&spec.to_string(), "short tight path").unwrap();
+    let (_, robot, _) = setup();
+    let file = common::root().join("models/iiwa14.xml");
+    let config = PlannerConfig {
+        method: redundant_plan::planner::Method::Optimal,
+        bins: 16,
+        ..PlannerConfig::default()
+    };
+    let planned = plan_spatial::<7>(&robot, &path, &config, &Quiet).unwrap();
+    let (plan, _) = checked_plan_spatial(&planned, &config, &file, &path).unwrap();
+    // a sample in the middle of the arc (0.02 m to 0.02 + 1.57 mm)
+    let k = (0..plan.len())
+        .find(|&k| plan.s[k] > 0.0205 && plan.s[k] < 0.0211)
+        .expect("a sample inside the corner");
+    let check = redundant_plan::plan::spatial_check::check_spatial;
+    let mut bent = plan.clone();
+    bent.qd[k][1] += 1e-2;
+    let e = check(&bent, &file).unwrap_err().to_string();
+    assert!(e.contains("does not integrate"), "{e}");
+    let mut off = plan.clone();
+    off.q[k][1] += 1e-4;
+    let e = check(&off, &file).unwrap_err().to_string();
+    assert!(e.contains("q does not integrate qd"), "{e}");
+}

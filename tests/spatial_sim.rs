@@ -1,5 +1,5 @@
 //! The harness on the KUKA iiwa (7 joints, a pose task): the hand as the harness measures it
-//! agrees with MuJoCo's site; the default plan of the shipped path passes the torque gate with
+//! agrees with MuJoCo's site; the shipped path's plan (16 bins) passes the torque gate at the default margin with
 //! the hand on the path; the gate fails when the servo gains make the loop chatter; an arm
 //! without servo gains is refused by name; the results folder has n joints' columns.
 
@@ -23,7 +23,9 @@ fn setup() -> (Model, SimArm, HandPath) {
     (model, arm, path)
 }
 
-/// The shipped iiwa path planned with the default settings (optimal, margin 0.1, 64 bins).
+/// The shipped iiwa path planned by optimal at the default margin (0.1) with 16 bins: the
+/// same 0.3305 m/s as the default 64 bins (measured: 29 s against 84 s, release), to keep CI
+/// within its budget.
 fn default_plan() -> &'static Plan {
     static P: OnceLock<Plan> = OnceLock::new();
     P.get_or_init(|| {
@@ -34,6 +36,7 @@ fn default_plan() -> &'static Plan {
         // the command line's default method (the library's is the paper's own)
         let config = PlannerConfig {
             method: Method::Optimal,
+            bins: 16,
             ..PlannerConfig::default()
         };
         let planned = plan_spatial::<7>(&robot, &path, &config, &Quiet).unwrap();
@@ -70,7 +73,7 @@ fn the_hand_the_harness_measures_is_mujocos_site_in_the_work_frame() {
 }
 
 #[test]
-fn the_iiwa_default_plan_passes_the_gate_with_the_hand_on_the_path() {
+fn the_iiwa_path_plan_passes_the_gate_at_the_default_margin_with_the_hand_on_the_path() {
     let (model, arm, _) = setup();
     let plan = default_plan();
     let (out, s) = fig8(&model, &arm, plan, &HarnessConfig::default()).unwrap();

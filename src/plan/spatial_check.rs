@@ -100,8 +100,6 @@ struct Checker<'a, 'm> {
     jumps: Vec<f64>,
     /// max |qdd| over the plan (at least 1), rad/s^2: the scale of the qd residuals.
     qdd_max: f64,
-    /// max |qd| over the plan, rad/s.
-    qd_max: f64,
     r: SpatialReport,
 }
 
@@ -131,7 +129,6 @@ pub fn check_spatial(plan: &Plan, model_file: &std::path::Path) -> Result<Spatia
         plan,
         jumps: path.curvature_jumps(),
         qdd_max,
-        qd_max: plan.qd.iter().flatten().fold(0.0f64, |m, x| m.max(x.abs())),
         path,
         frame: plan.path.frame.unwrap_or(WorkFrame::BASE),
         site,
@@ -260,18 +257,12 @@ impl Checker<'_, '_> {
         Ok(())
     }
 
-    /// Interval k: (q_k+1 - q_k) / dt against (qd_k + qd_k+1) / 2 (to [`tol::Q_FD`], or
-    /// [`tol::Q_FD_JUMP`] across a curvature jump), and (qd_k+1 - qd_k) / dt against
-    /// (qdd_k + qdd_end) / 2, qdd_end = qdd_k+1 - U_k+1 (Ra_k+1 - Ra_k) the acceleration at the
-    /// interval's end with Ra_k still held (to [`tol::QD_FD`] of max |qdd| inside the path
-    /// phase, plus the rule's own error on a turn, [`Checker::turning_error`]; on the ramps
-    /// against qdd_k alone, to [`tol::RAMP_QD_FD`]; not across a curvature jump, where the
-    /// acceleration jumps inside the interval).
-    /// The trapezoid rule's own error over interval k on a turn, relative to max |qdd| (and,
-    /// for q against qd, to max |qd|): the joints' rates turn with the hand's tangent at omega = v kappa (kappa the larger
-    /// |curvature| at the interval's ends), and for qdd ~ A sin(omega t) the rule's error is
-    /// A (omega dt)^2 / 12. 2.3e-3 on a 2 mm arc at 0.33 m/s and 1 ms; 9e-5 on the iiwa's 10 mm
-    /// corners.
+    /// The trapezoid rule's own error over interval k on a turn, relative to the rate's
+    /// amplitude A (max |qdd| for qd against qdd, the interval's largest |qd| for q against qd):
+    /// the joints' rates turn with the hand's tangent at omega = v kappa (kappa the larger
+    /// |curvature| at the interval's ends), and for a rate A sin(omega t) the rule's error is
+    /// A (omega dt)^2 / 12. 2.3e-3 on a 2 mm arc at 0.33 m/s and 1 ms; 7.1e-3 on a 1 mm arc at
+    /// 0.29 m/s; 9e-5 on the iiwa's 10 mm corners.
     fn turning_error(&self, k: usize) -> f64 {
         let plan = self.plan;
         let kappa = [plan.s[k], plan.s[k + 1]]
@@ -282,6 +273,13 @@ impl Checker<'_, '_> {
         (plan.hand_speed * kappa * plan.dt).powi(2) / 12.0
     }
 
+    /// Interval k: (q_k+1 - q_k) / dt against (qd_k + qd_k+1) / 2 (to [`tol::Q_FD`], or
+    /// [`tol::Q_FD_JUMP`] across a curvature jump), and (qd_k+1 - qd_k) / dt against
+    /// (qdd_k + qdd_end) / 2, qdd_end = qdd_k+1 - U_k+1 (Ra_k+1 - Ra_k) the acceleration at the
+    /// interval's end with Ra_k still held (to [`tol::QD_FD`] of max |qdd| inside the path
+    /// phase, plus the rule's own error on a turn, [`Checker::turning_error`]; on the ramps
+    /// against qdd_k alone, to [`tol::RAMP_QD_FD`]; not across a curvature jump, where the
+    /// acceleration jumps inside the interval).
     fn integration(&mut self, k: usize) -> Result<()> {
         let plan = self.plan;
         if k + 1 >= plan.len() {
@@ -297,11 +295,12 @@ impl Checker<'_, '_> {
             .map(|i| ((q1[i] - q0[i]) / plan.dt - 0.5 * (v0[i] + v1[i])).abs())
             .fold(0.0, f64::max);
         self.r.q_fd_error = self.r.q_fd_error.max(e);
-        // on a turn the rule's own error, relative as for qdd, scaled by the largest |qd|
+        // on a turn the rule's own error, scaled by the interval's largest |qd|
+        let qd_here = v0.iter().chain(v1).fold(0.0f64, |m, x| m.max(x.abs()));
         let q_tol = if jump {
             tol::Q_FD_JUMP
         } else {
-            tol::Q_FD + self.turning_error(k) * self.qd_max
+            tol::Q_FD + self.turning_error(k) * qd_here
         };
         if !within(e, q_tol) {
             let detail = format!("{e:.3e} rad/s");

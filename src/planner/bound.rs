@@ -2,7 +2,7 @@
 //! for which some (elbow branch, Rx, Rv) keeps every limit at that point alone, with some
 //! admissible Ra ((13) non-empty and (14) holding), ignoring continuity. Its minimum over s
 //! bounds what any planner can reach on the path. The sup over (Rx, Rv) is found on a grid
-//! (both branches, Rx every 2 degrees, Rv over [F_v, G_v] in 24 steps) refined locally around
+//! (the branches the arm has, Rx every 2 degrees, Rv over [F_v, G_v] in 24 steps) refined locally around
 //! the best point, so it is a numerical estimate of the bound, not a proof.
 
 use super::model::{ArmModel, LimitsOf, ModelConfig, ModelPoint, VectorOf};
@@ -104,7 +104,8 @@ fn best_margin<A: ArmModel>(u: &Under<A>, s: f64, left: bool, sd: f64) -> (f64, 
         rx: 0.0,
         rv: 0.0,
     };
-    // the widest empty Rv interval of the joint speeds (rad/s) and the joint setting it
+    // the least empty Rv interval of the joint speeds (its width, rad/s, the largest of the
+    // negative ones) and the joint setting its lower end (else its upper)
     let mut closest = (f64::NEG_INFINITY, None);
     for elbow in Elbow::BOTH {
         for rx in super::problem::rx_grid(RX_GRID) {

@@ -176,17 +176,20 @@ pub fn plan_spatial<const N: usize>(
     progress: &dyn Progress,
 ) -> Result<Planned<nalgebra::SVector<f64, N>>> {
     check_config(config)?;
+    let refused = || crate::Error::MethodNotForArm {
+        method: config.method.name(),
+        joints: N,
+    };
+    // the paper's methods are refused before the seed table is built
+    if matches!(config.method, Method::Proposed | Method::Previous) {
+        return Err(refused());
+    }
     let arm = spatial::SpatialArm::<N>::new(robot, path)?;
     let problem = Problem::of(&arm, path, &config.search, arm.sigma());
     let found = match config.method {
         Method::Ra0 => baselines::ra0(&problem, &config.search, progress)?,
         Method::Optimal => optimal::optimal(&problem, &config.search, config.bins, progress)?,
-        Method::Proposed | Method::Previous => {
-            return Err(crate::Error::MethodNotForArm {
-                method: config.method.name(),
-                joints: N,
-            })
-        }
+        Method::Proposed | Method::Previous => return Err(refused()),
     };
     Ok(Planned::of(
         found,

@@ -100,7 +100,8 @@ pub struct SelfMotionConfig {
 }
 
 impl Default for SelfMotionConfig {
-    /// 2 rad/s^2 over 1 s: Rv peaks at A T / 4 = 0.5 rad/s, Rx swings by A T^2 / 16 = 0.125 rad.
+    /// 2 rad/s^2 over 1 s: Rv peaks at A T / 4 = 0.5 rad/s, and Rx swings by Sigma . U times
+    /// A T^2 / 16 = 0.125 rad (0.083 rad on the iiwa).
     fn default() -> Self {
         SelfMotionConfig {
             amplitude: 2.0,

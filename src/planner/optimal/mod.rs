@@ -185,10 +185,6 @@ pub fn optimal<A: ArmModel>(
     let sets_progress = SetsProgress(progress);
     let (top, sets) = fastest_speed(&schedule, config.resolution, &sets_progress, &mut try_at)?;
     let mut sets = Ok(sets);
-    let mut last = Failure {
-        s: 0.0,
-        stop: Stop::NotExtracted,
-    };
     for i in 0..=EXTRACTION_STEPS {
         let sd = top - i as f64 * config.resolution;
         if i > 0 {
@@ -204,59 +200,71 @@ pub fn optimal<A: ArmModel>(
             progress.outcome(sd, true, None);
             return Ok(Found { generated, stats });
         }
-        last = sets.as_ref().err().copied().unwrap_or(Failure {
+        let last = sets.as_ref().err().copied().unwrap_or(Failure {
             s: 0.0,
             stop: Stop::NotExtracted,
         });
         progress.outcome(sd, false, Some(&last));
     }
-    let below = top - (EXTRACTION_STEPS + 1) as f64 * config.resolution;
-    let generated = extracted_below(problem, config, bins, below, progress).map_err(|e| {
-        match e {
-            // nothing extracted down to the lowest speed: the last failure of the sets' top
-            crate::Error::Infeasible { speed, .. } => crate::Error::Infeasible {
-                speed,
-                s: last.s,
-                stop: last.stop,
-            },
-            other => other,
-        }
-    })?;
-    stats.speeds += generated.1;
-    Ok(Found {
-        generated: generated.0,
-        stats,
-    })
+    // the fastest speed tried without a motion bounds the search from above
+    let failed = top - EXTRACTION_STEPS as f64 * config.resolution;
+    let (generated, tried) = extracted_below(problem, config, bins, failed, progress)?;
+    stats.speeds += tried;
+    Ok(Found { generated, stats })
 }
+
+/// The lowest speed [`extracted_below`] tries, as a share of the speed it starts below.
+const EXTRACTION_FLOOR: f64 = 0.5;
 
 /// Where the sets hold states at speeds no motion is extracted through (they are tested at
 /// the samples, the extraction over every interval: a corner a few samples long can hide a
-/// torque peak between them), the highest speed at or below `first` (m/s) with a motion
-/// extracted: geometric steps down from `first` until one is, then bisection to the
-/// resolution. The motion and the speeds tried.
+/// torque peak between them), the highest speed below `failed` (m/s, where nothing was
+/// extracted) with a motion extracted: steps down by [`SHRINK`] from `failed` until one is
+/// (not below [`EXTRACTION_FLOOR`] times `failed`), then bisection between it and the last
+/// speed that failed, to the resolution. The motion and the speeds tried; infeasible, with
+/// the last failure, when nothing is extracted down to the floor.
 fn extracted_below<A: ArmModel>(
     problem: &Problem<A>,
     config: &super::config::SearchConfig,
     bins: usize,
-    first: f64,
+    failed: f64,
     progress: &dyn super::progress::Progress,
 ) -> crate::Result<(super::motion::Generated<VectorOf<A::Point>>, usize)> {
     let mut tried = 0;
     let mut attempt = |sd: f64| {
         tried += 1;
         progress.speed(sd, 0);
-        let sets = sets_at(problem, sd, bins)?;
-        extract(problem, &sets.whole, &sets.v).ok_or(Failure {
-            s: 0.0,
-            stop: Stop::NotExtracted,
-        })
+        let r = sets_at(problem, sd, bins).and_then(|sets| {
+            extract(problem, &sets.whole, &sets.v).ok_or(Failure {
+                s: 0.0,
+                stop: Stop::NotExtracted,
+            })
+        });
+        progress.outcome(sd, r.is_ok(), r.as_ref().err());
+        r
     };
-    let schedule = Schedule::Geometric {
-        first,
-        up: GROWTH,
-        down: SHRINK,
-        lowest: config.lowest_speed,
+    let floor = (EXTRACTION_FLOOR * failed).max(config.lowest_speed);
+    let (mut bad, mut sd) = (failed, failed * SHRINK);
+    let (mut good, mut found) = loop {
+        match attempt(sd) {
+            Ok(g) => break (sd, g),
+            Err(f) if sd * SHRINK < floor => {
+                return Err(crate::Error::Infeasible {
+                    speed: sd,
+                    s: f.s,
+                    stop: f.stop,
+                })
+            }
+            Err(_) => (bad, sd) = (sd, sd * SHRINK),
+        }
     };
-    let (_, generated) = fastest_speed(&schedule, config.resolution, progress, &mut attempt)?;
-    Ok((generated, tried))
+    // bisection between the fastest extracted and the slowest failed speed
+    while bad - good > config.resolution {
+        let mid = 0.5 * (good + bad);
+        match attempt(mid) {
+            Ok(g) => (good, found) = (mid, g),
+            Err(_) => bad = mid,
+        }
+    }
+    Ok((found, tried))
 }
