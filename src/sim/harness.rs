@@ -141,24 +141,29 @@ struct Loop {
 impl Loop {
     /// Every joint's servo settings from the harness settings (their gains filled in for the
     /// arm, [`HarnessConfig::for_arm`]), the arm's motor peaks and the physics step h (s).
-    fn per_joint(config: &HarnessConfig, arm: &SimArm, h: f64) -> Vec<Loop> {
+    fn per_joint(config: &HarnessConfig, arm: &SimArm, h: f64) -> Result<Vec<Loop>> {
         // 1 - exp(-h / lag): the share of the gap a first-order lag closes in one step
         let lag = if config.current_lag > 0.0 {
             1.0 - (-h / config.current_lag).exp()
         } else {
             1.0
         };
-        let gains = |g: &Option<Vec<f64>>, j: usize| g.as_ref().map_or(0.0, |g| g[j]);
-        (0..arm.joints())
+        // the gains resolved for the arm: n values each (no silent zero gain)
+        let missing = || Error::ServoGainsMissing {
+            joints: arm.joints(),
+        };
+        let kp = config.velocity_kp.as_ref().ok_or_else(missing)?;
+        let ki = config.velocity_ki.as_ref().ok_or_else(missing)?;
+        Ok((0..arm.joints())
             .map(|j| Loop {
-                kp: gains(&config.velocity_kp, j),
-                ki: gains(&config.velocity_ki, j),
+                kp: kp[j],
+                ki: ki[j],
                 peak: arm.peak_torque[j],
                 lag,
                 h,
                 counts: config.encoder_counts,
             })
-            .collect()
+            .collect())
     }
 }
 
@@ -245,7 +250,7 @@ pub fn run(
     data.qpos_mut().copy_from_slice(&q0);
     data.qvel_mut().fill(0.0);
     data.forward()?;
-    let loops = Loop::per_joint(config, arm, h);
+    let loops = Loop::per_joint(config, arm, h)?;
     let mut servos: Vec<Servo> = q0
         .iter()
         .map(|&q| Servo {
