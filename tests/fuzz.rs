@@ -362,6 +362,10 @@ fn mutated_files_through_the_binaries_exit_2_in_one_line_or_run_whole() {
                     "in.txt".into(),
                     "-o".into(),
                     "out/plan.json".into(),
+                    // the paper's method: an accepted mutant plans in under a second
+                    // (optimal takes ~14 s on the 45 mm line in the test profile)
+                    "--method".into(),
+                    "proposed".into(),
                     "--quiet".into(),
                 ],
             ),
