@@ -146,14 +146,6 @@ pub enum Error {
         /// What does not take it.
         what: &'static str,
     },
-    /// A method built for the Table I arm asked of another arm.
-    #[error("--method {method} is the paper's search, built for the 3-joint planar arm; on a {joints}-joint arm use --method optimal (the default) or ra0")]
-    MethodNotForArm {
-        /// The method's name.
-        method: &'static str,
-        /// Joints n.
-        joints: usize,
-    },
     /// A harness for an arm with no velocity-loop gains: neither its settings nor its model
     /// give them (only the Table I arm has defaults).
     #[error("no velocity-loop gains for this {joints}-joint arm: declare <numeric name=\"servo_kp\"> and <numeric name=\"servo_ki\"> in its model, or velocity_kp and velocity_ki in the harness settings (--config)")]

@@ -291,11 +291,9 @@ fn every_plan_stays_below_the_pointwise_bound() {
 #[test]
 fn automatic_sections_cover_the_corners_of_the_frame() {
     let (arm, path) = setup();
-    let sections = redundant_plan::planner::auto::partition(
-        &arm,
-        &path,
-        &redundant_plan::planner::SearchConfig::default(),
-    );
+    let config = redundant_plan::planner::SearchConfig::default();
+    let problem = redundant_plan::planner::Problem::new(&arm, &path, &config);
+    let sections = redundant_plan::planner::auto::partition(&problem, &config);
     assert_eq!(sections[0].s0, 0.0);
     assert_eq!(sections.last().unwrap().s1, path.length);
     for w in sections.windows(2) {

@@ -12,21 +12,22 @@ use super::difficult::find_path_or_natural;
 use super::easy::{
     connect, follow_path, forward_reference, run_in, run_out, BackPath, Surface, Tried,
 };
+use super::model::{ArmModel, VectorOf};
 use super::motion::{first_with_ramps, ramp_in_feasible, Generated};
 use super::problem::{start_grid, Problem};
 use super::progress::Progress;
 use super::step::{Node, State, Step, Stepper};
 use super::stop::{Failure, Stop};
 use super::track::Track;
-use crate::arm::Elbow;
+use crate::arm::{Elbow, Vec3};
 use crate::plan::{Section, SectionKind};
 use rayon::prelude::*;
 
 /// The outcome at one speed.
 #[derive(Debug, Clone)]
-pub struct Attempt {
+pub struct Attempt<V = Vec3> {
     /// A complete motion (its chain and the motion generated with ramps), when one was found.
-    pub generated: Option<Generated>,
+    pub generated: Option<Generated<V>>,
     /// Per difficult section, the edge states whose path joined the motion from s0 (the
     /// previous ones where the search did not get that far).
     pub alive: Vec<Vec<EdgeState>>,
@@ -36,11 +37,11 @@ pub struct Attempt {
 
 /// A piece of motion from s0 to the end of a difficult section.
 #[derive(Debug, Clone)]
-struct Piece {
+struct Piece<P> {
     prev: Option<usize>,
     start: Option<State>,
     ras: Vec<f64>,
-    end: Node,
+    end: Node<P>,
     edge: EdgeState,
 }
 
@@ -56,9 +57,9 @@ struct Link {
 }
 
 /// The outcome of one edge state ([`Ctx::try_edge`]).
-struct EdgeTry {
+struct EdgeTry<P> {
     /// The piece through the section, or where and why it stopped.
-    piece: Result<Piece, Failure>,
+    piece: Result<Piece<P>, Failure>,
     /// Whether the difficult path got through the section (the paper's survivors).
     survived: bool,
     /// Connections and surfaces tried.
@@ -76,18 +77,18 @@ struct Nearest<'a> {
 }
 
 /// How a difficult section is entered.
-enum Entry<'p> {
+enum Entry<'p, P> {
     /// From rest-free s0 through an easy section (`true`) or directly at s0 (`false`).
     Start { through_easy: bool },
     /// From these pieces through the easy section before it.
-    From(Pieces<'p>),
+    From(Pieces<'p, P>),
 }
 
 /// The pieces that reach the end of the previous difficult section: arena indices and each
 /// one's natural path (forward reference) over the easy section.
-struct Pieces<'p> {
+struct Pieces<'p, P> {
     /// Every piece of the attempt so far.
-    arena: &'p [Piece],
+    arena: &'p [Piece<P>],
     /// Indices into `arena` of the pieces that reach the section.
     ids: &'p [usize],
     /// Per id, its natural path to the section's start (None where it breaks a limit).
@@ -96,25 +97,30 @@ struct Pieces<'p> {
 
 /// One difficult section as an attempt runs it: samples k0..k1 and how it is entered.
 #[derive(Clone, Copy)]
-struct Span<'e> {
+struct Span<'e, P> {
     /// First sample of the section.
     k0: usize,
     /// Last sample of the section (n for the last one).
     k1: usize,
     /// How the section is entered.
-    entry: &'e Entry<'e>,
+    entry: &'e Entry<'e, P>,
 }
 
-struct Ctx<'a> {
-    problem: &'a Problem<'a>,
+struct Ctx<'a, A: ArmModel> {
+    problem: &'a Problem<'a, A>,
     track: &'a Track,
     config: &'a SearchConfig,
 }
 
-impl Ctx<'_> {
+impl<A: ArmModel> Ctx<'_, A> {
     /// The pieces `ids` of `arena` that reach sample k0, with their natural paths over the
     /// easy section before it (their forward references).
-    fn pieces<'p>(&self, arena: &'p [Piece], ids: &'p [usize], k0: usize) -> Pieces<'p> {
+    fn pieces<'p>(
+        &self,
+        arena: &'p [Piece<A::Point>],
+        ids: &'p [usize],
+        k0: usize,
+    ) -> Pieces<'p, A::Point> {
         let refs = ids
             .par_iter()
             .map(|&p| forward_reference(&self.stepper(arena[p].edge.elbow), &arena[p].end, k0))
@@ -125,7 +131,13 @@ impl Ctx<'_> {
     /// The complete chains at speed sd (m/s) of the pieces `ids` that end the last difficult
     /// section: with the natural path to the free end when an easy section follows
     /// (`last_easy`).
-    fn free_ends(&self, arena: &[Piece], ids: &[usize], last_easy: bool, sd: f64) -> Vec<Chain> {
+    fn free_ends(
+        &self,
+        arena: &[Piece<A::Point>],
+        ids: &[usize],
+        last_easy: bool,
+        sd: f64,
+    ) -> Vec<Chain> {
         let n = self.track.intervals();
         ids.iter()
             .filter_map(|&p| {
@@ -163,7 +175,7 @@ impl Ctx<'_> {
         }
     }
 
-    fn stepper(&self, elbow: Elbow) -> Stepper<'_> {
+    fn stepper(&self, elbow: Elbow) -> Stepper<'_, A> {
         self.problem.stepper(self.track, elbow)
     }
 
@@ -172,9 +184,9 @@ impl Ctx<'_> {
         &self,
         edge: &EdgeState,
         arrival: Option<&Arrival>,
-        span: Span,
+        span: Span<A::Point>,
         nearest: Nearest,
-    ) -> EdgeTry {
+    ) -> EdgeTry<A::Point> {
         let Span { k0, k1, entry } = span;
         let mut tried = Tried::default();
         let st = self.stepper(edge.elbow);
@@ -242,10 +254,10 @@ impl Ctx<'_> {
     /// connection back to the nearest pieces (`order`).
     fn link(
         &self,
-        st: &Stepper,
-        entry: &Entry,
+        st: &Stepper<A>,
+        entry: &Entry<A::Point>,
         arrival: Option<&Arrival>,
-        node: &Node,
+        node: &Node<A::Point>,
         nearest: Nearest,
         tried: &mut Tried,
     ) -> Option<Link> {
@@ -285,12 +297,12 @@ impl Ctx<'_> {
     /// x1, then (when allowed) through the switching surface of x1.
     fn connect_back(
         &self,
-        pieces: &Pieces,
+        pieces: &Pieces<A::Point>,
         nearest: Nearest,
-        x1: &Node,
+        x1: &Node<A::Point>,
         elbow: Elbow,
         tried: &mut Tried,
-    ) -> Option<(usize, Vec<Step>)> {
+    ) -> Option<(usize, Vec<Step<A::Point>>)> {
         let Pieces { arena, ids, refs } = pieces;
         let st = self.stepper(elbow);
         let Nearest { order, surface_ok } = nearest;
@@ -324,15 +336,15 @@ fn dist(a: &State, b: &State) -> f64 {
 
 /// One speed sd (m/s): every section in order, chaining pieces from s0; `edges` holds the
 /// edge states of each difficult section (Rx rad, Rv rad/s).
-pub fn attempt(
-    problem: &Problem,
+pub fn attempt<A: ArmModel>(
+    problem: &Problem<A>,
     sections: &[Section],
     edges: &[Vec<EdgeState>],
     sd: f64,
     config: &SearchConfig,
     stats: &mut Stats,
     progress: &dyn Progress,
-) -> Attempt {
+) -> Attempt<VectorOf<A::Point>> {
     let track = problem.track(sd);
     let n = track.intervals();
     let ctx = Ctx {
@@ -340,7 +352,7 @@ pub fn attempt(
         track: &track,
         config,
     };
-    let mut arena: Vec<Piece> = Vec::new();
+    let mut arena: Vec<Piece<A::Point>> = Vec::new();
     let mut layer: Vec<usize> = Vec::new();
     let mut alive_out: Vec<Vec<EdgeState>> = Vec::new();
     let mut failure: Option<Failure> = None;
@@ -426,7 +438,11 @@ enum Arrival {
 /// that reach the easy section before k0 (their references), or, for the first difficult
 /// section, from a grid of Rx at s0 with Rv = 0 (kept only where a ramp from rest reaches the
 /// start: see `try_edge`).
-fn natural_arrivals(ctx: &Ctx, entry: &Entry, k0: usize) -> Vec<(EdgeState, Arrival)> {
+fn natural_arrivals<A: ArmModel>(
+    ctx: &Ctx<A>,
+    entry: &Entry<A::Point>,
+    k0: usize,
+) -> Vec<(EdgeState, Arrival)> {
     match entry {
         Entry::From(Pieces { arena, ids, refs }) => (0..ids.len())
             .filter_map(|j| {
@@ -465,14 +481,14 @@ fn natural_arrivals(ctx: &Ctx, entry: &Entry, k0: usize) -> Vec<(EdgeState, Arri
 
 /// Tries the edge states of one difficult section, nearest first, in parallel chunks, until
 /// `keep` of them join the motion. Returns the new pieces and the deepest failure.
-fn run_layer(
-    ctx: &Ctx,
+fn run_layer<A: ArmModel>(
+    ctx: &Ctx<A>,
     arrivals: &[(EdgeState, Arrival)],
     grid: &[EdgeState],
-    span: Span,
+    span: Span<A::Point>,
     stats: &mut Stats,
     tried: &mut Tried,
-) -> (Vec<Piece>, Option<Failure>) {
+) -> (Vec<Piece<A::Point>>, Option<Failure>) {
     let entry = span.entry;
     // natural arrivals first, then the grid
     let edges: Vec<EdgeState> = arrivals
@@ -524,7 +540,7 @@ fn run_layer(
 
 /// For each edge state, the pieces of `entry` on its branch nearest it (by the end of their
 /// natural path), nearest first; none when the section is entered from s0.
-fn nearest_pieces(entry: &Entry, edges: &[EdgeState]) -> Vec<Vec<usize>> {
+fn nearest_pieces<P>(entry: &Entry<P>, edges: &[EdgeState]) -> Vec<Vec<usize>> {
     edges
         .iter()
         .map(|e| match entry {
@@ -548,7 +564,7 @@ fn nearest_pieces(entry: &Entry, edges: &[EdgeState]) -> Vec<Vec<usize>> {
 
 /// The edge states in the order they are tried: by the distance to their nearest piece
 /// (ties by index), as (distance, index); all at distance 0 from s0.
-fn by_rank(entry: &Entry, edges: &[EdgeState], nearest: &[Vec<usize>]) -> Vec<(f64, usize)> {
+fn by_rank<P>(entry: &Entry<P>, edges: &[EdgeState], nearest: &[Vec<usize>]) -> Vec<(f64, usize)> {
     let rank = |i: usize| match entry {
         Entry::From(Pieces { refs, .. }) => nearest[i]
             .first()
@@ -564,7 +580,7 @@ fn by_rank(entry: &Entry, edges: &[EdgeState], nearest: &[Vec<usize>]) -> Vec<(f
 
 /// A path without a difficult section is one easy section: the complete motions are the
 /// natural paths (Ra = 0) from the start grid of [`natural_arrivals`] to the end (sample n).
-fn natural_chains(ctx: &Ctx, sd: f64, n: usize) -> Vec<Chain> {
+fn natural_chains<A: ArmModel>(ctx: &Ctx<A>, sd: f64, n: usize) -> Vec<Chain> {
     let whole = Entry::Start { through_easy: true };
     natural_arrivals(ctx, &whole, n)
         .into_iter()
@@ -581,7 +597,7 @@ fn natural_chains(ctx: &Ctx, sd: f64, n: usize) -> Vec<Chain> {
 }
 
 /// Follows the pieces back from `last` to s0 and joins their Ra.
-fn assemble(arena: &[Piece], last: usize, tail: Vec<f64>, speed: f64) -> Chain {
+fn assemble<P>(arena: &[Piece<P>], last: usize, tail: Vec<f64>, speed: f64) -> Chain {
     let mut order = vec![last];
     let mut at = last;
     while let Some(prev) = arena[at].prev {

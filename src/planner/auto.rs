@@ -8,11 +8,10 @@
 
 use super::baselines::reach_on;
 use super::config::SearchConfig;
+use super::model::ArmModel;
 use super::problem::{start_grid, Problem};
 use super::sections::from_difficult;
 use super::track::{ConstantSpeed, Track};
-use crate::arm::Arm;
-use crate::path::HandPath;
 use crate::plan::Section;
 
 /// Speeds tried: initial speed x (1 + STEP i), i = 0..RUNGS.
@@ -37,9 +36,10 @@ pub const MIN_GAP: f64 = 0.025;
 /// within 1 mm of it.
 pub const SHARE: f64 = 0.05;
 
-/// Where the Ra = 0 probes stop (arc lengths, m), over the speed ladder.
-pub fn stopping_points(arm: &Arm, path: &HandPath, config: &SearchConfig) -> Vec<f64> {
-    let problem = Problem::new(arm, path, config);
+/// Where the Ra = 0 probes stop on `problem`'s path (arc lengths, m), over the speed ladder
+/// from `config`'s initial speed, at its sample period.
+pub fn stopping_points<A: ArmModel>(problem: &Problem<A>, config: &SearchConfig) -> Vec<f64> {
+    let path = problem.path;
     let starts = start_grid(PROBE_RX);
     let probes = (path.length / PROBE_SPACING).ceil() as usize;
     let mut points = Vec::new();
@@ -49,7 +49,7 @@ pub fn stopping_points(arm: &Arm, path: &HandPath, config: &SearchConfig) -> Vec
         for p in 0..probes {
             let s0 = p as f64 * PROBE_SPACING;
             let track = Track::new(path, &ConstantSpeed { s0, sd }, samples, config.dt);
-            let (reached, n) = reach_on(&problem, &track, &starts);
+            let (reached, n) = reach_on(problem, &track, &starts);
             // runs that got somewhere (started inside the operational area), stopped on the path
             let stops: Vec<f64> = reached
                 .iter()
@@ -73,10 +73,10 @@ pub fn stopping_points(arm: &Arm, path: &HandPath, config: &SearchConfig) -> Vec
 /// Sections from the stopping points: difficult [s - LEAD_BEFORE, s + LEAD_AFTER], merged where
 /// less than MIN_GAP apart, easy between. Falls back to the whole path difficult when the
 /// natural motion never stops (then no place is harder than another at these speeds).
-pub fn partition(arm: &Arm, path: &HandPath, config: &SearchConfig) -> Vec<Section> {
-    let points = stopping_points(arm, path, config);
+pub fn partition<A: ArmModel>(problem: &Problem<A>, config: &SearchConfig) -> Vec<Section> {
+    let points = stopping_points(problem, config);
     if points.is_empty() {
-        return super::sections::whole(path);
+        return super::sections::whole(problem.path);
     }
     // a short easy stretch between two hard places leaves too little room to steer the
     // redundancy from one's exit to the other's entry through fixed edge states: bridged
@@ -84,7 +84,7 @@ pub fn partition(arm: &Arm, path: &HandPath, config: &SearchConfig) -> Vec<Secti
         points
             .into_iter()
             .map(|s| (s - LEAD_BEFORE, s + LEAD_AFTER)),
-        path.length,
+        problem.path.length,
         MIN_GAP,
     )
 }

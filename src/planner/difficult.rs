@@ -1,6 +1,7 @@
 //! Path finding on a difficult section (Section IV-B-1): from an edge state, choose Ra at every
 //! sample among admissible values by the evaluation function (15); the path does not branch.
 
+use super::model::{ArmModel, ModelConfig, ModelPoint};
 use super::step::{Choice, Node, Step, Stepper};
 use super::stop::{Failure, Stop};
 
@@ -15,11 +16,11 @@ pub const CANDIDATES: usize = 5;
 /// The evaluation function (15) at a node: E = E_tau + E_v with
 /// E_tau = 1 - exp(-min(G_v - Rv, Rv - F_v)) and E_v = 1 - exp(-(G_tau - F_tau)).
 /// (The paper's labels are swapped: E_tau measures the velocity margin, E_v the torque room.)
-pub fn evaluation(stepper: &Stepper, node: &Node) -> f64 {
+pub fn evaluation<A: ArmModel>(stepper: &Stepper<A>, node: &Node<A::Point>) -> f64 {
     let rd = stepper.track.samples[node.k].task.rd;
     let vb = node
         .point
-        .config
+        .config()
         .velocity_bounds(&rd, &stepper.limits.velocity);
     let tb = node.point.torque_bounds(&stepper.limits.torque);
     // E_tau = 1 - exp(-min(G_v - Rv, Rv - F_v))
@@ -32,11 +33,11 @@ pub fn evaluation(stepper: &Stepper, node: &Node) -> f64 {
 /// [`find_path`], and where it dies the natural path from the same edge state (Ra = 0 where
 /// admissible, the nearest admissible value elsewhere) as a second chance; still one path per
 /// edge state, neither branching nor joining.
-pub fn find_path_or_natural(
-    stepper: &Stepper,
-    start: Node,
+pub fn find_path_or_natural<A: ArmModel>(
+    stepper: &Stepper<A>,
+    start: Node<A::Point>,
     k_end: usize,
-) -> Result<Vec<Step>, Failure> {
+) -> Result<Vec<Step<A::Point>>, Failure> {
     find_path(stepper, start, k_end).or_else(|dead| {
         let mut steps = Vec::new();
         let mut node = start;
@@ -54,7 +55,11 @@ pub fn find_path_or_natural(
 /// Greedy path from `start` to sample `k_end` (inclusive): at each sample the candidate with the
 /// highest E at the next sample; ties (within [`TIE`]) go to the smallest |Ra|, the minimum
 /// joint-acceleration motion, which keeps the self-motion smooth while the limits are far.
-pub fn find_path(stepper: &Stepper, start: Node, k_end: usize) -> Result<Vec<Step>, Failure> {
+pub fn find_path<A: ArmModel>(
+    stepper: &Stepper<A>,
+    start: Node<A::Point>,
+    k_end: usize,
+) -> Result<Vec<Step<A::Point>>, Failure> {
     let mut steps = Vec::with_capacity(k_end.saturating_sub(start.k));
     let mut node = start;
     while node.k < k_end {
@@ -63,7 +68,7 @@ pub fn find_path(stepper: &Stepper, start: Node, k_end: usize) -> Result<Vec<Ste
         // candidates spread over the start's [F, G] (fixed values: one stepping pass each)
         let values =
             (0..CANDIDATES).map(|i| b0.lo + b0.width() * i as f64 / (CANDIDATES - 1) as f64);
-        let mut best: Option<(f64, f64, Step)> = None;
+        let mut best: Option<(f64, f64, Step<A::Point>)> = None;
         // the natural candidate first: when its E is within TIE of the maximum 2 no other can
         // beat it, and it has the smallest |Ra| of all admissible values
         if let Some(step) = stepper.step(&node, Choice::Value(0.0)) {

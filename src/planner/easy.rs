@@ -10,6 +10,7 @@
 //! follower keeps a little authority to correct the drift that interpolating between surface
 //! paths leaves; the last samples are then adjusted so the path ends exactly on x1.
 
+use super::model::{ArmModel, ModelPoint};
 use super::step::{Choice, Node, State, Step, Stepper};
 
 /// How far inside [F, G] the accelerative and decelerative paths run (fraction of G - F).
@@ -39,7 +40,12 @@ impl BackPath {
 }
 
 /// Grows a path backwards from `origin` down to sample `k_stop` with Ra chosen by `choice`.
-pub fn grow_back(stepper: &Stepper, origin: &Node, k_stop: usize, choice: Choice) -> BackPath {
+pub fn grow_back<A: ArmModel>(
+    stepper: &Stepper<A>,
+    origin: &Node<A::Point>,
+    k_stop: usize,
+    choice: Choice,
+) -> BackPath {
     let mut states = vec![origin.x];
     let mut ras = Vec::new();
     let mut node = *origin;
@@ -89,7 +95,7 @@ pub const SURFACE_PATHS_PER_SIDE: usize = 12;
 
 impl Surface {
     /// Builds the surface towards `x1` over samples k0..=x1.k.
-    pub fn build(stepper: &Stepper, k0: usize, x1: &Node) -> Surface {
+    pub fn build<A: ArmModel>(stepper: &Stepper<A>, k0: usize, x1: &Node<A::Point>) -> Surface {
         let a = grow_back(stepper, x1, k0, Choice::Fraction(1.0 - BANG_MARGIN));
         let b = grow_back(stepper, x1, k0, Choice::Fraction(BANG_MARGIN));
         let centre = grow_back(stepper, x1, k0, Choice::MinTorque);
@@ -198,13 +204,13 @@ type Reference<'r> = &'r dyn Fn(usize) -> Option<(State, f64)>;
 /// Follows `reference` from `node` to x1 with min-energy guidance on the deviation from it
 /// (steering the deviation to x1 - reference(k1) by k1), then adjusts the last samples so the
 /// path ends exactly on x1.
-fn follow(
-    stepper: &Stepper,
+fn follow<A: ArmModel>(
+    stepper: &Stepper<A>,
     reference: Reference,
     k1: usize,
-    mut node: Node,
+    mut node: Node<A::Point>,
     x1: &State,
-) -> Option<Vec<Step>> {
+) -> Option<Vec<Step<A::Point>>> {
     let dt = stepper.track.dt;
     let end = reference(k1).map_or(*x1, |r| r.0);
     let window = 12usize.min(k1 - node.k);
@@ -213,9 +219,9 @@ fn follow(
         let (r, ra_ref) = reference(node.k)?;
         // deviation as a double integrator y'' = dRa with y = dRx / (Sigma U)
         let t = (k1 - node.k) as f64 * dt;
-        let y = (node.x.rx - r.rx) / node.point.sigma_u;
+        let y = (node.x.rx - r.rx) / node.point.sigma_u();
         let v = node.x.rv - r.rv;
-        let (y1, v1) = ((x1.rx - end.rx) / node.point.sigma_u, x1.rv - end.rv);
+        let (y1, v1) = ((x1.rx - end.rx) / node.point.sigma_u(), x1.rv - end.rv);
         // min-energy law reaching (y1, v1) at t: u = (6 (y1 - y - v t) - 2 t (v1 - v)) / t^2
         let u = (6.0 * (y1 - y - v * t) - 2.0 * t * (v1 - v)) / (t * t);
         let step = stepper.step(&node, Choice::Value(ra_ref + u))?;
@@ -228,18 +234,18 @@ fn follow(
 
 /// The last samples to x1: the reference Ra plus alpha + beta (j / (n - 1)), with (alpha, beta)
 /// solved by Newton's method so the state at k1 is x1.
-fn finish(
-    stepper: &Stepper,
+fn finish<A: ArmModel>(
+    stepper: &Stepper<A>,
     reference: Reference,
     k1: usize,
-    start: &Node,
+    start: &Node<A::Point>,
     x1: &State,
-) -> Option<Vec<Step>> {
+) -> Option<Vec<Step<A::Point>>> {
     let n = k1 - start.k;
     let refs: Vec<f64> = (start.k..k1)
         .map(|k| reference(k).map(|r| r.1))
         .collect::<Option<_>>()?;
-    let roll = |alpha: f64, beta: f64| -> Option<Vec<Step>> {
+    let roll = |alpha: f64, beta: f64| -> Option<Vec<Step<A::Point>>> {
         let mut node = *start;
         let mut out = Vec::with_capacity(n);
         for (j, ra) in refs.iter().enumerate() {
@@ -254,7 +260,7 @@ fn finish(
         }
         Some(out)
     };
-    let residual = |steps: &[Step]| {
+    let residual = |steps: &[Step<A::Point>]| {
         let x = steps.last().map_or(start.x, |s| s.next.x);
         [x.rx - x1.rx, x.rv - x1.rv]
     };
@@ -282,7 +288,11 @@ fn finish(
 }
 
 /// The natural path forwards from x0 to sample k1 ([`run_out`]): the reference of [`follow_path`].
-pub fn forward_reference(stepper: &Stepper, x0: &Node, k1: usize) -> Option<BackPath> {
+pub fn forward_reference<A: ArmModel>(
+    stepper: &Stepper<A>,
+    x0: &Node<A::Point>,
+    k1: usize,
+) -> Option<BackPath> {
     let steps = run_out(stepper, x0, k1)?;
     let mut states = vec![x0.x];
     states.extend(steps.iter().map(|s| s.next.x));
@@ -294,12 +304,12 @@ pub fn forward_reference(stepper: &Stepper, x0: &Node, k1: usize) -> Option<Back
 }
 
 /// Fast path: from x0 follow its own natural path, steered onto x1 by the end.
-pub fn follow_path(
-    stepper: &Stepper,
+pub fn follow_path<A: ArmModel>(
+    stepper: &Stepper<A>,
     reference: &BackPath,
-    x0: &Node,
+    x0: &Node<A::Point>,
     x1: &State,
-) -> Option<Vec<Step>> {
+) -> Option<Vec<Step<A::Point>>> {
     let at = |k: usize| -> Option<(State, f64)> {
         let i = k.checked_sub(reference.k_lo)?;
         Some((
@@ -313,7 +323,12 @@ pub fn follow_path(
 /// Phase 1 forwards from `x0`: Ra = G where the tip lies below the surface in Rx, F above,
 /// until the tip crosses it; then phase 2 lands on it (bisection on Ra over the crossing
 /// interval) and phase 3 follows it to x1.
-pub fn connect(stepper: &Stepper, surface: &Surface, x0: &Node, x1: &State) -> Option<Vec<Step>> {
+pub fn connect<A: ArmModel>(
+    stepper: &Stepper<A>,
+    surface: &Surface,
+    x0: &Node<A::Point>,
+    x1: &State,
+) -> Option<Vec<Step<A::Point>>> {
     let mut node = *x0;
     let mut steps = Vec::new();
     let (mut d, _) = surface.side(node.k, &node.x)?;
@@ -337,8 +352,13 @@ pub fn connect(stepper: &Stepper, surface: &Surface, x0: &Node, x1: &State) -> O
 
 /// Phase 2: the Ra over the crossing interval that puts the tip on the surface (bisection
 /// between the bang value and the other bound), and the surface path nearest the landing point.
-fn land(stepper: &Stepper, surface: &Surface, node: &Node, bang: &Step) -> Option<(Step, usize)> {
-    let side_of = |step: &Step| surface.side(step.next.k, &step.next.x);
+fn land<A: ArmModel>(
+    stepper: &Stepper<A>,
+    surface: &Surface,
+    node: &Node<A::Point>,
+    bang: &Step<A::Point>,
+) -> Option<(Step<A::Point>, usize)> {
+    let side_of = |step: &Step<A::Point>| surface.side(step.next.k, &step.next.x);
     let (d_bang, _) = side_of(bang)?;
     let (mut lo, mut hi) = (bang.bounds.lo, bang.bounds.hi);
     // keep `hi` on the bang side
@@ -366,7 +386,11 @@ fn land(stepper: &Stepper, surface: &Surface, node: &Node, bang: &Step) -> Optio
 /// The natural path forwards from x0 to sample k_end: Ra = 0 (minimum joint-acceleration norm)
 /// wherever that is admissible, the nearest admissible value elsewhere. Used for an easy section
 /// that ends the path (free end) and as the reference followed across easy sections.
-pub fn run_out(stepper: &Stepper, x0: &Node, k_end: usize) -> Option<Vec<Step>> {
+pub fn run_out<A: ArmModel>(
+    stepper: &Stepper<A>,
+    x0: &Node<A::Point>,
+    k_end: usize,
+) -> Option<Vec<Step<A::Point>>> {
     let mut node = *x0;
     let mut steps = Vec::new();
     while node.k < k_end {
@@ -380,7 +404,11 @@ pub fn run_out(stepper: &Stepper, x0: &Node, k_end: usize) -> Option<Vec<Step>> 
 /// Backward path from x1 to sample k0 for an easy section that starts the path (free start):
 /// the natural path (Ra = 0 where admissible), then (18), then the accelerative and
 /// decelerative paths. Returns the path forwards.
-pub fn run_in(stepper: &Stepper, x1: &Node, k0: usize) -> Option<BackPath> {
+pub fn run_in<A: ArmModel>(
+    stepper: &Stepper<A>,
+    x1: &Node<A::Point>,
+    k0: usize,
+) -> Option<BackPath> {
     [
         Choice::Value(0.0),
         Choice::MinTorque,

@@ -37,6 +37,7 @@ pub use chain::{Chain, EdgeState, Stats};
 pub use config::{
     check_config, Method, PlannerConfig, RampConfig, SearchConfig, SectionMode, MIN_BINS,
 };
+use model::{ArmModel, VectorOf};
 use motion::{Found, Generated, Motion};
 pub use problem::Problem;
 pub use progress::{Progress, Quiet};
@@ -69,22 +70,41 @@ pub fn plan(
 ) -> Result<Planned> {
     check_config(config)?;
     path.check_reach(arm, 1e-3)?;
-    let sections = match config.method {
-        Method::Proposed if config.sections == SectionMode::Auto => {
-            auto::partition(arm, path, &config.search)
-        }
-        Method::Proposed => sections::partition(path, config.lead),
-        Method::Previous | Method::Ra0 | Method::Optimal => sections::whole(path),
-    };
     let problem = Problem::new(arm, path, &config.search);
+    let (found, sections) = run_method(&problem, config, progress)?;
+    Ok(Planned::of(found, config.search.sigma.to_vec(), sections))
+}
+
+/// The sections `config`'s method plans over: the paper's (arcs with their leads, or measured
+/// by [`auto::partition`]) for `proposed`, the whole path as one difficult section otherwise.
+fn sections_for<A: ArmModel>(problem: &Problem<A>, config: &PlannerConfig) -> Vec<Section> {
+    match config.method {
+        Method::Proposed if config.sections == SectionMode::Auto => {
+            auto::partition(problem, &config.search)
+        }
+        Method::Proposed => sections::partition(problem.path, config.lead),
+        Method::Previous | Method::Ra0 | Method::Optimal => sections::whole(problem.path),
+    }
+}
+
+/// What a method finds on arm `A`: its motion's joint vectors are the arm's own.
+type FoundOn<A> = Found<VectorOf<<A as ArmModel>::Point>>;
+
+/// `config`'s method on `problem` (any arm): what it found and the sections it used.
+fn run_method<A: ArmModel>(
+    problem: &Problem<A>,
+    config: &PlannerConfig,
+    progress: &dyn Progress,
+) -> Result<(FoundOn<A>, Vec<Section>)> {
+    let sections = sections_for(problem, config);
     let found = match config.method {
-        Method::Ra0 => baselines::ra0(&problem, &config.search, progress)?,
-        Method::Optimal => optimal::optimal(&problem, &config.search, config.bins, progress)?,
+        Method::Ra0 => baselines::ra0(problem, &config.search, progress)?,
+        Method::Optimal => optimal::optimal(problem, &config.search, config.bins, progress)?,
         Method::Proposed | Method::Previous => {
-            search::search(&problem, &sections, &config.search, progress)?
+            search::search(problem, &sections, &config.search, progress)?
         }
     };
-    Ok(Planned::of(found, config.search.sigma.to_vec(), sections))
+    Ok((found, sections))
 }
 
 impl<V> Planned<V> {
@@ -176,26 +196,10 @@ pub fn plan_spatial<const N: usize>(
     progress: &dyn Progress,
 ) -> Result<Planned<nalgebra::SVector<f64, N>>> {
     check_config(config)?;
-    let refused = || crate::Error::MethodNotForArm {
-        method: config.method.name(),
-        joints: N,
-    };
-    // the paper's methods are refused before the seed table is built
-    if matches!(config.method, Method::Proposed | Method::Previous) {
-        return Err(refused());
-    }
     let arm = spatial::SpatialArm::<N>::new(robot, path)?;
     let problem = Problem::of(&arm, path, &config.search, arm.sigma());
-    let found = match config.method {
-        Method::Ra0 => baselines::ra0(&problem, &config.search, progress)?,
-        Method::Optimal => optimal::optimal(&problem, &config.search, config.bins, progress)?,
-        Method::Proposed | Method::Previous => return Err(refused()),
-    };
-    Ok(Planned::of(
-        found,
-        robot.sigma.clone(),
-        sections::whole(path),
-    ))
+    let (found, sections) = run_method(&problem, config, progress)?;
+    Ok(Planned::of(found, robot.sigma.clone(), sections))
 }
 
 /// The plan file of an N-joint arm's planned motion once it has passed the independent check

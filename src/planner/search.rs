@@ -9,6 +9,7 @@
 use super::attempt::attempt;
 use super::chain::{sample_of, EdgeState, Stats};
 use super::config::SearchConfig;
+use super::model::{ArmModel, ModelConfig, ModelPoint, VectorOf};
 use super::motion::Found;
 use super::problem::Problem;
 use super::progress::Progress;
@@ -33,29 +34,26 @@ fn edge_grid(n: usize) -> impl Iterator<Item = f64> {
 
 /// The initial grid of edge states with spacing w = [w_Rx rad, w_Rv rad/s] over the
 /// operational area at sample k of `track`.
-pub fn initial_edges(problem: &Problem, track: &Track, k: usize, w: [f64; 2]) -> Vec<EdgeState> {
+pub fn initial_edges<A: ArmModel>(
+    problem: &Problem<A>,
+    track: &Track,
+    k: usize,
+    w: [f64; 2],
+) -> Vec<EdgeState> {
     let mut out = Vec::new();
     let n_rx = (2.0 * std::f64::consts::PI / w[0]).round() as usize;
     for elbow in Elbow::BOTH {
         let st = problem.stepper(track, elbow);
         for rx in edge_grid(n_rx) {
+            let sample = &st.track.samples[k];
             let Some(probe) = st
                 .node(k, State { rx, rv: 0.0 })
-                .map(|n| n.point.config)
-                .or_else(|| {
-                    crate::redundancy::Configuration::new(
-                        st.arm,
-                        &st.sigma,
-                        &st.track.samples[k].task.r,
-                        rx,
-                        elbow,
-                    )
-                    .ok()
-                })
+                .map(|n| *n.point.config())
+                .or_else(|| st.config(sample.s, &sample.task, rx))
             else {
                 continue;
             };
-            let vb = probe.velocity_bounds(&st.track.samples[k].task.rd, &st.limits.velocity);
+            let vb = probe.velocity_bounds(&sample.task.rd, &st.limits.velocity);
             let (lo, hi) = ((vb.lo / w[1]).ceil() as i64, (vb.hi / w[1]).floor() as i64);
             for j in lo..=hi {
                 let x = State {
@@ -111,12 +109,12 @@ pub fn expand(alive: &[EdgeState], w: [f64; 2], keep: usize) -> Vec<EdgeState> {
 }
 
 /// Fig. 2 over the given sections.
-pub fn search(
-    problem: &Problem,
+pub fn search<A: ArmModel>(
+    problem: &Problem<A>,
     sections: &[Section],
     config: &SearchConfig,
     progress: &dyn Progress,
-) -> Result<Found> {
+) -> Result<Found<VectorOf<A::Point>>> {
     let mut stats = Stats::default();
     let n_difficult = sections
         .iter()
