@@ -229,15 +229,73 @@ fn iiwa_plans_pass_the_mujoco_check_and_a_perturbed_one_fails() {
 }
 
 #[test]
-fn the_paper_methods_are_refused_on_the_iiwa() {
-    use redundant_plan::planner::{plan_spatial, Method, PlannerConfig, Quiet};
+fn the_paper_methods_plan_the_iiwa_and_pass_the_mujoco_check() {
+    use redundant_plan::plan::SectionKind;
+    use redundant_plan::planner::{
+        checked_plan_spatial, plan_spatial, Method, PlannerConfig, Quiet, SectionMode,
+    };
+    // measured on this path: 0.3856 m/s for each (release build, 12 s, 16 s, 18 s)
     let (_, robot, _) = setup();
-    let config = PlannerConfig {
-        method: Method::Proposed,
+    let path = short_path();
+    let file = common::root().join("models/iiwa14.xml");
+    let ra0 = PlannerConfig {
+        method: Method::Ra0,
         ..PlannerConfig::default()
     };
-    let e = plan_spatial::<7>(&robot, &short_path(), &config, &Quiet).unwrap_err();
-    assert!(e.to_string().contains("--method optimal"), "{e}");
+    let v_ra0 = plan_spatial::<7>(&robot, &path, &ra0, &Quiet)
+        .unwrap()
+        .speed;
+    for (method, sections) in [
+        (Method::Proposed, SectionMode::Manual),
+        (Method::Previous, SectionMode::Manual),
+        (Method::Proposed, SectionMode::Auto),
+    ] {
+        let config = PlannerConfig {
+            method,
+            sections,
+            ..PlannerConfig::default()
+        };
+        let planned = plan_spatial::<7>(&robot, &path, &config, &Quiet).unwrap();
+        let (plan, report) = checked_plan_spatial(&planned, &config, &file, &path).unwrap();
+        let what = format!("{} ({sections:?})", plan.method);
+        assert!(
+            report.tau_error < 1e-8 && report.path_deviation_m < 1e-6,
+            "{what}: {report:?}"
+        );
+        assert!(
+            report.torque_ratio.iter().all(|r| *r <= 0.9 + 1e-6)
+                && report.velocity_ratio.iter().all(|r| *r <= 1.0 + 1e-9),
+            "{what}: {report:?}"
+        );
+        // the spare DOF used by the search: never slower than Ra = 0 beyond the resolution
+        assert!(
+            plan.hand_speed >= v_ra0 - 1e-3,
+            "{what}: {} against ra0 {v_ra0}",
+            plan.hand_speed
+        );
+        // the paper's method partitions the path (the arc and its leads difficult, the lines'
+        // rest easy); the previous method searches the whole path as one difficult section
+        let kinds: Vec<SectionKind> = plan.sections.iter().map(|s| s.kind).collect();
+        match (method, sections) {
+            (Method::Previous, _) => assert_eq!(kinds, [SectionKind::Difficult], "{what}"),
+            (_, SectionMode::Manual) => assert_eq!(
+                kinds,
+                [SectionKind::Easy, SectionKind::Difficult, SectionKind::Easy],
+                "{what}"
+            ),
+            // measured: the natural motion never stops on this path, so the whole of it
+            _ => assert!(!kinds.is_empty(), "{what}"),
+        }
+        let (first, last) = (&plan.sections[0], &plan.sections[plan.sections.len() - 1]);
+        assert!(
+            first.s0 == 0.0 && (last.s1 - path.length).abs() < 1e-12,
+            "{what}"
+        );
+        assert!(
+            plan.sections.windows(2).all(|w| w[0].s1 == w[1].s0),
+            "{what}"
+        );
+    }
 }
 
 #[test]
