@@ -82,18 +82,22 @@ struct Seeds {
     rows: Vec<(i64, Vec<Seed>)>,
 }
 
-/// One configuration of the table and its rate along Rx at fixed hand pose.
+/// One configuration of the table and its rates along Rx at fixed hand pose and along the
+/// path at fixed Rx.
 #[derive(Debug, Clone, PartialEq)]
 struct Seed {
     /// q (n), rad.
     q: Vec<f64>,
-    /// dq/dRx = U / (Sigma . U) (n): the self-motion per unit of Rx.
+    /// dq/dRx = U / (Sigma . U) (n): the self-motion per unit of Rx, rad/rad.
     dq_drx: Vec<f64>,
+    /// dq/ds at fixed Rx (n), rad/m: J dq = T f'(s) and Sigma . dq = 0.
+    dq_ds: Vec<f64>,
 }
 
 impl Seed {
-    /// The seed at q (the links placed at `p`), or `None` where [J; Sigma] is singular.
-    fn at(placed: &PlacedRobot, q: Vec<f64>, p: &Placement) -> Option<Seed> {
+    /// The seed at q (the links placed at `p`) where the path's unit tangent is `tangent`
+    /// (path plane), or `None` where [J; Sigma] is singular.
+    fn at(placed: &PlacedRobot, q: Vec<f64>, p: &Placement, tangent: &Vec2) -> Option<Seed> {
         let robot = placed.robot;
         let ns = NullSpace::new(
             &robot.chain.task_jacobian(&placed.task, p),
@@ -101,21 +105,25 @@ impl Seed {
             &q,
         )
         .ok()?;
-        let sigma_u: f64 = robot
-            .sigma
+        let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+        let sigma_u = dot(&robot.sigma, ns.u.as_slice());
+        let dq_drx = ns.u.iter().map(|u| u / sigma_u).collect();
+        // dq/ds = J+ T f' + U alpha with Sigma . dq = 0: alpha = -(Sigma . J+ T f') / (Sigma . U)
+        let base = &ns.jpinv * placed.task_rates(tangent);
+        let alpha = -dot(&robot.sigma, base.as_slice()) / sigma_u;
+        let dq_ds = base
             .iter()
             .zip(ns.u.iter())
-            .map(|(a, b)| a * b)
-            .sum();
-        let dq_drx = ns.u.iter().map(|u| u / sigma_u).collect();
-        Some(Seed { q, dq_drx })
+            .map(|(b, u)| b + alpha * u)
+            .collect();
+        Some(Seed { q, dq_drx, dq_ds })
     }
 }
 
 impl Seeds {
-    /// The start for Newton at (s, rx): the nearest seed moved along the self-motion to rx
-    /// (q + (rx - rx_j) dq/dRx), or `None` when rx lies beyond the row's reach by more than a
-    /// spacing.
+    /// The start for Newton at (s, rx): the nearest seed moved to first order to rx and s
+    /// (q + (rx - rx_j) dq/dRx + (s - s_i) dq/ds), or `None` when rx lies beyond the row's
+    /// reach by more than a spacing.
     fn near(&self, s: f64, rx: f64) -> Option<Vec<f64>> {
         // the row at s, none beyond the table's ends (a seed far away may sit on another
         // branch)
@@ -137,12 +145,10 @@ impl Seeds {
         };
         let seed = qs.get(usize::try_from(j).ok()?)?;
         let rx_j = self.rx0 + (lo + j) as f64 * SEED_DRX;
-        let d = rx - rx_j;
+        let (d_rx, d_s) = (rx - rx_j, s - (self.s0 + i * SEED_DS));
         Some(
-            seed.q
-                .iter()
-                .zip(&seed.dq_drx)
-                .map(|(q, r)| q + d * r)
+            (0..seed.q.len())
+                .map(|k| seed.q[k] + d_rx * seed.dq_drx[k] + d_s * seed.dq_ds[k])
                 .collect(),
         )
     }
@@ -232,7 +238,8 @@ fn seeds(placed: &PlacedRobot, path: &HandPath) -> Result<Seeds> {
 
 /// One row of the seed table: from q (at s, Rx = rx0) along Rx both ways.
 fn across(placed: &PlacedRobot, path: &HandPath, s: f64, rx0: f64, q: &[f64]) -> (i64, Vec<Seed>) {
-    let f = path.point(s).f;
+    let point = path.point(s);
+    let (f, tangent) = (point.f, point.f1);
     let most = (std::f64::consts::PI / SEED_DRX) as i64;
     let walk = |dir: i64| {
         let mut out = Vec::new();
@@ -245,7 +252,7 @@ fn across(placed: &PlacedRobot, path: &HandPath, s: f64, rx0: f64, q: &[f64]) ->
             if placed.robot.chain.out_of_range(&solved.q).is_some() {
                 break;
             }
-            let Some(seed) = Seed::at(placed, solved.q, &solved.placement) else {
+            let Some(seed) = Seed::at(placed, solved.q, &solved.placement, &tangent) else {
                 break;
             };
             last = seed.q.clone();
@@ -256,7 +263,8 @@ fn across(placed: &PlacedRobot, path: &HandPath, s: f64, rx0: f64, q: &[f64]) ->
     let (up, mut down) = (walk(1), walk(-1));
     let lo = -(down.len() as i64);
     down.reverse();
-    let Some(seed) = Seed::at(placed, q.to_vec(), &placed.robot.chain.placement(q)) else {
+    let placement = placed.robot.chain.placement(q);
+    let Some(seed) = Seed::at(placed, q.to_vec(), &placement, &tangent) else {
         return (0, Vec::new());
     };
     down.push(seed);
