@@ -85,6 +85,20 @@ pub trait ArmModel: Sync {
         rx: f64,
         branch: Elbow,
     ) -> Result<Self::Config>;
+    /// As [`ArmModel::configuration`], given `near`: a configuration at the same point with
+    /// another Rx (a start for an arm solved by iteration; closed forms need none).
+    fn configuration_near(
+        &self,
+        sigma: &VectorOf<Self::Point>,
+        s: f64,
+        r: &Vec2,
+        rx: f64,
+        branch: Elbow,
+        near: &Self::Config,
+    ) -> Result<Self::Config> {
+        let _ = near;
+        self.configuration(sigma, s, r, rx, branch)
+    }
     /// The point of state (config's Rx, rv) under the hand motion `task`.
     fn point(
         &self,

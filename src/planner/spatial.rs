@@ -303,26 +303,26 @@ impl<const N: usize> ArmModel for SpatialArm<'_, N> {
             return Err(off());
         }
         let seed = self.seeds.near(s, rx).ok_or_else(off)?;
-        let solved = self.placed.solve(r, rx, &seed)?;
-        let (q, p) = (solved.q, solved.placement);
-        let chain = &self.robot().chain;
-        if chain.out_of_range(&q).is_some() {
-            return Err(off());
+        self.solved_config(sigma, s, r, rx, &seed)
+    }
+
+    fn configuration_near(
+        &self,
+        sigma: &SVector<f64, N>,
+        s: f64,
+        r: &Vec2,
+        rx: f64,
+        branch: Elbow,
+        near: &SpatialConfig<N>,
+    ) -> Result<SpatialConfig<N>> {
+        // the same domain as `configuration`: the start key's branch, within the table's reach
+        if branch != Elbow::Positive || self.seeds.near(s, rx).is_none() {
+            return Err(Error::OffBranch { s, rx });
         }
-        let j = chain.task_jacobian(&self.placed.task, &p);
-        let ns = NullSpace::new(&j, sigma.as_slice(), &q)?;
-        let mut jpinv_task = SMatrix::<f64, N, N>::zeros();
-        for (c, col) in ns.jpinv.column_iter().enumerate() {
-            jpinv_task.set_column(c, &SVector::<f64, N>::from_iterator(col.iter().copied()));
-        }
-        Ok(SpatialConfig {
-            rx,
-            q: SVector::from_column_slice(&q),
-            jpinv: SMatrix::from_iterator((&ns.jpinv * &self.t).iter().copied()),
-            u: fixed(&ns.u),
-            jpinv_task,
-            mass: SMatrix::from_iterator(chain.mass_matrix_at(&p).iter().copied()),
-        })
+        // along the self-motion from `near`: q + (rx - Rx_near) U / (Sigma . U)
+        let step = (rx - near.rx) / sigma.dot(&near.u);
+        let seed: Vec<f64> = (near.q + near.u * step).iter().copied().collect();
+        self.solved_config(sigma, s, r, rx, &seed)
     }
 
     fn point(
@@ -392,6 +392,37 @@ impl<const N: usize> ArmModel for SpatialArm<'_, N> {
 }
 
 impl<const N: usize> SpatialArm<'_, N> {
+    /// The configuration by Newton from `seed` (n, rad), refused off the joints' ranges.
+    fn solved_config(
+        &self,
+        sigma: &SVector<f64, N>,
+        s: f64,
+        r: &Vec2,
+        rx: f64,
+        seed: &[f64],
+    ) -> Result<SpatialConfig<N>> {
+        let solved = self.placed.solve(r, rx, seed)?;
+        let (q, p) = (solved.q, solved.placement);
+        let chain = &self.robot().chain;
+        if chain.out_of_range(&q).is_some() {
+            return Err(Error::OffBranch { s, rx });
+        }
+        let j = chain.task_jacobian(&self.placed.task, &p);
+        let ns = NullSpace::new(&j, sigma.as_slice(), &q)?;
+        let mut jpinv_task = SMatrix::<f64, N, N>::zeros();
+        for (c, col) in ns.jpinv.column_iter().enumerate() {
+            jpinv_task.set_column(c, &SVector::<f64, N>::from_iterator(col.iter().copied()));
+        }
+        Ok(SpatialConfig {
+            rx,
+            q: SVector::from_column_slice(&q),
+            jpinv: SMatrix::from_iterator((&ns.jpinv * &self.t).iter().copied()),
+            u: fixed(&ns.u),
+            jpinv_task,
+            mass: SMatrix::from_iterator(chain.mass_matrix_at(&p).iter().copied()),
+        })
+    }
+
     /// The placement at the configuration's q and the task's Jdot (m x N) along qd.
     fn jdot(&self, config: &SpatialConfig<N>, qd: &SVector<f64, N>) -> (Placement, DMatrix<f64>) {
         let chain = &self.robot().chain;

@@ -165,14 +165,15 @@ impl<'a, A: ArmModel> Stepper<'a, A> {
     }
 
     /// Heun integration of (10) over `fraction` of interval k from `from` with Ra held; the
-    /// state there, or `None` when the motion leaves the workspace.
+    /// state there and the configuration there at the predictor's Rx (the Newton start of the
+    /// configuration at the state's own Rx), or `None` when the motion leaves the workspace.
     fn integrate(
         &self,
         from: &Node<A::Point>,
         ra: f64,
         fraction: f64,
         task_end: &TaskPoint,
-    ) -> Option<State> {
+    ) -> Option<(State, A::Config)> {
         let h = fraction * self.track.dt;
         let k1 = from.point.state_derivative(ra);
         let pred = State {
@@ -181,10 +182,25 @@ impl<'a, A: ArmModel> Stepper<'a, A> {
         };
         let config = self.config(self.s_at(from.k, fraction), task_end, pred.rx)?;
         let k2 = self.state_rate(&config, &task_end.rd, pred.rv, ra);
-        Some(State {
+        let x = State {
             rx: from.x.rx + 0.5 * h * (k1[0] + k2[0]),
             rv: from.x.rv + 0.5 * h * (k1[1] + k2[1]),
-        })
+        };
+        Some((x, config))
+    }
+
+    /// The configuration at arc length s (m) with the hand at task.r and Sigma . q = rx, given
+    /// `near`, one at the same point with another Rx.
+    fn config_near(
+        &self,
+        s: f64,
+        task: &TaskPoint,
+        rx: f64,
+        near: &A::Config,
+    ) -> Option<A::Config> {
+        self.arm
+            .configuration_near(&self.sigma, s, &task.r, rx, self.elbow, near)
+            .ok()
     }
 
     /// Torque bounds (13) at a point inside an interval, where the state is interpolated: a
@@ -219,8 +235,9 @@ impl<'a, A: ArmModel> Stepper<'a, A> {
         let sample = &self.track.samples[from.k];
         let mut b = Bounds::unbounded();
         for jump in &sample.jumps {
-            let x = self.integrate(from, ra, jump.fraction, &jump.task)?;
-            let config = self.config(self.s_at(from.k, jump.fraction), &jump.task, x.rx)?;
+            let (x, near) = self.integrate(from, ra, jump.fraction, &jump.task)?;
+            let s = self.s_at(from.k, jump.fraction);
+            let config = self.config_near(s, &jump.task, x.rx, &near)?;
             let after = self.point(config, &jump.task, x.rv);
             let before = after.with_hand_acceleration(jump.rdd_before);
             b = b
@@ -240,8 +257,8 @@ impl<'a, A: ArmModel> Stepper<'a, A> {
             ..next_sample.task
         };
         let lim = &self.limits;
-        let x1 = self.integrate(from, ra, 1.0, &end_task)?;
-        let config = self.config(next_sample.s, &end_task, x1.rx)?;
+        let (x1, near) = self.integrate(from, ra, 1.0, &end_task)?;
+        let config = self.config_near(next_sample.s, &end_task, x1.rx, &near)?;
         let end = self.point(config, &end_task, x1.rv);
         // (14) at the end, linearised in Ra: Rv1 moves by dt per unit Ra
         let vb = config.velocity_bounds(&end_task.rd, &lim.velocity);
