@@ -124,14 +124,27 @@ fn a_path_out_of_the_iiwas_reach_is_refused_with_its_point() {
 #[test]
 fn plan_options_for_the_planar_arm_refuse_the_iiwa_by_name_and_info_follows_it() {
     let root = common::root();
-    let run = common::run_bin("plan", &["paths/iiwa_frame.json", "--table2"], &root);
-    assert_eq!(run.code, Some(2), "{}", run.stderr);
-    assert!(
-        run.stderr.contains("7-joint arm with a pose task"),
-        "{}",
-        run.stderr
+    // --table2 takes the iiwa (its three methods are tested in tests/spatial.rs): its folder is
+    // judged before anything is planned, here a file where the table's folder would be
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("taken"), "not ours").unwrap();
+    let o = dir.path().join("taken/plan.json");
+    let run = common::run_bin(
+        "plan",
+        &[
+            "paths/iiwa_frame.json",
+            "--table2",
+            "-o",
+            o.to_str().unwrap(),
+        ],
+        &root,
     );
-    assert!(run.stderr.contains("--table2 takes only"), "{}", run.stderr);
+    assert_eq!(run.code, Some(2), "{}", run.stderr);
+    assert!(!run.stderr.contains("takes only"), "{}", run.stderr);
+    assert_eq!(
+        std::fs::read_to_string(dir.path().join("taken")).unwrap(),
+        "not ours"
+    );
     let run = common::run_bin(
         "plan",
         &["paths/iiwa_frame.json", "--method", "optimal", "--sets"],

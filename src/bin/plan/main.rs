@@ -6,7 +6,7 @@ use clap::{ArgGroup, CommandFactory, Parser};
 use redundant_plan::arm::Arm;
 use redundant_plan::cad;
 use redundant_plan::mujoco::Model;
-use redundant_plan::multibody::robot::{not_plannable, robot_for_planning};
+use redundant_plan::multibody::robot::robot_for_planning;
 use redundant_plan::output::OutFile;
 use redundant_plan::path::HandPath;
 use redundant_plan::plan::{check::check, Plan};
@@ -343,12 +343,16 @@ fn run_bound(
     Ok(ExitCode::SUCCESS)
 }
 
-/// `--table2`: the paper's three methods into table2.md and .csv.
-fn run_table2(cli: &Cli, arm: &Arm, path: &HandPath) -> Result<ExitCode, Error> {
+/// A method's checked plan and its planning time (s), on whichever arm `--table2` runs.
+type PlanMethod<'a> = &'a dyn Fn(Method) -> Result<(Plan, f64), Error>;
+
+/// `--table2`: the paper's three methods (each planned and checked by `plan_method`) into
+/// table2.md and .csv, their folder checked before anything is planned.
+fn run_table2(cli: &Cli, plan_method: PlanMethod) -> Result<ExitCode, Error> {
     let out = report::outputs(&results_dir(cli), "table2", ["md", "csv"])?;
     let mut rows = Vec::new();
     for method in [Method::Proposed, Method::Previous, Method::Ra0] {
-        let Planned { plan, secs, .. } = plan_one(cli, arm, path, method)?;
+        let (plan, secs) = plan_method(method)?;
         rows.push(report::Table2Row {
             method: method.name(),
             speed: plan.hand_speed,
@@ -402,12 +406,6 @@ fn run(cli: &Cli, mode: Mode) -> Result<ExitCode, Error> {
         };
         Ok((path, file, model))
     };
-    let setup = || -> Result<(Arm, HandPath), Error> {
-        let (path, file, model) = read()?;
-        let what = "--table2 takes";
-        let arm = Arm::from_model(&model).map_err(|e| not_plannable(&model, &file, e, what))?;
-        Ok((arm, path))
-    };
     let planning = |(arm, path)| -> Result<(Arm, HandPath), Error> {
         planner::check_config(&config_of(cli, cli.method))?;
         Ok((arm, path))
@@ -441,8 +439,23 @@ fn run(cli: &Cli, mode: Mode) -> Result<ExitCode, Error> {
             }
         }
         Mode::Table2 => {
-            let (arm, path) = planning(setup()?)?;
-            run_table2(cli, &arm, &path)
+            let (path, file, model) = read()?;
+            match Arm::from_model(&model) {
+                Ok(arm) => {
+                    let (arm, path) = planning((arm, path))?;
+                    run_table2(cli, &|m| {
+                        plan_one(cli, &arm, &path, m).map(|p| (p.plan, p.secs))
+                    })
+                }
+                Err(planar) => {
+                    let robot = robot_for_planning(&model, &file, planar)?;
+                    let plan_method = |m| {
+                        spatial::plan_checked(cli, (&robot, &file), &path, m)
+                            .map(|(p, _, s)| (p, s))
+                    };
+                    run_table2(cli, &plan_method)
+                }
+            }
         }
         Mode::Plan => {
             let (path, file, model) = read()?;

@@ -1,5 +1,5 @@
-//! `plan` on an arm beyond the Table I arm (a chain read from its model): planning with
-//! optimal or ra0, checked by MuJoCo alone, and `--info`.
+//! `plan` on an arm beyond the Table I arm (a chain read from its model): planning with any
+//! method (and `--table2`'s three), checked by MuJoCo alone, and `--info`.
 
 use super::{config_of, Cli};
 use redundant_plan::mujoco::Model;
@@ -7,6 +7,8 @@ use redundant_plan::multibody::placed::PlacedRobot;
 use redundant_plan::multibody::robot::{robot_for_planning, Robot};
 use redundant_plan::output::OutFile;
 use redundant_plan::path::HandPath;
+use redundant_plan::plan::spatial_check::SpatialReport;
+use redundant_plan::plan::Plan;
 use redundant_plan::planner;
 use redundant_plan::report::{self, progress::SpeedProgress};
 use redundant_plan::Error;
@@ -15,7 +17,7 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 /// `plan` on an arm other than the Table I arm (`planar`: why that one refused the model):
-/// optimal or ra0, the plan checked by MuJoCo and written, its summary printed.
+/// any method, the plan checked by MuJoCo and written, its summary printed.
 pub(super) fn run_plan_spatial(
     cli: &Cli,
     (model, file): (&Model, &Path),
@@ -37,20 +39,14 @@ pub(super) fn run_plan_spatial(
         });
     }
     let out = OutFile::new(&cli.output)?;
-    let config = config_of(cli, cli.method);
-    let progress = SpeedProgress::new(cli.quiet);
-    let t0 = Instant::now();
-    let planned = planner::plan_spatial::<7>(&robot, path, &config, &progress);
-    progress.finish();
-    let planned = planned?;
-    let secs = t0.elapsed().as_secs_f64();
-    let (plan, r) = planner::checked_plan_spatial(&planned, &config, file, path)?;
+    let (plan, r, secs) = plan_checked(cli, (&robot, file), path, cli.method)?;
     plan.write_to(&out)?;
     println!(
-        "method {}: {:.4} m/s constant hand speed, planned in {secs:.2} s ({n} joints, {})",
+        "method {}: {:.4} m/s constant hand speed, planned in {secs:.2} s ({n} joints, {}, {} sections)",
         plan.method,
         plan.hand_speed,
-        file.display()
+        file.display(),
+        plan.sections.len()
     );
     println!(
         "  check by MuJoCo passed: nozzle within {:.2e} m of the path, axis within {:.1e} rad, speed error {:.1e}, tau error {:.1e} N m",
@@ -71,6 +67,25 @@ pub(super) fn run_plan_spatial(
         cli.output.display()
     );
     Ok(ExitCode::SUCCESS)
+}
+
+/// `method`'s plan of `path` on the chain arm `robot` (its model `file`), checked by MuJoCo, with
+/// the check's report and the planning time (s).
+pub(super) fn plan_checked(
+    cli: &Cli,
+    (robot, file): (&Robot, &Path),
+    path: &HandPath,
+    method: planner::Method,
+) -> Result<(Plan, SpatialReport, f64), Error> {
+    let config = config_of(cli, method);
+    let progress = SpeedProgress::new(cli.quiet);
+    let t0 = Instant::now();
+    let planned = planner::plan_spatial::<7>(robot, path, &config, &progress);
+    progress.finish();
+    let planned = planned?;
+    let secs = t0.elapsed().as_secs_f64();
+    let (plan, report) = planner::checked_plan_spatial(&planned, &config, file, path)?;
+    Ok((plan, report, secs))
 }
 
 /// `--info` on an arm other than the planar 3R one: what its model declares, and the path
