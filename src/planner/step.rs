@@ -164,29 +164,54 @@ impl<'a, A: ArmModel> Stepper<'a, A> {
         })
     }
 
-    /// Heun integration of (10) over `fraction` of interval k from `from` with Ra held; the
-    /// state there and the configuration there at the predictor's Rx (the Newton start of the
-    /// configuration at the state's own Rx), or `None` when the motion leaves the workspace.
+    /// The configurations at the Heun predictor's Rx over interval k from `from`: at its end
+    /// and at each acceleration jump inside it; `None` when one is outside the workspace or k
+    /// is the last sample. The predictor's Rx does not depend on Ra (the first row of (10)),
+    /// so the trials of one step share them.
+    fn predicted(&self, from: &Node<A::Point>) -> Option<Predicted<A::Config>> {
+        let next_sample = self.track.samples.get(from.k + 1)?;
+        // the hand's motion at the interval's end, its acceleration the left limit
+        let end_task = TaskPoint {
+            rdd: next_sample.rdd_left,
+            ..next_sample.task
+        };
+        let at = |fraction: f64, task: &TaskPoint| {
+            let h = fraction * self.track.dt;
+            // Rx + h Rxdot, Rxdot = Sigma U Rv + Sigma J+ rd whatever Ra
+            let rx = from.x.rx + h * from.point.state_derivative(0.0)[0];
+            self.config(self.s_at(from.k, fraction), task, rx)
+        };
+        let jumps = self.track.samples[from.k].jumps.iter();
+        Some(Predicted {
+            end: at(1.0, &end_task)?,
+            end_task,
+            s1: next_sample.s,
+            jumps: jumps
+                .map(|j| at(j.fraction, &j.task))
+                .collect::<Option<_>>()?,
+        })
+    }
+
+    /// Heun integration of (10) over `fraction` of interval k from `from` with Ra held, given
+    /// the configuration at the predictor's Rx there ([`Stepper::predicted`]); the state
+    /// there.
     fn integrate(
         &self,
         from: &Node<A::Point>,
         ra: f64,
         fraction: f64,
         task_end: &TaskPoint,
-    ) -> Option<(State, A::Config)> {
+        predicted: &A::Config,
+    ) -> State {
         let h = fraction * self.track.dt;
         let k1 = from.point.state_derivative(ra);
-        let pred = State {
-            rx: from.x.rx + h * k1[0],
-            rv: from.x.rv + h * k1[1],
-        };
-        let config = self.config(self.s_at(from.k, fraction), task_end, pred.rx)?;
-        let k2 = self.state_rate(&config, &task_end.rd, pred.rv, ra);
-        let x = State {
+        // the predictor's Rv (its Rx is the configuration's)
+        let rv = from.x.rv + h * k1[1];
+        let k2 = self.state_rate(predicted, &task_end.rd, rv, ra);
+        State {
             rx: from.x.rx + 0.5 * h * (k1[0] + k2[0]),
             rv: from.x.rv + 0.5 * h * (k1[1] + k2[1]),
-        };
-        Some((x, config))
+        }
     }
 
     /// The configuration at arc length s (m) with the hand at task.r and Sigma . q = rx, given
@@ -231,13 +256,18 @@ impl<'a, A: ArmModel> Stepper<'a, A> {
     }
 
     /// Ra bounds from the torque limits at a point inside the interval, both sides of a jump.
-    fn jump_bounds(&self, from: &Node<A::Point>, ra: f64) -> Option<Bounds> {
+    fn jump_bounds(
+        &self,
+        from: &Node<A::Point>,
+        ra: f64,
+        predicted: &Predicted<A::Config>,
+    ) -> Option<Bounds> {
         let sample = &self.track.samples[from.k];
         let mut b = Bounds::unbounded();
-        for jump in &sample.jumps {
-            let (x, near) = self.integrate(from, ra, jump.fraction, &jump.task)?;
+        for (jump, near) in sample.jumps.iter().zip(&predicted.jumps) {
+            let x = self.integrate(from, ra, jump.fraction, &jump.task, near);
             let s = self.s_at(from.k, jump.fraction);
-            let config = self.config_near(s, &jump.task, x.rx, &near)?;
+            let config = self.config_near(s, &jump.task, x.rx, near)?;
             let after = self.point(config, &jump.task, x.rv);
             let before = after.with_hand_acceleration(jump.rdd_before);
             b = b
@@ -250,15 +280,17 @@ impl<'a, A: ArmModel> Stepper<'a, A> {
     /// Everything about interval k from `from` with Ra held at `ra`: the admissible interval
     /// over it (torque at start, end and jumps; velocity at the end, linearised in Ra), the end
     /// state and point, and whether the end state keeps the velocity limits.
-    fn trial(&self, from: &Node<A::Point>, ra: f64, b0: &Bounds) -> Option<Trial<A::Point>> {
-        let next_sample = self.track.samples.get(from.k + 1)?;
-        let end_task = TaskPoint {
-            rdd: next_sample.rdd_left,
-            ..next_sample.task
-        };
+    fn trial(
+        &self,
+        from: &Node<A::Point>,
+        ra: f64,
+        b0: &Bounds,
+        predicted: &Predicted<A::Config>,
+    ) -> Option<Trial<A::Point>> {
+        let end_task = predicted.end_task;
         let lim = &self.limits;
-        let (x1, near) = self.integrate(from, ra, 1.0, &end_task)?;
-        let config = self.config_near(next_sample.s, &end_task, x1.rx, &near)?;
+        let x1 = self.integrate(from, ra, 1.0, &end_task, &predicted.end);
+        let config = self.config_near(predicted.s1, &end_task, x1.rx, &predicted.end)?;
         let end = self.point(config, &end_task, x1.rv);
         // (14) at the end, linearised in Ra: Rv1 moves by dt per unit Ra
         let vb = config.velocity_bounds(&end_task.rd, &lim.velocity);
@@ -266,7 +298,7 @@ impl<'a, A: ArmModel> Stepper<'a, A> {
         let v_as_ra = Bounds::new(ra + (vb.lo - x1.rv) / dt, ra + (vb.hi - x1.rv) / dt);
         let torque = b0
             .intersect(&end.torque_bounds(&lim.torque))
-            .intersect(&self.jump_bounds(from, ra)?);
+            .intersect(&self.jump_bounds(from, ra, predicted)?);
         Some(Trial {
             bounds: torque.intersect(&v_as_ra),
             torque,
@@ -285,7 +317,7 @@ impl<'a, A: ArmModel> Stepper<'a, A> {
         ra: f64,
     ) -> Option<(Bounds, State)> {
         let b0 = from.point.torque_bounds(&self.limits.torque);
-        let t = self.trial(from, ra, &b0)?;
+        let t = self.trial(from, ra, &b0, &self.predicted(from)?)?;
         Some((t.torque, t.x1))
     }
 
@@ -306,10 +338,11 @@ impl<'a, A: ArmModel> Stepper<'a, A> {
             Choice::Exact(v) => b.clamp(v),
         };
         let exact_tol = |v: f64| 1e-6 * (1.0 + v.abs());
+        let predicted = self.predicted(from)?;
         let (mut r0, mut g0) = (pick(&b0), f64::NAN);
         let mut r1 = r0;
         for _ in 0..10 {
-            let t = self.trial(from, r1, &b0)?;
+            let t = self.trial(from, r1, &b0, &predicted)?;
             if !t.bounds.feasible()
                 || matches!(choice, Choice::Exact(v) if v < t.bounds.lo - exact_tol(v) || v > t.bounds.hi + exact_tol(v))
             {
@@ -457,6 +490,18 @@ fn newton_update<P>(x: State, step: &Step<P>, to: &Node<P>, inv: &Matrix2<f64>) 
 /// Whether a backward step landed on `to`: |Rx| within 1e-12 rad, |Rv| within 1e-10 rad/s.
 fn back_converged<P>(step: &Step<P>, to: &Node<P>) -> bool {
     (step.next.x.rx - to.x.rx).abs() < 1e-12 && (step.next.x.rv - to.x.rv).abs() < 1e-10
+}
+
+/// What the trials of one interval share ([`Stepper::predicted`]).
+struct Predicted<C> {
+    /// The hand's motion at the interval's end (its acceleration the left limit).
+    end_task: TaskPoint,
+    /// Arc length at the interval's end, m.
+    s1: f64,
+    /// The configuration at the end at the predictor's Rx.
+    end: C,
+    /// The configuration at each acceleration jump inside the interval at the predictor's Rx.
+    jumps: Vec<C>,
 }
 
 /// One evaluation of an interval at a trial Ra.
