@@ -234,14 +234,20 @@ fn the_paper_methods_plan_the_iiwa_and_pass_the_mujoco_check() {
     use redundant_plan::planner::{
         checked_plan_spatial, plan_spatial, Method, PlannerConfig, Quiet, SectionMode,
     };
-    // measured on this path: 0.3856 m/s for each (release build, 12 s, 16 s, 18 s)
     let (_, robot, _) = setup();
     let path = short_path();
     let file = common::root().join("models/iiwa14.xml");
-    let ra0 = PlannerConfig {
-        method: Method::Ra0,
-        ..PlannerConfig::default()
+    // samples every 4 ms (the default 1 ms takes 4x as long; the check holds at any dt);
+    // measured: 0.3856 m/s for each method and for ra0, as at 1 ms
+    let coarse = |method| {
+        let mut c = PlannerConfig {
+            method,
+            ..PlannerConfig::default()
+        };
+        c.search.dt = 4e-3;
+        c
     };
+    let ra0 = coarse(Method::Ra0);
     let v_ra0 = plan_spatial::<7>(&robot, &path, &ra0, &Quiet)
         .unwrap()
         .speed;
@@ -251,13 +257,14 @@ fn the_paper_methods_plan_the_iiwa_and_pass_the_mujoco_check() {
         (Method::Proposed, SectionMode::Auto),
     ] {
         let config = PlannerConfig {
-            method,
             sections,
-            ..PlannerConfig::default()
+            ..coarse(method)
         };
         let planned = plan_spatial::<7>(&robot, &path, &config, &Quiet).unwrap();
         let (plan, report) = checked_plan_spatial(&planned, &config, &file, &path).unwrap();
         let what = format!("{} ({sections:?})", plan.method);
+        assert_eq!(plan.dt, 4e-3);
+        eprintln!("{what}: {:.4} m/s (ra0 {v_ra0:.4})", plan.hand_speed);
         assert!(
             report.tau_error < 1e-8 && report.path_deviation_m < 1e-6,
             "{what}: {report:?}"
