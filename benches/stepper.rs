@@ -18,7 +18,7 @@ mod common;
 use common::{median, runs};
 
 fn main() {
-    let rounds = runs(7);
+    let rounds = runs(7).max(1);
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let model = redundant_plan::mujoco::Model::from_xml(&root.join("models/iiwa14.xml"))
         .expect("model loads");
@@ -74,7 +74,7 @@ fn main() {
     });
     println!("node: {node_us:.2} us per state tried (median)");
     println!(
-        "step: {step_us:.2} us per step taken (median; {steps} of {} nodes step)",
+        "step: {step_us:.2} us per step taken (median, failed steps' time included; {steps} of {} nodes step)",
         nodes.len()
     );
 }

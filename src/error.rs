@@ -135,7 +135,7 @@ pub enum Error {
     },
     /// A model the planner reads (an arm with one redundant DOF) but a command or option does
     /// not take yet.
-    #[error("{}: a {joints}-joint arm with a {task} task; `plan` (optimal, ra0), `plan --info`, `sim` (fig8) and `validate` take it, {what} only the 3-joint planar arm so far", model.display())]
+    #[error("{}: a {joints}-joint arm with a {task} task; `plan` (every method, `--table2`, `--bound`, `--info`), `sim` (fig8, fig6) and `validate` take it, {what} only the 3-joint planar arm so far", model.display())]
     ArmNotPlannable {
         /// The model file.
         model: std::path::PathBuf,

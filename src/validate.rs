@@ -76,7 +76,7 @@ struct Run {
 pub enum Planning<'a> {
     /// The Table I arm (closed forms): every method.
     Table1(&'a Arm),
-    /// A 7-joint arm from its model's chain: `optimal` and `ra0`.
+    /// A 7-joint arm from its model's chain: every method.
     Chain(&'a Robot),
 }
 

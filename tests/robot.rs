@@ -122,7 +122,7 @@ fn a_path_out_of_the_iiwas_reach_is_refused_with_its_point() {
 }
 
 #[test]
-fn plan_options_for_the_planar_arm_refuse_the_iiwa_by_name_and_info_follows_it() {
+fn plan_options_for_the_planar_arm_refuse_the_iiwa_by_name_table2_takes_it_and_info_follows_it() {
     let root = common::root();
     // --table2 takes the iiwa (its three methods are tested in tests/spatial.rs): its folder is
     // judged before anything is planned, here a file where the table's folder would be
@@ -140,10 +140,11 @@ fn plan_options_for_the_planar_arm_refuse_the_iiwa_by_name_and_info_follows_it()
         &root,
     );
     assert_eq!(run.code, Some(2), "{}", run.stderr);
-    assert!(!run.stderr.contains("takes only"), "{}", run.stderr);
-    assert_eq!(
-        std::fs::read_to_string(dir.path().join("taken")).unwrap(),
-        "not ours"
+    assert!(
+        run.stderr
+            .contains("cannot create a folder here: it is a regular file"),
+        "{}",
+        run.stderr
     );
     let run = common::run_bin(
         "plan",

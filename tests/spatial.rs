@@ -291,7 +291,7 @@ fn the_paper_methods_plan_the_iiwa_and_pass_the_mujoco_check() {
                 "{what}"
             ),
             // measured: the natural motion never stops on this path, so the whole of it
-            _ => assert!(!kinds.is_empty(), "{what}"),
+            _ => assert_eq!(kinds, [SectionKind::Difficult], "{what}"),
         }
         let (first, last) = (&plan.sections[0], &plan.sections[plan.sections.len() - 1]);
         assert!(

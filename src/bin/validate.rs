@@ -231,7 +231,7 @@ fn destinations(output: &std::path::Path) -> Result<(OutFile, OutDir), Error> {
 }
 
 /// The arm read from the model as the planner takes it: the Table I arm by its closed forms
-/// (every method), a 7-joint arm by its chain (optimal and ra0).
+/// (every method), a 7-joint arm by its chain (every method too).
 enum Loaded {
     Table1(Arm),
     Chain(Robot),

@@ -187,8 +187,8 @@ pub fn checked_plan(
     Ok((plan, report))
 }
 
-/// Plans the fastest constant-hand-speed motion of an N-joint arm read from its model
-/// (`optimal` or `ra0`; the paper's methods are built for the Table I arm) along `path`.
+/// Plans the fastest constant-hand-speed motion of an N-joint arm read from its model along
+/// `path`, with any method (the paper's search runs on the arm's seeded inverse kinematics).
 pub fn plan_spatial<const N: usize>(
     robot: &crate::multibody::robot::Robot,
     path: &HandPath,

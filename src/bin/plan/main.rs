@@ -449,6 +449,7 @@ fn run(cli: &Cli, mode: Mode) -> Result<ExitCode, Error> {
                 }
                 Err(planar) => {
                     let robot = robot_for_planning(&model, &file, planar)?;
+                    planner::check_config(&config_of(cli, cli.method))?;
                     let plan_method = |m| {
                         spatial::plan_checked(cli, (&robot, &file), &path, m)
                             .map(|(p, _, s)| (p, s))

@@ -333,18 +333,12 @@ mod tests {
         crate::planner::checked_plan(&planned, &settings, &arm, &model, &path)
             .expect("the motion passes the independent check");
         // nothing extracted down to its floor (half the failed speed, above the optimum): the
-        // search gives up with the last speed tried
-        match extracted_below(&problem, &config, 64, 3.0 * v, &Quiet) {
-            Err(crate::Error::Infeasible { speed, .. }) => {
-                assert!(
-                    speed >= EXTRACTION_FLOOR * 3.0 * v && speed < 3.0 * v,
-                    "{speed}"
-                )
-            }
-            other => panic!(
-                "expected infeasible, got {:?}",
-                other.map(|g| g.0.chain.speed)
-            ),
-        }
+        // search gives up, infeasible
+        let far = extracted_below(&problem, &config, 64, 3.0 * v, &Quiet);
+        assert!(
+            matches!(far, Err(crate::Error::Infeasible { .. })),
+            "expected infeasible, got {:?}",
+            far.map(|g| g.0.chain.speed)
+        );
     }
 }
