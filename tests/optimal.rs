@@ -1,7 +1,8 @@
 //! The viable-set method (`--method optimal`): its plans pass the independent check; on every
 //! shipped path it is at least as fast as `proposed`, which beats the Ra = 0 baseline, all below
 //! the pointwise bound; a finer grid does not lower its speed by more than the stated tolerance
-//! on any shipped path.
+//! on any shipped path; where the sets hold speeds no motion is extracted through, its search on
+//! the extraction itself comes back to the fastest extracted speed.
 
 mod common;
 
@@ -76,4 +77,62 @@ fn on_the_default_path_a_larger_margin_never_plans_faster() {
         );
         last = v;
     }
+}
+
+#[test]
+fn the_search_on_extraction_finds_the_fastest_extracted_speed_below_a_failed_one() {
+    use redundant_plan::planner::optimal::{extracted_below, optimal};
+    use redundant_plan::planner::{checked_plan, sections, Planned, Problem, Quiet, RampConfig};
+    // a corner of the frame (6 mm, a 5 mm arc through 90 degrees, 6 mm), steep ramps: seconds
+    let (_, arm) = common::load();
+    let path = HandPath::from_json(
+        r#"{"start": [0.25, -0.03], "heading_deg": 0.0,
+            "segments": [{"line": 0.006}, {"arc": {"radius": 0.005, "angle_deg": 90}},
+                         {"line": 0.006}]}"#,
+        "corner",
+    )
+    .unwrap();
+    let mut settings = PlannerConfig {
+        method: Method::Optimal,
+        ..PlannerConfig::default()
+    };
+    settings.search.ramp = RampConfig {
+        acceleration: 4.0,
+        ..RampConfig::default()
+    };
+    let config = settings.search;
+    let problem = Problem::new(&arm, &path, &config);
+    let v = optimal(&problem, &config, 64, &Quiet)
+        .unwrap()
+        .generated
+        .chain
+        .speed;
+    // from 30 % above it: steps down to a motion, then bisection back up to the extraction's
+    // own boundary, which on this arm is optimal's speed (measured: optimal 0.3152 m/s, the
+    // search 0.3157 after 8 speeds)
+    let (below, tried) = extracted_below(&problem, &config, 64, 1.3 * v, &Quiet).unwrap();
+    let w = below.chain.speed;
+    assert!(
+        (w - v).abs() <= 2.0 * config.resolution && tried >= 3,
+        "{w} m/s after {tried} speeds, optimal {v}"
+    );
+    // a real motion: it passes the independent check
+    let planned = Planned {
+        motion: below.motion,
+        sigma: config.sigma.to_vec(),
+        speed: w,
+        elbow: below.chain.elbow,
+        sections: sections::whole(&path),
+        stats: Default::default(),
+    };
+    checked_plan(&planned, &settings, &arm, &common::model_path(), &path)
+        .expect("the motion passes the independent check");
+    // nothing extracted down to its floor (half the failed speed, above the optimum): the
+    // search gives up, infeasible
+    let far = extracted_below(&problem, &config, 64, 3.0 * v, &Quiet);
+    assert!(
+        matches!(far, Err(redundant_plan::Error::Infeasible { .. })),
+        "expected infeasible, got {:?}",
+        far.map(|g| g.0.chain.speed)
+    );
 }

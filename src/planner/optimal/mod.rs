@@ -214,7 +214,7 @@ pub fn optimal<A: ArmModel>(
 }
 
 /// The lowest speed [`extracted_below`] tries, as a share of the speed it starts below.
-const EXTRACTION_FLOOR: f64 = 0.5;
+pub const EXTRACTION_FLOOR: f64 = 0.5;
 
 /// Where the sets hold states at speeds no motion is extracted through (they are tested at
 /// the samples, the extraction over every interval: a corner a few samples long can hide a
@@ -223,7 +223,7 @@ const EXTRACTION_FLOOR: f64 = 0.5;
 /// (not below [`EXTRACTION_FLOOR`] times `failed`), then bisection between it and the last
 /// speed that failed, to the resolution. The motion and the speeds tried; infeasible, with
 /// the last failure, when nothing is extracted down to the floor.
-fn extracted_below<A: ArmModel>(
+pub fn extracted_below<A: ArmModel>(
     problem: &Problem<A>,
     config: &super::config::SearchConfig,
     bins: usize,
@@ -267,78 +267,4 @@ fn extracted_below<A: ArmModel>(
         }
     }
     Ok((found, tried))
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::arm::Arm;
-    use crate::path::HandPath;
-    use crate::planner::config::{RampConfig, SearchConfig};
-    use crate::planner::progress::Quiet;
-
-    /// A corner of the frame (6 mm, a 5 mm arc through 90 degrees, 6 mm) on the Table I arm,
-    /// steep ramps: a problem planned in seconds.
-    fn corner() -> (Arm, HandPath, SearchConfig) {
-        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
-        let (_, arm) = Arm::from_file(&root.join("models/arm3.xml")).expect("the model loads");
-        let spec = r#"{"start": [0.25, -0.03], "heading_deg": 0.0,
-            "segments": [{"line": 0.006}, {"arc": {"radius": 0.005, "angle_deg": 90}},
-                         {"line": 0.006}]}"#;
-        let path = HandPath::from_json(spec, "corner").expect("the path is valid");
-        let config = SearchConfig {
-            ramp: RampConfig {
-                acceleration: 4.0,
-                ..RampConfig::default()
-            },
-            ..SearchConfig::default()
-        };
-        (arm, path, config)
-    }
-
-    #[test]
-    fn the_search_on_extraction_finds_the_fastest_extracted_speed_below_a_failed_one() {
-        let (arm, path, config) = corner();
-        let problem = Problem::new(&arm, &path, &config);
-        let found = optimal(&problem, &config, 64, &Quiet).expect("optimal plans the corner");
-        let v = found.generated.chain.speed;
-        // from 30 % above it: steps down by SHRINK to a motion, then bisection back up to the
-        // extraction's own boundary, which on this arm is optimal's speed
-        let (below, tried) =
-            extracted_below(&problem, &config, 64, 1.3 * v, &Quiet).expect("a motion below");
-        let w = below.chain.speed;
-        eprintln!(
-            "optimal {v:.4} m/s; below {:.4}: {w:.4} m/s after {tried} speeds",
-            1.3 * v
-        );
-        assert!(
-            (w - v).abs() <= 2.0 * config.resolution && tried >= 3,
-            "{w} m/s after {tried} speeds, optimal {v}"
-        );
-        // a real motion: it passes the independent check
-        let planned = crate::planner::Planned {
-            motion: below.motion.clone(),
-            sigma: config.sigma.to_vec(),
-            speed: w,
-            elbow: below.chain.elbow,
-            sections: crate::planner::sections::whole(&path),
-            stats: Stats::default(),
-        };
-        let settings = crate::planner::PlannerConfig {
-            method: crate::planner::Method::Optimal,
-            search: config,
-            ..crate::planner::PlannerConfig::default()
-        };
-        let model = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("models/arm3.xml");
-        crate::planner::checked_plan(&planned, &settings, &arm, &model, &path)
-            .expect("the motion passes the independent check");
-        // nothing extracted down to its floor (half the failed speed, above the optimum): the
-        // search gives up, infeasible
-        let far = extracted_below(&problem, &config, 64, 3.0 * v, &Quiet);
-        assert!(
-            matches!(far, Err(crate::Error::Infeasible { .. })),
-            "expected infeasible, got {:?}",
-            far.map(|g| g.0.chain.speed)
-        );
-    }
 }

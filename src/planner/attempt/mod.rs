@@ -6,12 +6,10 @@
 //! section), each with its difficult path (15) and its connection back (Fig. 3, Fig. 4), until
 //! `keep` of them join the motion: only those seed the next speed, so the rest need no search.
 
-use super::chain::{sample_of, Chain, EdgeState, Stats};
+use super::chain::{Chain, EdgeState, Stats};
 use super::config::SearchConfig;
 use super::difficult::find_path_or_natural;
-use super::easy::{
-    connect, follow_path, forward_reference, run_in, run_out, BackPath, Surface, Tried,
-};
+use super::easy::{connect, follow_path, forward_reference, run_in, run_out, Surface, Tried};
 use super::model::{ArmModel, VectorOf};
 use super::motion::{first_with_ramps, ramp_in_feasible, Generated};
 use super::problem::{start_grid, Problem};
@@ -21,7 +19,13 @@ use super::stop::{Failure, Stop};
 use super::track::Track;
 use crate::arm::{Elbow, Vec3};
 use crate::plan::{Section, SectionKind};
+use pieces::{
+    assemble, by_rank, nearest_pieces, section_samples, Arrival, EdgeTry, Entry, Link, Nearest,
+    Piece, Pieces, Span,
+};
 use rayon::prelude::*;
+
+mod pieces;
 
 /// The outcome at one speed.
 #[derive(Debug, Clone)]
@@ -33,77 +37,6 @@ pub struct Attempt<V = Vec3> {
     pub alive: Vec<Vec<EdgeState>>,
     /// The deepest failure, for diagnostics.
     pub failure: Option<Failure>,
-}
-
-/// A piece of motion from s0 to the end of a difficult section.
-#[derive(Debug, Clone)]
-struct Piece<P> {
-    prev: Option<usize>,
-    start: Option<State>,
-    ras: Vec<f64>,
-    end: Node<P>,
-    edge: EdgeState,
-}
-
-/// How the motion reaches an edge state: the piece before it, or the start state at s0, and
-/// the Ra of every interval before the section.
-struct Link {
-    /// The arena index of the previous piece (None from s0).
-    prev: Option<usize>,
-    /// The state at s0, rad and rad/s (None when a previous piece is given).
-    start: Option<State>,
-    /// Ra per interval from `start` (or the previous piece's end) to the section, rad/s^2.
-    ras: Vec<f64>,
-}
-
-/// The outcome of one edge state ([`Ctx::try_edge`]).
-struct EdgeTry<P> {
-    /// The piece through the section, or where and why it stopped.
-    piece: Result<Piece<P>, Failure>,
-    /// Whether the difficult path got through the section (the paper's survivors).
-    survived: bool,
-    /// Connections and surfaces tried.
-    tried: Tried,
-}
-
-/// The pieces an edge state may connect back to, nearest first (indices into [`Pieces`]), and
-/// whether a switching surface may still be built for it.
-#[derive(Clone, Copy)]
-struct Nearest<'a> {
-    /// Indices into the entry's pieces, nearest first.
-    order: &'a [usize],
-    /// Whether the connection may go through a switching surface (Fig. 4).
-    surface_ok: bool,
-}
-
-/// How a difficult section is entered.
-enum Entry<'p, P> {
-    /// From rest-free s0 through an easy section (`true`) or directly at s0 (`false`).
-    Start { through_easy: bool },
-    /// From these pieces through the easy section before it.
-    From(Pieces<'p, P>),
-}
-
-/// The pieces that reach the end of the previous difficult section: arena indices and each
-/// one's natural path (forward reference) over the easy section.
-struct Pieces<'p, P> {
-    /// Every piece of the attempt so far.
-    arena: &'p [Piece<P>],
-    /// Indices into `arena` of the pieces that reach the section.
-    ids: &'p [usize],
-    /// Per id, its natural path to the section's start (None where it breaks a limit).
-    refs: Vec<Option<BackPath>>,
-}
-
-/// One difficult section as an attempt runs it: samples k0..k1 and how it is entered.
-#[derive(Clone, Copy)]
-struct Span<'e, P> {
-    /// First sample of the section.
-    k0: usize,
-    /// Last sample of the section (n for the last one).
-    k1: usize,
-    /// How the section is entered.
-    entry: &'e Entry<'e, P>,
 }
 
 struct Ctx<'a, A: ArmModel> {
@@ -329,11 +262,6 @@ impl<A: ArmModel> Ctx<'_, A> {
     }
 }
 
-/// Squared distance between states, Rv weighted by 0.1 s.
-fn dist(a: &State, b: &State) -> f64 {
-    (a.rx - b.rx).powi(2) + (0.1 * (a.rv - b.rv)).powi(2)
-}
-
 /// One speed sd (m/s): every section in order, chaining pieces from s0; `edges` holds the
 /// edge states of each difficult section (Rx rad, Rv rad/s).
 pub fn attempt<A: ArmModel>(
@@ -411,28 +339,8 @@ pub fn attempt<A: ArmModel>(
     }
 }
 
-/// The first and last sample of section i at speed sd (m/s), time step dt (s), n intervals;
-/// the last section runs to the path's end.
-fn section_samples(sections: &[Section], i: usize, sd: f64, dt: f64, n: usize) -> (usize, usize) {
-    let k0 = sample_of(sections[i].s0, sd, dt, n);
-    if i + 1 == sections.len() {
-        (k0, n)
-    } else {
-        (k0, sample_of(sections[i].s1, sd, dt, n))
-    }
-}
-
 /// Initial Rx values per branch for the natural arrivals at the first difficult section.
 pub const ARRIVAL_GRID: usize = 72;
-
-/// How a natural arrival was reached.
-#[derive(Debug, Clone)]
-enum Arrival {
-    /// Along the reference (natural path) of piece `ids[j]`.
-    FromPiece(usize),
-    /// From this state at s0 (at rest in Rv) with these Ra.
-    FromStart { start: State, ras: Vec<f64> },
-}
 
 /// States at sample k0 where natural paths (Ra = 0 where admissible) arrive: from the pieces
 /// that reach the easy section before k0 (their references), or, for the first difficult
@@ -538,46 +446,6 @@ fn run_layer<A: ArmModel>(
     (pieces, failure)
 }
 
-/// For each edge state, the pieces of `entry` on its branch nearest it (by the end of their
-/// natural path), nearest first; none when the section is entered from s0.
-fn nearest_pieces<P>(entry: &Entry<P>, edges: &[EdgeState]) -> Vec<Vec<usize>> {
-    edges
-        .iter()
-        .map(|e| match entry {
-            Entry::From(Pieces { arena, ids, refs }) => {
-                let mut c: Vec<(f64, usize)> = (0..ids.len())
-                    .filter(|&j| arena[ids[j]].edge.elbow == e.elbow)
-                    .filter_map(|j| {
-                        refs[j]
-                            .as_ref()
-                            .and_then(|r| r.states.last())
-                            .map(|x| (dist(x, &e.x), j))
-                    })
-                    .collect();
-                c.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-                c.into_iter().map(|x| x.1).collect()
-            }
-            Entry::Start { .. } => Vec::new(),
-        })
-        .collect()
-}
-
-/// The edge states in the order they are tried: by the distance to their nearest piece
-/// (ties by index), as (distance, index); all at distance 0 from s0.
-fn by_rank<P>(entry: &Entry<P>, edges: &[EdgeState], nearest: &[Vec<usize>]) -> Vec<(f64, usize)> {
-    let rank = |i: usize| match entry {
-        Entry::From(Pieces { refs, .. }) => nearest[i]
-            .first()
-            .and_then(|&j| refs[j].as_ref())
-            .and_then(|r| r.states.last())
-            .map_or(f64::INFINITY, |x| dist(x, &edges[i].x)),
-        Entry::Start { .. } => 0.0,
-    };
-    let mut order: Vec<(f64, usize)> = (0..edges.len()).map(|i| (rank(i), i)).collect();
-    order.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-    order
-}
-
 /// A path without a difficult section is one easy section: the complete motions are the
 /// natural paths (Ra = 0) from the start grid of [`natural_arrivals`] to the end (sample n).
 fn natural_chains<A: ArmModel>(ctx: &Ctx<A>, sd: f64, n: usize) -> Vec<Chain> {
@@ -594,27 +462,4 @@ fn natural_chains<A: ArmModel>(ctx: &Ctx<A>, sd: f64, n: usize) -> Vec<Chain> {
             Arrival::FromPiece(_) => None,
         })
         .collect()
-}
-
-/// Follows the pieces back from `last` to s0 and joins their Ra.
-fn assemble<P>(arena: &[Piece<P>], last: usize, tail: Vec<f64>, speed: f64) -> Chain {
-    let mut order = vec![last];
-    let mut at = last;
-    while let Some(prev) = arena[at].prev {
-        order.push(prev);
-        at = prev;
-    }
-    order.reverse();
-    let first = &arena[order[0]];
-    let mut ras: Vec<f64> = order
-        .iter()
-        .flat_map(|&i| arena[i].ras.iter().copied())
-        .collect();
-    ras.extend(tail);
-    Chain {
-        elbow: first.edge.elbow,
-        speed,
-        start: first.start.unwrap_or(first.end.x),
-        ras,
-    }
 }
