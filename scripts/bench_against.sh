@@ -9,6 +9,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 given="${1:?usage: bash scripts/bench_against.sh REV [RUNS] [PATH]}"
 runs="${2:-5}"
+case "$runs" in
+  ''|*[!0-9]*|0) echo "bench_against: RUNS must be a positive whole number, got '$runs'" >&2; exit 2 ;;
+esac
 path="${3:-paths/frame.json}"
 root=$(pwd)
 # the worktree is keyed by the commit, so a moving name (main, HEAD~1) is never stale

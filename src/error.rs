@@ -135,7 +135,7 @@ pub enum Error {
     },
     /// A model the planner reads (an arm with one redundant DOF) but a command or option does
     /// not take yet.
-    #[error("{}: a {joints}-joint arm with a {task} task; `plan` (every method, `--table2`, `--bound`, `--info`), `sim` (fig8, fig6) and `validate` take it, {what} only the 3-joint planar arm so far", model.display())]
+    #[error("{}: a {joints}-joint arm with a {task} task; {what} only the 3-joint planar arm so far (a 7-joint arm takes `plan` with every method, `--table2`, `--bound`, `--info`, `sim` of its plans and `validate`)", model.display())]
     ArmNotPlannable {
         /// The model file.
         model: std::path::PathBuf,
@@ -145,6 +145,16 @@ pub enum Error {
         task: &'static str,
         /// What does not take it.
         what: &'static str,
+    },
+    /// An arm with one redundant DOF whose joint count the planner is not built for.
+    #[error("{}: a {joints}-joint arm with a {task} task; the planner is built for the 3-joint planar arm and 7-joint arms so far", model.display())]
+    JointCountNotBuilt {
+        /// The model file.
+        model: std::path::PathBuf,
+        /// Joints n.
+        joints: usize,
+        /// The task's name.
+        task: &'static str,
     },
     /// A harness for an arm with no velocity-loop gains: neither its settings nor its model
     /// give them (only the Table I arm has defaults).

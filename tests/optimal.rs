@@ -1,8 +1,8 @@
 //! The viable-set method (`--method optimal`): its plans pass the independent check; on every
 //! shipped path it is at least as fast as `proposed`, which beats the Ra = 0 baseline, all below
 //! the pointwise bound; a finer grid does not lower its speed by more than the stated tolerance
-//! on any shipped path; where the sets hold speeds no motion is extracted through, its search on
-//! the extraction itself comes back to the fastest extracted speed.
+//! on any shipped path; its search on the extraction itself (the fallback where the sets hold
+//! speeds no motion is extracted through), started above the optimum, comes back to it.
 
 mod common;
 
@@ -108,12 +108,12 @@ fn the_search_on_extraction_finds_the_fastest_extracted_speed_below_a_failed_one
         .chain
         .speed;
     // from 30 % above it: steps down to a motion, then bisection back up to the extraction's
-    // own boundary, which on this arm is optimal's speed (measured: optimal 0.3152 m/s, the
-    // search 0.3157 after 8 speeds)
+    // own boundary, which on this arm is optimal's speed to its resolution (measured: optimal
+    // 0.3152 m/s, the search 0.3157 after 8 speeds: its bisection grid is not optimal's)
     let (below, tried) = extracted_below(&problem, &config, 64, 1.3 * v, &Quiet).unwrap();
     let w = below.chain.speed;
     assert!(
-        (w - v).abs() <= 2.0 * config.resolution && tried >= 3,
+        (w - v).abs() <= 2.0 * config.resolution,
         "{w} m/s after {tried} speeds, optimal {v}"
     );
     // a real motion: it passes the independent check

@@ -146,6 +146,10 @@ fn plan_options_for_the_planar_arm_refuse_the_iiwa_by_name_table2_takes_it_and_i
         "{}",
         run.stderr
     );
+    assert_eq!(
+        std::fs::read_to_string(dir.path().join("taken")).unwrap(),
+        "not ours"
+    );
     let run = common::run_bin(
         "plan",
         &["paths/iiwa_frame.json", "--method", "optimal", "--sets"],

@@ -290,7 +290,8 @@ fn the_paper_methods_plan_the_iiwa_and_pass_the_mujoco_check() {
                 [SectionKind::Easy, SectionKind::Difficult, SectionKind::Easy],
                 "{what}"
             ),
-            // measured: the natural motion never stops on this path, so the whole of it
+            // measured: the natural motion never stops on this path, so the whole path is one
+            // difficult section
             _ => assert_eq!(kinds, [SectionKind::Difficult], "{what}"),
         }
         let (first, last) = (&plan.sections[0], &plan.sections[plan.sections.len() - 1]);

@@ -169,17 +169,16 @@ pub fn not_plannable(
 
 /// The arm of a model the closed form refused (`planar`: why) as the spatial planner takes it:
 /// 7 joints (the planner is built for 3 and 7); a 3-joint model gets the closed form's reason,
-/// other joint counts [`Error::ArmNotPlannable`], a model that is no arm with one redundant
+/// other joint counts [`Error::JointCountNotBuilt`], a model that is no arm with one redundant
 /// DOF its own reason.
 pub fn robot_for_planning(model: &Model, file: &std::path::Path, planar: Error) -> Result<Robot> {
     match Robot::from_model(model) {
         Ok(r) if r.chain.dof() == 7 => Ok(r),
         Ok(r) if r.chain.dof() == 3 => Err(planar),
-        Ok(r) => Err(Error::ArmNotPlannable {
+        Ok(r) => Err(Error::JointCountNotBuilt {
             model: file.to_path_buf(),
             joints: r.chain.dof(),
             task: r.task.name(),
-            what: "planning (built for 3 and 7 joints) takes",
         }),
         Err(_) => Err(not_plannable(model, file, planar, "planning takes")),
     }

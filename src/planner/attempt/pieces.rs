@@ -1,6 +1,8 @@
-//! The pieces an attempt chains and how it orders them: a piece of motion through a
-//! difficult section, how an edge state is reached (from s0 or a piece), the edge states'
-//! nearest pieces and their order, and the chain assembled from the pieces back to s0.
+//! What an attempt chains and how it orders it: a piece of motion through a difficult section
+//! (`Piece`), how an edge state is reached (`Link`, `Arrival`, `Entry`, `Pieces`) and what
+//! trying it gave (`EdgeTry`), a section's samples (`Span`, `section_samples`), the edge states'
+//! nearest pieces and their order (`dist`, `nearest_pieces`, `by_rank`), and the chain from s0
+//! joined from the pieces (`assemble`).
 
 use crate::plan::Section;
 use crate::planner::chain::{sample_of, Chain, EdgeState};

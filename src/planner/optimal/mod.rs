@@ -219,10 +219,11 @@ pub const EXTRACTION_FLOOR: f64 = 0.5;
 /// Where the sets hold states at speeds no motion is extracted through (they are tested at
 /// the samples, the extraction over every interval: a corner a few samples long can hide a
 /// torque peak between them), the highest speed below `failed` (m/s, where nothing was
-/// extracted) with a motion extracted: steps down by [`SHRINK`] from `failed` until one is
-/// (not below [`EXTRACTION_FLOOR`] times `failed`), then bisection between it and the last
-/// speed that failed, to the resolution. The motion and the speeds tried; infeasible, with
-/// the last failure, when nothing is extracted down to the floor.
+/// extracted) with a motion extracted: steps down by `SHRINK` (0.85) from `failed` until one is
+/// (not below [`EXTRACTION_FLOOR`] times `failed`, nor below `config.lowest_speed`), then
+/// bisection between it and the last speed that failed, to `config.resolution` (m/s); the sets
+/// at `bins` Rx bins per branch. The motion and the speeds tried; infeasible, with the last
+/// failure, when nothing is extracted down to the floor.
 pub fn extracted_below<A: ArmModel>(
     problem: &Problem<A>,
     config: &super::config::SearchConfig,
