@@ -121,10 +121,9 @@ impl Seed {
 }
 
 impl Seeds {
-    /// The start for Newton at (s, rx): the nearest seed moved to first order to rx and s
-    /// (q + (rx - rx_j) dq/dRx + (s - s_i) dq/ds), or `None` when rx lies beyond the row's
-    /// reach by more than a spacing.
-    fn near(&self, s: f64, rx: f64) -> Option<Vec<f64>> {
+    /// The seed nearest (s, rx) with its offsets from it, (seed, s - s_i m, rx - rx_j rad), or
+    /// `None` when rx lies beyond the row's reach by more than a spacing: the table's domain.
+    fn nearest(&self, s: f64, rx: f64) -> Option<(&Seed, f64, f64)> {
         // the row at s, none beyond the table's ends (a seed far away may sit on another
         // branch)
         let i = ((s - self.s0) / SEED_DS).round();
@@ -145,7 +144,13 @@ impl Seeds {
         };
         let seed = qs.get(usize::try_from(j).ok()?)?;
         let rx_j = self.rx0 + (lo + j) as f64 * SEED_DRX;
-        let (d_rx, d_s) = (rx - rx_j, s - (self.s0 + i * SEED_DS));
+        Some((seed, s - (self.s0 + i * SEED_DS), rx - rx_j))
+    }
+
+    /// The start for Newton at (s, rx): the nearest seed moved to first order to rx and s
+    /// (q + (rx - rx_j) dq/dRx + (s - s_i) dq/ds), `None` outside the table's domain.
+    fn near(&self, s: f64, rx: f64) -> Option<Vec<f64>> {
+        let (seed, d_s, d_rx) = self.nearest(s, rx)?;
         Some(
             (0..seed.q.len())
                 .map(|k| seed.q[k] + d_rx * seed.dq_drx[k] + d_s * seed.dq_ds[k])
@@ -316,7 +321,7 @@ impl<const N: usize> ArmModel for SpatialArm<'_, N> {
         near: &SpatialConfig<N>,
     ) -> Result<SpatialConfig<N>> {
         // the same domain as `configuration`: the start key's branch, within the table's reach
-        if branch != Elbow::Positive || self.seeds.near(s, rx).is_none() {
+        if branch != Elbow::Positive || self.seeds.nearest(s, rx).is_none() {
             return Err(Error::OffBranch { s, rx });
         }
         // along the self-motion from `near`: q + (rx - Rx_near) U / (Sigma . U)

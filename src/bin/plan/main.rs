@@ -440,23 +440,7 @@ fn run(cli: &Cli, mode: Mode) -> Result<ExitCode, Error> {
         }
         Mode::Table2 => {
             let (path, file, model) = read()?;
-            match Arm::from_model(&model) {
-                Ok(arm) => {
-                    let (arm, path) = planning((arm, path))?;
-                    run_table2(cli, &|m| {
-                        plan_one(cli, &arm, &path, m).map(|p| (p.plan, p.secs))
-                    })
-                }
-                Err(planar) => {
-                    let robot = robot_for_planning(&model, &file, planar)?;
-                    planner::check_config(&config_of(cli, cli.method))?;
-                    let plan_method = |m| {
-                        spatial::plan_checked(cli, (&robot, &file), &path, m)
-                            .map(|(p, _, s)| (p, s))
-                    };
-                    run_table2(cli, &plan_method)
-                }
-            }
+            table2_on(cli, &path, &file, &model)
         }
         Mode::Plan => {
             let (path, file, model) = read()?;
@@ -467,6 +451,26 @@ fn run(cli: &Cli, mode: Mode) -> Result<ExitCode, Error> {
                 }
                 Err(planar) => spatial::run_plan_spatial(cli, (&model, &file), &path, planar),
             }
+        }
+    }
+}
+
+/// `--table2` on the model's arm: the Table I arm by its closed forms and [`check`], a chain arm
+/// by its model's chain and the MuJoCo check; the settings checked before anything is planned.
+fn table2_on(cli: &Cli, path: &HandPath, file: &Path, model: &Model) -> Result<ExitCode, Error> {
+    match Arm::from_model(model) {
+        Ok(arm) => {
+            planner::check_config(&config_of(cli, cli.method))?;
+            run_table2(cli, &|m| {
+                plan_one(cli, &arm, path, m).map(|p| (p.plan, p.secs))
+            })
+        }
+        Err(planar) => {
+            let robot = robot_for_planning(model, file, planar)?;
+            planner::check_config(&config_of(cli, cli.method))?;
+            run_table2(cli, &|m| {
+                spatial::plan_checked(cli, (&robot, file), path, m).map(|(p, _, s)| (p, s))
+            })
         }
     }
 }
