@@ -135,7 +135,7 @@ pub enum Error {
     },
     /// A model the planner reads (an arm with one redundant DOF) but a command or option does
     /// not take yet.
-    #[error("{}: a {joints}-joint arm with a {task} task; {what} only the 3-joint planar arm so far (a 7-joint arm takes `plan` with every method, `--table2`, `--bound`, `--info`, `sim` of its plans and `validate`)", model.display())]
+    #[error("{}: a {joints}-joint arm with a {task} task; {what} only the 3-joint planar arm so far (a 7-joint arm takes `plan` with every method and every option, `sim` and `validate` of one path)", model.display())]
     ArmNotPlannable {
         /// The model file.
         model: std::path::PathBuf,
@@ -145,6 +145,14 @@ pub enum Error {
         task: &'static str,
         /// What does not take it.
         what: &'static str,
+    },
+    /// `sim` without a plan file for an arm no shipped path is made for.
+    #[error("no JSON path in {}/ is made for {} (its \"model\" field): give the path to plan with --path", folder.display(), model.display())]
+    NoPathForModel {
+        /// The model file.
+        model: std::path::PathBuf,
+        /// The folder searched.
+        folder: std::path::PathBuf,
     },
     /// An arm with one redundant DOF whose joint count the planner is not built for.
     #[error("{}: a {joints}-joint arm with a {task} task; the planner is built for the 3-joint planar arm and 7-joint arms so far", model.display())]

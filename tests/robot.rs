@@ -122,7 +122,7 @@ fn a_path_out_of_the_iiwas_reach_is_refused_with_its_point() {
 }
 
 #[test]
-fn plan_options_for_the_planar_arm_refuse_the_iiwa_by_name_table2_takes_it_and_info_follows_it() {
+fn plan_table2_judges_its_folder_on_the_iiwa_and_info_follows_it() {
     let root = common::root();
     // --table2 takes the iiwa (its three methods are tested in tests/spatial.rs): its folder is
     // judged before anything is planned, here a file where the table's folder would be
@@ -150,13 +150,6 @@ fn plan_options_for_the_planar_arm_refuse_the_iiwa_by_name_table2_takes_it_and_i
         std::fs::read_to_string(dir.path().join("taken")).unwrap(),
         "not ours"
     );
-    let run = common::run_bin(
-        "plan",
-        &["paths/iiwa_frame.json", "--method", "optimal", "--sets"],
-        &root,
-    );
-    assert_eq!(run.code, Some(2), "{}", run.stderr);
-    assert!(run.stderr.contains("--sets takes only"), "{}", run.stderr);
     // a destination refused before any planning (a folder)
     let run = common::run_bin("plan", &["paths/iiwa_frame.json", "-o", "paths"], &root);
     assert_eq!(run.code, Some(2), "{}", run.stderr);
@@ -241,4 +234,57 @@ fn a_turned_work_frame_places_the_path_and_the_nozzle() {
     let hand = robot.chain.hand_frame(&robot.chain.placement(last));
     let normal = path.spec.frame.unwrap().rotation().column(2).into_owned();
     assert!((hand.rot.column(2) + normal).norm() < 1e-9);
+}
+
+#[test]
+fn sets_and_convergence_run_on_the_iiwa() {
+    let root = common::root();
+    let dir = tempfile::tempdir().unwrap();
+    // a corner of the iiwa's path (20 mm line, 10 mm arc, 20 mm line), its model named as the
+    // shipped path names it (relative to the working folder)
+    let text = std::fs::read_to_string(root.join("paths/iiwa_frame.json")).unwrap();
+    let mut spec: serde_json::Value = serde_json::from_str(&text).unwrap();
+    spec["segments"] = serde_json::json!([
+        {"line": 0.02}, {"arc": {"radius": 0.01, "angle_deg": 90}}, {"line": 0.02}
+    ]);
+    let path = dir.path().join("corner.json");
+    std::fs::write(&path, spec.to_string()).unwrap();
+    let out = dir.path().join("plan.json");
+    let args = [
+        path.to_str().unwrap(),
+        "--bins",
+        "8",
+        "--sets",
+        "--convergence",
+        "-o",
+        out.to_str().unwrap(),
+        "--quiet",
+    ];
+    let run = common::run_bin("plan", &args, &root);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    assert!(
+        run.stdout.contains("at 8 bins") && run.stdout.contains("at 16 bins"),
+        "{}",
+        run.stdout
+    );
+    // the plan rides inside the viable interval at its own (Rx, Rv) on the path, and the
+    // other branch, which a chain arm does not follow, holds nothing
+    let plan: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    let mut rows = csv::Reader::from_path(dir.path().join("viability.csv")).unwrap();
+    let mut n = 0;
+    for row in rows.records() {
+        let row = row.unwrap();
+        let x: Vec<f64> = row.iter().map(|v| v.parse().unwrap()).collect();
+        let (negative, lo, hi, rv) = (x[2], x[3], x[4], x[5]);
+        assert_eq!(negative, 0.0, "{row:?}");
+        assert!(lo - 1e-9 <= rv && rv <= hi + 1e-9, "{row:?}");
+        n += 1;
+    }
+    let samples = plan["rv"].as_array().unwrap().len();
+    assert!(
+        n > samples / 2 && n <= samples,
+        "{n} rows for {samples} samples"
+    );
+    assert!(dir.path().join("viability.svg").is_file());
 }

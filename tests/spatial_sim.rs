@@ -227,3 +227,55 @@ fn fig6_on_the_iiwa_swings_the_elbow_with_the_hand_still() {
     );
     assert!(s.pass && s.peak_torque_ratio.len() == 7, "{s:?}");
 }
+
+#[test]
+fn sim_without_a_plan_plans_the_first_path_made_for_the_model_or_refuses_by_name() {
+    let root = common::root();
+    let dir = tempfile::tempdir().unwrap();
+    let work = dir.path();
+    std::fs::create_dir_all(work.join("models")).unwrap();
+    std::fs::create_dir_all(work.join("paths")).unwrap();
+    for m in ["arm3.xml", "iiwa14.xml"] {
+        std::fs::copy(root.join("models").join(m), work.join("models").join(m)).unwrap();
+    }
+    std::fs::copy(
+        root.join("models/iiwa14.xml"),
+        work.join("models/other.xml"),
+    )
+    .unwrap();
+    // a Table I path first by name, then a corner of the iiwa's path (20 mm, a 10 mm arc, 20 mm)
+    std::fs::copy(
+        root.join("paths/frame.json"),
+        work.join("paths/a_frame.json"),
+    )
+    .unwrap();
+    let text = std::fs::read_to_string(root.join("paths/iiwa_frame.json")).unwrap();
+    let mut spec: serde_json::Value = serde_json::from_str(&text).unwrap();
+    spec["segments"] = serde_json::json!([
+        {"line": 0.02}, {"arc": {"radius": 0.01, "angle_deg": 90}}, {"line": 0.02}
+    ]);
+    std::fs::write(work.join("paths/b_corner.json"), spec.to_string()).unwrap();
+    // an arm no path is made for: refused by name before anything is written
+    let before = common::snapshot(work);
+    let run = common::run_bin("sim", &["--model", "models/other.xml"], work);
+    assert_eq!(run.code, Some(2), "{}", run.stderr);
+    assert!(
+        run.stderr
+            .contains("no JSON path in paths/ is made for models/other.xml"),
+        "{}",
+        run.stderr
+    );
+    assert_eq!(common::snapshot(work), before);
+    // the iiwa: its corner planned (optimal), checked, written and simulated
+    let run = common::run_bin("sim", &["--model", "models/iiwa14.xml"], work);
+    assert_eq!(run.code, Some(0), "{}\n{}", run.stdout, run.stderr);
+    assert!(
+        run.stderr.contains("planning paths/b_corner.json first"),
+        "{}",
+        run.stderr
+    );
+    let plan = Plan::read(&work.join("results/plan.json")).unwrap();
+    assert_eq!(plan.joints(), 7);
+    assert_eq!(plan.method, "optimal");
+    assert!(work.join("results/plan/summary.json").is_file());
+}

@@ -1,8 +1,14 @@
 //! `sim`: the simulation-in-the-loop harness's command-line front end.
 
+/// mimalloc for the planner's many small short-lived matrices: the iiwa's optimal plan about
+/// 5 % faster than with the system allocator (measured, README "Planning time").
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 use clap::{Parser, ValueEnum};
 use redundant_plan::arm::{Arm, DEFAULT_MODEL};
-use redundant_plan::multibody::robot::Robot;
+use redundant_plan::mujoco::Model;
+use redundant_plan::multibody::robot::{robot_for_planning, Robot};
 use redundant_plan::output::{OutDir, OutFile};
 use redundant_plan::path::HandPath;
 use redundant_plan::plan::check::check_consistency;
@@ -50,9 +56,14 @@ struct Cli {
     point: [f64; 2],
     /// Arm model (MJCF). Default: the plan's own model (as recorded, found relative to the
     /// plan file's folder or a folder above it, or the working folder, checked by its
-    /// SHA-256), or models/arm3.xml when there is no plan.
+    /// SHA-256); without a plan, the path's model, else models/arm3.xml.
     #[arg(long)]
     model: Option<PathBuf>,
+    /// Without a plan file: the hand path planned first (JSON, G-code or DXF). Default: the
+    /// first JSON path in paths/ (by name) made for the model (paths/frame.json for the
+    /// Table I arm).
+    #[arg(long, value_name = "PATH")]
+    path: Option<PathBuf>,
 }
 
 /// Where `sim` without a plan writes the plan it makes.
@@ -70,10 +81,70 @@ fn parse_point(text: &str) -> Result<[f64; 2], String> {
     }
 }
 
-/// Plans the default path into `out` (no plan given) and returns the plan written.
-fn plan_default(model: &Path, arm: &Arm, out: &OutFile) -> Result<Plan, Error> {
-    let path_file = PathBuf::from("paths/frame.json");
-    let path = HandPath::from_file(&path_file)?;
+/// Where `sim` without a plan file finds the paths it may plan.
+const PATHS: &str = "paths";
+
+/// A file and what was read from it.
+type Loaded<T> = (PathBuf, T);
+
+/// What `sim` without a plan file plans: the path and its file, the model and its file.
+/// With `--path` (a G-code or DXF path as `plan` reads it, without --fillet), the model is
+/// `--model` or the path's own; without, the model is `--model` (or models/arm3.xml), read
+/// first, and the path the first JSON path in paths/ by name made for it (its "model" field,
+/// else models/arm3.xml).
+fn what_to_plan(cli: &Cli) -> Result<(Loaded<HandPath>, Loaded<Model>), Error> {
+    if let Some(file) = &cli.path {
+        let (path, _) = redundant_plan::cad::read_path(file, None)?;
+        let model_file = path.model_file(cli.model.as_deref());
+        let model = Model::from_xml(&model_file)?;
+        return Ok(((file.clone(), path), (model_file, model)));
+    }
+    let model_file = cli.model.clone().unwrap_or_else(|| DEFAULT_MODEL.into());
+    let model = Model::from_xml(&model_file)?;
+    let path = path_for(&model_file)?;
+    Ok((path, (model_file, model)))
+}
+
+/// The first JSON path in paths/ by name made for `model` (a file), and its file.
+fn path_for(model: &Path) -> Result<(PathBuf, HandPath), Error> {
+    // the same file however it is named
+    let same = |a: &Path, b: &Path| match (a.canonicalize(), b.canonicalize()) {
+        (Ok(a), Ok(b)) => a == b,
+        _ => a == b,
+    };
+    let io = |source| Error::Io {
+        path: PATHS.into(),
+        source,
+    };
+    let mut files: Vec<PathBuf> = std::fs::read_dir(PATHS)
+        .map_err(io)?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "json"))
+        .collect();
+    files.sort();
+    for file in files {
+        // a path that does not read is not this arm's default
+        let Ok(path) = HandPath::from_file(&file) else {
+            continue;
+        };
+        if same(&path.model_file(None), model) {
+            return Ok((file, path));
+        }
+    }
+    Err(Error::NoPathForModel {
+        model: model.to_path_buf(),
+        folder: PATHS.into(),
+    })
+}
+
+/// Plans `path` (read from `path_file`) on the model's arm (`model`, read from `model_file`)
+/// with the optimal method into `out` (no plan given), checked as `plan` checks it, and
+/// returns the plan written.
+fn plan_default(
+    (model, model_file): (&Model, &Path),
+    (path_file, path): (&Path, &HandPath),
+    out: &OutFile,
+) -> Result<Plan, Error> {
     eprintln!("no plan given: planning {} first", path_file.display());
     // the fastest method (the library's default stays the paper's own)
     let config = PlannerConfig {
@@ -82,10 +153,19 @@ fn plan_default(model: &Path, arm: &Arm, out: &OutFile) -> Result<Plan, Error> {
     };
     eprintln!("planning with the optimal method (viable sets over the redundant state)");
     let progress = SpeedProgress::new(false);
-    let planned = planner::plan(arm, &path, &config, &progress);
-    progress.finish();
-    let planned = planned?;
-    let (plan, _) = checked_plan(&planned, &config, arm, model, &path)?;
+    let plan = match Arm::from_model(model) {
+        Ok(arm) => {
+            let planned = planner::plan(&arm, path, &config, &progress);
+            progress.finish();
+            checked_plan(&planned?, &config, &arm, model_file, path)?.0
+        }
+        Err(planar) => {
+            let robot = robot_for_planning(model, model_file, planar)?;
+            let planned = planner::plan_spatial::<7>(&robot, path, &config, &progress);
+            progress.finish();
+            planner::checked_plan_spatial(&planned?, &config, model_file, path)?.0
+        }
+    };
     plan.write_to(out)?;
     eprintln!(
         "planned {:.4} m/s, written to {}",
@@ -121,18 +201,17 @@ fn run(cli: &Cli) -> Result<ExitCode, Error> {
     // the plan given is read once; the one planned here is used as made
     let (model_file, model, plan) = match &plan_out {
         Some(out) => {
-            let model_file = cli.model.clone().unwrap_or_else(|| DEFAULT_MODEL.into());
-            let (model, arm) = arm_of(&model_file, "`sim` without a plan file takes")?;
+            let ((path_file, path), (model_file, model)) = what_to_plan(cli)?;
             // the harness settings judged for this arm before anything is planned or written
-            let sim_arm = SimArm::from_model(&model, None)?;
+            let sim_arm = SimArm::from_model(&model, path.spec.frame)?;
             config.for_arm_from(&sim_arm, cli.config.as_deref())?;
-            let plan = plan_default(&model_file, &arm, out)?;
+            let plan = plan_default((&model, &model_file), (&path_file, &path), out)?;
             (model_file, model, plan)
         }
         None => {
             let plan = Plan::read(&plan_file)?;
             let model_file = plan.locate_model(&plan_file, cli.model.as_deref())?;
-            let model = redundant_plan::mujoco::Model::from_xml(&model_file)?;
+            let model = Model::from_xml(&model_file)?;
             (model_file, model, plan)
         }
     };
@@ -167,7 +246,7 @@ fn run_fig6(cli: &Cli, config: &HarnessConfig) -> Result<ExitCode, Error> {
         .unwrap_or_else(|| PathBuf::from("results/fig6"));
     let out_dir = OutDir::new(&dir, &run_files())?;
     let model_file = cli.model.clone().unwrap_or_else(|| DEFAULT_MODEL.into());
-    let model = redundant_plan::mujoco::Model::from_xml(&model_file)?;
+    let model = Model::from_xml(&model_file)?;
     let sim_arm = SimArm::from_model(&model, None)?;
     let config = &config.for_arm_from(&sim_arm, cli.config.as_deref())?;
     let (reference, out, est, summary) = match sim_arm.planar_arm() {
@@ -246,15 +325,6 @@ fn gate(torque_limit: &[f64], failure: Option<OverLimit>) -> ExitCode {
             ExitCode::from(1)
         }
     }
-}
-
-/// The Table I arm of `file` with its model; another arm the model declares is refused by
-/// name, as what `what` (a command) does not take.
-fn arm_of(file: &Path, what: &'static str) -> Result<(redundant_plan::mujoco::Model, Arm), Error> {
-    let model = redundant_plan::mujoco::Model::from_xml(file)?;
-    let arm = Arm::from_model(&model)
-        .map_err(|e| redundant_plan::multibody::robot::not_plannable(&model, file, e, what))?;
-    Ok((model, arm))
 }
 
 fn main() -> ExitCode {

@@ -85,8 +85,8 @@ pub trait ArmModel: Sync {
         rx: f64,
         branch: Elbow,
     ) -> Result<Self::Config>;
-    /// As [`ArmModel::configuration`], given `near`: a configuration at the same point with
-    /// another Rx (a start for an arm solved by iteration; closed forms need none).
+    /// As [`ArmModel::configuration`], given `near`: a configuration a step away along the
+    /// path or in Rx (a start for an arm solved by iteration; closed forms need none).
     fn configuration_near(
         &self,
         sigma: &VectorOf<Self::Point>,

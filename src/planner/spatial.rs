@@ -24,6 +24,8 @@ pub const SEED_EXTENSION: f64 = 0.15;
 /// A configuration of the N-joint arm at a path point for one Rx.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SpatialConfig<const N: usize> {
+    /// The hand's point in the path plane (2), m.
+    pub r: Vec2,
     /// Rx, rad.
     pub rx: f64,
     /// q (N), rad.
@@ -324,9 +326,11 @@ impl<const N: usize> ArmModel for SpatialArm<'_, N> {
         if branch != Elbow::Positive || self.seeds.nearest(s, rx).is_none() {
             return Err(Error::OffBranch { s, rx });
         }
-        // along the self-motion from `near`: q + (rx - Rx_near) U / (Sigma . U)
-        let step = (rx - near.rx) / sigma.dot(&near.u);
-        let seed: Vec<f64> = (near.q + near.u * step).iter().copied().collect();
+        // Newton's first step from `near` with its Jacobian: dq = J+ T dr + U beta, with
+        // Sigma . dq = rx - Rx_near: beta = (rx - Rx_near - Sigma . J+ T dr) / (Sigma . U)
+        let along = near.jpinv * (r - near.r);
+        let beta = (rx - near.rx - sigma.dot(&along)) / sigma.dot(&near.u);
+        let seed: Vec<f64> = (near.q + along + near.u * beta).iter().copied().collect();
         self.solved_config(sigma, s, r, rx, &seed)
     }
 
@@ -419,6 +423,7 @@ impl<const N: usize> SpatialArm<'_, N> {
             jpinv_task.set_column(c, &SVector::<f64, N>::from_iterator(col.iter().copied()));
         }
         Ok(SpatialConfig {
+            r: *r,
             rx,
             q: SVector::from_column_slice(&q),
             jpinv: SMatrix::from_iterator((&ns.jpinv * &self.t).iter().copied()),

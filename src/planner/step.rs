@@ -179,7 +179,7 @@ impl<'a, A: ArmModel> Stepper<'a, A> {
             let h = fraction * self.track.dt;
             // Rx + h Rxdot, Rxdot = Sigma U Rv + Sigma J+ rd whatever Ra
             let rx = from.x.rx + h * from.point.state_derivative(0.0)[0];
-            self.config(self.s_at(from.k, fraction), task, rx)
+            self.config_near(self.s_at(from.k, fraction), task, rx, from.point.config())
         };
         let jumps = self.track.samples[from.k].jumps.iter();
         Some(Predicted {
@@ -215,7 +215,7 @@ impl<'a, A: ArmModel> Stepper<'a, A> {
     }
 
     /// The configuration at arc length s (m) with the hand at task.r and Sigma . q = rx, given
-    /// `near`, one at the same point with another Rx.
+    /// `near`, one a step away (along the path or in Rx).
     fn config_near(
         &self,
         s: f64,

@@ -2,6 +2,11 @@
 
 mod spatial;
 
+/// mimalloc for the planner's many small short-lived matrices: the iiwa's optimal plan about
+/// 5 % faster than with the system allocator (measured, README "Planning time").
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 use clap::{ArgGroup, CommandFactory, Parser};
 use redundant_plan::arm::Arm;
 use redundant_plan::cad;
@@ -11,6 +16,7 @@ use redundant_plan::output::OutFile;
 use redundant_plan::path::HandPath;
 use redundant_plan::plan::{check::check, Plan};
 use redundant_plan::planner::bound::{pointwise_bound, pointwise_bound_of, BoundPoint};
+use redundant_plan::planner::model::ArmModel;
 use redundant_plan::planner::rest_to_rest::RestToRest;
 use redundant_plan::planner::spatial::SpatialArm;
 use redundant_plan::planner::RampConfig;
@@ -245,25 +251,28 @@ fn print_written(files: &[PathBuf]) {
     println!("written: {}", names.join(", "));
 }
 
-/// The optimal method's sets along the plan, into viability.csv and .svg beside it (`out`).
-fn write_sets(
-    cli: &Cli,
-    arm: &Arm,
-    path: &HandPath,
-    plan: &Plan,
-    out: &[OutFile; 2],
-) -> Result<(), Error> {
+/// The search settings `plan` was made with: its torque margin and dt, and its Sigma where it
+/// has the Table I arm's 3 joints (a chain arm's Sigma is its model's).
+fn search_of(plan: &Plan) -> SearchConfig {
     let defaults = SearchConfig::default();
-    let search = SearchConfig {
+    SearchConfig {
         margin: plan.torque_margin,
-        // the plan was made on this (3-joint) arm
         sigma: plan.sigma.as_slice().try_into().unwrap_or(defaults.sigma),
         dt: plan.dt,
         ..defaults
-    };
-    let problem = planner::Problem::new(arm, path, &search);
+    }
+}
+
+/// The optimal method's sets along `plan` on `problem` (the plan's arm and settings,
+/// [`search_of`]) at `--bins`, into viability.csv and .svg beside it (`out`).
+fn write_sets<A: ArmModel>(
+    cli: &Cli,
+    problem: &planner::Problem<A>,
+    plan: &Plan,
+    out: &[OutFile; 2],
+) -> Result<(), Error> {
     let [a_in, a_out] = plan.ramp_acceleration;
-    let whole = RestToRest::new(&problem, plan.hand_speed, a_in, a_out);
+    let whole = RestToRest::new(problem, plan.hand_speed, a_in, a_out);
     // the plan's samples from its ramp-in's start: its path starts n_in samples later
     let on_path = plan
         .phase
@@ -272,9 +281,21 @@ fn write_sets(
         .unwrap_or(whole.n_in);
     let first = on_path.saturating_sub(whole.n_in);
     let states = (&plan.rx[first..], &plan.rv[first..]);
-    let points = planner::optimal::profile::profile(&problem, &whole, cli.bins, plan.elbow, states);
+    let points = planner::optimal::profile::profile(problem, &whole, cli.bins, plan.elbow, states);
     print_written(&report::write_viability(&points, out)?);
     Ok(())
+}
+
+/// The viability.csv and .svg `--sets` writes, checked before planning (None without it).
+fn sets_outputs(cli: &Cli) -> Result<Option<[OutFile; 2]>, Error> {
+    if !cli.sets {
+        return Ok(None);
+    }
+    Ok(Some(report::outputs(
+        &results_dir(cli),
+        "viability",
+        ["csv", "svg"],
+    )?))
 }
 
 /// The folder of the output plan (results/ by default), where tables and bounds go too.
@@ -484,15 +505,7 @@ fn run_plan(cli: &Cli, arm: &Arm, path: &HandPath) -> Result<ExitCode, Error> {
         cad::Format::Json => None,
         _ => Some(OutFile::new(&cli.output.with_extension("path.json"))?),
     };
-    let sets = if cli.sets {
-        Some(report::outputs(
-            &results_dir(cli),
-            "viability",
-            ["csv", "svg"],
-        )?)
-    } else {
-        None
-    };
+    let sets = sets_outputs(cli)?;
     let Planned {
         plan,
         secs,
@@ -521,34 +534,44 @@ fn run_plan(cli: &Cli, arm: &Arm, path: &HandPath) -> Result<ExitCode, Error> {
         );
     }
     if let Some(files) = &sets {
-        write_sets(cli, arm, path, &plan, files)?;
+        let search = search_of(&plan);
+        write_sets(
+            cli,
+            &planner::Problem::new(arm, path, &search),
+            &plan,
+            files,
+        )?;
     }
     if cli.convergence {
-        convergence(cli, arm, path, &plan)?;
+        let fine = finer(cli);
+        let Planned {
+            plan: p2, secs: s2, ..
+        } = plan_one(&fine, arm, path, Method::Optimal)?;
+        print_convergence(cli, &plan, &p2, s2);
     }
     Ok(ExitCode::SUCCESS)
 }
 
-/// `--convergence`: the optimal method again at twice the bins, both speeds printed.
-fn convergence(cli: &Cli, arm: &Arm, path: &HandPath, plan: &Plan) -> Result<(), Error> {
-    let fine = Cli {
+/// `--convergence`'s settings: `cli` at twice the bins, quiet.
+fn finer(cli: &Cli) -> Cli {
+    Cli {
         bins: 2 * cli.bins,
         quiet: true,
         ..cli.clone()
-    };
-    let Planned {
-        plan: p2, secs: s2, ..
-    } = plan_one(&fine, arm, path, Method::Optimal)?;
+    }
+}
+
+/// `--convergence`'s line: the optimal speed of `plan` at `--bins` and of `fine` at twice the
+/// bins (planned in `secs` s), and the change.
+fn print_convergence(cli: &Cli, plan: &Plan, fine: &Plan, secs: f64) {
     println!(
-        "convergence: {:.4} m/s at {} bins, {:.4} m/s at {} bins ({:.2} s); change {:+.4} m/s",
+        "convergence: {:.4} m/s at {} bins, {:.4} m/s at {} bins ({secs:.2} s); change {:+.4} m/s",
         plan.hand_speed,
         cli.bins,
-        p2.hand_speed,
-        fine.bins,
-        s2,
-        p2.hand_speed - plan.hand_speed
+        fine.hand_speed,
+        2 * cli.bins,
+        fine.hand_speed - plan.hand_speed
     );
-    Ok(())
 }
 
 fn main() -> ExitCode {

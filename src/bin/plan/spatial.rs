@@ -10,6 +10,7 @@ use redundant_plan::path::HandPath;
 use redundant_plan::plan::spatial_check::SpatialReport;
 use redundant_plan::plan::Plan;
 use redundant_plan::planner;
+use redundant_plan::planner::spatial::SpatialArm;
 use redundant_plan::report::{self, progress::SpeedProgress};
 use redundant_plan::Error;
 use std::path::Path;
@@ -17,7 +18,8 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 /// `plan` on an arm other than the Table I arm (`planar`: why that one refused the model):
-/// any method, the plan checked by MuJoCo and written, its summary printed.
+/// any method, the plan checked by MuJoCo and written, its summary printed; with optimal,
+/// `--sets` and `--convergence` as on the Table I arm.
 pub(super) fn run_plan_spatial(
     cli: &Cli,
     (model, file): (&Model, &Path),
@@ -26,19 +28,8 @@ pub(super) fn run_plan_spatial(
 ) -> Result<ExitCode, Error> {
     let robot = robot_for_planning(model, file, planar)?;
     let n = robot.chain.dof();
-    let only_planar = [
-        (cli.sets, "--sets takes"),
-        (cli.convergence, "--convergence takes"),
-    ];
-    if let Some((_, flag)) = only_planar.iter().find(|(on, _)| *on) {
-        return Err(Error::ArmNotPlannable {
-            model: file.to_path_buf(),
-            joints: n,
-            task: robot.task.name(),
-            what: flag,
-        });
-    }
     let out = OutFile::new(&cli.output)?;
+    let sets = super::sets_outputs(cli)?;
     let (plan, r, secs) = plan_checked(cli, (&robot, file), path, cli.method)?;
     plan.write_to(&out)?;
     println!(
@@ -66,6 +57,16 @@ pub(super) fn run_plan_spatial(
         plan.len() as f64 * plan.dt,
         cli.output.display()
     );
+    if let Some(files) = &sets {
+        let arm = SpatialArm::<7>::new(&robot, path)?;
+        let problem = planner::Problem::of(&arm, path, &super::search_of(&plan), arm.sigma());
+        super::write_sets(cli, &problem, &plan, files)?;
+    }
+    if cli.convergence {
+        let fine = super::finer(cli);
+        let (p2, _, s2) = plan_checked(&fine, (&robot, file), path, planner::Method::Optimal)?;
+        super::print_convergence(cli, &plan, &p2, s2);
+    }
     Ok(ExitCode::SUCCESS)
 }
 
