@@ -288,3 +288,23 @@ fn sets_and_convergence_run_on_the_iiwa() {
     );
     assert!(dir.path().join("viability.svg").is_file());
 }
+
+#[test]
+fn a_chain_of_more_joints_than_a_placement_holds_is_refused() {
+    // nine hinges in a row, each link a capsule 0.1 m long
+    let mut bodies = String::new();
+    for i in 0..9 {
+        bodies += &format!(
+            r#"<body name="l{i}" pos="0.1 0 0"><joint name="j{i}" axis="0 0 1"/><geom type="capsule" fromto="0 0 0 0.1 0 0" size="0.01"/>"#
+        );
+    }
+    bodies += r#"<site name="hand" pos="0.1 0 0"/>"#;
+    bodies += &"</body>".repeat(9);
+    let xml = format!(r#"<mujoco><worldbody>{bodies}</worldbody></mujoco>"#);
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("nine.xml");
+    std::fs::write(&path, xml).unwrap();
+    let model = Model::from_xml(&path).unwrap();
+    let e = Robot::from_model(&model).unwrap_err().to_string();
+    assert!(e.contains("9 joints: a chain has at most 8"), "{e}");
+}

@@ -1,13 +1,15 @@
 //! Inverse kinematics at (s, Rx) for any chain: the q (n) that puts the hand at the task's
 //! target with Sigma . q = Rx, by Newton's method on the square system [J; Sigma] dq = [task
 //! error; Rx - Sigma . q], from a start nearby (the previous sample's q along the path, which
-//! keeps the solution on the branch it started on), with a backtracking line search.
+//! keeps the solution on the branch it started on), with a backtracking line search. Solved at
+//! the fixed size N of the chain ([`Chain::inverse_kinematics_fixed`], the planner's: no
+//! allocation per step); [`Chain::inverse_kinematics`] takes any n as slices.
 
 use super::kinematics::Placement;
 use super::task::Task;
-use super::{Chain, V3};
+use super::{too_many_joints, with_joints, Chain, Factorable, V3};
 use crate::error::{Error, Result};
-use nalgebra::{DMatrix, DVector};
+use nalgebra::{Const, SVector};
 
 /// Newton iterations at most.
 pub const MAX_ITERATIONS: usize = 50;
@@ -16,11 +18,12 @@ pub const TOLERANCE: f64 = 1e-12;
 /// Halvings of a step that does not reduce the residual.
 const LINE_SEARCH: usize = 12;
 
-/// A solved configuration and how the solver got there.
+/// A solved configuration and how the solver got there; q (n, rad) as `Q`: a `Vec<f64>`, or
+/// an `SVector<f64, N>` at the fixed size.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Solved {
+pub struct Solved<Q = Vec<f64>> {
     /// Joint angles (n), rad.
-    pub q: Vec<f64>,
+    pub q: Q,
     /// Newton iterations taken.
     pub iterations: usize,
     /// |[task error; Rx error]| at q.
@@ -30,42 +33,45 @@ pub struct Solved {
 }
 
 impl Chain {
-    /// [task error (m); Rx - Sigma . q] (n) at q.
-    fn ik_residual(
+    /// [task error (m); Rx - Sigma . q] (N, m = N - 1) at q (N, rad), and the placement there.
+    fn ik_residual<const N: usize>(
         &self,
-        task: &Task,
-        sigma: &[f64],
-        target: &V3,
+        (task, target): (&Task, &V3),
+        sigma: &SVector<f64, N>,
         rx: f64,
-        q: &[f64],
-    ) -> (DVector<f64>, Placement) {
-        let p = self.placement(q);
-        let e = self.task_error(task, &p, target);
-        let sq: f64 = sigma.iter().zip(q).map(|(s, x)| s * x).sum();
-        let r = DVector::from_iterator(e.len() + 1, e.iter().copied().chain([rx - sq]));
+        q: &SVector<f64, N>,
+    ) -> (SVector<f64, N>, Placement) {
+        let p = self.placement(q.as_slice());
+        let (e, m) = self.task_error_entries(task, &p, target);
+        let rx_error = rx - sigma.dot(q);
+        let r = SVector::from_fn(|i, _| if i < m { e[i] } else { rx_error });
         (r, p)
     }
 
-    /// q (n, rad) with the hand at `target` (3, m) for `task` and Sigma . q = rx (rad), by
-    /// Newton from `start` (n, rad); errors when it does not converge to [`TOLERANCE`] in
-    /// [`MAX_ITERATIONS`] (out of reach, or the start too far away) or [J; Sigma] is singular.
-    pub fn inverse_kinematics(
+    /// q (N, rad) with the hand at `target` (3, m) for `task` and Sigma . q = rx (rad), by
+    /// Newton from `start` (N, rad); errors when the chain has not N joints or the task not
+    /// N - 1 rows, when it does not converge to [`TOLERANCE`] in [`MAX_ITERATIONS`] (out of
+    /// reach, or the start too far away), or when [J; Sigma] is singular.
+    pub fn inverse_kinematics_fixed<const N: usize>(
         &self,
         task: &Task,
-        sigma: &[f64],
+        sigma: &SVector<f64, N>,
         target: &V3,
         rx: f64,
-        start: &[f64],
-    ) -> Result<Solved> {
-        let n = self.dof();
-        if task.rows() + 1 != n || sigma.len() != n || start.len() != n {
+        start: &SVector<f64, N>,
+    ) -> Result<Solved<SVector<f64, N>>>
+    where
+        Const<N>: Factorable<N>,
+    {
+        if task.rows() + 1 != N || self.dof() != N {
             return Err(Error::RedundancyDegree {
                 task_rows: task.rows(),
-                joints: n,
+                joints: self.dof(),
             });
         }
-        let mut q = start.to_vec();
-        let (mut e, mut placement) = self.ik_residual(task, sigma, target, rx, &q);
+        let aim = (task, target);
+        let mut q = *start;
+        let (mut e, mut placement) = self.ik_residual(aim, sigma, rx, &q);
         for iterations in 0..=MAX_ITERATIONS {
             if e.norm() <= TOLERANCE {
                 return Ok(Solved {
@@ -78,18 +84,21 @@ impl Chain {
             if iterations == MAX_ITERATIONS {
                 break;
             }
-            let j = self.task_jacobian(task, &placement);
-            // A = [J; Sigma^T] (n x n)
-            let a = DMatrix::from_fn(n, n, |r, c| if r < n - 1 { j[(r, c)] } else { sigma[c] });
+            // A = [J; Sigma^T] (N x N)
+            let mut a = self.task_jacobian_padded::<N>(task, &placement);
+            a.set_row(N - 1, &sigma.transpose());
             let Some(dq) = a.lu().solve(&e) else {
-                return Err(Error::SigmaSingular { q, sigma_u: 0.0 });
+                return Err(Error::SigmaSingular {
+                    q: q.as_slice().to_vec(),
+                    sigma_u: 0.0,
+                });
             };
             // the full step, halved until the residual falls
             let mut t = 1.0;
             let mut next = None;
             for _ in 0..=LINE_SEARCH {
-                let trial: Vec<f64> = q.iter().zip(dq.iter()).map(|(x, d)| x + t * d).collect();
-                let (et, pt) = self.ik_residual(task, sigma, target, rx, &trial);
+                let trial = q + dq * t;
+                let (et, pt) = self.ik_residual(aim, sigma, rx, &trial);
                 if et.norm() < e.norm() {
                     next = Some((trial, et, pt));
                     break;
@@ -109,5 +118,38 @@ impl Chain {
             iterations: MAX_ITERATIONS,
             residual: e.norm(),
         })
+    }
+
+    /// [`Chain::inverse_kinematics_fixed`] for any n: q (n, rad) from `start` (n, rad) with
+    /// Sigma (n); refused when the task has not n - 1 rows or the lengths differ from n.
+    pub fn inverse_kinematics(
+        &self,
+        task: &Task,
+        sigma: &[f64],
+        target: &V3,
+        rx: f64,
+        start: &[f64],
+    ) -> Result<Solved> {
+        let n = self.dof();
+        if task.rows() + 1 != n || sigma.len() != n || start.len() != n {
+            return Err(Error::RedundancyDegree {
+                task_rows: task.rows(),
+                joints: n,
+            });
+        }
+        with_joints!(
+            n,
+            N => {
+                let (sigma, start) = (SVector::<f64, N>::from_column_slice(sigma), SVector::from_column_slice(start));
+                let s = self.inverse_kinematics_fixed(task, &sigma, target, rx, &start)?;
+                Ok(Solved {
+                    q: s.q.as_slice().to_vec(),
+                    iterations: s.iterations,
+                    residual: s.residual,
+                    placement: s.placement,
+                })
+            },
+            Err(too_many_joints(n))
+        )
     }
 }

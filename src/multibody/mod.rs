@@ -19,7 +19,7 @@ pub mod task;
 
 use crate::error::{Error, Result};
 use crate::mujoco::{Model, ObjType};
-use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
+use nalgebra::{Const, DimMin, Matrix3, Quaternion, UnitQuaternion, Vector3};
 
 /// A 3-vector, m, rad/s or N depending on use.
 pub type V3 = Vector3<f64>;
@@ -94,6 +94,67 @@ pub struct Chain {
     pub hand: Frame,
     /// Gravity in the world frame (3), m/s^2.
     pub gravity: V3,
+}
+
+/// The most joints a chain may have: the capacity of a placement (`kinematics`).
+pub const MAX_JOINTS: usize = 8;
+
+/// Runs `$body` with the constant `$N` equal to `$n`, the joints of a chain (1 to
+/// [`MAX_JOINTS`]), so that a computation made at a fixed size serves any chain;
+/// `$other` for any other `$n` (a chain has at most `MAX_JOINTS`: `Chain::from_model`).
+macro_rules! with_joints {
+    ($n:expr, $N:ident => $body:expr, $other:expr) => {
+        match $n {
+            1 => {
+                const $N: usize = 1;
+                $body
+            }
+            2 => {
+                const $N: usize = 2;
+                $body
+            }
+            3 => {
+                const $N: usize = 3;
+                $body
+            }
+            4 => {
+                const $N: usize = 4;
+                $body
+            }
+            5 => {
+                const $N: usize = 5;
+                $body
+            }
+            6 => {
+                const $N: usize = 6;
+                $body
+            }
+            7 => {
+                const $N: usize = 7;
+                $body
+            }
+            8 => {
+                const $N: usize = 8;
+                $body
+            }
+            _ => $other,
+        }
+    };
+}
+pub(crate) use with_joints;
+
+/// The fixed sizes N whose N x N matrices nalgebra factors by LU: every joint count (nalgebra
+/// states it per size, so code generic in N names it as `Const<N>: Factorable<N>`).
+pub trait Factorable<const N: usize>: DimMin<Const<N>, Output = Const<N>> {}
+
+impl<const N: usize> Factorable<N> for Const<N> where Const<N>: DimMin<Const<N>, Output = Const<N>> {}
+
+/// A chain of `n` joints, more than a placement holds.
+pub(crate) fn too_many_joints(n: usize) -> Error {
+    field(
+        "joint",
+        format!("{n} joints: a chain has at most {}", MAX_JOINTS),
+    )
 }
 
 /// The model's field `name` refused for `reason`.
@@ -265,6 +326,9 @@ fn jointed_bodies(model: &Model) -> Result<Vec<usize>> {
                 model.nv()
             ),
         ));
+    }
+    if n > MAX_JOINTS {
+        return Err(too_many_joints(n));
     }
     let bodies: Vec<usize> = model.jnt_bodyid().iter().map(|&b| b as usize).collect();
     for (j, &t) in model.jnt_type().iter().enumerate() {

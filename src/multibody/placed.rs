@@ -6,11 +6,11 @@
 use super::ik::Solved;
 use super::robot::Robot;
 use super::task::{rotation_vector, Task, TaskKind};
-use super::V3;
+use super::{Factorable, V3};
 use crate::arm::Vec2;
 use crate::error::{Error, Result};
 use crate::path::{HandPath, WorkFrame};
-use nalgebra::{DVector, Rotation3};
+use nalgebra::{Const, DVector, Rotation3, SVector};
 
 /// Largest move of the hand target between two solves on the way from the start key to the
 /// path's start, m (and 0.1 rad of turn).
@@ -90,6 +90,30 @@ impl<'a> PlacedRobot<'a> {
         self.robot
             .chain
             .inverse_kinematics(&self.task, &self.robot.sigma, &target, rx, start)
+    }
+
+    /// [`PlacedRobot::solve`] at the fixed size N (the planner's): q (N, rad) from `start`
+    /// (N, rad) with Sigma (N).
+    pub fn solve_fixed<const N: usize>(
+        &self,
+        f: &Vec2,
+        (sigma, rx): (&SVector<f64, N>, f64),
+        start: &SVector<f64, N>,
+    ) -> Result<Solved<SVector<f64, N>>>
+    where
+        Const<N>: Factorable<N>,
+    {
+        let target = self.target(f);
+        self.robot
+            .chain
+            .inverse_kinematics_fixed(&self.task, sigma, &target, rx, start)
+    }
+
+    /// A path velocity or acceleration's task rates (N - 1 of N, the last zero), as
+    /// [`PlacedRobot::task_rates`].
+    pub fn task_rates_padded<const N: usize>(&self, v: &Vec2) -> SVector<f64, N> {
+        let r = self.task_rates(v);
+        SVector::from_fn(|i, _| r.get(i).copied().unwrap_or(0.0))
     }
 
     /// The start key's q moved to the path's start (the hand target and orientation moved in

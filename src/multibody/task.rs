@@ -4,9 +4,9 @@
 //! nozzle kept perpendicular to a work plane), the orientation error as the rotation vector of
 //! R* R^T.
 
-use super::kinematics::Placement;
+use super::kinematics::{Columns, Placement, MAX_JOINTS};
 use super::{Chain, M3, V3};
-use nalgebra::{DMatrix, DVector};
+use nalgebra::{DMatrix, DVector, SMatrix};
 
 /// The kind of task a model declares (`<text name="task">`): the orientation of a `Pose`
 /// task is set by the path's work plane.
@@ -58,59 +58,94 @@ impl Task {
     }
 
     /// The task's rows of the stacked hand quantities [linear (3); angular (3)]: the first
-    /// two of the linear ones for `Planar`, all six for `Pose`.
-    fn pick(&self, linear: &[f64], angular: &[f64]) -> Vec<f64> {
-        match self {
-            Task::Planar => linear[..2].to_vec(),
-            Task::Pose { .. } => linear.iter().chain(angular).copied().collect(),
-        }
+    /// two of the linear ones for `Planar`, all six for `Pose`; (entries, m).
+    fn pick(&self, linear: &V3, angular: &V3) -> ([f64; 6], usize) {
+        let all = [
+            linear.x, linear.y, linear.z, angular.x, angular.y, angular.z,
+        ];
+        (all, self.rows())
     }
 }
+
+/// Per joint the task's entries of a stacked column [linear; angular] (the first m used).
+type TaskColumns = [[f64; 6]; MAX_JOINTS];
 
 impl Chain {
     /// The task Jacobian J (m x n): rows x, y of Jp (`Planar`), or [Jp; Jr] (`Pose`).
     pub fn task_jacobian(&self, task: &Task, p: &Placement) -> DMatrix<f64> {
-        let (jp, jr) = self.hand_jacobian(p);
-        stack(task, &jp, &jr)
+        let (jp, jr) = self.hand_jacobian_columns(p);
+        let (cols, m) = task_columns(task, &jp, &jr);
+        DMatrix::from_fn(m, p.axes().len(), |r, c| cols[c][r])
+    }
+
+    /// J (m x N, m = N - 1) in an N x N matrix whose rows from m on are zero: the square
+    /// system [J; Sigma^T] of the inverse kinematics and the null space take it at a fixed
+    /// size.
+    pub fn task_jacobian_padded<const N: usize>(
+        &self,
+        task: &Task,
+        p: &Placement,
+    ) -> SMatrix<f64, N, N> {
+        let (jp, jr) = self.hand_jacobian_columns(p);
+        padded(task_columns(task, &jp, &jr))
     }
 
     /// Jdot (m x n) along qd (n, rad/s).
     pub fn task_jacobian_dot(&self, task: &Task, p: &Placement, qd: &[f64]) -> DMatrix<f64> {
-        let (dp, dr) = self.hand_jacobian_dot(p, qd);
-        stack(task, &dp, &dr)
+        let (dp, dr) = self.hand_jacobian_dot_columns(p, qd);
+        let (cols, m) = task_columns(task, &dp, &dr);
+        DMatrix::from_fn(m, p.axes().len(), |r, c| cols[c][r])
+    }
+
+    /// Jdot (m x N) along qd (N, rad/s) in an N x N matrix whose rows from m on are zero.
+    pub fn task_jacobian_dot_padded<const N: usize>(
+        &self,
+        task: &Task,
+        p: &Placement,
+        qd: &[f64],
+    ) -> SMatrix<f64, N, N> {
+        let (dp, dr) = self.hand_jacobian_dot_columns(p, qd);
+        padded(task_columns(task, &dp, &dr))
     }
 
     /// Jdot qd (m): the hand's acceleration at qdd = 0 in the task's coordinates.
     pub fn task_jdot_qd(&self, task: &Task, p: &Placement, qd: &[f64]) -> DVector<f64> {
         let (lin, ang) = self.hand_jdot_qd(p, qd);
-        DVector::from_vec(task.pick(lin.as_slice(), ang.as_slice()))
+        let (e, m) = task.pick(&lin, &ang);
+        DVector::from_column_slice(&e[..m])
     }
 
     /// The task error (m) from the hand at a placement to `target` (3, m; its x, y only for
     /// `Planar`): [target - p; log(R* R^T)] (m, rad).
     pub fn task_error(&self, task: &Task, p: &Placement, target: &V3) -> DVector<f64> {
+        let (e, m) = self.task_error_entries(task, p, target);
+        DVector::from_column_slice(&e[..m])
+    }
+
+    /// [`Chain::task_error`]'s entries (the first m of 6) and m.
+    pub fn task_error_entries(&self, task: &Task, p: &Placement, target: &V3) -> ([f64; 6], usize) {
         let hand = self.hand_frame(p);
         let dp = target - hand.pos;
         let dr = match task {
             Task::Planar => V3::zeros(),
             Task::Pose { rot } => rotation_vector(&(rot * hand.rot.transpose())),
         };
-        DVector::from_vec(task.pick(dp.as_slice(), dr.as_slice()))
+        task.pick(&dp, &dr)
     }
 }
 
-/// [Jp; Jr] (each 3 x n) restricted to the task's rows.
-fn stack(task: &Task, jp: &DMatrix<f64>, jr: &DMatrix<f64>) -> DMatrix<f64> {
-    match task {
-        Task::Planar => jp.rows(0, 2).into_owned(),
-        Task::Pose { .. } => DMatrix::from_fn(6, jp.ncols(), |r, c| {
-            if r < 3 {
-                jp[(r, c)]
-            } else {
-                jr[(r - 3, c)]
-            }
-        }),
+/// The task's entries of the columns [lin_i; ang_i] (each n of [`MAX_JOINTS`]), and m.
+fn task_columns(task: &Task, lin: &Columns, ang: &Columns) -> (TaskColumns, usize) {
+    let mut cols = [[0.0; 6]; MAX_JOINTS];
+    for (c, (l, a)) in cols.iter_mut().zip(lin.iter().zip(ang)) {
+        *c = task.pick(l, a).0;
     }
+    (cols, task.rows())
+}
+
+/// The first m rows of the columns (m, N) in an N x N matrix, zero below.
+fn padded<const N: usize>((cols, m): (TaskColumns, usize)) -> SMatrix<f64, N, N> {
+    SMatrix::from_fn(|r, c| if r < m { cols[c][r] } else { 0.0 })
 }
 
 /// The rotation vector theta a of a rotation matrix (3, rad), theta in [0, pi]: from its skew

@@ -194,7 +194,10 @@ pub fn plan_spatial<const N: usize>(
     path: &HandPath,
     config: &PlannerConfig,
     progress: &dyn Progress,
-) -> Result<Planned<nalgebra::SVector<f64, N>>> {
+) -> Result<Planned<nalgebra::SVector<f64, N>>>
+where
+    nalgebra::Const<N>: crate::multibody::Factorable<N>,
+{
     check_config(config)?;
     let arm = spatial::SpatialArm::<N>::new(robot, path)?;
     let problem = Problem::of(&arm, path, &config.search, arm.sigma());

@@ -7,12 +7,13 @@ use super::model::{ArmModel, ModelConfig};
 use crate::arm::{Elbow, Vec2};
 use crate::error::{Error, Result};
 use crate::multibody::kinematics::Placement;
-use crate::multibody::null_space::NullSpace;
+use crate::multibody::null_space::FixedNullSpace;
 use crate::multibody::placed::PlacedRobot;
 use crate::multibody::robot::Robot;
+use crate::multibody::Factorable;
 use crate::path::HandPath;
 use crate::redundancy::{Bounds, Point, PointConfig, PointParts, TaskPoint};
-use nalgebra::{DMatrix, DVector, SMatrix, SVector};
+use nalgebra::{Const, SMatrix, SVector};
 
 /// Arc-length spacing of the seed table, m.
 pub const SEED_DS: f64 = 2e-3;
@@ -78,54 +79,53 @@ impl<const N: usize> ModelConfig for SpatialConfig<N> {
 /// Configurations over a grid of (s, Rx): row i at s = s0 + i ds, entry j at
 /// Rx = rx0 + (lo_i + j) drx.
 #[derive(Debug, Clone, PartialEq)]
-struct Seeds {
+struct Seeds<const N: usize> {
     s0: f64,
     rx0: f64,
-    rows: Vec<(i64, Vec<Seed>)>,
+    rows: Vec<(i64, Vec<Seed<N>>)>,
 }
 
 /// One configuration of the table and its rates along Rx at fixed hand pose and along the
 /// path at fixed Rx.
-#[derive(Debug, Clone, PartialEq)]
-struct Seed {
-    /// q (n), rad.
-    q: Vec<f64>,
-    /// dq/dRx = U / (Sigma . U) (n): the self-motion per unit of Rx, rad/rad.
-    dq_drx: Vec<f64>,
-    /// dq/ds at fixed Rx (n), rad/m: J dq = T f'(s) and Sigma . dq = 0.
-    dq_ds: Vec<f64>,
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Seed<const N: usize> {
+    /// q (N), rad.
+    q: SVector<f64, N>,
+    /// dq/dRx = U / (Sigma . U) (N): the self-motion per unit of Rx, rad/rad.
+    dq_drx: SVector<f64, N>,
+    /// dq/ds at fixed Rx (N), rad/m: J dq = T f'(s) and Sigma . dq = 0.
+    dq_ds: SVector<f64, N>,
 }
 
-impl Seed {
+impl<const N: usize> Seed<N> {
     /// The seed at q (the links placed at `p`) where the path's unit tangent is `tangent`
     /// (path plane), or `None` where [J; Sigma] is singular.
-    fn at(placed: &PlacedRobot, q: Vec<f64>, p: &Placement, tangent: &Vec2) -> Option<Seed> {
+    fn at(
+        placed: &PlacedRobot,
+        q: SVector<f64, N>,
+        p: &Placement,
+        tangent: &Vec2,
+    ) -> Option<Seed<N>> {
         let robot = placed.robot;
-        let ns = NullSpace::new(
-            &robot.chain.task_jacobian(&placed.task, p),
-            &robot.sigma,
-            &q,
-        )
-        .ok()?;
-        let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
-        let sigma_u = dot(&robot.sigma, ns.u.as_slice());
-        let dq_drx = ns.u.iter().map(|u| u / sigma_u).collect();
+        let sigma = SVector::<f64, N>::from_column_slice(&robot.sigma);
+        let j = robot.chain.task_jacobian_padded::<N>(&placed.task, p);
+        let ns = FixedNullSpace::new(&j, &sigma, q.as_slice()).ok()?;
+        let sigma_u = sigma.dot(&ns.u);
         // dq/ds = J+ T f' + U alpha with Sigma . dq = 0: alpha = -(Sigma . J+ T f') / (Sigma . U)
-        let base = &ns.jpinv * placed.task_rates(tangent);
-        let alpha = -dot(&robot.sigma, base.as_slice()) / sigma_u;
-        let dq_ds = base
-            .iter()
-            .zip(ns.u.iter())
-            .map(|(b, u)| b + alpha * u)
-            .collect();
-        Some(Seed { q, dq_drx, dq_ds })
+        let base = ns.jpinv * placed.task_rates_padded::<N>(tangent);
+        let alpha = -sigma.dot(&base) / sigma_u;
+        Some(Seed {
+            q,
+            dq_drx: ns.u / sigma_u,
+            dq_ds: base + ns.u * alpha,
+        })
     }
 }
 
-impl Seeds {
+impl<const N: usize> Seeds<N> {
     /// The seed nearest (s, rx) with its offsets from it, (seed, s - s_i m, rx - rx_j rad), or
     /// `None` when rx lies beyond the row's reach by more than a spacing: the table's domain.
-    fn nearest(&self, s: f64, rx: f64) -> Option<(&Seed, f64, f64)> {
+    fn nearest(&self, s: f64, rx: f64) -> Option<(&Seed<N>, f64, f64)> {
         // the row at s, none beyond the table's ends (a seed far away may sit on another
         // branch)
         let i = ((s - self.s0) / SEED_DS).round();
@@ -151,13 +151,9 @@ impl Seeds {
 
     /// The start for Newton at (s, rx): the nearest seed moved to first order to rx and s
     /// (q + (rx - rx_j) dq/dRx + (s - s_i) dq/ds), `None` outside the table's domain.
-    fn near(&self, s: f64, rx: f64) -> Option<Vec<f64>> {
+    fn near(&self, s: f64, rx: f64) -> Option<SVector<f64, N>> {
         let (seed, d_s, d_rx) = self.nearest(s, rx)?;
-        Some(
-            (0..seed.q.len())
-                .map(|k| seed.q[k] + d_rx * seed.dq_drx[k] + d_s * seed.dq_ds[k])
-                .collect(),
-        )
+        Some(seed.q + seed.dq_drx * d_rx + seed.dq_ds * d_s)
     }
 }
 
@@ -166,9 +162,10 @@ impl Seeds {
 pub struct SpatialArm<'a, const N: usize> {
     /// The arm and the path's work frame.
     pub placed: PlacedRobot<'a>,
-    /// T (m x 2): a hand velocity along the path's x and y as the task's rates.
-    t: DMatrix<f64>,
-    seeds: Seeds,
+    /// T (m x 2, in an N x 2 matrix whose last row is zero): a hand velocity along the
+    /// path's x and y as the task's rates.
+    t: SMatrix<f64, N, 2>,
+    seeds: Seeds<N>,
 }
 
 /// A joint-array (N) of a per-joint vector.
@@ -178,12 +175,10 @@ fn array<const N: usize>(v: &[f64]) -> [f64; N] {
     a
 }
 
-/// A DVector (N) as a fixed vector.
-fn fixed<const N: usize>(v: &DVector<f64>) -> SVector<f64, N> {
-    SVector::from_iterator(v.iter().copied())
-}
-
-impl<'a, const N: usize> SpatialArm<'a, N> {
+impl<'a, const N: usize> SpatialArm<'a, N>
+where
+    Const<N>: Factorable<N>,
+{
     /// The arm of `robot` (N joints) on `path`: the seed table over the path and
     /// [`SEED_EXTENSION`] beyond its ends, refused where the path itself leaves the reach of
     /// the start key's branch.
@@ -196,7 +191,10 @@ impl<'a, const N: usize> SpatialArm<'a, N> {
         }
         let placed = PlacedRobot::new(robot, path.spec.frame);
         let (ex, ey) = (Vec2::new(1.0, 0.0), Vec2::new(0.0, 1.0));
-        let t = DMatrix::from_columns(&[placed.task_rates(&ex), placed.task_rates(&ey)]);
+        let t = SMatrix::<f64, N, 2>::from_columns(&[
+            placed.task_rates_padded::<N>(&ex),
+            placed.task_rates_padded::<N>(&ey),
+        ]);
         let seeds = seeds(&placed, path)?;
         Ok(SpatialArm { placed, t, seeds })
     }
@@ -216,7 +214,10 @@ impl<'a, const N: usize> SpatialArm<'a, N> {
 /// along s every [`SEED_DS`] at its Rx (forwards to L + extension, backwards to -extension),
 /// then from each of those along Rx every [`SEED_DRX`] both ways while the inverse kinematics
 /// keeps its way and the joints their ranges.
-fn seeds(placed: &PlacedRobot, path: &HandPath) -> Result<Seeds> {
+fn seeds<const N: usize>(placed: &PlacedRobot, path: &HandPath) -> Result<Seeds<N>>
+where
+    Const<N>: Factorable<N>,
+{
     use rayon::prelude::*;
     let (rx0, q0) = placed.at_path_start(path)?;
     let n_back = (SEED_EXTENSION / SEED_DS).ceil() as usize;
@@ -244,25 +245,43 @@ fn seeds(placed: &PlacedRobot, path: &HandPath) -> Result<Seeds> {
 }
 
 /// One row of the seed table: from q (at s, Rx = rx0) along Rx both ways.
-fn across(placed: &PlacedRobot, path: &HandPath, s: f64, rx0: f64, q: &[f64]) -> (i64, Vec<Seed>) {
+fn across<const N: usize>(
+    placed: &PlacedRobot,
+    path: &HandPath,
+    s: f64,
+    rx0: f64,
+    q: &[f64],
+) -> (i64, Vec<Seed<N>>)
+where
+    Const<N>: Factorable<N>,
+{
     let point = path.point(s);
     let (f, tangent) = (point.f, point.f1);
     let most = (std::f64::consts::PI / SEED_DRX) as i64;
+    let (q, sigma) = (
+        SVector::<f64, N>::from_column_slice(q),
+        SVector::<f64, N>::from_column_slice(&placed.robot.sigma),
+    );
     let walk = |dir: i64| {
         let mut out = Vec::new();
-        let mut last = q.to_vec();
+        let mut last = q;
         for j in 1..=most {
             let rx = rx0 + (dir * j) as f64 * SEED_DRX;
-            let Ok(solved) = placed.solve(&f, rx, &last) else {
+            let Ok(solved) = placed.solve_fixed(&f, (&sigma, rx), &last) else {
                 break;
             };
-            if placed.robot.chain.out_of_range(&solved.q).is_some() {
+            if placed
+                .robot
+                .chain
+                .out_of_range(solved.q.as_slice())
+                .is_some()
+            {
                 break;
             }
             let Some(seed) = Seed::at(placed, solved.q, &solved.placement, &tangent) else {
                 break;
             };
-            last = seed.q.clone();
+            last = seed.q;
             out.push(seed);
         }
         out
@@ -270,8 +289,8 @@ fn across(placed: &PlacedRobot, path: &HandPath, s: f64, rx0: f64, q: &[f64]) ->
     let (up, mut down) = (walk(1), walk(-1));
     let lo = -(down.len() as i64);
     down.reverse();
-    let placement = placed.robot.chain.placement(q);
-    let Some(seed) = Seed::at(placed, q.to_vec(), &placement, &tangent) else {
+    let placement = placed.robot.chain.placement(q.as_slice());
+    let Some(seed) = Seed::at(placed, q, &placement, &tangent) else {
         return (0, Vec::new());
     };
     down.push(seed);
@@ -279,7 +298,10 @@ fn across(placed: &PlacedRobot, path: &HandPath, s: f64, rx0: f64, q: &[f64]) ->
     (lo, down)
 }
 
-impl<const N: usize> ArmModel for SpatialArm<'_, N> {
+impl<const N: usize> ArmModel for SpatialArm<'_, N>
+where
+    Const<N>: Factorable<N>,
+{
     type Config = SpatialConfig<N>;
     type Point = Point<SpatialConfig<N>, N>;
 
@@ -330,7 +352,7 @@ impl<const N: usize> ArmModel for SpatialArm<'_, N> {
         // Sigma . dq = rx - Rx_near: beta = (rx - Rx_near - Sigma . J+ T dr) / (Sigma . U)
         let along = near.jpinv * (r - near.r);
         let beta = (rx - near.rx - sigma.dot(&along)) / sigma.dot(&near.u);
-        let seed: Vec<f64> = (near.q + along + near.u * beta).iter().copied().collect();
+        let seed = near.q + along + near.u * beta;
         self.solved_config(sigma, s, r, rx, &seed)
     }
 
@@ -349,9 +371,8 @@ impl<const N: usize> ArmModel for SpatialArm<'_, N> {
         let (p, jdot) = self.jdot(&config, &qd);
         let udot = udot(&config, &jdot);
         // (6) at Ra = 0: qdd0 = J+ rdd - J+ Jdot qd
-        let qdd0 = config.jpinv * task.rdd
-            - config.jpinv_task * pad(&(&jdot * DVector::from_column_slice(qd.as_slice())));
-        let bias = robot.chain.bias_at(&p, qd.as_slice());
+        let qdd0 = config.jpinv * task.rdd - config.jpinv_task * (jdot * qd);
+        let bias = robot.chain.bias_fixed::<N>(&p, qd.as_slice());
         // d_i = c_i sign(qd_i) + b_i qd_i
         let friction = SVector::from_fn(|i, _| {
             robot.coulomb[i] * crate::arm::sign(qd[i]) + robot.viscous[i] * qd[i]
@@ -363,7 +384,7 @@ impl<const N: usize> ArmModel for SpatialArm<'_, N> {
             rdd: task.rdd,
             mass: config.mass,
             qdd0,
-            bias: fixed(&bias),
+            bias,
             friction,
             sigma: *sigma,
             jpinv_rd,
@@ -391,7 +412,9 @@ impl<const N: usize> ArmModel for SpatialArm<'_, N> {
     }
 
     fn rest_torque(&self, config: &SpatialConfig<N>) -> SVector<f64, N> {
-        fixed(&self.robot().chain.gravity_torque(config.q.as_slice()))
+        // g(q): the bias at rest
+        let chain = &self.robot().chain;
+        chain.bias_fixed::<N>(&chain.placement(config.q.as_slice()), &[0.0; N])
     }
 
     fn with_coulomb_sign(&self, p: &Self::Point, i: usize, sign: f64) -> Self::Point {
@@ -400,56 +423,54 @@ impl<const N: usize> ArmModel for SpatialArm<'_, N> {
     }
 }
 
-impl<const N: usize> SpatialArm<'_, N> {
-    /// The configuration by Newton from `seed` (n, rad), refused off the joints' ranges.
+impl<const N: usize> SpatialArm<'_, N>
+where
+    Const<N>: Factorable<N>,
+{
+    /// The configuration by Newton from `seed` (N, rad), refused off the joints' ranges.
     fn solved_config(
         &self,
         sigma: &SVector<f64, N>,
         s: f64,
         r: &Vec2,
         rx: f64,
-        seed: &[f64],
+        seed: &SVector<f64, N>,
     ) -> Result<SpatialConfig<N>> {
-        let solved = self.placed.solve(r, rx, seed)?;
+        let solved = self.placed.solve_fixed(r, (sigma, rx), seed)?;
         let (q, p) = (solved.q, solved.placement);
         let chain = &self.robot().chain;
-        if chain.out_of_range(&q).is_some() {
+        if chain.out_of_range(q.as_slice()).is_some() {
             return Err(Error::OffBranch { s, rx });
         }
-        let j = chain.task_jacobian(&self.placed.task, &p);
-        let ns = NullSpace::new(&j, sigma.as_slice(), &q)?;
-        let mut jpinv_task = SMatrix::<f64, N, N>::zeros();
-        for (c, col) in ns.jpinv.column_iter().enumerate() {
-            jpinv_task.set_column(c, &SVector::<f64, N>::from_iterator(col.iter().copied()));
-        }
+        let j = chain.task_jacobian_padded::<N>(&self.placed.task, &p);
+        let ns = FixedNullSpace::new(&j, sigma, q.as_slice())?;
         Ok(SpatialConfig {
             r: *r,
             rx,
-            q: SVector::from_column_slice(&q),
-            jpinv: SMatrix::from_iterator((&ns.jpinv * &self.t).iter().copied()),
-            u: fixed(&ns.u),
-            jpinv_task,
-            mass: SMatrix::from_iterator(chain.mass_matrix_at(&p).iter().copied()),
+            q,
+            jpinv: ns.jpinv * self.t,
+            u: ns.u,
+            jpinv_task: ns.jpinv,
+            mass: chain.mass_matrix_fixed::<N>(&p),
         })
     }
 
-    /// The placement at the configuration's q and the task's Jdot (m x N) along qd.
-    fn jdot(&self, config: &SpatialConfig<N>, qd: &SVector<f64, N>) -> (Placement, DMatrix<f64>) {
+    /// The placement at the configuration's q and the task's Jdot (m x N, in an N x N matrix
+    /// whose last row is zero) along qd.
+    fn jdot(
+        &self,
+        config: &SpatialConfig<N>,
+        qd: &SVector<f64, N>,
+    ) -> (Placement, SMatrix<f64, N, N>) {
         let chain = &self.robot().chain;
         let p = chain.placement(config.q.as_slice());
-        let jdot = chain.task_jacobian_dot(&self.placed.task, &p, qd.as_slice());
+        let jdot = chain.task_jacobian_dot_padded::<N>(&self.placed.task, &p, qd.as_slice());
         (p, jdot)
     }
 }
 
-/// Udot = -J+ Jdot U (N, 1/s) at a configuration, given Jdot (m x N) along the joint velocity.
-fn udot<const N: usize>(config: &SpatialConfig<N>, jdot: &DMatrix<f64>) -> SVector<f64, N> {
-    -(config.jpinv_task * pad(&(jdot * DVector::from_column_slice(config.u.as_slice()))))
-}
-
-/// An m-vector (m <= N) padded with zeros to N.
-fn pad<const N: usize>(v: &DVector<f64>) -> SVector<f64, N> {
-    let mut out = SVector::<f64, N>::zeros();
-    out.iter_mut().zip(v.iter()).for_each(|(o, x)| *o = *x);
-    out
+/// Udot = -J+ Jdot U (N, 1/s) at a configuration, given Jdot (m x N, in an N x N matrix whose
+/// last row is zero) along the joint velocity.
+fn udot<const N: usize>(config: &SpatialConfig<N>, jdot: &SMatrix<f64, N, N>) -> SVector<f64, N> {
+    -(config.jpinv_task * (jdot * config.u))
 }

@@ -154,7 +154,7 @@ impl SimArm {
                     let w = to_work(origin, rot, x);
                     (w.x, w.y)
                 };
-                let mut points: Vec<(f64, f64)> = p.anchors.iter().map(local).collect();
+                let mut points: Vec<(f64, f64)> = p.anchors().iter().map(local).collect();
                 points.push(local(&chain.hand_frame(&p).pos));
                 points
             }
