@@ -190,6 +190,8 @@ fn iiwa14_null_vector_identities() {
         worst[1] = worst[1].max((ns.u.norm() - 1.0).abs());
         assert!(ns.u[2] > 0.0, "Sigma . U = {}", ns.u[2]);
         worst[2] = worst[2].max((&j * &ns.jpinv - DMatrix::identity(6, 6)).norm());
+        // J+'s columns orthogonal to U: with J J+ = I, the Moore-Penrose pseudo-inverse
+        worst[2] = worst[2].max((ns.u.transpose() * &ns.jpinv).norm());
         // Udot against a central difference of U along qd
         let h = 1e-6;
         let u_at = |s: f64| {
@@ -206,8 +208,14 @@ fn iiwa14_null_vector_identities() {
     }
     assert!(
         worst.iter().all(|w| *w < 1e-12),
-        "J U, |U| - 1, J J+ - I: {worst:?}"
+        "J U, |U| - 1, J J+ - I and U^T J+: {worst:?}"
     );
+    // upright with every joint at zero, joints 1, 3, 5 and 7 turn about one line: J loses rank
+    let upright = vec![0.0; 7];
+    let (task, _) = pose_task(&chain, &upright);
+    let j = chain.task_jacobian(&task, &chain.placement(&upright));
+    let e = NullSpace::new(&j, &IIWA_SIGMA, &upright).unwrap_err().to_string();
+    assert!(e.contains("singular configuration"), "{e}");
 }
 
 #[test]

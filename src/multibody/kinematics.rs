@@ -6,7 +6,7 @@
 //! size the caller needs (`task`).
 
 pub use super::MAX_JOINTS;
-use super::{Chain, Frame, V3};
+use super::{Chain, Frame, M3, V3};
 use nalgebra::{DMatrix, Rotation3, Unit};
 
 /// Where every link is at one configuration q (n, rad), in the world frame.
@@ -70,6 +70,28 @@ impl LinkMotion {
     }
 }
 
+/// The link's frame `before` its joint turned by `angle` (rad) about the joint's axis through
+/// its anchor c: x -> R (x - c) + c. A joint about its body's z axis through the origin (every
+/// joint of a MuJoCo Menagerie arm) turns the first two columns only:
+/// [b0 b1 b2] Rz = [c b0 + s b1, c b1 - s b0, b2].
+fn turned(before: &Frame, link: &super::Link, angle: f64) -> Frame {
+    if link.axis == V3::z() && link.anchor == V3::zeros() {
+        let (s, c) = angle.sin_cos();
+        let b = &before.rot;
+        let (b0, b1) = (b.column(0), b.column(1));
+        let rot = M3::from_columns(&[b0 * c + b1 * s, b1 * c - b0 * s, b.column(2).into_owned()]);
+        return Frame {
+            rot,
+            pos: before.pos,
+        };
+    }
+    let r = Rotation3::from_axis_angle(&Unit::new_unchecked(link.axis), angle).into_inner();
+    before.then(&Frame {
+        rot: r,
+        pos: link.anchor - r * link.anchor,
+    })
+}
+
 /// A 3 x n matrix of the first n columns.
 fn matrix(cols: &Columns, n: usize) -> DMatrix<f64> {
     DMatrix::from_fn(3, n, |r, c| cols[c][r])
@@ -88,14 +110,7 @@ impl Chain {
         let mut world = Frame::identity();
         for (i, (link, &qi)) in self.links.iter().zip(q).enumerate() {
             let before = world.then(&link.fixed);
-            let r = Rotation3::from_axis_angle(&Unit::new_unchecked(link.axis), qi - link.q0)
-                .into_inner();
-            // turning about the anchor c: x -> R (x - c) + c
-            let joint = Frame {
-                rot: r,
-                pos: link.anchor - r * link.anchor,
-            };
-            world = before.then(&joint);
+            world = turned(&before, link, qi - link.q0);
             p.axes[i] = before.rot * link.axis;
             p.anchors[i] = before.point(&link.anchor);
             p.frames[i] = world;

@@ -4,9 +4,9 @@
 //! qdd = J+ (rdd - Jdot qd) + U Ra. Computed at the fixed size N ([`FixedNullSpace`], the
 //! planner's: J in an N x N matrix whose last row is zero); [`NullSpace`] takes any n.
 
-use super::{too_many_joints, with_joints};
+use super::{too_many_joints, with_joints, Factorable};
 use crate::error::{Error, Result};
-use nalgebra::{DMatrix, DVector, SMatrix, SVector};
+use nalgebra::{Const, DMatrix, DVector, SMatrix, SVector};
 
 /// |Sigma . U| below this: [J; Sigma] is taken as singular.
 pub const SIGMA_TOL: f64 = 1e-9;
@@ -22,81 +22,68 @@ pub struct FixedNullSpace<const N: usize> {
     pub u: SVector<f64, N>,
 }
 
-impl<const N: usize> FixedNullSpace<N> {
+impl<const N: usize> FixedNullSpace<N>
+where
+    Const<N>: Factorable<N>,
+{
     /// J+ and U of J (m x N, m = N - 1, in an N x N matrix whose last row is zero) with Sigma
-    /// (N) at q (N, rad; only to describe a failure): refused when J loses rank or when
-    /// [J; Sigma] is singular (Sigma . U ~ 0). J+ = J^T (J J^T)^-1 by Cholesky (of J J^T with
-    /// a 1 in its empty last diagonal entry: the first m rows and columns are J J^T's own); U
-    /// from the null-space projector I - J+ J = U U^T (its column with the largest diagonal
-    /// entry, normalised: that entry is at least 1/N).
+    /// (N) at q (N, rad; only to describe a failure), from the inverse of the square system
+    /// A = [J; Sigma^T] (by LU): A^-1 = [B | w] with J B = I, Sigma^T B = 0, J w = 0 and
+    /// Sigma . w = 1, so U = w / |w| (Sigma . U = 1 / |w| > 0) and J+ = (I - U U^T) B (the
+    /// right inverse of J orthogonal to U). Refused when J loses rank (|J+|_F above
+    /// 1 / [`SINGULAR_TOL`]: its smallest singular value is below the tolerance, or within a
+    /// factor sqrt(m) of it) or when [J; Sigma] is singular (Sigma . U ~ 0).
     pub fn new(j: &SMatrix<f64, N, N>, sigma: &SVector<f64, N>, q: &[f64]) -> Result<Self> {
         let m = N.saturating_sub(1);
-        let mut jjt = j * j.transpose();
-        if N > 0 {
-            jjt[(m, m)] = 1.0;
-        }
-        let singular = || {
-            // the smallest singular value, for the message only
-            let lambda = jjt
-                .view((0, 0), (m, m))
-                .into_owned()
-                .symmetric_eigenvalues()
-                .min();
-            Error::Singular {
-                q: q.to_vec(),
-                sigma_min: lambda.max(0.0).sqrt(),
-            }
+        let mut a = *j;
+        a.set_row(m, &sigma.transpose());
+        let Some(inverse) = a.lu().try_inverse() else {
+            return Err(failure(j, 0.0, q));
         };
-        let chol = jjt.cholesky().ok_or_else(singular)?;
-        // every pivot of the factor above the tolerance: no direction lost
-        if chol
-            .l_dirty()
-            .diagonal()
-            .iter()
-            .take(m)
-            .any(|d| d.is_nan() || d.abs() <= SINGULAR_TOL)
-        {
-            return Err(singular());
+        let w = inverse.column(m).into_owned();
+        let norm = w.norm();
+        let sigma_u = 1.0 / norm;
+        if !sigma_u.is_finite() || sigma_u <= SIGMA_TOL {
+            return Err(failure(j, sigma_u, q));
         }
-        // J+ = J^T (J J^T)^-1 = ((J J^T)^-1 J)^T
-        let jpinv = chol.solve(j).transpose();
-        // I - J+ J = U U^T
-        let projector = SMatrix::<f64, N, N>::identity() - jpinv * j;
-        let (c, _) =
-            projector
-                .diagonal()
-                .iter()
-                .enumerate()
-                .fold((0, f64::NEG_INFINITY), |best, (i, d)| {
-                    if *d > best.1 {
-                        (i, *d)
-                    } else {
-                        best
-                    }
-                });
-        let col = projector.column(c).into_owned();
-        let norm = col.norm();
-        let sigma_u = if norm > 0.0 {
-            sigma.dot(&col) / norm
-        } else {
-            0.0
-        };
-        if sigma_u.is_nan() || sigma_u.abs() <= SIGMA_TOL {
-            return Err(Error::SigmaSingular {
-                q: q.to_vec(),
-                sigma_u,
-            });
+        let u = w * sigma_u;
+        let mut b = inverse;
+        b.set_column(m, &SVector::zeros());
+        // J+ = (I - U U^T) B
+        let jpinv = b - u * (u.transpose() * b);
+        let size = jpinv.norm();
+        // NaN entries fail too
+        if size.is_nan() || size >= 1.0 / SINGULAR_TOL {
+            return Err(failure(j, sigma_u, q));
         }
-        Ok(FixedNullSpace {
-            jpinv,
-            u: col * (sigma_u.signum() / norm),
-        })
+        Ok(FixedNullSpace { jpinv, u })
     }
 
     /// Udot (N, 1/s) given Jdot (m x N, in an N x N matrix whose last row is zero) along the
     /// joint velocity: from J U = 0 and U . U = 1, Udot = -J+ Jdot U.
     pub fn u_dot(&self, jdot: &SMatrix<f64, N, N>) -> SVector<f64, N> {
         -(self.jpinv * (jdot * self.u))
+    }
+}
+
+/// Why J (m x N, in an N x N matrix whose last row is zero) has no null space with Sigma at q:
+/// J's smallest singular value (from the eigenvalues of J J^T) below [`SINGULAR_TOL`], else
+/// [J; Sigma] singular (`sigma_u`: Sigma . U, or 0 where it is not known).
+fn failure<const N: usize>(j: &SMatrix<f64, N, N>, sigma_u: f64, q: &[f64]) -> Error {
+    let m = N.saturating_sub(1);
+    let jjt = j.view((0, 0), (m, N)).into_owned();
+    let jjt = &jjt * jjt.transpose();
+    let sigma_min = jjt.symmetric_eigenvalues().min().max(0.0).sqrt();
+    if sigma_min <= SINGULAR_TOL {
+        Error::Singular {
+            q: q.to_vec(),
+            sigma_min,
+        }
+    } else {
+        Error::SigmaSingular {
+            q: q.to_vec(),
+            sigma_u: if sigma_u.is_finite() { sigma_u } else { 0.0 },
+        }
     }
 }
 

@@ -97,7 +97,10 @@ struct Seed<const N: usize> {
     dq_ds: SVector<f64, N>,
 }
 
-impl<const N: usize> Seed<N> {
+impl<const N: usize> Seed<N>
+where
+    Const<N>: Factorable<N>,
+{
     /// The seed at q (the links placed at `p`) where the path's unit tangent is `tangent`
     /// (path plane), or `None` where [J; Sigma] is singular.
     fn at(
