@@ -214,7 +214,9 @@ fn iiwa14_null_vector_identities() {
     let upright = vec![0.0; 7];
     let (task, _) = pose_task(&chain, &upright);
     let j = chain.task_jacobian(&task, &chain.placement(&upright));
-    let e = NullSpace::new(&j, &IIWA_SIGMA, &upright).unwrap_err().to_string();
+    let e = NullSpace::new(&j, &IIWA_SIGMA, &upright)
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("singular configuration"), "{e}");
 }
 

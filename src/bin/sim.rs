@@ -1,10 +1,5 @@
 //! `sim`: the simulation-in-the-loop harness's command-line front end.
 
-/// mimalloc for the planner's many small short-lived matrices: the iiwa's optimal plan about
-/// 5 % faster than with the system allocator (measured, README "Planning time").
-#[global_allocator]
-static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
-
 use clap::{Parser, ValueEnum};
 use redundant_plan::arm::{Arm, DEFAULT_MODEL};
 use redundant_plan::mujoco::Model;

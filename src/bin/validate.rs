@@ -1,10 +1,5 @@
 //! `validate`: the fastest plan whose simulated torques stay within tau_lim (margin search).
 
-/// mimalloc for the planner's many small short-lived matrices: the iiwa's optimal plan about
-/// 5 % faster than with the system allocator (measured, README "Planning time").
-#[global_allocator]
-static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
-
 use clap::Parser;
 use redundant_plan::arm::Arm;
 use redundant_plan::multibody::robot::{not_plannable, robot_for_planning, Robot};

@@ -2,11 +2,6 @@
 
 mod spatial;
 
-/// mimalloc for the planner's many small short-lived matrices: the iiwa's optimal plan about
-/// 5 % faster than with the system allocator (measured, README "Planning time").
-#[global_allocator]
-static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
-
 use clap::{ArgGroup, CommandFactory, Parser};
 use redundant_plan::arm::Arm;
 use redundant_plan::cad;
@@ -28,7 +23,8 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 
-/// Plans the fastest constant-hand-speed motion of the redundant 3-link arm along a hand path
+/// Plans the fastest constant-hand-speed motion of an arm with one redundant degree of freedom
+/// (the Table I 3-link arm, or a 7-joint chain such as models/iiwa14.xml) along a hand path
 /// (Okabe & Aiyama), writes it as plan.json and checks it independently.
 ///
 /// --check, --info, --bound and --table2 are modes of their own instead of planning: at most
