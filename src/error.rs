@@ -133,19 +133,6 @@ pub enum Error {
         /// Sigma·U, which must stay away from zero.
         sigma_u: f64,
     },
-    /// A model the planner reads (an arm with one redundant DOF) but a command or option does
-    /// not take yet.
-    #[error("{}: a {joints}-joint arm with a {task} task; {what} only the 3-joint planar arm so far (a 7-joint arm takes `plan` with every method and every option, `sim` and `validate` of one path)", model.display())]
-    ArmNotPlannable {
-        /// The model file.
-        model: std::path::PathBuf,
-        /// Joints n.
-        joints: usize,
-        /// The task's name.
-        task: &'static str,
-        /// What does not take it.
-        what: &'static str,
-    },
     /// `sim` without a plan file for an arm no shipped path is made for.
     #[error("no JSON path in {}/ is made for {} (its \"model\" field): give the path to plan with --path", folder.display(), model.display())]
     NoPathForModel {

@@ -478,6 +478,16 @@ impl HandPath {
             .unwrap_or_else(|| crate::arm::DEFAULT_MODEL.into())
     }
 
+    /// Whether this path is made for the arm of `model` (a model file): its own model (the
+    /// "model" field, else models/arm3.xml) is that file, however either is named.
+    pub fn made_for(&self, model: &Path) -> bool {
+        let own = self.model_file(None);
+        match (own.canonicalize(), model.canonicalize()) {
+            (Ok(a), Ok(b)) => a == b,
+            _ => own == model,
+        }
+    }
+
     /// Human-readable name: the spec's name, or "path".
     pub fn name(&self) -> &str {
         self.spec.name.as_deref().unwrap_or("path")

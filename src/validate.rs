@@ -6,12 +6,14 @@
 use crate::arm::Arm;
 use crate::error::{Error, Result};
 use crate::mujoco::Model;
-use crate::multibody::robot::Robot;
+use crate::multibody::robot::{Robot, PLANNED_JOINTS};
 use crate::path::HandPath;
 use crate::plan::Plan;
+use crate::planner::bound::{pointwise_bound, pointwise_bound_of, BoundPoint};
+use crate::planner::spatial::SpatialArm;
 use crate::planner::speed::{fastest, Schedule};
-use crate::planner::Quiet;
 use crate::planner::{plan, PlannerConfig};
+use crate::planner::{Progress, Quiet};
 use crate::sim::arm::SimArm;
 use crate::sim::config::HarnessConfig;
 use crate::sim::harness::Outcome;
@@ -80,6 +82,75 @@ pub enum Planning<'a> {
     Chain(&'a Robot),
 }
 
+/// The arm a model declares, read as the planner takes it: the Table I arm by its closed
+/// forms, else a 7-joint arm by its chain.
+#[derive(Debug)]
+pub enum LoadedArm {
+    /// The Table I arm.
+    Table1(Arm),
+    /// A 7-joint arm from its model's chain.
+    Chain(Robot),
+}
+
+impl LoadedArm {
+    /// The arm of `model` (read from `file`): refused with the closed form's reason for a
+    /// 3-joint model, else the chain's ([`crate::multibody::robot::robot_for_planning`]).
+    pub fn of(model: &Model, file: &Path) -> Result<LoadedArm> {
+        match Arm::from_model(model) {
+            Ok(arm) => Ok(LoadedArm::Table1(arm)),
+            Err(planar) => Ok(LoadedArm::Chain(
+                crate::multibody::robot::robot_for_planning(model, file, planar)?,
+            )),
+        }
+    }
+
+    /// The arm as a margin search plans for it.
+    pub fn planning(&self) -> Planning<'_> {
+        match self {
+            LoadedArm::Table1(arm) => Planning::Table1(arm),
+            LoadedArm::Chain(robot) => Planning::Chain(robot),
+        }
+    }
+}
+
+impl Planning<'_> {
+    /// `config`'s plan of `path` on this arm, the speeds tried reported to `progress`, once it
+    /// has passed the independent check (the plan check for the Table I arm, MuJoCo's for a
+    /// chain; `model_file`: the arm's model, recorded in the plan).
+    pub fn checked_plan(
+        &self,
+        path: &HandPath,
+        config: &PlannerConfig,
+        model_file: &Path,
+        progress: &dyn Progress,
+    ) -> Result<Plan> {
+        match self {
+            Planning::Table1(arm) => plan(arm, path, config, progress).and_then(|p| {
+                crate::planner::checked_plan(&p, config, arm, model_file, path).map(|c| c.0)
+            }),
+            Planning::Chain(robot) => {
+                crate::planner::plan_spatial::<PLANNED_JOINTS>(robot, path, config, progress)
+                    .and_then(|p| {
+                        crate::planner::checked_plan_spatial(&p, config, model_file, path)
+                            .map(|c| c.0)
+                    })
+            }
+        }
+    }
+
+    /// The pointwise upper bound on the speed along `path` (every `ds` m) under the planning
+    /// limits with `margin` ([`crate::planner::bound`]).
+    pub fn bound(&self, path: &HandPath, margin: f64, ds: f64) -> Result<Vec<BoundPoint>> {
+        Ok(match self {
+            Planning::Table1(arm) => pointwise_bound(arm, path, margin, ds),
+            Planning::Chain(robot) => {
+                let arm = SpatialArm::<PLANNED_JOINTS>::new(robot, path)?;
+                pointwise_bound_of(&arm, arm.sigma(), path, margin, ds)
+            }
+        })
+    }
+}
+
 /// What a margin search plans and simulates: the model (and its file, recorded in the plans),
 /// the arm read from it, the path, the planner settings whose margin is searched, and the
 /// harness.
@@ -140,17 +211,7 @@ impl Trials<'_> {
         } = self.setup;
         let mut config = *base;
         config.search.margin = margin;
-        let planned = match arm {
-            Planning::Table1(arm) => plan(arm, path, &config, &Quiet).and_then(|p| {
-                crate::planner::checked_plan(&p, &config, arm, model_file, path).map(|c| c.0)
-            }),
-            Planning::Chain(robot) => {
-                crate::planner::plan_spatial::<7>(robot, path, &config, &Quiet).and_then(|p| {
-                    crate::planner::checked_plan_spatial(&p, &config, model_file, path).map(|c| c.0)
-                })
-            }
-        };
-        let p = match planned {
+        let p = match arm.checked_plan(path, &config, model_file, &Quiet) {
             Ok(p) => p,
             Err(Error::Infeasible { .. }) => return Ok(None),
             Err(e) => return Err(e),

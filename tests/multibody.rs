@@ -31,7 +31,11 @@ fn random_state(rng: &mut Rng, n: usize) -> [Vec<f64>; 3] {
 }
 
 fn load(name: &str) -> (Model, Chain) {
-    let mut model = Model::from_xml(&common::root().join("models").join(name)).unwrap();
+    load_file(&common::root().join("models").join(name))
+}
+
+fn load_file(file: &std::path::Path) -> (Model, Chain) {
+    let mut model = Model::from_xml(file).unwrap();
     // no Coulomb rows: mj_inverse then holds M qacc + bias - passive - constraint (limits)
     model.disable_frictionloss();
     let chain = Chain::from_model(&model).unwrap();
@@ -52,8 +56,8 @@ fn mj_jacobian(data: &mut Data, site: usize, q: &[f64]) -> (DMatrix<f64>, DMatri
 }
 
 /// The worst relative differences over 200 states: [pose, jacobians, Jdot qd, M, bias, tau].
-fn worst_over_states(name: &str, seed: u64) -> [f64; 6] {
-    let (model, chain) = load(name);
+fn worst_over_states(file: &std::path::Path, seed: u64) -> [f64; 6] {
+    let (model, chain) = load_file(file);
     let site = model.name2id(ObjType::Site, "hand").unwrap();
     let n = chain.dof();
     let mut data = Data::new(&model);
@@ -113,7 +117,11 @@ fn worst_over_states(name: &str, seed: u64) -> [f64; 6] {
 }
 
 fn check(name: &str, seed: u64) {
-    let w = worst_over_states(name, seed);
+    check_file(&common::root().join("models").join(name), name, seed);
+}
+
+fn check_file(file: &std::path::Path, name: &str, seed: u64) {
+    let w = worst_over_states(file, seed);
     eprintln!(
         "{name}: worst relative differences {:?}",
         w.map(|x| format!("{x:.1e}"))
@@ -144,6 +152,39 @@ fn table1_arm_matches_mujoco() {
 #[test]
 fn iiwa14_matches_mujoco() {
     check("iiwa14.xml", 22);
+}
+
+/// Four hinges about tilted axes through points off the bodies' origins, bodies turned by
+/// quaternions, a body welded between two links: the placement's general turn (every joint of
+/// the shipped arms turns about its body's z axis through the origin).
+const TILTED: &str = r#"<mujoco><option gravity="0.5 -1 -9.81"/><worldbody>
+<body name="a" pos="0 0 0.1" quat="0.9 0.1 0.2 0.3">
+ <joint name="j1" axis="0.3 0.4 1" pos="0.02 -0.01 0.03" armature="0.01"/>
+ <geom type="capsule" fromto="0 0 0 0.3 0 0" size="0.02" mass="1.5"/>
+ <body name="b" pos="0.3 0 0" quat="0.8 -0.3 0.1 0.2">
+  <joint name="j2" axis="1 0.2 -0.5" pos="0 0.03 0" armature="0.02"/>
+  <geom type="box" size="0.1 0.02 0.03" pos="0.1 0 0" mass="1"/>
+  <body name="weld" pos="0.2 0.05 0" quat="0.7 0.2 -0.4 0.1">
+   <geom type="sphere" size="0.03" mass="0.3"/>
+   <body name="c" pos="0.05 0 0">
+    <joint name="j3" axis="0 1 0.7" pos="0.01 0 -0.02"/>
+    <geom type="capsule" fromto="0 0 0 0.2 0.02 0" size="0.015" mass="0.7"/>
+    <body name="d" pos="0.2 0 0" quat="0.6 0 0.8 0">
+     <joint name="j4" axis="0.5 -1 0.2" pos="-0.01 0.01 0"/>
+     <geom type="box" size="0.05 0.02 0.02" pos="0.05 0 0" mass="0.4"/>
+     <site name="hand" pos="0.1 0.02 0.01" quat="0.9 0.3 0 0.3"/>
+    </body>
+   </body>
+  </body>
+ </body>
+</body></worldbody></mujoco>"#;
+
+#[test]
+fn a_chain_with_tilted_offset_axes_matches_mujoco() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("tilted.xml");
+    std::fs::write(&file, TILTED).unwrap();
+    check_file(&file, "tilted", 24);
 }
 
 #[test]

@@ -242,13 +242,8 @@ fn sets_and_convergence_run_on_the_iiwa() {
     let dir = tempfile::tempdir().unwrap();
     // a corner of the iiwa's path (20 mm line, 10 mm arc, 20 mm line), its model named as the
     // shipped path names it (relative to the working folder)
-    let text = std::fs::read_to_string(root.join("paths/iiwa_frame.json")).unwrap();
-    let mut spec: serde_json::Value = serde_json::from_str(&text).unwrap();
-    spec["segments"] = serde_json::json!([
-        {"line": 0.02}, {"arc": {"radius": 0.01, "angle_deg": 90}}, {"line": 0.02}
-    ]);
     let path = dir.path().join("corner.json");
-    std::fs::write(&path, spec.to_string()).unwrap();
+    std::fs::write(&path, common::iiwa_corner(0.02)).unwrap();
     let out = dir.path().join("plan.json");
     let args = [
         path.to_str().unwrap(),
@@ -260,12 +255,35 @@ fn sets_and_convergence_run_on_the_iiwa() {
         out.to_str().unwrap(),
         "--quiet",
     ];
+    // the sets' files are judged before planning: a folder where one goes stops the run
+    std::fs::create_dir(dir.path().join("viability.csv")).unwrap();
+    let run = common::run_bin("plan", &args, &root);
+    assert_eq!(run.code, Some(2), "{}", run.stderr);
+    assert!(
+        !out.exists(),
+        "planned although the sets could not be written"
+    );
+    std::fs::remove_dir(dir.path().join("viability.csv")).unwrap();
     let run = common::run_bin("plan", &args, &root);
     assert_eq!(run.code, Some(0), "{}", run.stderr);
+    // "convergence: V8 m/s at 8 bins, V16 m/s at 16 bins (...)": the corner's speed is set by
+    // the velocity limits, so the finer grid plans the same within its resolution
+    let line = run
+        .stdout
+        .lines()
+        .find(|l| l.starts_with("convergence:"))
+        .unwrap_or_else(|| panic!("no convergence line: {}", run.stdout));
+    let speeds: Vec<f64> = line
+        .split_whitespace()
+        .filter_map(|w| w.parse().ok())
+        .collect();
     assert!(
-        run.stdout.contains("at 8 bins") && run.stdout.contains("at 16 bins"),
-        "{}",
-        run.stdout
+        line.contains("at 8 bins") && line.contains("at 16 bins") && speeds.len() >= 3,
+        "{line}"
+    );
+    assert!(
+        speeds[0] > 0.3 && (speeds[0] - speeds[2]).abs() <= 2e-3,
+        "{line}"
     );
     // the plan rides inside the viable interval at its own (Rx, Rv) on the path, and the
     // other branch, which a chain arm does not follow, holds nothing
@@ -276,8 +294,8 @@ fn sets_and_convergence_run_on_the_iiwa() {
     for row in rows.records() {
         let row = row.unwrap();
         let x: Vec<f64> = row.iter().map(|v| v.parse().unwrap()).collect();
-        let (negative, lo, hi, rv) = (x[2], x[3], x[4], x[5]);
-        assert_eq!(negative, 0.0, "{row:?}");
+        let (positive, negative, lo, hi, rv) = (x[1], x[2], x[3], x[4], x[5]);
+        assert!(positive > 0.0 && negative == 0.0, "{row:?}");
         assert!(lo - 1e-9 <= rv && rv <= hi + 1e-9, "{row:?}");
         n += 1;
     }

@@ -234,30 +234,18 @@ fn fig6_on_the_iiwa_swings_the_elbow_with_the_hand_still() {
 #[test]
 fn sim_without_a_plan_plans_the_first_path_made_for_the_model_or_refuses_by_name() {
     let root = common::root();
-    let dir = tempfile::tempdir().unwrap();
+    // a Table I path first by name, then a corner of the iiwa's path (20 mm, a 10 mm arc, 20 mm)
+    let frame = std::fs::read_to_string(root.join("paths/frame.json")).unwrap();
+    let dir = common::scratch(&[
+        ("a_frame.json", frame),
+        ("b_corner.json", common::iiwa_corner(0.02)),
+    ]);
     let work = dir.path();
-    std::fs::create_dir_all(work.join("models")).unwrap();
-    std::fs::create_dir_all(work.join("paths")).unwrap();
-    for m in ["arm3.xml", "iiwa14.xml"] {
-        std::fs::copy(root.join("models").join(m), work.join("models").join(m)).unwrap();
-    }
     std::fs::copy(
         root.join("models/iiwa14.xml"),
         work.join("models/other.xml"),
     )
     .unwrap();
-    // a Table I path first by name, then a corner of the iiwa's path (20 mm, a 10 mm arc, 20 mm)
-    std::fs::copy(
-        root.join("paths/frame.json"),
-        work.join("paths/a_frame.json"),
-    )
-    .unwrap();
-    let text = std::fs::read_to_string(root.join("paths/iiwa_frame.json")).unwrap();
-    let mut spec: serde_json::Value = serde_json::from_str(&text).unwrap();
-    spec["segments"] = serde_json::json!([
-        {"line": 0.02}, {"arc": {"radius": 0.01, "angle_deg": 90}}, {"line": 0.02}
-    ]);
-    std::fs::write(work.join("paths/b_corner.json"), spec.to_string()).unwrap();
     // an arm no path is made for: refused by name before anything is written
     let before = common::snapshot(work);
     let run = common::run_bin("sim", &["--model", "models/other.xml"], work);
@@ -281,4 +269,61 @@ fn sim_without_a_plan_plans_the_first_path_made_for_the_model_or_refuses_by_name
     assert_eq!(plan.joints(), 7);
     assert_eq!(plan.method, "optimal");
     assert!(work.join("results/plan/summary.json").is_file());
+}
+
+#[test]
+fn validate_methods_tables_every_method_on_the_iiwas_paths_and_skips_the_others() {
+    let root = common::root();
+    // the Table I arm's default path (skipped: made for another arm) and a corner of the
+    // iiwa's, shorter than the other tests' (5 mm, a 10 mm arc, 5 mm): every method and two
+    // margin searches plan it
+    let frame = std::fs::read_to_string(root.join("paths/frame.json")).unwrap();
+    let dir = common::scratch(&[
+        ("frame.json", frame),
+        ("corner.json", common::iiwa_corner(0.005)),
+    ]);
+    let work = dir.path();
+    let args = [
+        "--methods",
+        "--model",
+        "models/iiwa14.xml",
+        "--margins",
+        "0.1",
+        "0.15",
+        "--resolution",
+        "0.05",
+    ];
+    let run = common::run_bin("validate", &args, work);
+    assert_eq!(run.code, Some(0), "{}\n{}", run.stdout, run.stderr);
+    assert!(
+        run.stderr.contains("frame.json: made for"),
+        "{}",
+        run.stderr
+    );
+    // every row the corner's, planned (no error), at most the pointwise bound within its Rx
+    // grid's error (a maximum over Rx every 2 degrees: on this corner optimal's 0.3961 m/s
+    // lies 0.02 % above the bound's 0.3960)
+    let mut rows = csv::Reader::from_path(work.join("results/methods.csv")).unwrap();
+    let mut methods = Vec::new();
+    for row in rows.records() {
+        let row = row.unwrap();
+        assert_eq!(&row[0], "corner", "{row:?}");
+        assert_eq!(&row[4], "", "{row:?}");
+        let (speed, ratio): (f64, f64) = (row[2].parse().unwrap(), row[3].parse().unwrap());
+        assert!(speed > 0.1 && ratio <= 1.002, "{row:?}");
+        methods.push(row[1].to_string());
+    }
+    for method in [
+        "pointwise bound",
+        "proposed",
+        "previous",
+        "ra0",
+        "optimal",
+        "validated",
+    ] {
+        assert!(
+            methods.iter().any(|m| m.starts_with(method)),
+            "{method} missing: {methods:?}"
+        );
+    }
 }

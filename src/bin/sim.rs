@@ -1,15 +1,14 @@
 //! `sim`: the simulation-in-the-loop harness's command-line front end.
 
 use clap::{Parser, ValueEnum};
-use redundant_plan::arm::{Arm, DEFAULT_MODEL};
+use redundant_plan::arm::DEFAULT_MODEL;
 use redundant_plan::mujoco::Model;
-use redundant_plan::multibody::robot::{robot_for_planning, Robot};
+use redundant_plan::multibody::robot::Robot;
 use redundant_plan::output::{OutDir, OutFile};
 use redundant_plan::path::HandPath;
 use redundant_plan::plan::check::check_consistency;
 use redundant_plan::plan::spatial_check::check_spatial;
 use redundant_plan::plan::Plan;
-use redundant_plan::planner::checked_plan;
 use redundant_plan::planner::{self, PlannerConfig};
 use redundant_plan::report::progress::SpeedProgress;
 use redundant_plan::report::simfiles::{run_files, write_fig6, write_fig8};
@@ -17,6 +16,7 @@ use redundant_plan::sim::arm::SimArm;
 use redundant_plan::sim::config::HarnessConfig;
 use redundant_plan::sim::scenario::{fig6, fig6_chain, fig8, Fig6Config, Fig8Summary, OverLimit};
 use redundant_plan::sim::self_motion::SelfMotionConfig;
+use redundant_plan::validate::LoadedArm;
 use redundant_plan::Error;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -34,7 +34,8 @@ enum Scenario {
 #[derive(Parser, Debug)]
 #[command(version, about)]
 struct Cli {
-    /// Plan file; without one, the default path is planned first (into results/plan.json).
+    /// Plan file; without one, a path is planned first (into results/plan.json): `--path`,
+    /// else the first JSON path in paths/ made for the model.
     plan: Option<PathBuf>,
     /// Results folder (default results/<plan name>/, or results/fig6/).
     #[arg(long)]
@@ -57,7 +58,7 @@ struct Cli {
     /// Without a plan file: the hand path planned first (JSON, G-code or DXF). Default: the
     /// first JSON path in paths/ (by name) made for the model (paths/frame.json for the
     /// Table I arm).
-    #[arg(long, value_name = "PATH")]
+    #[arg(long, value_name = "PATH", conflicts_with = "plan")]
     path: Option<PathBuf>,
 }
 
@@ -82,54 +83,61 @@ const PATHS: &str = "paths";
 /// A file and what was read from it.
 type Loaded<T> = (PathBuf, T);
 
-/// What `sim` without a plan file plans: the path and its file, the model and its file.
-/// With `--path` (a G-code or DXF path as `plan` reads it, without --fillet), the model is
+/// What `sim` without a plan file plans: the path and its file, the model and its file, the
+/// model judged by `judge` (the harness settings for its arm) as soon as it is read. With
+/// `--path` (a G-code or DXF path as `plan` reads it, without --fillet), the model is
 /// `--model` or the path's own; without, the model is `--model` (or models/arm3.xml), read
 /// first, and the path the first JSON path in paths/ by name made for it (its "model" field,
 /// else models/arm3.xml).
-fn what_to_plan(cli: &Cli) -> Result<(Loaded<HandPath>, Loaded<Model>), Error> {
+fn what_to_plan(
+    cli: &Cli,
+    judge: &dyn Fn(&Model) -> Result<(), Error>,
+) -> Result<(Loaded<HandPath>, Loaded<Model>), Error> {
     if let Some(file) = &cli.path {
         let (path, _) = redundant_plan::cad::read_path(file, None)?;
         let model_file = path.model_file(cli.model.as_deref());
         let model = Model::from_xml(&model_file)?;
+        judge(&model)?;
         return Ok(((file.clone(), path), (model_file, model)));
     }
     let model_file = cli.model.clone().unwrap_or_else(|| DEFAULT_MODEL.into());
     let model = Model::from_xml(&model_file)?;
+    judge(&model)?;
     let path = path_for(&model_file)?;
     Ok((path, (model_file, model)))
 }
 
 /// The first JSON path in paths/ by name made for `model` (a file), and its file.
 fn path_for(model: &Path) -> Result<(PathBuf, HandPath), Error> {
-    // the same file however it is named
-    let same = |a: &Path, b: &Path| match (a.canonicalize(), b.canonicalize()) {
-        (Ok(a), Ok(b)) => a == b,
-        _ => a == b,
+    let none = || Error::NoPathForModel {
+        model: model.to_path_buf(),
+        folder: PATHS.into(),
     };
-    let io = |source| Error::Io {
-        path: PATHS.into(),
-        source,
-    };
-    let mut files: Vec<PathBuf> = std::fs::read_dir(PATHS)
-        .map_err(io)?
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|x| x == "json"))
-        .collect();
+    let mut files: Vec<PathBuf> = match std::fs::read_dir(PATHS) {
+        Ok(entries) => entries,
+        // no paths/ here: no path is made for the model
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Err(none()),
+        Err(source) => {
+            return Err(Error::Io {
+                path: PATHS.into(),
+                source,
+            })
+        }
+    }
+    .filter_map(|e| e.ok().map(|e| e.path()))
+    .filter(|p| p.extension().is_some_and(|x| x == "json"))
+    .collect();
     files.sort();
     for file in files {
         // a path that does not read is not this arm's default
         let Ok(path) = HandPath::from_file(&file) else {
             continue;
         };
-        if same(&path.model_file(None), model) {
+        if path.made_for(model) {
             return Ok((file, path));
         }
     }
-    Err(Error::NoPathForModel {
-        model: model.to_path_buf(),
-        folder: PATHS.into(),
-    })
+    Err(none())
 }
 
 /// Plans `path` (read from `path_file`) on the model's arm (`model`, read from `model_file`)
@@ -147,20 +155,13 @@ fn plan_default(
         ..PlannerConfig::default()
     };
     eprintln!("planning with the optimal method (viable sets over the redundant state)");
+    let arm = LoadedArm::of(model, model_file)?;
     let progress = SpeedProgress::new(false);
-    let plan = match Arm::from_model(model) {
-        Ok(arm) => {
-            let planned = planner::plan(&arm, path, &config, &progress);
-            progress.finish();
-            checked_plan(&planned?, &config, &arm, model_file, path)?.0
-        }
-        Err(planar) => {
-            let robot = robot_for_planning(model, model_file, planar)?;
-            let planned = planner::plan_spatial::<7>(&robot, path, &config, &progress);
-            progress.finish();
-            planner::checked_plan_spatial(&planned?, &config, model_file, path)?.0
-        }
-    };
+    let plan = arm
+        .planning()
+        .checked_plan(path, &config, model_file, &progress);
+    progress.finish();
+    let plan = plan?;
     plan.write_to(out)?;
     eprintln!(
         "planned {:.4} m/s, written to {}",
@@ -196,10 +197,12 @@ fn run(cli: &Cli) -> Result<ExitCode, Error> {
     // the plan given is read once; the one planned here is used as made
     let (model_file, model, plan) = match &plan_out {
         Some(out) => {
-            let ((path_file, path), (model_file, model)) = what_to_plan(cli)?;
-            // the harness settings judged for this arm before anything is planned or written
-            let sim_arm = SimArm::from_model(&model, path.spec.frame)?;
-            config.for_arm_from(&sim_arm, cli.config.as_deref())?;
+            // the harness settings judged for the arm before a path is sought or planned
+            let judge = |m: &Model| {
+                let arm = SimArm::from_model(m, None)?;
+                config.for_arm_from(&arm, cli.config.as_deref()).map(|_| ())
+            };
+            let ((path_file, path), (model_file, model)) = what_to_plan(cli, &judge)?;
             let plan = plan_default((&model, &model_file), (&path_file, &path), out)?;
             (model_file, model, plan)
         }

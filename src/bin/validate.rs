@@ -1,16 +1,15 @@
 //! `validate`: the fastest plan whose simulated torques stay within tau_lim (margin search).
 
 use clap::Parser;
-use redundant_plan::arm::Arm;
-use redundant_plan::multibody::robot::{not_plannable, robot_for_planning, Robot};
 use redundant_plan::output::{OutDir, OutFile};
 use redundant_plan::path::HandPath;
+use redundant_plan::planner::Quiet;
 use redundant_plan::planner::{Method, PlannerConfig};
 use redundant_plan::report::methods::MethodRow;
 use redundant_plan::report::simfiles::{run_files, write_fig8};
 use redundant_plan::sim::arm::SimArm;
 use redundant_plan::sim::config::HarnessConfig;
-use redundant_plan::validate::{validate, Planning, Setup, Trial};
+use redundant_plan::validate::{validate, LoadedArm, Planning, Setup, Trial};
 use redundant_plan::Error;
 use redundant_plan::Refusal;
 use std::path::PathBuf;
@@ -50,25 +49,12 @@ struct Cli {
     methods: bool,
 }
 
-/// The speed of a plan that passed the independent check, m/s.
-fn checked_speed(
-    arm: &Arm,
-    model_file: &std::path::Path,
-    path: &HandPath,
-    config: &PlannerConfig,
-) -> Result<f64, Error> {
-    let planned =
-        redundant_plan::planner::plan(arm, path, config, &redundant_plan::planner::Quiet)?;
-    redundant_plan::planner::checked_plan(&planned, config, arm, model_file, path)?;
-    Ok(planned.speed)
-}
-
 /// `--methods`: every method on every path in paths/, with the pointwise bound and the
 /// validated speeds of proposed and optimal, into results/methods.md and .csv.
 fn methods_table(
     cli: &Cli,
     (model, model_file): (&redundant_plan::mujoco::Model, &std::path::Path),
-    arm: &Arm,
+    arm: Planning<'_>,
     harness: &HarnessConfig,
 ) -> Result<(), Error> {
     let out =
@@ -85,13 +71,12 @@ fn methods_table(
     let mut rows = Vec::new();
     for file in files {
         let path = HandPath::from_file(&file)?;
-        let made_for = path.model_file(cli.model.as_deref());
-        if made_for != model_file {
-            let (p, m) = (file.display(), made_for.display());
-            eprintln!("{p}: made for {m}, not this arm: skipped");
+        if !path.made_for(model_file) {
+            let (p, m) = (file.display(), path.model_file(None));
+            eprintln!("{p}: made for {}, not this arm: skipped", m.display());
             continue;
         }
-        let (bound, mut here) = bound_row(arm, &path);
+        let (bound, mut here) = bound_row(arm, &path)?;
         here.extend(method_rows(model_file, arm, &path));
         here.extend(validated_rows(
             cli,
@@ -112,10 +97,10 @@ fn methods_table(
 }
 
 /// The path's pointwise bound (its minimum, m/s) and its row.
-fn bound_row(arm: &Arm, path: &HandPath) -> (f64, Vec<MethodRow>) {
+fn bound_row(arm: Planning<'_>, path: &HandPath) -> Result<(f64, Vec<MethodRow>), Error> {
     let t0 = std::time::Instant::now();
     let margin = PlannerConfig::default().search.margin;
-    let bound = redundant_plan::planner::bound::pointwise_bound(arm, path, margin, 1e-3);
+    let bound = arm.bound(path, margin, 1e-3)?;
     let bound_min = bound.iter().map(|b| b.speed).fold(f64::INFINITY, f64::min);
     let row = MethodRow {
         path: path.name().to_string(),
@@ -123,11 +108,11 @@ fn bound_row(arm: &Arm, path: &HandPath) -> (f64, Vec<MethodRow>) {
         speed: Ok(bound_min),
         seconds: t0.elapsed().as_secs_f64(),
     };
-    (bound_min, vec![row])
+    Ok((bound_min, vec![row]))
 }
 
 /// Each method's checked speed on the path (proposed with manual and automatic sections).
-fn method_rows(model_file: &std::path::Path, arm: &Arm, path: &HandPath) -> Vec<MethodRow> {
+fn method_rows(model_file: &std::path::Path, arm: Planning<'_>, path: &HandPath) -> Vec<MethodRow> {
     use redundant_plan::planner::SectionMode;
     let variants = [
         ("proposed", Method::Proposed, SectionMode::Manual),
@@ -153,7 +138,10 @@ fn method_rows(model_file: &std::path::Path, arm: &Arm, path: &HandPath) -> Vec<
                 ..PlannerConfig::default()
             };
             let t0 = std::time::Instant::now();
-            let speed = checked_speed(arm, model_file, path, &config).map_err(|e| e.to_string());
+            let speed = arm
+                .checked_plan(path, &config, model_file, &Quiet)
+                .map(|p| p.hand_speed)
+                .map_err(|e| e.to_string());
             MethodRow {
                 path: path.name().to_string(),
                 method: label.into(),
@@ -168,7 +156,7 @@ fn method_rows(model_file: &std::path::Path, arm: &Arm, path: &HandPath) -> Vec<
 fn validated_rows(
     cli: &Cli,
     (model, model_file): (&redundant_plan::mujoco::Model, &std::path::Path),
-    arm: &Arm,
+    arm: Planning<'_>,
     harness: &HarnessConfig,
     path: &HandPath,
 ) -> Vec<MethodRow> {
@@ -182,7 +170,7 @@ fn validated_rows(
             };
             let setup = Setup {
                 model,
-                arm: Planning::Table1(arm),
+                arm,
                 model_file,
                 path,
                 base: &base,
@@ -230,40 +218,6 @@ fn destinations(output: &std::path::Path) -> Result<(OutFile, OutDir), Error> {
     Ok((file, OutDir::new(&output.with_extension(""), &run_files())?))
 }
 
-/// The arm read from the model as the planner takes it: the Table I arm by its closed forms
-/// (every method), a 7-joint arm by its chain (every method too).
-enum Loaded {
-    Table1(Arm),
-    Chain(Robot),
-}
-
-impl Loaded {
-    /// The model's arm; for `--methods` (`methods`) only the Table I arm.
-    fn of(
-        model: &redundant_plan::mujoco::Model,
-        file: &std::path::Path,
-        methods: bool,
-    ) -> Result<Loaded, Error> {
-        match Arm::from_model(model) {
-            Ok(arm) => Ok(Loaded::Table1(arm)),
-            Err(planar) if methods => Err(not_plannable(
-                model,
-                file,
-                planar,
-                "`validate --methods` takes",
-            )),
-            Err(planar) => Ok(Loaded::Chain(robot_for_planning(model, file, planar)?)),
-        }
-    }
-
-    fn planning(&self) -> Planning<'_> {
-        match self {
-            Loaded::Table1(arm) => Planning::Table1(arm),
-            Loaded::Chain(robot) => Planning::Chain(robot),
-        }
-    }
-}
-
 /// One margin tried, as a line above the bar (on a terminal) or on stderr.
 fn show_trial(bar: Option<&indicatif::ProgressBar>, t: &Trial) {
     let line = match (t.speed, &t.peak_torque_ratio) {
@@ -293,9 +247,12 @@ fn run(cli: &Cli) -> Result<(), Error> {
         Some(f) => HarnessConfig::from_file(f)?,
         None => HarnessConfig::default(),
     };
-    let loaded = Loaded::of(&model, &model_file, cli.methods)?;
-    if let (true, Planning::Table1(arm)) = (cli.methods, loaded.planning()) {
-        return methods_table(cli, (&model, &model_file), arm, &harness);
+    let loaded = LoadedArm::of(&model, &model_file)?;
+    if cli.methods {
+        // the harness settings judged for this arm before anything is planned
+        let harness =
+            harness.for_arm_from(&SimArm::from_model(&model, None)?, cli.config.as_deref())?;
+        return methods_table(cli, (&model, &model_file), loaded.planning(), &harness);
     }
     // the harness settings judged for this arm before anything is planned
     let sim_arm = SimArm::from_model(&model, path.spec.frame)?;

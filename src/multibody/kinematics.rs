@@ -99,16 +99,17 @@ fn matrix(cols: &Columns, n: usize) -> DMatrix<f64> {
 
 impl Chain {
     /// The world frame of every link at q (n, rad): frame_i = frame_{i-1} fixed_i
-    /// Rot(axis_i, q_i - q0_i) about the anchor.
+    /// Rot(axis_i, q_i - q0_i) about the anchor. The links q reaches, at most [`MAX_JOINTS`]
+    /// (`Chain::from_model` refuses longer chains).
     pub fn placement(&self, q: &[f64]) -> Placement {
         let mut p = Placement {
-            n: self.dof().min(q.len()),
+            n: self.dof().min(q.len()).min(MAX_JOINTS),
             frames: [Frame::identity(); MAX_JOINTS],
             axes: [V3::zeros(); MAX_JOINTS],
             anchors: [V3::zeros(); MAX_JOINTS],
         };
         let mut world = Frame::identity();
-        for (i, (link, &qi)) in self.links.iter().zip(q).enumerate() {
+        for (i, (link, &qi)) in self.links.iter().zip(q).take(MAX_JOINTS).enumerate() {
             let before = world.then(&link.fixed);
             world = turned(&before, link, qi - link.q0);
             p.axes[i] = before.rot * link.axis;

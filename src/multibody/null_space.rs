@@ -10,7 +10,8 @@ use nalgebra::{Const, DMatrix, DVector, SMatrix, SVector};
 
 /// |Sigma . U| below this: [J; Sigma] is taken as singular.
 pub const SIGMA_TOL: f64 = 1e-9;
-/// The smallest singular value of J (m, or rad for orientation rows) below which J is singular.
+/// J is taken as singular when |J+|_F reaches 1 / SINGULAR_TOL: its smallest singular value
+/// (m, or rad for orientation rows) is then below sqrt(m) SINGULAR_TOL.
 pub const SINGULAR_TOL: f64 = 1e-9;
 
 /// J+, U at one configuration of an N-joint arm.
@@ -38,13 +39,14 @@ where
         let mut a = *j;
         a.set_row(m, &sigma.transpose());
         let Some(inverse) = a.lu().try_inverse() else {
-            return Err(failure(j, 0.0, q));
+            return Err(singular_or_not(j, 0.0, q));
         };
         let w = inverse.column(m).into_owned();
         let norm = w.norm();
         let sigma_u = 1.0 / norm;
         if !sigma_u.is_finite() || sigma_u <= SIGMA_TOL {
-            return Err(failure(j, sigma_u, q));
+            let known = if sigma_u.is_finite() { sigma_u } else { 0.0 };
+            return Err(singular_or_not(j, known, q));
         }
         let u = w * sigma_u;
         let mut b = inverse;
@@ -54,7 +56,10 @@ where
         let size = jpinv.norm();
         // NaN entries fail too
         if size.is_nan() || size >= 1.0 / SINGULAR_TOL {
-            return Err(failure(j, sigma_u, q));
+            return Err(Error::Singular {
+                q: q.to_vec(),
+                sigma_min: smallest_singular_value(j),
+            });
         }
         Ok(FixedNullSpace { jpinv, u })
     }
@@ -66,15 +71,20 @@ where
     }
 }
 
-/// Why J (m x N, in an N x N matrix whose last row is zero) has no null space with Sigma at q:
-/// J's smallest singular value (from the eigenvalues of J J^T) below [`SINGULAR_TOL`], else
-/// [J; Sigma] singular (`sigma_u`: Sigma . U, or 0 where it is not known).
-fn failure<const N: usize>(j: &SMatrix<f64, N, N>, sigma_u: f64, q: &[f64]) -> Error {
+/// The smallest singular value of J (m x N, in an N x N matrix whose last row is zero), by
+/// its SVD (accurate to about eps |J|, where J J^T's eigenvalues lose half the digits).
+fn smallest_singular_value<const N: usize>(j: &SMatrix<f64, N, N>) -> f64 {
     let m = N.saturating_sub(1);
-    let jjt = j.view((0, 0), (m, N)).into_owned();
-    let jjt = &jjt * jjt.transpose();
-    let sigma_min = jjt.symmetric_eigenvalues().min().max(0.0).sqrt();
-    if sigma_min <= SINGULAR_TOL {
+    let rows = j.view((0, 0), (m, N)).into_owned();
+    rows.singular_values().min()
+}
+
+/// Why [J; Sigma] (J m x N in an N x N matrix whose last row is zero) has no usable inverse
+/// at q: J singular (its smallest singular value within sqrt(m) [`SINGULAR_TOL`]), else
+/// Sigma . U ~ 0 (`sigma_u`: its value, 0 where the inverse that would give it failed).
+fn singular_or_not<const N: usize>(j: &SMatrix<f64, N, N>, sigma_u: f64, q: &[f64]) -> Error {
+    let sigma_min = smallest_singular_value(j);
+    if sigma_min <= (N.saturating_sub(1) as f64).sqrt() * SINGULAR_TOL {
         Error::Singular {
             q: q.to_vec(),
             sigma_min,
@@ -82,7 +92,7 @@ fn failure<const N: usize>(j: &SMatrix<f64, N, N>, sigma_u: f64, q: &[f64]) -> E
     } else {
         Error::SigmaSingular {
             q: q.to_vec(),
-            sigma_u: if sigma_u.is_finite() { sigma_u } else { 0.0 },
+            sigma_u,
         }
     }
 }

@@ -145,41 +145,25 @@ impl Robot {
     }
 }
 
-/// The error for a model that is not the planar 3R arm (`planar`: why `arm::Arm` refused it)
-/// where `what_not` (a command or option) takes only that arm: [`Error::ArmNotPlannable`]
-/// when it is another arm with one redundant DOF, the reason it is not when it has other than
-/// 3 joints, else `planar`'s.
-pub fn not_plannable(
-    model: &Model,
-    file: &std::path::Path,
-    planar: Error,
-    what_not: &'static str,
-) -> Error {
-    match Robot::from_model(model) {
-        Ok(r) if r.task != TaskKind::Planar || r.chain.dof() != 3 => Error::ArmNotPlannable {
-            model: file.to_path_buf(),
-            joints: r.chain.dof(),
-            task: r.task.name(),
-            what: what_not,
-        },
-        Err(e) if model.njnt() != 3 => e,
-        _ => planar,
-    }
-}
+/// The joint count the planner is built for beyond the Table I arm's 3 (its chain arms are
+/// planned at this fixed size: `planner::spatial::SpatialArm<PLANNED_JOINTS>`).
+pub const PLANNED_JOINTS: usize = 7;
 
 /// The arm of a model the closed form refused (`planar`: why) as the spatial planner takes it:
-/// 7 joints (the planner is built for 3 and 7); a 3-joint model gets the closed form's reason,
+/// [`PLANNED_JOINTS`] joints (the planner is built for 3 and 7); a 3-joint model gets the closed form's reason,
 /// other joint counts [`Error::JointCountNotBuilt`], a model that is no arm with one redundant
 /// DOF its own reason.
 pub fn robot_for_planning(model: &Model, file: &std::path::Path, planar: Error) -> Result<Robot> {
     match Robot::from_model(model) {
-        Ok(r) if r.chain.dof() == 7 => Ok(r),
+        Ok(r) if r.chain.dof() == PLANNED_JOINTS => Ok(r),
         Ok(r) if r.chain.dof() == 3 => Err(planar),
         Ok(r) => Err(Error::JointCountNotBuilt {
             model: file.to_path_buf(),
             joints: r.chain.dof(),
             task: r.task.name(),
         }),
-        Err(_) => Err(not_plannable(model, file, planar, "planning takes")),
+        // neither reads it: a 3-joint model gets the closed form's reason, another the chain's
+        Err(e) if model.njnt() != 3 => Err(e),
+        Err(_) => Err(planar),
     }
 }

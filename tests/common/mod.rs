@@ -158,3 +158,33 @@ pub fn short_plan_optimal() -> PathBuf {
     static P: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
     P.get_or_init(|| line_plan("optimal")).clone()
 }
+
+/// The iiwa's path (paths/iiwa_frame.json: its model, work frame and start) cut to a corner:
+/// a line of `line` m, a 10 mm arc of 90 degrees, a line of `line` m; JSON text.
+#[allow(dead_code)]
+pub fn iiwa_corner(line: f64) -> String {
+    let text = std::fs::read_to_string(root().join("paths/iiwa_frame.json")).unwrap();
+    let mut spec: serde_json::Value = serde_json::from_str(&text).unwrap();
+    spec["name"] = serde_json::json!("corner");
+    spec["segments"] = serde_json::json!([
+        {"line": line}, {"arc": {"radius": 0.01, "angle_deg": 90}}, {"line": line}
+    ]);
+    spec.to_string()
+}
+
+/// A scratch working folder with models/ (both shipped arms) and paths/ holding `paths`
+/// (file name, JSON text), as a run from a checkout would see it.
+#[allow(dead_code)]
+pub fn scratch(paths: &[(&str, String)]) -> tempfile::TempDir {
+    let dir = tempfile::tempdir().unwrap();
+    let work = dir.path();
+    std::fs::create_dir_all(work.join("models")).unwrap();
+    std::fs::create_dir_all(work.join("paths")).unwrap();
+    for m in ["arm3.xml", "iiwa14.xml"] {
+        std::fs::copy(root().join("models").join(m), work.join("models").join(m)).unwrap();
+    }
+    for (name, text) in paths {
+        std::fs::write(work.join("paths").join(name), text).unwrap();
+    }
+    dir
+}

@@ -6,7 +6,7 @@ use clap::{ArgGroup, CommandFactory, Parser};
 use redundant_plan::arm::Arm;
 use redundant_plan::cad;
 use redundant_plan::mujoco::Model;
-use redundant_plan::multibody::robot::robot_for_planning;
+use redundant_plan::multibody::robot::{robot_for_planning, PLANNED_JOINTS};
 use redundant_plan::output::OutFile;
 use redundant_plan::path::HandPath;
 use redundant_plan::plan::{check::check, Plan};
@@ -449,7 +449,7 @@ fn run(cli: &Cli, mode: Mode) -> Result<ExitCode, Error> {
                 Err(planar) => {
                     let robot = robot_for_planning(&model, &file, planar)?;
                     run_bound(cli, |ds| {
-                        let arm = SpatialArm::<7>::new(&robot, &path)?;
+                        let arm = SpatialArm::<PLANNED_JOINTS>::new(&robot, &path)?;
                         Ok(pointwise_bound_of(&arm, arm.sigma(), &path, cli.margin, ds))
                     })
                 }

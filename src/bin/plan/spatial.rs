@@ -1,10 +1,11 @@
 //! `plan` on an arm beyond the Table I arm (a chain read from its model): planning with any
-//! method (and `--table2`'s three), checked by MuJoCo alone, and `--info`.
+//! method (and `--table2`'s three, `--sets`, `--convergence`), checked by MuJoCo alone, and
+//! `--info`.
 
 use super::{config_of, Cli};
 use redundant_plan::mujoco::Model;
 use redundant_plan::multibody::placed::PlacedRobot;
-use redundant_plan::multibody::robot::{robot_for_planning, Robot};
+use redundant_plan::multibody::robot::{robot_for_planning, Robot, PLANNED_JOINTS};
 use redundant_plan::output::OutFile;
 use redundant_plan::path::HandPath;
 use redundant_plan::plan::spatial_check::SpatialReport;
@@ -58,7 +59,7 @@ pub(super) fn run_plan_spatial(
         cli.output.display()
     );
     if let Some(files) = &sets {
-        let arm = SpatialArm::<7>::new(&robot, path)?;
+        let arm = SpatialArm::<PLANNED_JOINTS>::new(&robot, path)?;
         let problem = planner::Problem::of(&arm, path, &super::search_of(&plan), arm.sigma());
         super::write_sets(cli, &problem, &plan, files)?;
     }
@@ -81,7 +82,7 @@ pub(super) fn plan_checked(
     let config = config_of(cli, method);
     let progress = SpeedProgress::new(cli.quiet);
     let t0 = Instant::now();
-    let planned = planner::plan_spatial::<7>(robot, path, &config, &progress);
+    let planned = planner::plan_spatial::<PLANNED_JOINTS>(robot, path, &config, &progress);
     progress.finish();
     let planned = planned?;
     let secs = t0.elapsed().as_secs_f64();
