@@ -133,8 +133,9 @@ pub enum Error {
         /// Sigma·U, which must stay away from zero.
         sigma_u: f64,
     },
-    /// `sim` without a plan file for an arm no shipped path is made for.
-    #[error("no JSON path in {}/ is made for {} (its \"model\" field): give the path to plan with --path", folder.display(), model.display())]
+    /// `sim` without a plan file, or `validate --methods`, for an arm no path in paths/ is made
+    /// for.
+    #[error("no JSON path in {}/ is made for {} (a path's \"model\" field names its arm): add one there, or give `sim` the path with --path", folder.display(), model.display())]
     NoPathForModel {
         /// The model file.
         model: std::path::PathBuf,

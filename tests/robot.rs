@@ -259,6 +259,7 @@ fn sets_and_convergence_run_on_the_iiwa() {
     std::fs::create_dir(dir.path().join("viability.csv")).unwrap();
     let run = common::run_bin("plan", &args, &root);
     assert_eq!(run.code, Some(2), "{}", run.stderr);
+    assert!(run.stderr.contains("viability.csv"), "{}", run.stderr);
     assert!(
         !out.exists(),
         "planned although the sets could not be written"

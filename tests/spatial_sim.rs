@@ -313,17 +313,24 @@ fn validate_methods_tables_every_method_on_the_iiwas_paths_and_skips_the_others(
         assert!(speed > 0.1 && ratio <= 1.002, "{row:?}");
         methods.push(row[1].to_string());
     }
-    for method in [
+    let expected = [
         "pointwise bound",
         "proposed",
+        "proposed, auto sections",
         "previous",
         "ra0",
-        "optimal",
-        "validated",
-    ] {
-        assert!(
-            methods.iter().any(|m| m.starts_with(method)),
-            "{method} missing: {methods:?}"
-        );
+        "optimal (viable sets, 64 bins)",
+        // the margin the search validated follows, 0.100 or 0.150
+        "validated (proposed, margin 0.1",
+        "validated (optimal, margin 0.1",
+    ];
+    assert_eq!(methods.len(), expected.len(), "{methods:?}");
+    for (got, want) in methods.iter().zip(expected) {
+        let ok = if want.starts_with("validated") {
+            got.starts_with(want)
+        } else {
+            got == want
+        };
+        assert!(ok, "{got:?} where {want:?} was expected: {methods:?}");
     }
 }

@@ -177,6 +177,16 @@ fn run(cli: &Cli) -> Result<ExitCode, Error> {
         None => HarnessConfig::default(),
     };
     if cli.scenario == Scenario::Fig6 {
+        if cli.plan.is_some() || cli.path.is_some() {
+            // fig6 holds the hand still: it plans nothing and runs no plan
+            use clap::CommandFactory;
+            Cli::command()
+                .error(
+                    clap::error::ErrorKind::ArgumentConflict,
+                    "--scenario fig6 takes no plan file and no --path (the hand is held still)",
+                )
+                .exit();
+        }
         return run_fig6(cli, &config);
     }
     // every destination is checked before planning or simulating

@@ -43,14 +43,17 @@ struct Cli {
     /// paper's).
     #[arg(long, value_enum, default_value = "optimal")]
     method: Method,
-    /// For every path in paths/: each method's speed, its ratio to the pointwise bound, its
+    /// For every path in paths/ made for the arm (its own model is the model's: `--model`,
+    /// else the path argument's): each method's speed, its ratio to the pointwise bound, its
     /// time, and the validated speeds of proposed and optimal, into results/methods.md and .csv.
     #[arg(long)]
     methods: bool,
 }
 
-/// `--methods`: every method on every path in paths/, with the pointwise bound and the
-/// validated speeds of proposed and optimal, into results/methods.md and .csv.
+/// `--methods`: every method on every path in paths/ made for the arm, with the pointwise bound
+/// and the validated speeds of proposed and optimal, into results/methods.md and .csv; a path
+/// that does not read is skipped, named, and one the bound refuses gets that row's error (the
+/// rest of the table still runs). No path made for the arm: [`Error::NoPathForModel`].
 fn methods_table(
     cli: &Cli,
     (model, model_file): (&redundant_plan::mujoco::Model, &std::path::Path),
@@ -70,13 +73,19 @@ fn methods_table(
     files.sort();
     let mut rows = Vec::new();
     for file in files {
-        let path = HandPath::from_file(&file)?;
+        let path = match HandPath::from_file(&file) {
+            Ok(path) => path,
+            Err(e) => {
+                eprintln!("{}: skipped: {e}", file.display());
+                continue;
+            }
+        };
         if !path.made_for(model_file) {
             let (p, m) = (file.display(), path.model_file(None));
             eprintln!("{p}: made for {}, not this arm: skipped", m.display());
             continue;
         }
-        let (bound, mut here) = bound_row(arm, &path)?;
+        let (bound, mut here) = bound_row(arm, &path);
         here.extend(method_rows(model_file, arm, &path));
         here.extend(validated_rows(
             cli,
@@ -90,25 +99,33 @@ fn methods_table(
         }
         rows.extend(here.into_iter().map(|r| (r, bound)));
     }
+    if rows.is_empty() {
+        return Err(Error::NoPathForModel {
+            model: model_file.to_path_buf(),
+            folder: "paths".into(),
+        });
+    }
     let md = redundant_plan::report::methods::write_methods(&rows, &out)?;
     print!("{md}");
     println!("written: results/methods.md, results/methods.csv");
     Ok(())
 }
 
-/// The path's pointwise bound (its minimum, m/s) and its row.
-fn bound_row(arm: Planning<'_>, path: &HandPath) -> Result<(f64, Vec<MethodRow>), Error> {
+/// The path's pointwise bound (its minimum, m/s; NaN where it is refused) and its row (with
+/// the refusal).
+fn bound_row(arm: Planning<'_>, path: &HandPath) -> (f64, Vec<MethodRow>) {
     let t0 = std::time::Instant::now();
     let margin = PlannerConfig::default().search.margin;
-    let bound = arm.bound(path, margin, 1e-3)?;
-    let bound_min = bound.iter().map(|b| b.speed).fold(f64::INFINITY, f64::min);
+    let bound = arm
+        .bound(path, margin, 1e-3)
+        .map(|b| b.iter().map(|b| b.speed).fold(f64::INFINITY, f64::min));
     let row = MethodRow {
         path: path.name().to_string(),
         method: "pointwise bound".into(),
-        speed: Ok(bound_min),
+        speed: bound.as_ref().copied().map_err(|e| e.to_string()),
         seconds: t0.elapsed().as_secs_f64(),
     };
-    Ok((bound_min, vec![row]))
+    (bound.unwrap_or(f64::NAN), vec![row])
 }
 
 /// Each method's checked speed on the path (proposed with manual and automatic sections).
@@ -218,6 +235,20 @@ fn destinations(output: &std::path::Path) -> Result<(OutFile, OutDir), Error> {
     Ok((file, OutDir::new(&output.with_extension(""), &run_files())?))
 }
 
+/// `--methods` on the arm of `model_file`: its model read, the harness settings judged for it
+/// before anything is planned, then the table.
+fn methods_of(cli: &Cli, model_file: &std::path::Path) -> Result<(), Error> {
+    let model = redundant_plan::mujoco::Model::from_xml(model_file)?;
+    let harness = match &cli.config {
+        Some(f) => HarnessConfig::from_file(f)?,
+        None => HarnessConfig::default(),
+    };
+    let sim_arm = SimArm::from_model(&model, None)?;
+    let harness = harness.for_arm_from(&sim_arm, cli.config.as_deref())?;
+    let loaded = LoadedArm::of(&model, model_file)?;
+    methods_table(cli, (&model, model_file), loaded.planning(), &harness)
+}
+
 /// One margin tried, as a line above the bar (on a terminal) or on stderr.
 fn show_trial(bar: Option<&indicatif::ProgressBar>, t: &Trial) {
     let line = match (t.speed, &t.peak_torque_ratio) {
@@ -239,21 +270,22 @@ fn show_trial(bar: Option<&indicatif::ProgressBar>, t: &Trial) {
 }
 
 fn run(cli: &Cli) -> Result<(), Error> {
+    if let (true, Some(model_file)) = (cli.methods, &cli.model) {
+        // the table's paths are paths/'s: the path argument is not read
+        return methods_of(cli, model_file);
+    }
     // a G-code or DXF path as `plan` reads it (without --fillet: corners are refused)
     let (path, _) = redundant_plan::cad::read_path(&cli.path, None)?;
     let model_file = path.model_file(cli.model.as_deref());
+    if cli.methods {
+        return methods_of(cli, &model_file);
+    }
     let model = redundant_plan::mujoco::Model::from_xml(&model_file)?;
     let harness = match &cli.config {
         Some(f) => HarnessConfig::from_file(f)?,
         None => HarnessConfig::default(),
     };
     let loaded = LoadedArm::of(&model, &model_file)?;
-    if cli.methods {
-        // the harness settings judged for this arm before anything is planned
-        let harness =
-            harness.for_arm_from(&SimArm::from_model(&model, None)?, cli.config.as_deref())?;
-        return methods_table(cli, (&model, &model_file), loaded.planning(), &harness);
-    }
     // the harness settings judged for this arm before anything is planned
     let sim_arm = SimArm::from_model(&model, path.spec.frame)?;
     let harness = harness.for_arm_from(&sim_arm, cli.config.as_deref())?;

@@ -36,7 +36,8 @@ impl Chain {
     /// The gravity torque g(q) (n, N m).
     pub fn gravity_torque(&self, q: &[f64]) -> DVector<f64> {
         let zero = [0.0; MAX_JOINTS];
-        self.inverse_dynamics(q, &zero[..self.dof()], &zero[..self.dof()])
+        let n = self.dof().min(MAX_JOINTS);
+        self.inverse_dynamics(q, &zero[..n], &zero[..n])
     }
 
     /// The recursion at a placement, the base accelerating at `base_acc` (m/s^2): tau (n, N m)

@@ -171,7 +171,8 @@ impl Chain {
         (dp, dr)
     }
 
-    /// Each link's motion (the first n) at joint velocity qd (n, rad/s) and acceleration qdd
+    /// Each link's motion (the first n; as many as qd and qdd give) at joint velocity qd (n,
+    /// rad/s) and acceleration qdd
     /// (n, rad/s^2), the base's anchor accelerating at `base_acc` (m/s^2; -gravity puts
     /// gravity in): omega_i = omega_{i-1} + z_i qd_i,
     /// alpha_i = alpha_{i-1} + z_i qdd_i + omega_{i-1} x z_i qd_i,
@@ -185,7 +186,7 @@ impl Chain {
     ) -> [LinkMotion; MAX_JOINTS] {
         let mut out = [LinkMotion::still(base_acc); MAX_JOINTS];
         let mut prev = LinkMotion::still(base_acc);
-        for i in 0..p.n {
+        for i in 0..p.n.min(qd.len()).min(qdd.len()) {
             let anchor_acc = match i.checked_sub(1) {
                 Some(j) => prev.point_acc(&p.anchors[j], &p.anchors[i]),
                 None => base_acc,

@@ -10,8 +10,8 @@ use nalgebra::{Const, DMatrix, DVector, SMatrix, SVector};
 
 /// |Sigma . U| below this: [J; Sigma] is taken as singular.
 pub const SIGMA_TOL: f64 = 1e-9;
-/// J is taken as singular when |J+|_F reaches 1 / SINGULAR_TOL: its smallest singular value
-/// (m, or rad for orientation rows) is then below sqrt(m) SINGULAR_TOL.
+/// J is taken as singular when |J+|_F = sqrt(sum 1 / sigma_i^2) reaches 1 / SINGULAR_TOL (its
+/// smallest singular value, m or rad for orientation rows, is then below sqrt(m) SINGULAR_TOL).
 pub const SINGULAR_TOL: f64 = 1e-9;
 
 /// J+, U at one configuration of an N-joint arm.
@@ -31,9 +31,8 @@ where
     /// (N) at q (N, rad; only to describe a failure), from the inverse of the square system
     /// A = [J; Sigma^T] (by LU): A^-1 = [B | w] with J B = I, Sigma^T B = 0, J w = 0 and
     /// Sigma . w = 1, so U = w / |w| (Sigma . U = 1 / |w| > 0) and J+ = (I - U U^T) B (the
-    /// right inverse of J orthogonal to U). Refused when J loses rank (|J+|_F above
-    /// 1 / [`SINGULAR_TOL`]: its smallest singular value is below the tolerance, or within a
-    /// factor sqrt(m) of it) or when [J; Sigma] is singular (Sigma . U ~ 0).
+    /// right inverse of J orthogonal to U). Refused when J loses rank (|J+|_F at
+    /// 1 / [`SINGULAR_TOL`] or more) or when [J; Sigma] is singular (Sigma . U ~ 0).
     pub fn new(j: &SMatrix<f64, N, N>, sigma: &SVector<f64, N>, q: &[f64]) -> Result<Self> {
         let m = N.saturating_sub(1);
         let mut a = *j;
@@ -58,7 +57,7 @@ where
         if size.is_nan() || size >= 1.0 / SINGULAR_TOL {
             return Err(Error::Singular {
                 q: q.to_vec(),
-                sigma_min: smallest_singular_value(j),
+                sigma_min: smallest(j),
             });
         }
         Ok(FixedNullSpace { jpinv, u })
@@ -71,30 +70,50 @@ where
     }
 }
 
-/// The smallest singular value of J (m x N, in an N x N matrix whose last row is zero), by
-/// its SVD (accurate to about eps |J|, where J J^T's eigenvalues lose half the digits).
-fn smallest_singular_value<const N: usize>(j: &SMatrix<f64, N, N>) -> f64 {
+/// The singular values of J (m x N, in an N x N matrix whose last row is zero) by its SVD
+/// (accurate to about eps |J|, where J J^T's eigenvalues lose half the digits); none for
+/// m = 0, `None` when J is not finite (the SVD would not converge).
+fn singular_values<const N: usize>(j: &SMatrix<f64, N, N>) -> Option<Vec<f64>> {
     let m = N.saturating_sub(1);
+    if j.iter().any(|x| !x.is_finite()) {
+        return None;
+    }
+    if m == 0 {
+        return Some(Vec::new());
+    }
     let rows = j.view((0, 0), (m, N)).into_owned();
-    rows.singular_values().min()
+    Some(rows.singular_values().iter().copied().collect())
+}
+
+/// J's smallest singular value (NaN when J is not finite, infinite when it has no rows).
+fn smallest<const N: usize>(j: &SMatrix<f64, N, N>) -> f64 {
+    singular_values(j).map_or(f64::NAN, |sv| {
+        sv.iter().copied().fold(f64::INFINITY, f64::min)
+    })
+}
+
+/// J singular by [`FixedNullSpace::new`]'s measure, |J+|_F = sqrt(sum 1 / sigma_i^2) at
+/// 1 / [`SINGULAR_TOL`] or more: the error naming its smallest singular value (NaN for a J
+/// that is not finite), else `None`.
+fn singular_j<const N: usize>(j: &SMatrix<f64, N, N>, q: &[f64]) -> Option<Error> {
+    // a J that is not finite counts as singular
+    let size = singular_values(j).map_or(f64::INFINITY, |sv| {
+        sv.iter().map(|s| 1.0 / (s * s)).sum::<f64>().sqrt()
+    });
+    (size >= 1.0 / SINGULAR_TOL).then(|| Error::Singular {
+        q: q.to_vec(),
+        sigma_min: smallest(j),
+    })
 }
 
 /// Why [J; Sigma] (J m x N in an N x N matrix whose last row is zero) has no usable inverse
-/// at q: J singular (its smallest singular value within sqrt(m) [`SINGULAR_TOL`]), else
-/// Sigma . U ~ 0 (`sigma_u`: its value, 0 where the inverse that would give it failed).
+/// at q: J singular ([`singular_j`]), else Sigma . U ~ 0 (`sigma_u`: its value, 0 where the
+/// inverse that would give it failed).
 fn singular_or_not<const N: usize>(j: &SMatrix<f64, N, N>, sigma_u: f64, q: &[f64]) -> Error {
-    let sigma_min = smallest_singular_value(j);
-    if sigma_min <= (N.saturating_sub(1) as f64).sqrt() * SINGULAR_TOL {
-        Error::Singular {
-            q: q.to_vec(),
-            sigma_min,
-        }
-    } else {
-        Error::SigmaSingular {
-            q: q.to_vec(),
-            sigma_u,
-        }
-    }
+    singular_j(j, q).unwrap_or(Error::SigmaSingular {
+        q: q.to_vec(),
+        sigma_u,
+    })
 }
 
 /// J+, U at one configuration, for any n.

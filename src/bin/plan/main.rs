@@ -6,14 +6,13 @@ use clap::{ArgGroup, CommandFactory, Parser};
 use redundant_plan::arm::Arm;
 use redundant_plan::cad;
 use redundant_plan::mujoco::Model;
-use redundant_plan::multibody::robot::{robot_for_planning, PLANNED_JOINTS};
+use redundant_plan::multibody::robot::robot_for_planning;
 use redundant_plan::output::OutFile;
 use redundant_plan::path::HandPath;
 use redundant_plan::plan::{check::check, Plan};
-use redundant_plan::planner::bound::{pointwise_bound, pointwise_bound_of, BoundPoint};
+use redundant_plan::planner::bound::BoundPoint;
 use redundant_plan::planner::model::ArmModel;
 use redundant_plan::planner::rest_to_rest::RestToRest;
-use redundant_plan::planner::spatial::SpatialArm;
 use redundant_plan::planner::RampConfig;
 use redundant_plan::planner::SearchConfig;
 use redundant_plan::planner::{self, Method, PlannerConfig};
@@ -444,16 +443,8 @@ fn run(cli: &Cli, mode: Mode) -> Result<ExitCode, Error> {
         Mode::Bound => {
             let (path, file, model) = read()?;
             planner::check_config(&config_of(cli, cli.method))?;
-            match Arm::from_model(&model) {
-                Ok(arm) => run_bound(cli, |ds| Ok(pointwise_bound(&arm, &path, cli.margin, ds))),
-                Err(planar) => {
-                    let robot = robot_for_planning(&model, &file, planar)?;
-                    run_bound(cli, |ds| {
-                        let arm = SpatialArm::<PLANNED_JOINTS>::new(&robot, &path)?;
-                        Ok(pointwise_bound_of(&arm, arm.sigma(), &path, cli.margin, ds))
-                    })
-                }
-            }
+            let arm = redundant_plan::validate::LoadedArm::of(&model, &file)?;
+            run_bound(cli, |ds| arm.planning().bound(&path, cli.margin, ds))
         }
         Mode::Table2 => {
             let (path, file, model) = read()?;
