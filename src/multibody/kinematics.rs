@@ -92,6 +92,16 @@ fn turned(before: &Frame, link: &super::Link, angle: f64) -> Frame {
     })
 }
 
+/// The translational Jacobian's columns at a placement with the hand at x (m): column i
+/// z_i x (x - a_i), m/rad.
+fn translation_columns(p: &Placement, x: &V3) -> Columns {
+    let mut jp = [V3::zeros(); MAX_JOINTS];
+    for ((c, z), a) in jp.iter_mut().zip(p.axes()).zip(p.anchors()) {
+        *c = z.cross(&(x - a));
+    }
+    jp
+}
+
 /// A 3 x n matrix of the first n columns.
 fn matrix(cols: &Columns, n: usize) -> DMatrix<f64> {
     DMatrix::from_fn(3, n, |r, c| cols[c][r])
@@ -133,12 +143,7 @@ impl Chain {
 
     /// [`Chain::hand_jacobian`]'s columns (translational, rotational).
     pub fn hand_jacobian_columns(&self, p: &Placement) -> (Columns, Columns) {
-        let x = self.hand_frame(p).pos;
-        let mut jp = [V3::zeros(); MAX_JOINTS];
-        for ((c, z), a) in jp.iter_mut().zip(p.axes()).zip(p.anchors()) {
-            *c = z.cross(&(x - a));
-        }
-        (jp, p.axes)
+        (translation_columns(p, &self.hand_frame(p).pos), p.axes)
     }
 
     /// The time derivatives of the hand's Jacobians at joint velocity qd (n, rad/s), each 3 x n:
@@ -153,7 +158,7 @@ impl Chain {
     /// [`Chain::hand_jacobian_dot`]'s columns (translational, rotational).
     pub fn hand_jacobian_dot_columns(&self, p: &Placement, qd: &[f64]) -> (Columns, Columns) {
         let x = self.hand_frame(p).pos;
-        let (jp, _) = self.hand_jacobian_columns(p);
+        let jp = translation_columns(p, &x);
         // pdot = Jp qd
         let xdot = jp.iter().zip(qd).fold(V3::zeros(), |s, (c, v)| s + c * *v);
         let (mut dp, mut dr) = ([V3::zeros(); MAX_JOINTS], [V3::zeros(); MAX_JOINTS]);

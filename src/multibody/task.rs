@@ -74,8 +74,7 @@ impl Chain {
     /// The task Jacobian J (m x n): rows x, y of Jp (`Planar`), or [Jp; Jr] (`Pose`).
     pub fn task_jacobian(&self, task: &Task, p: &Placement) -> DMatrix<f64> {
         let (jp, jr) = self.hand_jacobian_columns(p);
-        let (cols, m) = task_columns(task, &jp, &jr);
-        DMatrix::from_fn(m, p.axes().len(), |r, c| cols[c][r])
+        dynamic(task_columns(task, &jp, &jr), p.axes().len())
     }
 
     /// J (m x N, m = N - 1) in an N x N matrix whose rows from m on are zero: the square
@@ -93,8 +92,7 @@ impl Chain {
     /// Jdot (m x n) along qd (n, rad/s).
     pub fn task_jacobian_dot(&self, task: &Task, p: &Placement, qd: &[f64]) -> DMatrix<f64> {
         let (dp, dr) = self.hand_jacobian_dot_columns(p, qd);
-        let (cols, m) = task_columns(task, &dp, &dr);
-        DMatrix::from_fn(m, p.axes().len(), |r, c| cols[c][r])
+        dynamic(task_columns(task, &dp, &dr), p.axes().len())
     }
 
     /// Jdot (m x N) along qd (N, rad/s) in an N x N matrix whose rows from m on are zero.
@@ -141,6 +139,11 @@ fn task_columns(task: &Task, lin: &Columns, ang: &Columns) -> (TaskColumns, usiz
         *c = task.pick(l, a).0;
     }
     (cols, task.rows())
+}
+
+/// The first m rows of the first n columns (m, n) as an m x n matrix.
+fn dynamic((cols, m): (TaskColumns, usize), n: usize) -> DMatrix<f64> {
+    DMatrix::from_fn(m, n, |r, c| cols[c][r])
 }
 
 /// The first m rows of the columns (m, N) in an N x N matrix, zero below.
