@@ -167,8 +167,9 @@ impl<'a, A: ArmModel> Stepper<'a, A> {
     /// The configurations at the Heun predictor's Rx over interval k from `from`: at its end
     /// and at each acceleration jump inside it; `None` when one is outside the workspace or k
     /// is the last sample. The predictor's Rx does not depend on Ra (the first row of (10)),
-    /// so the trials of one step share them.
-    fn predicted(&self, from: &Node<A::Point>) -> Option<Predicted<A::Config>> {
+    /// so the trials of one step share them, and so do the steps from one node at several Ra
+    /// ([`Stepper::step_with`], [`Stepper::interval_torque_bounds_with`]).
+    pub fn predicted(&self, from: &Node<A::Point>) -> Option<Predicted<A::Config>> {
         let next_sample = self.track.samples.get(from.k + 1)?;
         // the hand's motion at the interval's end, its acceleration the left limit
         let end_task = TaskPoint {
@@ -316,8 +317,19 @@ impl<'a, A: ArmModel> Stepper<'a, A> {
         from: &Node<A::Point>,
         ra: f64,
     ) -> Option<(Bounds, State)> {
+        self.interval_torque_bounds_with(from, ra, &self.predicted(from)?)
+    }
+
+    /// [`Stepper::interval_torque_bounds`] given the interval's [`Stepper::predicted`]
+    /// configurations from `from`.
+    pub fn interval_torque_bounds_with(
+        &self,
+        from: &Node<A::Point>,
+        ra: f64,
+        predicted: &Predicted<A::Config>,
+    ) -> Option<(Bounds, State)> {
         let b0 = from.point.torque_bounds(&self.limits.torque);
-        let t = self.trial(from, ra, &b0, &self.predicted(from)?)?;
+        let t = self.trial(from, ra, &b0, predicted)?;
         Some((t.torque, t.x1))
     }
 
@@ -326,6 +338,21 @@ impl<'a, A: ArmModel> Stepper<'a, A> {
     /// depends (weakly) on Ra through the end state, so Ra = pick(bounds(Ra)) is solved by the
     /// secant method.
     pub fn step(&self, from: &Node<A::Point>, choice: Choice) -> Option<Step<A::Point>> {
+        // no Ra admissible at the start: nothing to predict
+        if !from.point.torque_bounds(&self.limits.torque).feasible() {
+            return None;
+        }
+        self.step_with(from, choice, &self.predicted(from)?)
+    }
+
+    /// [`Stepper::step`] given the interval's [`Stepper::predicted`] configurations from
+    /// `from` (the steps from one node at several Ra share them).
+    pub fn step_with(
+        &self,
+        from: &Node<A::Point>,
+        choice: Choice,
+        predicted: &Predicted<A::Config>,
+    ) -> Option<Step<A::Point>> {
         let lim = &self.limits;
         let b0 = from.point.torque_bounds(&lim.torque);
         if !b0.feasible() {
@@ -338,11 +365,10 @@ impl<'a, A: ArmModel> Stepper<'a, A> {
             Choice::Exact(v) => b.clamp(v),
         };
         let exact_tol = |v: f64| 1e-6 * (1.0 + v.abs());
-        let predicted = self.predicted(from)?;
         let (mut r0, mut g0) = (pick(&b0), f64::NAN);
         let mut r1 = r0;
         for _ in 0..10 {
-            let t = self.trial(from, r1, &b0, &predicted)?;
+            let t = self.trial(from, r1, &b0, predicted)?;
             if !t.bounds.feasible()
                 || matches!(choice, Choice::Exact(v) if v < t.bounds.lo - exact_tol(v) || v > t.bounds.hi + exact_tol(v))
             {
@@ -493,7 +519,7 @@ fn back_converged<P>(step: &Step<P>, to: &Node<P>) -> bool {
 }
 
 /// What the trials of one interval share ([`Stepper::predicted`]).
-struct Predicted<C> {
+pub struct Predicted<C> {
     /// The hand's motion at the interval's end (its acceleration the left limit).
     end_task: TaskPoint,
     /// Arc length at the interval's end, m.

@@ -78,9 +78,10 @@ fn candidates<A: ArmModel>(
 fn to_rest<A: ArmModel>(st: &Stepper<A>, node: &Node<A::Point>) -> Option<Step<A::Point>> {
     let r = node.point.state_derivative(0.0);
     let guess = -node.x.rv / st.track.dt - r[1];
-    let rv_of = |ra: f64| st.step(node, Choice::Value(ra)).map(|s| s.next.x.rv);
-    let ra = last_interval(rv_of, guess)?;
-    st.step(node, Choice::Value(ra))
+    let predicted = st.predicted(node)?;
+    let step = |ra: f64| st.step_with(node, Choice::Value(ra), &predicted);
+    let ra = last_interval(|ra| step(ra).map(|s| s.next.x.rv), guess)?;
+    step(ra)
 }
 
 /// A motion found by the extraction: a node per sample and the Ra held on each interval.
@@ -141,8 +142,15 @@ fn next_layer<A: ArmModel>(
             let steps: Vec<Step<A::Point>> = if node.k + 1 == n {
                 to_rest(st, node).into_iter().collect()
             } else {
+                // the candidates of one node share the predictor's configurations
                 let choices = candidates(st, v, kept.e, node);
-                choices.iter().filter_map(|&c| st.step(node, c)).collect()
+                let predicted = (!choices.is_empty()).then(|| st.predicted(node)).flatten();
+                predicted.map_or_else(Vec::new, |p| {
+                    choices
+                        .iter()
+                        .filter_map(|&c| st.step_with(node, c, &p))
+                        .collect()
+                })
             };
             steps.into_iter().map(move |s| {
                 let child = Kept {

@@ -80,9 +80,13 @@ pub(super) fn successor<A: ArmModel>(
         rv: rv + dt * (r[1] + ra),
     };
     // a motion that leaves the workspace within the interval: the start bounds stand in (the
-    // extraction's stepper refuses such a step)
+    // extraction's stepper refuses such a step); the predictor's configurations do not depend
+    // on Ra, so both ends share them
+    let predicted = (side != Side::Cheap).then(|| st.predicted(&node)).flatten();
     let held = |ra: f64| {
-        st.interval_torque_bounds(&node, ra)
+        predicted
+            .as_ref()
+            .and_then(|p| st.interval_torque_bounds_with(&node, ra, p))
             .unwrap_or((b0, euler(ra)))
     };
     let mid = b0.clamp(0.0);
