@@ -333,3 +333,65 @@ fn rotation_vectors_hold_near_the_identity_and_near_a_half_turn() {
         assert!(err < 1e-7, "theta {theta}: {v} against {want}");
     }
 }
+
+#[test]
+fn iiwa14_closed_form_inverse_kinematics_keeps_the_seeds_branch() {
+    use redundant_plan::multibody::srs::Srs;
+    let (model, chain) = load("iiwa14.xml");
+    let home = model.key_qpos("start").unwrap().to_vec();
+    let srs = Srs::of(&chain, &IIWA_SIGMA).expect("the iiwa is a spherical-revolute-spherical arm");
+    let mut rng = Rng::new(25);
+    let (mut worst, mut solved) = (0.0f64, 0);
+    for _ in 0..2000 {
+        let q = near_home(&mut rng, &home, 0.5);
+        let (task, target) = pose_task(&chain, &q);
+        let Task::Pose { rot } = task else {
+            unreachable!()
+        };
+        // a seed a step away, as along a path, and one as far as the bins' table gives
+        let step = rng.uniform(0.0, 0.2);
+        let seed: Vec<f64> = q.iter().map(|x| x + rng.uniform(-step, step)).collect();
+        let Some(got) = srs.solve(&target, &rot, q[2], &seed) else {
+            continue;
+        };
+        solved += 1;
+        let err = got
+            .iter()
+            .zip(&q)
+            .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+        worst = worst.max(err);
+    }
+    eprintln!("closed form: {solved} of 2000 solved, worst {worst:e} rad");
+    // near home (|q - home| <= 0.5 rad) no step degenerates
+    assert_eq!(solved, 2000);
+    assert!(
+        worst < 1e-9,
+        "the closed form returned q off by {worst:e} rad"
+    );
+}
+
+#[test]
+fn the_closed_form_needs_spherical_joints_and_sigma_on_joint_3() {
+    use redundant_plan::multibody::srs::Srs;
+    let (_, chain) = load("iiwa14.xml");
+    // Sigma on another joint, or on two
+    let mut sigma = IIWA_SIGMA;
+    sigma.swap(2, 3);
+    assert!(Srs::of(&chain, &sigma).is_none());
+    assert!(Srs::of(&chain, &[0.0, 0.0, 1.0, 1.0, 0.0, 0.0, 0.0]).is_none());
+    // the elbow's link moved 1 cm off the shoulder's axes: they no longer meet
+    let text = std::fs::read_to_string(common::root().join("models/iiwa14.xml")).unwrap();
+    let shifted = text.replace(
+        r#"<body name="link3" pos="0 0.2045 0""#,
+        r#"<body name="link3" pos="0.01 0.2045 0""#,
+    );
+    assert_ne!(shifted, text);
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("offset.xml");
+    std::fs::write(&file, shifted).unwrap();
+    let (_, offset) = load_file(&file);
+    assert!(Srs::of(&offset, &IIWA_SIGMA).is_none());
+    // a chain of another length
+    let (_, arm3) = load("arm3.xml");
+    assert!(Srs::of(&arm3, &[1.0, 1.0, 1.0]).is_none());
+}

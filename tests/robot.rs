@@ -82,6 +82,8 @@ fn iiwa14_follows_its_path_from_the_start_key() {
     let placed = PlacedRobot::new(&robot, path.spec.frame);
     let followed = placed.follow(&path, 1e-3).unwrap();
     assert_eq!(followed.q.len(), 624);
+    // the closed form (a spherical-revolute-spherical arm, Rx = q3) starts Newton at the solution
+    assert_eq!(followed.most_iterations, 0);
     let site = model.name2id(ObjType::Site, "hand").unwrap();
     let mut data = Data::new(&model);
     let mut worst_step = 0.0f64;

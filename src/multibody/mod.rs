@@ -15,6 +15,7 @@ pub mod kinematics;
 pub mod null_space;
 pub mod placed;
 pub mod robot;
+pub mod srs;
 pub mod task;
 
 use crate::error::{Error, Result};

@@ -5,6 +5,7 @@
 
 use super::ik::Solved;
 use super::robot::Robot;
+use super::srs::SRS_JOINTS;
 use super::task::{rotation_vector, Task, TaskKind};
 use super::{Factorable, V3};
 use crate::arm::Vec2;
@@ -87,9 +88,21 @@ impl<'a> PlacedRobot<'a> {
     /// q with the hand at path point f and Sigma . q = rx, by Newton from `start`.
     pub fn solve(&self, f: &Vec2, rx: f64, start: &[f64]) -> Result<Solved> {
         let target = self.target(f);
+        let closed = self.closed_start(&target, rx, start);
+        let start = closed.as_ref().map_or(start, |q| q.as_slice());
         self.robot
             .chain
             .inverse_kinematics(&self.task, &self.robot.sigma, &target, rx, start)
+    }
+
+    /// Newton's start at the hand `target` (3, m) and Rx = rx (rad): the closed form's q (7,
+    /// rad) nearest `start` where the arm has one (`srs`; Newton then only checks it), else
+    /// `None` (Newton starts from `start`).
+    fn closed_start(&self, target: &V3, rx: f64, start: &[f64]) -> Option<[f64; SRS_JOINTS]> {
+        let (Some(srs), Task::Pose { rot }) = (&self.robot.closed_form, &self.task) else {
+            return None;
+        };
+        srs.solve(target, rot, rx, start)
     }
 
     /// [`PlacedRobot::solve`] at the fixed size N (the planner's): q (N, rad) from `start`
@@ -104,9 +117,17 @@ impl<'a> PlacedRobot<'a> {
         Const<N>: Factorable<N>,
     {
         let target = self.target(f);
-        self.robot
-            .chain
-            .inverse_kinematics_fixed(&self.task, sigma, &target, rx, start)
+        let closed = self
+            .closed_start(&target, rx, start.as_slice())
+            .filter(|_| N == SRS_JOINTS)
+            .map(|q| SVector::from_fn(|i, _| q[i]));
+        self.robot.chain.inverse_kinematics_fixed(
+            &self.task,
+            sigma,
+            &target,
+            rx,
+            closed.as_ref().unwrap_or(start),
+        )
     }
 
     /// A path velocity or acceleration's task rates (N - 1 of N, the last zero), as

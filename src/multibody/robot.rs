@@ -7,6 +7,7 @@
 //! the start.
 
 use super::null_space::NullSpace;
+use super::srs::Srs;
 use super::task::{Task, TaskKind};
 use super::{field, Chain};
 use crate::error::{Error, Result};
@@ -34,6 +35,9 @@ pub struct Robot {
     pub coulomb: Vec<f64>,
     /// Viscous friction per joint (n), N m s/rad.
     pub viscous: Vec<f64>,
+    /// The closed-form inverse kinematics of a `pose` task, where the arm has one (an SRS
+    /// arm with Sigma on joint 3: `srs`); Newton's method starts from it.
+    pub closed_form: Option<Box<Srs>>,
 }
 
 /// The custom numeric `name` with n values, each passing `ok` (described by `what`); `None`
@@ -115,6 +119,9 @@ impl Robot {
             velocity_limit: limit("velocity_limit")?,
             coulomb: per_joint(model.dof_frictionloss(), "frictionloss")?,
             viscous: per_joint(model.dof_damping(), "damping")?,
+            closed_form: (task == TaskKind::Pose)
+                .then(|| Srs::of(&chain, &sigma).map(Box::new))
+                .flatten(),
             chain,
             task,
             sigma,
