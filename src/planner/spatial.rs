@@ -39,6 +39,8 @@ pub struct SpatialConfig<const N: usize> {
     pub jpinv_task: SMatrix<f64, N, N>,
     /// M(q) (N x N), kg m^2.
     pub mass: SMatrix<f64, N, N>,
+    /// The links' placement at q.
+    pub placement: Placement,
 }
 
 impl<const N: usize> PointConfig<N> for SpatialConfig<N> {
@@ -455,6 +457,7 @@ where
             u: ns.u,
             jpinv_task: ns.jpinv,
             mass: chain.mass_matrix_fixed::<N>(&p),
+            placement: p,
         })
     }
 
@@ -466,7 +469,7 @@ where
         qd: &SVector<f64, N>,
     ) -> (Placement, SMatrix<f64, N, N>) {
         let chain = &self.robot().chain;
-        let p = chain.placement(config.q.as_slice());
+        let p = config.placement;
         let jdot = chain.task_jacobian_dot_padded::<N>(&self.placed.task, &p, qd.as_slice());
         (p, jdot)
     }
