@@ -373,11 +373,13 @@ where
         let jpinv_rd = config.jpinv * task.rd;
         // (5): qd = J+ rd + U Rv
         let qd = jpinv_rd + u * rv;
-        let (p, jdot) = self.jdot(&config, &qd);
+        let jdot = self.jdot(&config, &qd);
         let udot = udot(&config, &jdot);
         // (6) at Ra = 0: qdd0 = J+ rdd - J+ Jdot qd
         let qdd0 = config.jpinv * task.rdd - config.jpinv_task * (jdot * qd);
-        let bias = robot.chain.bias_fixed::<N>(&p, qd.as_slice());
+        let bias = robot
+            .chain
+            .bias_fixed::<N>(&config.placement, qd.as_slice());
         // d_i = c_i sign(qd_i) + b_i qd_i
         let friction = SVector::from_fn(|i, _| {
             robot.coulomb[i] * crate::arm::sign(qd[i]) + robot.viscous[i] * qd[i]
@@ -407,7 +409,7 @@ where
     ) -> [f64; 2] {
         let jpinv_rd = config.jpinv * rd;
         let qd = jpinv_rd + config.u * rv;
-        let (_, jdot) = self.jdot(config, &qd);
+        let jdot = self.jdot(config, &qd);
         let udot = udot(config, &jdot);
         // (10): [Sigma U Rv + Sigma J+ rd, Udot U Rv + Udot J+ rd + Ra]
         [
@@ -461,17 +463,11 @@ where
         })
     }
 
-    /// The placement at the configuration's q and the task's Jdot (m x N, in an N x N matrix
-    /// whose last row is zero) along qd.
-    fn jdot(
-        &self,
-        config: &SpatialConfig<N>,
-        qd: &SVector<f64, N>,
-    ) -> (Placement, SMatrix<f64, N, N>) {
+    /// The task's Jdot at the configuration (m x N, in an N x N matrix whose last row is
+    /// zero) along qd (N, rad/s).
+    fn jdot(&self, config: &SpatialConfig<N>, qd: &SVector<f64, N>) -> SMatrix<f64, N, N> {
         let chain = &self.robot().chain;
-        let p = config.placement;
-        let jdot = chain.task_jacobian_dot_padded::<N>(&self.placed.task, &p, qd.as_slice());
-        (p, jdot)
+        chain.task_jacobian_dot_padded::<N>(&self.placed.task, &config.placement, qd.as_slice())
     }
 }
 
