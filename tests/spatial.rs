@@ -71,6 +71,10 @@ fn iiwa_configurations_and_torques_match_mujoco() {
         let (rv, ra) = (rng.uniform(-0.5, 0.5), rng.uniform(-5.0, 5.0));
         let p = arm.point(&sigma, c, &task, rv);
         let (qd, qdd, tau) = (p.qd(), p.joint_acceleration(ra), p.torque(ra));
+        // the same point from the configuration's family (Jdot linear, the bias quadratic in Rv)
+        let pf = arm.family_point(&sigma, &arm.family(c, &task), rv);
+        let (qdd_f, tau_f) = (pf.joint_acceleration(ra), pf.torque(ra));
+        assert!((pf.qd() - qd).norm() < 1e-12 && (qdd_f - qdd).norm() < 1e-9 * (1.0 + qdd.norm()));
         let rate = arm.state_rate(&sigma, &c, &task.rd, rv, ra);
         // (5), (6), (10) for n = 7: J qd = T rd and U . qd = Rv (J from MuJoCo), U . qdd = Ra,
         // Rvdot = Udot . qd + Ra, and U a unit null vector with Sigma . U > 0
@@ -111,12 +115,13 @@ fn iiwa_configurations_and_torques_match_mujoco() {
             let rigid = data.qfrc_inverse()[i] + data.qfrc_passive()[i] + data.qfrc_constraint()[i];
             let friction = robot.coulomb[i] * qd[i].signum() + robot.viscous[i] * qd[i];
             let want = rigid + friction;
-            assert!(
-                (tau[i] - want).abs() < 1e-9 * (1.0 + want.abs()),
-                "joint {}: tau {} against MuJoCo's {want}",
-                i + 1,
-                tau[i]
-            );
+            for (how, t) in [("", tau[i]), (" (the family's point)", tau_f[i])] {
+                assert!(
+                    (t - want).abs() < 1e-9 * (1.0 + want.abs()),
+                    "joint {}: tau{how} {t} against MuJoCo's {want}",
+                    i + 1,
+                );
+            }
         }
     }
     assert!(checked > 50, "only {checked} of 100 points on the branch");

@@ -60,6 +60,21 @@ pub type VectorOf<P> = <<P as ModelPoint>::Config as ModelConfig>::Vector;
 /// A point's per-joint limits type.
 pub type LimitsOf<P> = <<P as ModelPoint>::Config as ModelConfig>::Limits;
 
+/// One configuration's points at many Rv under one hand motion, with what the arm computed
+/// for them once (`parts`).
+#[derive(Debug, Clone, Copy)]
+pub struct Family<C, X> {
+    /// The configuration.
+    pub config: C,
+    /// The hand motion.
+    pub task: TaskPoint,
+    /// The arm's own (the parts of the point that do not depend on Rv, or how they do).
+    pub parts: X,
+}
+
+/// The family of an arm's points ([`ArmModel::family`]).
+pub type FamilyOf<A> = Family<<A as ArmModel>::Config, <A as ArmModel>::FamilyParts>;
+
 /// What an arm gives the planner.
 pub trait ArmModel: Sync {
     /// The configuration type.
@@ -105,6 +120,24 @@ pub trait ArmModel: Sync {
         sigma: &VectorOf<Self::Point>,
         config: Self::Config,
         task: &TaskPoint,
+        rv: f64,
+    ) -> Self::Point;
+    /// What the arm computes once for the points of one configuration at many Rv under one
+    /// hand motion ([`Family`]; nothing for the Table I arm's closed forms).
+    type FamilyParts: Send + Sync;
+    /// The points of `config` under the hand motion `task`, to be taken at many Rv
+    /// ([`ArmModel::family_point`]: the viable sets test a bin's configuration at many).
+    fn family(
+        &self,
+        config: Self::Config,
+        task: &TaskPoint,
+    ) -> Family<Self::Config, Self::FamilyParts>;
+    /// The point of state (the family's Rx, rv) under its hand motion: the same as
+    /// [`ArmModel::point`] (to rounding).
+    fn family_point(
+        &self,
+        sigma: &VectorOf<Self::Point>,
+        family: &Family<Self::Config, Self::FamilyParts>,
         rv: f64,
     ) -> Self::Point;
     /// (10) without the dynamics: d/dt [Rx, Rv] at `config` with hand velocity rd (m/s).
@@ -213,6 +246,22 @@ impl ArmModel for Arm {
         rv: f64,
     ) -> RedundantPoint {
         RedundantPoint::from_config(self, sigma, config, task, rv)
+    }
+    type FamilyParts = ();
+    fn family(&self, config: Configuration, task: &TaskPoint) -> Family<Configuration, ()> {
+        Family {
+            config,
+            task: *task,
+            parts: (),
+        }
+    }
+    fn family_point(
+        &self,
+        sigma: &Vec3,
+        family: &Family<Configuration, ()>,
+        rv: f64,
+    ) -> RedundantPoint {
+        self.point(sigma, family.config, &family.task, rv)
     }
     fn state_rate(
         &self,

@@ -3,7 +3,7 @@
 //! from a table of configurations over (s, Rx) grown by continuity from the start key (the one
 //! branch the arm follows), and the torque of (1) with gravity from the chain's dynamics.
 
-use super::model::{ArmModel, ModelConfig};
+use super::model::{ArmModel, Family, ModelConfig};
 use crate::arm::{Elbow, Vec2};
 use crate::error::{Error, Result};
 use crate::multibody::kinematics::Placement;
@@ -368,35 +368,64 @@ where
         task: &TaskPoint,
         rv: f64,
     ) -> Self::Point {
-        let robot = self.robot();
-        let u = config.u;
         let jpinv_rd = config.jpinv * task.rd;
         // (5): qd = J+ rd + U Rv
-        let qd = jpinv_rd + u * rv;
-        let jdot = self.jdot(&config, &qd);
-        let udot = udot(&config, &jdot);
-        // (6) at Ra = 0: qdd0 = J+ rdd - J+ Jdot qd
-        let qdd0 = config.jpinv * task.rdd - config.jpinv_task * (jdot * qd);
-        let bias = robot
-            .chain
-            .bias_fixed::<N>(&config.placement, qd.as_slice());
-        // d_i = c_i sign(qd_i) + b_i qd_i
-        let friction = SVector::from_fn(|i, _| {
-            robot.coulomb[i] * crate::arm::sign(qd[i]) + robot.viscous[i] * qd[i]
-        });
-        let parts = PointParts {
+        let qd = jpinv_rd + config.u * rv;
+        let chain = &self.robot().chain;
+        let motion = Motion {
             rv,
             qd,
-            udot,
-            rdd: task.rdd,
-            mass: config.mass,
-            qdd0,
-            bias,
-            friction,
-            sigma: *sigma,
             jpinv_rd,
+            jdot: self.jdot(&config, &qd),
+            bias: chain.bias_fixed::<N>(&config.placement, qd.as_slice()),
         };
-        Point::assemble(config, parts)
+        self.assembled(sigma, config, task, &motion)
+    }
+
+    type FamilyParts = FamilyParts<N>;
+
+    fn family(
+        &self,
+        config: SpatialConfig<N>,
+        task: &TaskPoint,
+    ) -> Family<SpatialConfig<N>, FamilyParts<N>> {
+        let chain = &self.robot().chain;
+        let jpinv_rd = config.jpinv * task.rd;
+        let u = config.u;
+        // Jdot is linear in qd = J+ rd + U Rv; C(q, qd) qd + g quadratic: from Rv = 0, 1, -1,
+        // h(Rv) = h0 + h1 Rv + h2 Rv^2 with h1 = (h(1) - h(-1)) / 2, h2 = (h(1) + h(-1)) / 2 - h0
+        let bias = |qd: SVector<f64, N>| chain.bias_fixed::<N>(&config.placement, qd.as_slice());
+        let (h0, hp, hm) = (bias(jpinv_rd), bias(jpinv_rd + u), bias(jpinv_rd - u));
+        let parts = FamilyParts {
+            jpinv_rd,
+            jdot: [self.jdot(&config, &jpinv_rd), self.jdot(&config, &u)],
+            bias: [h0, (hp - hm) * 0.5, (hp + hm) * 0.5 - h0],
+        };
+        Family {
+            config,
+            task: *task,
+            parts,
+        }
+    }
+
+    fn family_point(
+        &self,
+        sigma: &SVector<f64, N>,
+        family: &Family<SpatialConfig<N>, FamilyParts<N>>,
+        rv: f64,
+    ) -> Self::Point {
+        let f = &family.parts;
+        let motion = Motion {
+            rv,
+            // (5): qd = J+ rd + U Rv
+            qd: f.jpinv_rd + family.config.u * rv,
+            jpinv_rd: f.jpinv_rd,
+            // Jdot(qd) = Jdot(J+ rd) + Rv Jdot(U)
+            jdot: f.jdot[0] + f.jdot[1] * rv,
+            // h = h0 + h1 Rv + h2 Rv^2
+            bias: f.bias[0] + (f.bias[1] + f.bias[2] * rv) * rv,
+        };
+        self.assembled(sigma, family.config, &family.task, &motion)
     }
 
     fn state_rate(
@@ -468,6 +497,64 @@ where
     fn jdot(&self, config: &SpatialConfig<N>, qd: &SVector<f64, N>) -> SMatrix<f64, N, N> {
         let chain = &self.robot().chain;
         chain.task_jacobian_dot_padded::<N>(&self.placed.task, &config.placement, qd.as_slice())
+    }
+}
+
+/// A point's motion at one Rv: qd (N, rad/s), J+ rd (N, rad/s), the task's Jdot along qd
+/// (m x N in N x N) and the bias C(q, qd) qd + g (N, N m).
+struct Motion<const N: usize> {
+    rv: f64,
+    qd: SVector<f64, N>,
+    jpinv_rd: SVector<f64, N>,
+    jdot: SMatrix<f64, N, N>,
+    bias: SVector<f64, N>,
+}
+
+/// What a configuration's points share at every Rv ([`ArmModel::family`]): J+ rd (N, rad/s),
+/// the task's Jdot along J+ rd and along U (m x N in N x N), and the bias's coefficients in
+/// Rv (N each, N m, N m s/rad, N m s^2/rad^2).
+#[derive(Debug, Clone, Copy)]
+pub struct FamilyParts<const N: usize> {
+    jpinv_rd: SVector<f64, N>,
+    jdot: [SMatrix<f64, N, N>; 2],
+    bias: [SVector<f64, N>; 3],
+}
+
+impl<const N: usize> SpatialArm<'_, N>
+where
+    Const<N>: Factorable<N>,
+{
+    /// The point of `config` under `task` with its `motion` at one Rv: Udot, qdd0 (6) at
+    /// Ra = 0 and the friction, assembled with M.
+    fn assembled(
+        &self,
+        sigma: &SVector<f64, N>,
+        config: SpatialConfig<N>,
+        task: &TaskPoint,
+        m: &Motion<N>,
+    ) -> Point<SpatialConfig<N>, N> {
+        let robot = self.robot();
+        let udot = udot(&config, &m.jdot);
+        // (6) at Ra = 0: qdd0 = J+ rdd - J+ Jdot qd
+        let qdd0 = config.jpinv * task.rdd - config.jpinv_task * (m.jdot * m.qd);
+        // d_i = c_i sign(qd_i) + b_i qd_i
+        let qd = m.qd;
+        let friction = SVector::from_fn(|i, _| {
+            robot.coulomb[i] * crate::arm::sign(qd[i]) + robot.viscous[i] * qd[i]
+        });
+        let parts = PointParts {
+            rv: m.rv,
+            qd,
+            udot,
+            rdd: task.rdd,
+            mass: config.mass,
+            qdd0,
+            bias: m.bias,
+            friction,
+            sigma: *sigma,
+            jpinv_rd: m.jpinv_rd,
+        };
+        Point::assemble(config, parts)
     }
 }
 

@@ -5,7 +5,7 @@
 //! ([`Choice`]) that keeps |tau| <= tau_lim at the interval's start, at its end (Ra still held),
 //! on both sides of every acceleration jump inside it, and |qd| <= qd_lim at its end.
 
-use super::model::{ArmModel, LimitsOf, ModelConfig, ModelPoint, VectorOf};
+use super::model::{ArmModel, FamilyOf, LimitsOf, ModelConfig, ModelPoint, VectorOf};
 use super::stop::Binding;
 use super::track::Track;
 use crate::arm::{Arm, Elbow};
@@ -130,6 +130,16 @@ impl<'a, A: ArmModel> Stepper<'a, A> {
     /// The point of state (config's Rx, rv) under `task`.
     pub fn point(&self, config: A::Config, task: &TaskPoint, rv: f64) -> A::Point {
         self.arm.point(&self.sigma, config, task, rv)
+    }
+
+    /// The points of `config` under `task` at many Rv ([`Stepper::family_point`]).
+    pub fn family(&self, config: A::Config, task: &TaskPoint) -> FamilyOf<A> {
+        self.arm.family(config, task)
+    }
+
+    /// The point of state (the family's Rx, rv) under the family's hand motion.
+    pub fn family_point(&self, family: &FamilyOf<A>, rv: f64) -> A::Point {
+        self.arm.family_point(&self.sigma, family, rv)
     }
 
     /// (10) without the dynamics at `config`, hand velocity rd (m/s), Rv and Ra.

@@ -4,7 +4,7 @@
 //! admissible Ra closes (regula falsi).
 
 use super::grid::{lookup, Cell};
-use crate::planner::model::{ArmModel, ModelConfig, ModelPoint};
+use crate::planner::model::{ArmModel, FamilyOf, ModelConfig, ModelPoint};
 use crate::planner::step::{Node, State, Stepper};
 use crate::redundancy::Bounds;
 
@@ -54,14 +54,14 @@ pub(super) enum Side {
 
 pub(super) fn successor<A: ArmModel>(
     st: &Stepper<A>,
-    config: &A::Config,
+    family: &FamilyOf<A>,
     k: usize,
     rv: f64,
     next: &[Cell],
     side: Side,
 ) -> Successor {
-    let task = st.track.samples[k].task;
-    let point = st.point(*config, &task, rv);
+    let config = &family.config;
+    let point = st.family_point(family, rv);
     let b0 = point.torque_bounds(&st.limits.torque);
     let v_ok = st.velocity_ok(&point);
     let dt = st.track.dt;
@@ -141,12 +141,12 @@ pub(super) const CHEAP_MARGIN: f64 = 1e-2;
 /// end state) and [`CHEAP_MARGIN`], a necessary test that costs no step of the stepper.
 pub(super) fn reaches_next<A: ArmModel>(
     st: &Stepper<A>,
-    (config, k): (&A::Config, usize),
+    (family, k): (&FamilyOf<A>, usize),
     rv: f64,
     next: &[Cell],
     (side, margin): (Side, f64),
 ) -> bool {
-    let n = successor(st, config, k, rv, next, side);
+    let n = successor(st, family, k, rv, next, side);
     n.keeps_limits
         && !n.target.is_empty()
         && n.reach.0 <= n.target.hi + margin
@@ -236,7 +236,7 @@ pub(super) fn secant(
 /// the limits itself; `None` when an iterate leaves the next set.
 pub(super) fn touching_ends<A: ArmModel>(
     st: &Stepper<A>,
-    config: &A::Config,
+    family: &FamilyOf<A>,
     k: usize,
     next: &[Cell],
     start: Cell,
@@ -246,12 +246,12 @@ pub(super) fn touching_ends<A: ArmModel>(
     }
     let solve = |v0: f64, low_end: bool| -> Option<(f64, bool)> {
         let cheap = |v: f64| {
-            let n = successor(st, config, k, v, next, Side::Cheap);
+            let n = successor(st, family, k, v, next, Side::Cheap);
             Some((end_residual(&n, low_end)?, n))
         };
         let full = |v: f64| {
             let side = if low_end { Side::Upper } else { Side::Lower };
-            let n = successor(st, config, k, v, next, side);
+            let n = successor(st, family, k, v, next, side);
             Some((end_residual(&n, low_end)?, n))
         };
         let (g0, n0) = cheap(v0)?;
@@ -268,13 +268,13 @@ pub(super) fn touching_ends<A: ArmModel>(
 /// last Rv found inside; `None` when the two do not bracket it.
 pub(super) fn torque_end<A: ArmModel>(
     st: &Stepper<A>,
-    config: &A::Config,
+    family: &FamilyOf<A>,
     k: usize,
     next: &[Cell],
     inside: f64,
     outside: f64,
 ) -> Option<f64> {
-    let width = |v: f64| successor(st, config, k, v, next, Side::Middle).width;
+    let width = |v: f64| successor(st, family, k, v, next, Side::Middle).width;
     let (mut a, mut fa) = (inside, width(inside));
     let (mut b, mut fb) = (outside, width(outside));
     if !(fa > 0.0 && fb < 0.0) {

@@ -58,7 +58,9 @@ fn bin_cell<A: ArmModel>(st: &Stepper<A>, k: usize, rx: f64, next: Option<&[Cell
     } else {
         here
     };
-    let ok = |rv: f64| reaches_next(st, (&config, k), rv, next, (Side::Both, 0.0));
+    // the bin's configuration is tested at many Rv
+    let family = st.family(config, &task);
+    let ok = |rv: f64| reaches_next(st, (&family, k), rv, next, (Side::Both, 0.0));
     // an end clipped to the velocity bounds is tested again there
     let clip = |(v, keeps): (f64, bool), bound: f64, low: bool| {
         let clipped = if low { v < bound } else { v > bound };
@@ -66,7 +68,7 @@ fn bin_cell<A: ArmModel>(st: &Stepper<A>, k: usize, rx: f64, next: Option<&[Cell
         let v = if low { v + END_NUDGE } else { v - END_NUDGE };
         (v, if clipped { ok(v) } else { keeps })
     };
-    let solved = touching_ends(st, &config, k, next, start)
+    let solved = touching_ends(st, &family, k, next, start)
         .map(|(lo, hi)| (clip(lo, vb.lo, true), clip(hi, vb.hi, false)));
     match solved {
         Some(((lo, _), (hi, _))) if lo > hi => Cell::EMPTY,
@@ -78,13 +80,13 @@ fn bin_cell<A: ArmModel>(st: &Stepper<A>, k: usize, rx: f64, next: Option<&[Cell
                 // around the next sample's end
                 let guess = if outside < mid { start.lo } else { start.hi };
                 let dir = (outside - mid).signum();
-                let near = torque_end(st, &config, k, next, guess - dir * WARM, guess + dir * WARM);
+                let near = torque_end(st, &family, k, next, guess - dir * WARM, guess + dir * WARM);
                 // where neither bracket holds the end, the middle stands for it, and a warm end
                 // inside the middle is kept: both err on the small side (the extraction checks
                 // every step with the stepper); bisecting instead changed no 64-bin speed and
                 // cost 4 mm/s on freeform at 128 bins
                 let v = near.unwrap_or_else(|| {
-                    torque_end(st, &config, k, next, mid, outside).unwrap_or(mid)
+                    torque_end(st, &family, k, next, mid, outside).unwrap_or(mid)
                 });
                 if ok(v) {
                     v
@@ -99,7 +101,7 @@ fn bin_cell<A: ArmModel>(st: &Stepper<A>, k: usize, rx: f64, next: Option<&[Cell
         // the ends not solved for: sampled, each Rv first tested with the cheap successor
         _ => {
             let near =
-                |rv: f64| reaches_next(st, (&config, k), rv, next, (Side::Cheap, CHEAP_MARGIN));
+                |rv: f64| reaches_next(st, (&family, k), rv, next, (Side::Cheap, CHEAP_MARGIN));
             sampled(vb.lo, vb.hi, &|rv| near(rv) && ok(rv))
                 .map_or(Cell::EMPTY, |(lo, hi)| Cell::interval(lo, hi))
         }
