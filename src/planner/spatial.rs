@@ -463,6 +463,39 @@ impl<const N: usize> SpatialArm<'_, N>
 where
     Const<N>: Factorable<N>,
 {
+    /// The point of `config` under `task` with its `motion` at one Rv: Udot, qdd0 (6) at
+    /// Ra = 0 and the friction, assembled with M.
+    fn assembled(
+        &self,
+        sigma: &SVector<f64, N>,
+        config: SpatialConfig<N>,
+        task: &TaskPoint,
+        m: &Motion<N>,
+    ) -> Point<SpatialConfig<N>, N> {
+        let robot = self.robot();
+        let udot = udot(&config, &m.jdot);
+        // (6) at Ra = 0: qdd0 = J+ rdd - J+ Jdot qd
+        let qdd0 = config.jpinv * task.rdd - config.jpinv_task * (m.jdot * m.qd);
+        // d_i = c_i sign(qd_i) + b_i qd_i
+        let qd = m.qd;
+        let friction = SVector::from_fn(|i, _| {
+            robot.coulomb[i] * crate::arm::sign(qd[i]) + robot.viscous[i] * qd[i]
+        });
+        let parts = PointParts {
+            rv: m.rv,
+            qd,
+            udot,
+            rdd: task.rdd,
+            mass: config.mass,
+            qdd0,
+            bias: m.bias,
+            friction,
+            sigma: *sigma,
+            jpinv_rd: m.jpinv_rd,
+        };
+        Point::assemble(config, parts)
+    }
+
     /// The configuration by Newton from `seed` (N, rad), refused off the joints' ranges.
     fn solved_config(
         &self,
@@ -518,44 +551,6 @@ pub struct FamilyParts<const N: usize> {
     jpinv_rd: SVector<f64, N>,
     jdot: [SMatrix<f64, N, N>; 2],
     bias: [SVector<f64, N>; 3],
-}
-
-impl<const N: usize> SpatialArm<'_, N>
-where
-    Const<N>: Factorable<N>,
-{
-    /// The point of `config` under `task` with its `motion` at one Rv: Udot, qdd0 (6) at
-    /// Ra = 0 and the friction, assembled with M.
-    fn assembled(
-        &self,
-        sigma: &SVector<f64, N>,
-        config: SpatialConfig<N>,
-        task: &TaskPoint,
-        m: &Motion<N>,
-    ) -> Point<SpatialConfig<N>, N> {
-        let robot = self.robot();
-        let udot = udot(&config, &m.jdot);
-        // (6) at Ra = 0: qdd0 = J+ rdd - J+ Jdot qd
-        let qdd0 = config.jpinv * task.rdd - config.jpinv_task * (m.jdot * m.qd);
-        // d_i = c_i sign(qd_i) + b_i qd_i
-        let qd = m.qd;
-        let friction = SVector::from_fn(|i, _| {
-            robot.coulomb[i] * crate::arm::sign(qd[i]) + robot.viscous[i] * qd[i]
-        });
-        let parts = PointParts {
-            rv: m.rv,
-            qd,
-            udot,
-            rdd: task.rdd,
-            mass: config.mass,
-            qdd0,
-            bias: m.bias,
-            friction,
-            sigma: *sigma,
-            jpinv_rd: m.jpinv_rd,
-        };
-        Point::assemble(config, parts)
-    }
 }
 
 /// Udot = -J+ Jdot U (N, 1/s) at a configuration, given Jdot (m x N, in an N x N matrix whose
