@@ -348,7 +348,8 @@ fn iiwa14_closed_form_inverse_kinematics_keeps_the_seeds_branch() {
         let Task::Pose { rot } = task else {
             unreachable!()
         };
-        // a seed a step away, as along a path, and one as far as the bins' table gives
+        // a seed up to 0.2 rad away per joint (a step along the path gives about 1e-3, the bins'
+        // table about 0.05)
         let step = rng.uniform(0.0, 0.2);
         let seed: Vec<f64> = q.iter().map(|x| x + rng.uniform(-step, step)).collect();
         let Some(got) = srs.solve(&target, &rot, q[2], &seed) else {
@@ -365,9 +366,22 @@ fn iiwa14_closed_form_inverse_kinematics_keeps_the_seeds_branch() {
     // near home (|q - home| <= 0.5 rad) no step degenerates
     assert_eq!(solved, 2000);
     assert!(
-        worst < 1e-9,
+        worst < 1e-12,
         "the closed form returned q off by {worst:e} rad"
     );
+    // no start: a target out of reach, a seed farther than 0.5 rad from the solution on its
+    // branch, a seed of the wrong length
+    let (task, target) = pose_task(&chain, &home);
+    let Task::Pose { rot } = task else {
+        unreachable!()
+    };
+    let far = nalgebra::Vector3::new(2.0, 0.0, 0.3);
+    assert!(srs.solve(&far, &rot, home[2], &home).is_none());
+    let mut away = home.clone();
+    away[0] += 0.8;
+    assert!(srs.solve(&target, &rot, home[2], &away).is_none());
+    assert!(srs.solve(&target, &rot, home[2], &home[..6]).is_none());
+    assert!(srs.solve(&target, &rot, home[2], &home).is_some());
 }
 
 #[test]

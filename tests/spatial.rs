@@ -71,10 +71,22 @@ fn iiwa_configurations_and_torques_match_mujoco() {
         let (rv, ra) = (rng.uniform(-0.5, 0.5), rng.uniform(-5.0, 5.0));
         let p = arm.point(&sigma, c, &task, rv);
         let (qd, qdd, tau) = (p.qd(), p.joint_acceleration(ra), p.torque(ra));
-        // the same point from the configuration's family (Jdot linear, the bias quadratic in Rv)
-        let pf = arm.family_point(&sigma, &arm.family(c, &task), rv);
+        // the same point from the configuration's family (Jdot linear, the bias quadratic in Rv,
+        // fitted at Rv = 0, 1, -1): checked against MuJoCo below, and against the direct point
+        // across the velocity bounds
+        let family = arm.family(c, &task);
+        let pf = arm.family_point(&sigma, &family, rv);
         let (qdd_f, tau_f) = (pf.joint_acceleration(ra), pf.torque(ra));
-        assert!((pf.qd() - qd).norm() < 1e-12 && (qdd_f - qdd).norm() < 1e-9 * (1.0 + qdd.norm()));
+        assert!((qdd_f - qdd).norm() < 1e-9 * (1.0 + qdd.norm()));
+        let wide = rng.uniform(-3.0, 3.0);
+        let (direct, fitted) = (
+            arm.point(&sigma, c, &task, wide).torque(ra),
+            arm.family_point(&sigma, &family, wide).torque(ra),
+        );
+        assert!(
+            (direct - fitted).norm() < 1e-9 * (1.0 + direct.norm()),
+            "Rv = {wide}: the family's torque {fitted} against the point's {direct}"
+        );
         let rate = arm.state_rate(&sigma, &c, &task.rd, rv, ra);
         // (5), (6), (10) for n = 7: J qd = T rd and U . qd = Rv (J from MuJoCo), U . qdd = Ra,
         // Rvdot = Udot . qd + Ra, and U a unit null vector with Sigma . U > 0

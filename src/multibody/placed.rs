@@ -88,20 +88,29 @@ impl<'a> PlacedRobot<'a> {
     /// q with the hand at path point f and Sigma . q = rx, by Newton from `start`.
     pub fn solve(&self, f: &Vec2, rx: f64, start: &[f64]) -> Result<Solved> {
         let target = self.target(f);
-        let closed = self.closed_start(&target, rx, start);
+        let closed = self.closed_start(&target, (&self.robot.sigma, rx), start);
         let start = closed.as_ref().map_or(start, |q| q.as_slice());
         self.robot
             .chain
             .inverse_kinematics(&self.task, &self.robot.sigma, &target, rx, start)
     }
 
-    /// Newton's start at the hand `target` (3, m) and Rx = rx (rad): the closed form's q (7,
-    /// rad) nearest `start` where the arm has one (`srs`; Newton then only checks it), else
-    /// `None` (Newton starts from `start`).
-    fn closed_start(&self, target: &V3, rx: f64, start: &[f64]) -> Option<[f64; SRS_JOINTS]> {
+    /// Newton's start at the hand `target` (3, m) and Sigma . q = rx (Sigma n, rx rad): the
+    /// closed form's q (7, rad) on `start`'s branch where the arm has one for this Sigma (`srs`;
+    /// Newton then only checks it), else `None` (Newton starts from `start`).
+    fn closed_start(
+        &self,
+        target: &V3,
+        (sigma, rx): (&[f64], f64),
+        start: &[f64],
+    ) -> Option<[f64; SRS_JOINTS]> {
         let (Some(srs), Task::Pose { rot }) = (&self.robot.closed_form, &self.task) else {
             return None;
         };
+        // the closed form was made for the robot's own Sigma
+        if sigma != self.robot.sigma.as_slice() {
+            return None;
+        }
         srs.solve(target, rot, rx, start)
     }
 
@@ -117,9 +126,9 @@ impl<'a> PlacedRobot<'a> {
         Const<N>: Factorable<N>,
     {
         let target = self.target(f);
-        let closed = self
-            .closed_start(&target, rx, start.as_slice())
-            .filter(|_| N == SRS_JOINTS)
+        let closed = (N == SRS_JOINTS)
+            .then(|| self.closed_start(&target, (sigma.as_slice(), rx), start.as_slice()))
+            .flatten()
             .map(|q| SVector::from_fn(|i, _| q[i]));
         self.robot.chain.inverse_kinematics_fixed(
             &self.task,

@@ -11,8 +11,9 @@
 //! 4. theta_5, theta_6 from e_5 e_6 z_7 = G z_7 with G = (e_1 .. e_4)^-1 H* H0^-1 (subproblem 2
 //!    on joint 7's axis), theta_7 from the rest of G (subproblem 1).
 //!
-//! Each step has two solutions; the one nearest the seed is taken (the branch by continuity,
-//! as Newton's method from the seed keeps it). The result is a start for Newton's method
+//! Each step has two solutions; the seed's is taken (the branch by continuity, as Newton's
+//! method from the seed keeps it): for theta_4 the one nearer the seed's angle, for the pairs
+//! of subproblem 2 the one on the seed's side of the plane of the two axes. The result is a start for Newton's method
 //! (`ik`), which checks it: where a step degenerates (the wrist or the shoulder singular, the
 //! target out of reach) there is no closed form and Newton starts from the seed.
 
@@ -149,7 +150,8 @@ fn subproblem1(w: &V3, u: &V3, v: &V3) -> Option<Angle> {
     // u' = u - w (w.u), v' = v - w (w.v): theta = atan2(w . (u' x v'), u' . v')
     let up = u - w * w.dot(u);
     let vp = v - w * w.dot(v);
-    if up.norm() < DEGENERATE * u.norm().max(1e-12) {
+    if up.norm() < DEGENERATE * u.norm().max(1e-12) || vp.norm() < DEGENERATE * v.norm().max(1e-12)
+    {
         return None;
     }
     Some(Angle::atan2(w.dot(&up.cross(&vp)), up.dot(&vp)))
@@ -231,8 +233,12 @@ impl Srs {
 
     /// q (7, rad) with the hand's frame at (`rot`, `target`) (hand -> world, and m) and
     /// sigma_3 q3 = rx (rad), each step's solution on the seed's side (7, rad); `None` where a
-    /// step degenerates or is out of reach, or a joint lands farther than 0.5 rad from the seed.
-    pub fn solve(&self, target: &V3, rot: &M3, rx: f64, seed: &[f64]) -> Option<[f64; 7]> {
+    /// step degenerates or is out of reach, the seed has not 7 entries, or a joint lands
+    /// farther than 0.5 rad from the seed.
+    pub fn solve(&self, target: &V3, rot: &M3, rx: f64, seed: &[f64]) -> Option<[f64; SRS_JOINTS]> {
+        if seed.len() != SRS_JOINTS {
+            return None;
+        }
         let s: [f64; SRS_JOINTS] = std::array::from_fn(|i| seed[i] - self.q0[i]);
         // G = H* H0^-1, the motion e_1 .. e_7: W* = G W0
         let g = Frame {
@@ -241,6 +247,7 @@ impl Srs {
         }
         .then(&self.hand0_inverse);
         let w = g.point(&self.wrist);
+        // Rx = sigma_3 q3: theta_3 = rx / sigma_3 - q0_3
         let t3 = Angle::of(rx / self.sigma3 - self.q0[2]);
         let t4 = Angle::of(self.elbow((w - self.shoulder).norm_squared(), s[3])?);
         let (r3, r4) = (t3.rotation(&self.axes[2]), t4.rotation(&self.axes[3]));
