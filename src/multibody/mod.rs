@@ -57,6 +57,15 @@ impl Frame {
         }
     }
 
+    /// The inverse motion, parent -> child: x -> R^T (x - p).
+    pub fn inverse(&self) -> Frame {
+        let rt = self.rot.transpose();
+        Frame {
+            rot: rt,
+            pos: -(rt * self.pos),
+        }
+    }
+
     /// A point given in this frame, in the parent's (3), m.
     pub fn point(&self, x: &V3) -> V3 {
         self.rot * x + self.pos

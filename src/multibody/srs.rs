@@ -18,7 +18,7 @@
 //! target out of reach) there is no closed form and Newton starts from the seed.
 
 use super::{Chain, Frame, M3, V3};
-use std::f64::consts::PI;
+use crate::arm::wrap_pi;
 
 /// Joints of an SRS arm.
 pub const SRS_JOINTS: usize = 7;
@@ -56,15 +56,6 @@ fn across(axis: &V3) -> V3 {
     axis.cross(&other).normalize()
 }
 
-/// The inverse rigid motion: x -> R^T (x - p).
-fn inverse(f: &Frame) -> Frame {
-    let rt = f.rot.transpose();
-    Frame {
-        rot: rt,
-        pos: -(rt * f.pos),
-    }
-}
-
 /// The closest point to both lines (point, unit direction), midway between their nearest
 /// points; `None` when they are parallel.
 fn meeting(a: (&V3, &V3), b: (&V3, &V3)) -> Option<V3> {
@@ -89,7 +80,7 @@ fn off_line(x: &V3, p: &V3, d: &V3) -> f64 {
 
 /// `theta` moved by whole turns to within pi of `near` (rad).
 fn nearest_turn(theta: f64, near: f64) -> f64 {
-    near + (theta - near + PI).rem_euclid(2.0 * PI) - PI
+    near + wrap_pi(theta - near)
 }
 
 /// An angle with its sine and cosine (rad).
@@ -216,7 +207,7 @@ impl Srs {
         Some(Srs {
             shoulder: meet(0, 1, 2)?,
             wrist: meet(4, 5, 6)?,
-            hand0_inverse: inverse(&chain.hand_frame(&p)),
+            hand0_inverse: chain.hand_frame(&p).inverse(),
             across7: across(&axes[6]),
             axes,
             points,

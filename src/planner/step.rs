@@ -180,6 +180,11 @@ impl<'a, A: ArmModel> Stepper<'a, A> {
     /// so the trials of one step share them, and so do the steps from one node at several Ra
     /// ([`Stepper::step_with`], [`Stepper::interval_torque_bounds_with`]).
     pub fn predicted(&self, from: &Node<A::Point>) -> Option<Predicted<A::Config>> {
+        self.predicted_at(from, from.point.torque_bounds(&self.limits.torque))
+    }
+
+    /// [`Stepper::predicted`] given the torque bounds (13) at `from` (they are kept with it).
+    fn predicted_at(&self, from: &Node<A::Point>, b0: Bounds) -> Option<Predicted<A::Config>> {
         let next_sample = self.track.samples.get(from.k + 1)?;
         // the hand's motion at the interval's end, its acceleration the left limit
         let end_task = TaskPoint {
@@ -194,6 +199,7 @@ impl<'a, A: ArmModel> Stepper<'a, A> {
         };
         let jumps = self.track.samples[from.k].jumps.iter();
         Some(Predicted {
+            b0,
             end: at(1.0, &end_task)?,
             end_task,
             s1: next_sample.s,
@@ -295,10 +301,9 @@ impl<'a, A: ArmModel> Stepper<'a, A> {
         &self,
         from: &Node<A::Point>,
         ra: f64,
-        b0: &Bounds,
         predicted: &Predicted<A::Config>,
     ) -> Option<Trial<A::Point>> {
-        let end_task = predicted.end_task;
+        let (b0, end_task) = (&predicted.b0, predicted.end_task);
         let lim = &self.limits;
         let x1 = self.integrate(from, ra, 1.0, &end_task, &predicted.end);
         let config = self.config_near(predicted.s1, &end_task, x1.rx, &predicted.end)?;
@@ -338,8 +343,7 @@ impl<'a, A: ArmModel> Stepper<'a, A> {
         ra: f64,
         predicted: &Predicted<A::Config>,
     ) -> Option<(Bounds, State)> {
-        let b0 = from.point.torque_bounds(&self.limits.torque);
-        let t = self.trial(from, ra, &b0, predicted)?;
+        let t = self.trial(from, ra, predicted)?;
         Some((t.torque, t.x1))
     }
 
@@ -348,11 +352,12 @@ impl<'a, A: ArmModel> Stepper<'a, A> {
     /// depends (weakly) on Ra through the end state, so Ra = pick(bounds(Ra)) is solved by the
     /// secant method.
     pub fn step(&self, from: &Node<A::Point>, choice: Choice) -> Option<Step<A::Point>> {
+        let b0 = from.point.torque_bounds(&self.limits.torque);
         // no Ra admissible at the start: nothing to predict
-        if !from.point.torque_bounds(&self.limits.torque).feasible() {
+        if !b0.feasible() {
             return None;
         }
-        self.step_with(from, choice, &self.predicted(from)?)
+        self.step_with(from, choice, &self.predicted_at(from, b0)?)
     }
 
     /// [`Stepper::step`] given the interval's [`Stepper::predicted`] configurations from
@@ -364,7 +369,7 @@ impl<'a, A: ArmModel> Stepper<'a, A> {
         predicted: &Predicted<A::Config>,
     ) -> Option<Step<A::Point>> {
         let lim = &self.limits;
-        let b0 = from.point.torque_bounds(&lim.torque);
+        let b0 = predicted.b0;
         if !b0.feasible() {
             return None;
         }
@@ -378,7 +383,7 @@ impl<'a, A: ArmModel> Stepper<'a, A> {
         let (mut r0, mut g0) = (pick(&b0), f64::NAN);
         let mut r1 = r0;
         for _ in 0..10 {
-            let t = self.trial(from, r1, &b0, predicted)?;
+            let t = self.trial(from, r1, predicted)?;
             if !t.bounds.feasible()
                 || matches!(choice, Choice::Exact(v) if v < t.bounds.lo - exact_tol(v) || v > t.bounds.hi + exact_tol(v))
             {
@@ -530,6 +535,8 @@ fn back_converged<P>(step: &Step<P>, to: &Node<P>) -> bool {
 
 /// What the trials of one interval share ([`Stepper::predicted`]).
 pub struct Predicted<C> {
+    /// The torque bounds (13) on Ra at the interval's start.
+    b0: Bounds,
     /// The hand's motion at the interval's end (its acceleration the left limit).
     end_task: TaskPoint,
     /// Arc length at the interval's end, m.
