@@ -6,11 +6,10 @@
 use crate::arm::Arm;
 use crate::error::{Error, Result};
 use crate::mujoco::Model;
-use crate::multibody::robot::{Robot, PLANNED_JOINTS};
+use crate::multibody::robot::Robot;
 use crate::path::HandPath;
 use crate::plan::Plan;
-use crate::planner::bound::{pointwise_bound, pointwise_bound_of, BoundPoint};
-use crate::planner::spatial::SpatialArm;
+use crate::planner::bound::{pointwise_bound, BoundPoint};
 use crate::planner::speed::{fastest, Schedule};
 use crate::planner::{plan, PlannerConfig};
 use crate::planner::{Progress, Quiet};
@@ -129,11 +128,8 @@ impl Planning<'_> {
                 crate::planner::checked_plan(&p, config, arm, model_file, path).map(|c| c.0)
             }),
             Planning::Chain(robot) => {
-                crate::planner::plan_spatial::<PLANNED_JOINTS>(robot, path, config, progress)
-                    .and_then(|p| {
-                        crate::planner::checked_plan_spatial(&p, config, model_file, path)
-                            .map(|c| c.0)
-                    })
+                crate::planner::checked_plan_chain(robot, path, config, model_file, progress)
+                    .map(|c| c.0)
             }
         }
     }
@@ -143,10 +139,7 @@ impl Planning<'_> {
     pub fn bound(&self, path: &HandPath, margin: f64, ds: f64) -> Result<Vec<BoundPoint>> {
         Ok(match self {
             Planning::Table1(arm) => pointwise_bound(arm, path, margin, ds),
-            Planning::Chain(robot) => {
-                let arm = SpatialArm::<PLANNED_JOINTS>::new(robot, path)?;
-                pointwise_bound_of(&arm, arm.sigma(), path, margin, ds)
-            }
+            Planning::Chain(robot) => crate::planner::bound_chain(robot, path, margin, ds)?,
         })
     }
 }

@@ -11,7 +11,7 @@ use common::Rng;
 use nalgebra::DMatrix;
 use redundant_plan::mujoco::{Data, Model, ObjType};
 use redundant_plan::multibody::null_space::NullSpace;
-use redundant_plan::multibody::task::Task;
+use redundant_plan::multibody::task::{Planar, Pose};
 use redundant_plan::multibody::Chain;
 
 /// Largest |a - b| over the entries, divided by the largest |b| (or 1 when b is all zero).
@@ -208,9 +208,9 @@ fn near_home(rng: &mut Rng, home: &[f64], r: f64) -> Vec<f64> {
     home.iter().map(|h| h + rng.uniform(-r, r)).collect()
 }
 
-fn pose_task(chain: &Chain, q: &[f64]) -> (Task, nalgebra::Vector3<f64>) {
+fn pose_task(chain: &Chain, q: &[f64]) -> (Pose, nalgebra::Vector3<f64>) {
     let hand = chain.hand_frame(&chain.placement(q));
-    (Task::Pose { rot: hand.rot }, hand.pos)
+    (Pose { rot: hand.rot }, hand.pos)
 }
 
 #[test]
@@ -304,7 +304,7 @@ fn out_of_reach_and_wrong_redundancy_are_refused() {
     assert!(e.to_string().contains("did not converge"), "{e}");
     // the planar task leaves 5 redundant degrees of freedom on 7 joints
     let e = chain
-        .inverse_kinematics(&Task::Planar, &IIWA_SIGMA, &far, 0.0, &home)
+        .inverse_kinematics(&Planar, &IIWA_SIGMA, &far, 0.0, &home)
         .unwrap_err();
     assert!(e.to_string().contains("exactly one redundant"), "{e}");
 }
@@ -345,9 +345,7 @@ fn iiwa14_closed_form_inverse_kinematics_keeps_the_seeds_branch() {
     for _ in 0..2000 {
         let q = near_home(&mut rng, &home, 0.5);
         let (task, target) = pose_task(&chain, &q);
-        let Task::Pose { rot } = task else {
-            unreachable!()
-        };
+        let rot = task.rot;
         // a seed up to 0.2 rad away per joint (a step along the path gives about 1e-3, the bins'
         // table about 0.05)
         let step = rng.uniform(0.0, 0.2);
@@ -372,9 +370,7 @@ fn iiwa14_closed_form_inverse_kinematics_keeps_the_seeds_branch() {
     // no start: a target out of reach, a seed farther than 0.5 rad from the solution on its
     // branch, a seed of the wrong length
     let (task, target) = pose_task(&chain, &home);
-    let Task::Pose { rot } = task else {
-        unreachable!()
-    };
+    let rot = task.rot;
     let far = nalgebra::Vector3::new(2.0, 0.0, 0.3);
     assert!(srs.solve(&far, &rot, home[2], &home).is_none());
     let mut away = home.clone();

@@ -7,7 +7,6 @@ mod common;
 use redundant_plan::mujoco::{Data, Model, ObjType};
 use redundant_plan::multibody::placed::PlacedRobot;
 use redundant_plan::multibody::robot::Robot;
-use redundant_plan::multibody::task::TaskKind;
 use redundant_plan::path::HandPath;
 
 fn iiwa_text() -> String {
@@ -33,11 +32,14 @@ fn load(name: &str) -> (Model, Robot) {
 #[test]
 fn both_arms_declare_what_the_planner_needs() {
     let (_, arm3) = load("arm3.xml");
-    assert_eq!(arm3.task, TaskKind::Planar);
+    assert_eq!((arm3.task.name(), arm3.task.rows()), ("planar", 2));
     assert_eq!(arm3.sigma, vec![1.0; 3]);
     assert_eq!(arm3.start, None);
     let (_, iiwa) = load("iiwa14.xml");
-    assert_eq!((iiwa.chain.dof(), iiwa.task), (7, TaskKind::Pose));
+    assert_eq!(
+        (iiwa.chain.dof(), iiwa.task.name(), iiwa.task.rows()),
+        (7, "pose", 6)
+    );
     assert_eq!(
         iiwa.torque_limit,
         vec![320.0, 320.0, 176.0, 176.0, 110.0, 40.0, 40.0]

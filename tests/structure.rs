@@ -374,7 +374,7 @@ fn the_dependency_reader_sees_a_cycle_when_there_is_one() {
     );
     let deps = dependencies();
     assert!(
-        deps[&m("error")].contains(&m("planner::stop")),
+        deps[&m("error")].contains(&m("error::stop")),
         "{:?}",
         deps[&m("error")]
     );
@@ -434,4 +434,41 @@ fn unsafe_code_is_only_in_the_mujoco_binding() {
             f.display()
         );
     }
+}
+
+/// The graph of top-level modules: `a` depends on `b` when a file of `a` depends on a file of
+/// `b` (a module's own files among themselves do not count).
+fn top_level(
+    deps: &BTreeMap<Vec<String>, BTreeSet<Vec<String>>>,
+) -> BTreeMap<Vec<String>, BTreeSet<Vec<String>>> {
+    let mut out: BTreeMap<Vec<String>, BTreeSet<Vec<String>>> = BTreeMap::new();
+    for (m, ds) in deps {
+        let Some(top) = m.first() else { continue };
+        let set = out.entry(vec![top.clone()]).or_default();
+        for d in ds {
+            if let Some(t) = d.first().filter(|t| *t != top) {
+                set.insert(vec![t.clone()]);
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn no_top_level_module_depends_on_itself_through_others() {
+    let m = |s: &str| s.split("::").map(String::from).collect::<Vec<_>>();
+    // the collapse can fail: a cycle between two top-level modules made of acyclic files
+    let mut made = BTreeMap::new();
+    made.insert(m("a::x"), [m("b::y")].into_iter().collect());
+    made.insert(m("b::y"), [m("a::z")].into_iter().collect());
+    made.insert(m("a::z"), BTreeSet::new());
+    assert!(cycles(&made).is_empty());
+    assert_eq!(
+        cycles(&top_level(&made)),
+        vec![vec!["a".to_string(), "b".into()]]
+    );
+    let deps = top_level(&dependencies());
+    assert!(deps.len() > 10, "{} top-level modules read", deps.len());
+    let found = cycles(&deps);
+    assert!(found.is_empty(), "top-level module cycles: {found:?}");
 }

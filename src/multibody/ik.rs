@@ -36,13 +36,13 @@ impl Chain {
     /// [task error (m); Rx - Sigma . q] (N, m = N - 1) at q (N, rad), and the placement there.
     fn ik_residual<const N: usize>(
         &self,
-        (task, target): (&Task, &V3),
+        (task, target): (&dyn Task, &V3),
         sigma: &SVector<f64, N>,
         rx: f64,
         q: &SVector<f64, N>,
     ) -> (SVector<f64, N>, Placement) {
         let p = self.placement(q.as_slice());
-        let (e, m) = self.task_error_entries(task, &p, target);
+        let (e, m) = (self.task_error_entries(task, &p, target), task.rows());
         let rx_error = rx - sigma.dot(q);
         let r = SVector::from_fn(|i, _| if i < m { e[i] } else { rx_error });
         (r, p)
@@ -54,7 +54,7 @@ impl Chain {
     /// reach, or the start too far away), or when [J; Sigma] is singular.
     pub fn inverse_kinematics_fixed<const N: usize>(
         &self,
-        task: &Task,
+        task: &dyn Task,
         sigma: &SVector<f64, N>,
         target: &V3,
         rx: f64,
@@ -124,7 +124,7 @@ impl Chain {
     /// Sigma (n); refused when the task has not n - 1 rows or the lengths differ from n.
     pub fn inverse_kinematics(
         &self,
-        task: &Task,
+        task: &dyn Task,
         sigma: &[f64],
         target: &V3,
         rx: f64,

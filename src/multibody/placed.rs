@@ -6,26 +6,29 @@
 use super::ik::Solved;
 use super::robot::Robot;
 use super::srs::SRS_JOINTS;
-use super::task::{rotation_vector, Task, TaskKind};
+use super::task::{rotation_vector, Task};
 use super::{Factorable, V3};
 use crate::arm::Vec2;
 use crate::error::{Error, Result};
 use crate::path::{HandPath, WorkFrame};
 use nalgebra::{Const, DVector, Rotation3, SVector};
+use std::sync::Arc;
 
 /// Largest move of the hand target between two solves on the way from the start key to the
 /// path's start, m (and 0.1 rad of turn).
 const APPROACH_STEP: f64 = 0.005;
 
 /// A robot and its path's work plane.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct PlacedRobot<'a> {
     /// The arm.
     pub robot: &'a Robot,
     /// Where the path lies (the base frame when the path gives none).
     pub frame: WorkFrame,
-    /// The task along the path (the hand's orientation fixed for `pose`).
-    pub task: Task,
+    /// The task along the path, holding the orientation `held`.
+    pub task: Arc<dyn Task>,
+    /// The hand's orientation along the path (hand -> base, 3x3): z along the frame's -z.
+    pub held: nalgebra::Matrix3<f64>,
 }
 
 /// Configurations along a path at one Rx.
@@ -40,9 +43,10 @@ pub struct Followed {
 }
 
 impl<'a> PlacedRobot<'a> {
-    /// The robot with `frame` (the base frame when `None`); for `pose`, the hand's z axis
-    /// along the frame's -z, turned about it as at the start key (its x axis projected onto
-    /// the plane; the frame's x without a key).
+    /// The robot with `frame` (the base frame when `None`), its task holding the hand's z
+    /// axis along the frame's -z, turned about it as at the start key (its x axis projected
+    /// onto the plane; the frame's x without a key): all of it for `pose`, the axis for
+    /// `axis`, nothing for `planar`.
     pub fn new(robot: &'a Robot, frame: Option<WorkFrame>) -> PlacedRobot<'a> {
         let frame = frame.unwrap_or(WorkFrame::BASE);
         let key_x = robot
@@ -56,33 +60,26 @@ impl<'a> PlacedRobot<'a> {
                     .column(0)
                     .into_owned()
             });
-        let task = match robot.task {
-            TaskKind::Planar => Task::Planar,
-            TaskKind::Pose => Task::Pose {
-                rot: frame.hand_rotation(&key_x),
-            },
-        };
-        PlacedRobot { robot, frame, task }
+        let held = frame.hand_rotation(&key_x);
+        PlacedRobot {
+            robot,
+            frame,
+            task: robot.task.held_at(&held),
+            held,
+        }
     }
 
-    /// The hand target (3, m, base frame) of path point f: (x, y, 0) for `planar`.
+    /// The hand target (3, m, base frame) of path point f: origin + R (f, 0).
     pub fn target(&self, f: &Vec2) -> V3 {
-        match self.task {
-            Task::Planar => V3::new(f.x, f.y, 0.0),
-            Task::Pose { .. } => self.frame.place(f),
-        }
+        self.frame.place(f)
     }
 
-    /// A path velocity or acceleration (m/s, m/s^2) as the task's m rates: [R (v, 0); 0] for
-    /// `pose` (the orientation held), v for `planar`.
+    /// A path velocity or acceleration (m/s, m/s^2) as the task's m rates: its entries of
+    /// [R (v, 0); 0] (the orientation held).
     pub fn task_rates(&self, v: &Vec2) -> DVector<f64> {
-        match self.task {
-            Task::Planar => DVector::from_column_slice(v.as_slice()),
-            Task::Pose { .. } => {
-                let d = self.frame.direction(v);
-                DVector::from_column_slice(&[d.x, d.y, d.z, 0.0, 0.0, 0.0])
-            }
-        }
+        let d = self.frame.direction(v);
+        let r = self.task.pick(&d, &V3::zeros());
+        DVector::from_column_slice(&r[..self.task.rows()])
     }
 
     /// q with the hand at path point f and Sigma . q = rx, by Newton from `start`.
@@ -90,9 +87,13 @@ impl<'a> PlacedRobot<'a> {
         let target = self.target(f);
         let closed = self.closed_start(&target, (&self.robot.sigma, rx), start);
         let start = closed.as_ref().map_or(start, |q| q.as_slice());
-        self.robot
-            .chain
-            .inverse_kinematics(&self.task, &self.robot.sigma, &target, rx, start)
+        self.robot.chain.inverse_kinematics(
+            self.task.as_ref(),
+            &self.robot.sigma,
+            &target,
+            rx,
+            start,
+        )
     }
 
     /// Newton's start at the hand `target` (3, m) and Sigma . q = rx (Sigma n, rx rad): the
@@ -104,7 +105,7 @@ impl<'a> PlacedRobot<'a> {
         (sigma, rx): (&[f64], f64),
         start: &[f64],
     ) -> Option<[f64; SRS_JOINTS]> {
-        let (Some(srs), Task::Pose { rot }) = (&self.robot.closed_form, &self.task) else {
+        let (Some(srs), Some(rot)) = (&self.robot.closed_form, self.task.full_rotation()) else {
             return None;
         };
         // the closed form was made for the robot's own Sigma
@@ -131,7 +132,7 @@ impl<'a> PlacedRobot<'a> {
             .flatten()
             .map(|q| SVector::from_fn(|i, _| q[i]));
         self.robot.chain.inverse_kinematics_fixed(
-            &self.task,
+            self.task.as_ref(),
             sigma,
             &target,
             rx,
@@ -231,10 +232,11 @@ impl<'a> PlacedRobot<'a> {
         let chain = &self.robot.chain;
         let from = chain.hand_frame(&chain.placement(key));
         let to = self.target(f0);
-        // the turn w with R_to = R_from exp(w), zero for a planar task
-        let turn = match self.task {
-            Task::Planar => V3::zeros(),
-            Task::Pose { rot } => rotation_vector(&(from.rot.transpose() * rot)),
+        // the turn w with R_to = R_from exp(w), zero for a task that holds no orientation
+        let turn = if self.task.turn_to_held(&from.rot) == V3::zeros() {
+            V3::zeros()
+        } else {
+            rotation_vector(&(from.rot.transpose() * self.held))
         };
         let steps = ((to - from.pos).norm() / APPROACH_STEP)
             .max(turn.norm() / 0.1)
@@ -243,15 +245,12 @@ impl<'a> PlacedRobot<'a> {
         let mut q = key.to_vec();
         for i in 1..=steps {
             let t = i as f64 / steps as f64;
-            let task = match self.task {
-                Task::Planar => Task::Planar,
-                Task::Pose { .. } => Task::Pose {
-                    rot: from.rot * Rotation3::from_scaled_axis(turn * t).into_inner(),
-                },
-            };
+            let task = self
+                .task
+                .held_at(&(from.rot * Rotation3::from_scaled_axis(turn * t).into_inner()));
             let target = from.pos + t * (to - from.pos);
             q = chain
-                .inverse_kinematics(&task, &self.robot.sigma, &target, rx, &q)?
+                .inverse_kinematics(task.as_ref(), &self.robot.sigma, &target, rx, &q)?
                 .q;
         }
         Ok(q)

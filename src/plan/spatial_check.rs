@@ -1,6 +1,7 @@
 //! The independent check of a plan for an arm beyond the Table I arm (any n), by MuJoCo alone:
 //! at every sample the nozzle tip (`site_xpos`) on the path placed by its work frame and the
-//! nozzle's axis along the frame's -z (`site_xmat`), the hand speed |Jp qd| (`mj_jacSite`)
+//! hand's orientation as the model's task holds it (`site_xmat`: for `pose` the whole of it,
+//! for `axis` the nozzle's axis along the frame's -z), the hand speed |Jp qd| (`mj_jacSite`)
 //! constant on the path, the planned torque equal to MuJoCo's inverse dynamics (`mj_inverse`,
 //! Coulomb rows off, damping from `qfrc_passive`) plus c sign(qd), and the torque, velocity
 //! and range limits; between samples, q and qd integrating qd and qdd (trapezoid rule).
@@ -10,16 +11,20 @@ use super::check::{tol, within};
 use super::{Phase, Plan};
 use crate::error::{Error, Result};
 use crate::mujoco::{Data, Model, ObjType};
+use crate::multibody::task::{task_named, Task, TASK_NAMES};
+use crate::multibody::Frame;
 use crate::path::{HandPath, WorkFrame};
-use nalgebra::{DMatrix, DVector, Vector3};
+use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
+use std::sync::Arc;
 
 /// What the check measured.
 #[derive(Debug, Clone, Default, PartialEq, serde::Serialize)]
 pub struct SpatialReport {
     /// Max nozzle-tip distance from the path, m.
     pub path_deviation_m: f64,
-    /// Max angle between the nozzle's axis and the frame's -z, rad.
-    pub axis_error_rad: f64,
+    /// Max turn of the hand from the orientation its task holds (as much of it as the task
+    /// holds: none for `planar`, the nozzle's axis for `axis`), rad.
+    pub orientation_error_rad: f64,
     /// Max relative hand-speed error in the path phase.
     pub speed_error: f64,
     /// Max |plan tau - MuJoCo tau|, N m.
@@ -93,6 +98,8 @@ struct Checker<'a, 'm> {
     plan: &'a Plan,
     path: HandPath,
     frame: WorkFrame,
+    /// The model's task holding the hand's orientation along the path.
+    task: Arc<dyn Task>,
     site: usize,
     joints: Joints,
     data: Data<'m>,
@@ -106,6 +113,16 @@ struct Checker<'a, 'm> {
 /// Checks `plan` against the model file it names (`model_file`): the report, or the first
 /// check that failed.
 pub fn check_spatial(plan: &Plan, model_file: &std::path::Path) -> Result<SpatialReport> {
+    check_spatial_with(plan, model_file, None)
+}
+
+/// [`check_spatial`] with `task` as what the hand follows (a task of the caller's own, placed
+/// here from MuJoCo's hand at the start key), or the model's `<text name="task">` when `None`.
+pub fn check_spatial_with(
+    plan: &Plan,
+    model_file: &std::path::Path,
+    task: Option<Arc<dyn Task>>,
+) -> Result<SpatialReport> {
     plan.check_model(model_file)?;
     let mut model = Model::from_xml(model_file)?;
     let n = model.nv();
@@ -120,6 +137,9 @@ pub fn check_spatial(plan: &Plan, model_file: &std::path::Path) -> Result<Spatia
     // no Coulomb rows: mj_inverse then holds M qacc + C qd + g - damping - limit rows
     model.disable_frictionloss();
     let path = HandPath::from_spec(plan.path.clone())?;
+    let frame = plan.path.frame.unwrap_or(WorkFrame::BASE);
+    let mut data = Data::new(&model);
+    let task = task_of(&model, task, (&mut data, site), &frame)?;
     let qdd_max = plan
         .qdd
         .iter()
@@ -130,10 +150,11 @@ pub fn check_spatial(plan: &Plan, model_file: &std::path::Path) -> Result<Spatia
         jumps: path.curvature_jumps(),
         qdd_max,
         path,
-        frame: plan.path.frame.unwrap_or(WorkFrame::BASE),
+        frame,
+        task,
         site,
         joints,
-        data: Data::new(&model),
+        data,
         r: SpatialReport {
             torque_ratio: vec![0.0; n],
             velocity_ratio: vec![0.0; n],
@@ -174,20 +195,21 @@ impl Checker<'_, '_> {
             return Err(fail("nozzle off the path", plan, k, detail));
         }
         let x = self.data.site_xmat(self.site).unwrap_or([f64::NAN; 9]);
-        let down = -self.frame.rotation().column(2).into_owned();
-        let angle = Vector3::new(x[2], x[5], x[8])
-            .dot(&down)
-            .clamp(-1.0, 1.0)
-            .acos();
-        self.r.axis_error_rad = self.r.axis_error_rad.max(angle);
+        // the task's orientation entries: its error with the hand's position on the target
+        let hand = Frame {
+            rot: Matrix3::from_row_slice(&x),
+            pos: tip,
+        };
+        let e = self.task.error(&hand, &tip);
+        let angle = e[3.min(self.task.rows())..self.task.rows()]
+            .iter()
+            .map(|v| v * v)
+            .sum::<f64>()
+            .sqrt();
+        self.r.orientation_error_rad = self.r.orientation_error_rad.max(angle);
         if !within(angle, 1e-6) {
             let detail = format!("{angle:.3e} rad off");
-            return Err(fail(
-                "nozzle not perpendicular to the work plane",
-                plan,
-                k,
-                detail,
-            ));
+            return Err(fail("hand's orientation off its task", plan, k, detail));
         }
         if plan.phase[k] == Phase::Path {
             let (jp, _) = self.data.site_jacobian(self.site).unwrap_or_default();
@@ -342,20 +364,22 @@ impl Checker<'_, '_> {
         Ok(())
     }
 
-    /// U (n) at q from MuJoCo's Jacobian of the task (the hand's x, y for a planar task, its
-    /// position and orientation for a pose task): the generalised cross product of its m = n - 1
-    /// rows (entry i: (-1)^i det(J without column i)), normalised, Sigma . U > 0.
+    /// U (n) at q from MuJoCo's Jacobian of the task (its rows of the stacked [Jp; Jr]): the
+    /// generalised cross product of its m = n - 1 rows (entry i: (-1)^i det(J without
+    /// column i)), normalised, Sigma . U > 0.
     fn null_vector(&mut self, q: &[f64]) -> Result<DVector<f64>> {
         self.data.qpos_mut().copy_from_slice(q);
         self.data.forward()?;
         let (jp, jr) = self.data.site_jacobian(self.site).unwrap_or_default();
         let n = q.len();
-        let rows = n - 1;
-        let j = DMatrix::from_fn(
-            rows,
-            n,
-            |r, c| if r < 3 { jp[(r, c)] } else { jr[(r - 3, c)] },
-        );
+        let rows = self.task.rows().min(n.saturating_sub(1));
+        let cols: Vec<[f64; 6]> = (0..n)
+            .map(|c| {
+                let col = |m: &DMatrix<f64>| Vector3::new(m[(0, c)], m[(1, c)], m[(2, c)]);
+                self.task.pick(&col(&jp), &col(&jr))
+            })
+            .collect();
+        let j = DMatrix::from_fn(rows, n, |r, c| cols[c][r]);
         let c = DVector::from_fn(n, |i, _| {
             let sign = if i % 2 == 0 { 1.0 } else { -1.0 };
             sign * j.clone().remove_column(i).determinant()
@@ -364,4 +388,38 @@ impl Checker<'_, '_> {
         let u = c.normalize();
         Ok(if sigma.dot(&u) < 0.0 { -u } else { u })
     }
+}
+
+/// `given` or the model's task (`<text name="task">`), holding the hand's z axis along the
+/// frame's -z, turned about it as MuJoCo puts the hand (`site`) at the model's start key (its x
+/// axis projected onto the plane): the orientation the plan's hand must keep.
+fn task_of(
+    model: &Model,
+    given: Option<Arc<dyn Task>>,
+    (data, site): (&mut Data, usize),
+    frame: &WorkFrame,
+) -> Result<Arc<dyn Task>> {
+    let field = |reason: String| Error::ModelField {
+        field: "text task".into(),
+        reason,
+    };
+    let task = match given {
+        Some(task) => task,
+        None => {
+            let word = model
+                .text("task")
+                .ok_or_else(|| field(format!("missing: declare {TASK_NAMES}")))?;
+            task_named(word).ok_or_else(|| field(format!("must be {TASK_NAMES}, got {word:?}")))?
+        }
+    };
+    let key_x = match model.key_qpos("start") {
+        Some(key) => {
+            data.qpos_mut().copy_from_slice(key);
+            data.forward()?;
+            let x = data.site_xmat(site).unwrap_or([f64::NAN; 9]);
+            Vector3::new(x[0], x[3], x[6])
+        }
+        None => frame.rotation().column(0).into_owned(),
+    };
+    Ok(task.held_at(&frame.hand_rotation(&key_x)))
 }

@@ -95,6 +95,20 @@ pub struct SearchConfig {
     pub ramp: RampConfig,
 }
 
+impl SearchConfig {
+    /// The settings a plan was made with (its margin, Sigma when it has the Table I arm's
+    /// length, dt), the defaults otherwise.
+    pub fn of_plan(plan: &crate::plan::Plan) -> SearchConfig {
+        let defaults = SearchConfig::default();
+        SearchConfig {
+            margin: plan.torque_margin,
+            sigma: plan.sigma.as_slice().try_into().unwrap_or(defaults.sigma),
+            dt: plan.dt,
+            ..defaults
+        }
+    }
+}
+
 impl Default for SearchConfig {
     fn default() -> Self {
         SearchConfig {

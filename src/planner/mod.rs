@@ -25,10 +25,10 @@ pub mod sections;
 pub mod spatial;
 pub mod speed;
 pub mod step;
-pub mod stop;
 pub mod track;
 
 use crate::arm::Arm;
+pub use crate::error::stop;
 use crate::error::Result;
 use crate::path::HandPath;
 use crate::plan::check::{check, CheckReport};
@@ -216,4 +216,65 @@ pub fn checked_plan_spatial<const N: usize>(
     let plan = planned.plan_file(config, model_file, path)?;
     let report = crate::plan::spatial_check::check_spatial(&plan, model_file)?;
     Ok((plan, report))
+}
+
+/// Plans `path` on the chain arm `robot` (any joint count in [`spatial::CHAIN_JOINTS`]) with
+/// `config`'s method and checks the plan by MuJoCo against `model_file`
+/// ([`crate::plan::spatial_check::check_spatial_with`], the hand judged by the robot's task):
+/// the plan file and the check's report.
+pub fn checked_plan_chain(
+    robot: &crate::multibody::robot::Robot,
+    path: &HandPath,
+    config: &PlannerConfig,
+    model_file: &Path,
+    progress: &dyn Progress,
+) -> Result<(Plan, crate::plan::spatial_check::SpatialReport)> {
+    spatial::with_planned_joints!(
+        robot.chain.dof(),
+        N => {
+            let planned = plan_spatial::<N>(robot, path, config, progress)?;
+            let plan = planned.plan_file(config, model_file, path)?;
+            let task = Some(robot.task.clone());
+            let report = crate::plan::spatial_check::check_spatial_with(&plan, model_file, task)?;
+            Ok((plan, report))
+        },
+        Err(spatial::not_built(robot))
+    )
+}
+
+/// The pointwise bound on the speed ([`bound::pointwise_bound_of`]) of the chain arm `robot`
+/// (any joint count in [`spatial::CHAIN_JOINTS`]) along `path` every `ds` (m), with `margin`.
+pub fn bound_chain(
+    robot: &crate::multibody::robot::Robot,
+    path: &HandPath,
+    margin: f64,
+    ds: f64,
+) -> Result<Vec<bound::BoundPoint>> {
+    spatial::with_planned_joints!(
+        robot.chain.dof(),
+        N => {
+            let arm = spatial::SpatialArm::<N>::new(robot, path)?;
+            Ok(bound::pointwise_bound_of(&arm, arm.sigma(), path, margin, ds))
+        },
+        Err(spatial::not_built(robot))
+    )
+}
+
+/// The viable sets along `plan` ([`optimal::profile::profile_of_plan`]) of the chain arm
+/// `robot` (any joint count in [`spatial::CHAIN_JOINTS`]) with `bins` Rx bins.
+pub fn profile_chain(
+    robot: &crate::multibody::robot::Robot,
+    path: &HandPath,
+    plan: &Plan,
+    bins: usize,
+) -> Result<Vec<optimal::profile::ProfilePoint>> {
+    spatial::with_planned_joints!(
+        robot.chain.dof(),
+        N => {
+            let arm = spatial::SpatialArm::<N>::new(robot, path)?;
+            let problem = Problem::of(&arm, path, &SearchConfig::of_plan(plan), arm.sigma());
+            Ok(optimal::profile::profile_of_plan(&problem, plan, bins))
+        },
+        Err(spatial::not_built(robot))
+    )
 }

@@ -15,6 +15,51 @@ use crate::path::HandPath;
 use crate::redundancy::{Bounds, Point, PointConfig, PointParts, TaskPoint};
 use nalgebra::{Const, SMatrix, SVector};
 
+/// The joint counts the chain planner is built for: n = m + 1 for a hand task of m = 2 to 6
+/// coordinates (a hand has six, so an arm of 8 joints or more has two redundant DOF at least
+/// and is refused as [`Error::RedundancyDegree`] before it gets here).
+pub const CHAIN_JOINTS: std::ops::RangeInclusive<usize> = 3..=7;
+
+/// Runs `$body` with the constant `$N` equal to `$n`, the joints of a chain arm in
+/// [`CHAIN_JOINTS`], so that the planner built at a fixed size serves every such arm; `$other`
+/// for any other `$n`.
+macro_rules! with_planned_joints {
+    ($n:expr, $N:ident => $body:expr, $other:expr) => {
+        match $n {
+            3 => {
+                const $N: usize = 3;
+                $body
+            }
+            4 => {
+                const $N: usize = 4;
+                $body
+            }
+            5 => {
+                const $N: usize = 5;
+                $body
+            }
+            6 => {
+                const $N: usize = 6;
+                $body
+            }
+            7 => {
+                const $N: usize = 7;
+                $body
+            }
+            _ => $other,
+        }
+    };
+}
+pub(crate) use with_planned_joints;
+
+/// The error for a chain arm whose joint count is outside [`CHAIN_JOINTS`].
+pub(crate) fn not_built(robot: &Robot) -> Error {
+    Error::RedundancyDegree {
+        task_rows: robot.task.rows(),
+        joints: robot.chain.dof(),
+    }
+}
+
 /// Arc-length spacing of the seed table, m.
 pub const SEED_DS: f64 = 2e-3;
 /// Rx spacing of the seed table, rad.
@@ -113,7 +158,9 @@ where
     ) -> Option<Seed<N>> {
         let robot = placed.robot;
         let sigma = SVector::<f64, N>::from_column_slice(&robot.sigma);
-        let j = robot.chain.task_jacobian_padded::<N>(&placed.task, p);
+        let j = robot
+            .chain
+            .task_jacobian_padded::<N>(placed.task.as_ref(), p);
         let ns = FixedNullSpace::new(&j, &sigma, q.as_slice()).ok()?;
         let sigma_u = sigma.dot(&ns.u);
         // dq/ds = J+ T f' + U alpha with Sigma . dq = 0: alpha = -(Sigma . J+ T f') / (Sigma . U)
@@ -141,9 +188,14 @@ impl<const N: usize> Seeds<N> {
         if qs.is_empty() {
             return None;
         }
-        let j = ((rx - self.rx0) / SEED_DRX).round() as i64 - lo;
-        // one spacing beyond either end: that end's seed
+        // the bin in f64 first: an rx far off the table (or not finite) is outside its domain
+        let jf = ((rx - self.rx0) / SEED_DRX).round() - *lo as f64;
         let last = qs.len() as i64 - 1;
+        if !(-1.0..=(last + 1) as f64).contains(&jf) {
+            return None;
+        }
+        let j = jf as i64;
+        // one spacing beyond either end: that end's seed
         let j = if j == -1 || j == last + 1 {
             j.clamp(0, last)
         } else {
@@ -511,7 +563,7 @@ where
         if chain.out_of_range(q.as_slice()).is_some() {
             return Err(Error::OffBranch { s, rx });
         }
-        let j = chain.task_jacobian_padded::<N>(&self.placed.task, &p);
+        let j = chain.task_jacobian_padded::<N>(self.placed.task.as_ref(), &p);
         let ns = FixedNullSpace::new(&j, sigma, q.as_slice())?;
         Ok(SpatialConfig {
             r: *r,
@@ -529,7 +581,11 @@ where
     /// zero) along qd (N, rad/s).
     fn jdot(&self, config: &SpatialConfig<N>, qd: &SVector<f64, N>) -> SMatrix<f64, N, N> {
         let chain = &self.robot().chain;
-        chain.task_jacobian_dot_padded::<N>(&self.placed.task, &config.placement, qd.as_slice())
+        chain.task_jacobian_dot_padded::<N>(
+            self.placed.task.as_ref(),
+            &config.placement,
+            qd.as_slice(),
+        )
     }
 }
 

@@ -6,7 +6,6 @@ use crate::arm::{actuator_peaks, Arm, Vec3};
 use crate::error::{Error, Result};
 use crate::mujoco::Model;
 use crate::multibody::robot::{numeric, Robot};
-use crate::multibody::task::TaskKind;
 use crate::path::WorkFrame;
 use nalgebra::{Matrix3, Vector3};
 
@@ -59,9 +58,7 @@ impl SimArm {
             Ok(arm) => SimArm::planar(&arm),
             Err(planar) => {
                 let robot = match Robot::from_model(model) {
-                    Ok(r) if r.task == TaskKind::Planar && r.chain.dof() == 3 => {
-                        return Err(planar)
-                    }
+                    Ok(r) if r.task.name() == "planar" && r.chain.dof() == 3 => return Err(planar),
                     Ok(r) => r,
                     Err(_) if model.njnt() == 3 => return Err(planar),
                     Err(e) => return Err(e),

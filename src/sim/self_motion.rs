@@ -8,10 +8,11 @@ use super::harness::{Outcome, Reference};
 use super::observer::quantise;
 use crate::error::Result;
 use crate::multibody::robot::Robot;
-use crate::multibody::task::{Task, TaskKind};
+use crate::multibody::task::Task;
 use crate::multibody::V3;
 use nalgebra::DVector;
 use serde::Serialize;
+use std::sync::Arc;
 
 /// The fig6 references (either arm): Rx, Rv by integrating (10) with the hand still, Ra, and
 /// q, qd, qdd by (4)-(6), sampled every dt.
@@ -112,10 +113,10 @@ impl Default for SelfMotionConfig {
 }
 
 /// The hand held where the start key puts it: the key's q, the hand's position (3, m) and the
-/// task holding it (the key's orientation for `pose`).
+/// task holding it (the key's orientation, as much of it as the task holds).
 struct Held<'a> {
     robot: &'a Robot,
-    task: Task,
+    task: Arc<dyn Task>,
     target: V3,
 }
 
@@ -133,17 +134,22 @@ impl Held<'_> {
     /// The state at (rx, rv) with redundant acceleration ra, q solved from `near` (n, rad).
     fn point(&self, rx: f64, rv: f64, ra: f64, near: &[f64]) -> Result<SelfPoint> {
         let chain = &self.robot.chain;
-        let solved =
-            chain.inverse_kinematics(&self.task, &self.robot.sigma, &self.target, rx, near)?;
+        let solved = chain.inverse_kinematics(
+            self.task.as_ref(),
+            &self.robot.sigma,
+            &self.target,
+            rx,
+            near,
+        )?;
         let p = &solved.placement;
         let ns = crate::multibody::null_space::NullSpace::new(
-            &chain.task_jacobian(&self.task, p),
+            &chain.task_jacobian(self.task.as_ref(), p),
             &self.robot.sigma,
             &solved.q,
         )?;
         // the hand still: qd = U Rv, qdd = J+ (0 - Jdot qd) + U Ra
         let qd = &ns.u * rv;
-        let jdot = chain.task_jacobian_dot(&self.task, p, qd.as_slice());
+        let jdot = chain.task_jacobian_dot(self.task.as_ref(), p, qd.as_slice());
         let qdd = -(&ns.jpinv * (&jdot * &qd)) + &ns.u * ra;
         let sigma = DVector::from_column_slice(&self.robot.sigma);
         let rate = [sigma.dot(&ns.u) * rv, ns.u_dot(&jdot).dot(&qd) + ra];
@@ -162,15 +168,11 @@ impl Held<'_> {
     }
 }
 
-/// The task holding the hand at q (n, rad): its orientation there for `pose`.
-fn task_at(robot: &Robot, q: &[f64]) -> (Task, V3) {
+/// The task holding the hand at q (n, rad): its orientation there, as much as it holds.
+fn task_at(robot: &Robot, q: &[f64]) -> (Arc<dyn Task>, V3) {
     let chain = &robot.chain;
     let hand = chain.hand_frame(&chain.placement(q));
-    let task = match robot.task {
-        TaskKind::Planar => Task::Planar,
-        TaskKind::Pose => Task::Pose { rot: hand.rot },
-    };
-    (task, hand.pos)
+    (robot.task.held_at(&hand.rot), hand.pos)
 }
 
 /// The references on a chain arm whose model has a start key: the hand held at the key's pose,

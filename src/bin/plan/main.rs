@@ -11,8 +11,6 @@ use redundant_plan::output::OutFile;
 use redundant_plan::path::HandPath;
 use redundant_plan::plan::{check::check, Plan};
 use redundant_plan::planner::bound::BoundPoint;
-use redundant_plan::planner::model::ArmModel;
-use redundant_plan::planner::rest_to_rest::RestToRest;
 use redundant_plan::planner::RampConfig;
 use redundant_plan::planner::SearchConfig;
 use redundant_plan::planner::{self, Method, PlannerConfig};
@@ -246,37 +244,17 @@ fn print_written(files: &[PathBuf]) {
     println!("written: {}", names.join(", "));
 }
 
-/// The search settings `plan` was made with: its torque margin and dt, and its Sigma where it
-/// has the Table I arm's 3 joints (a chain arm's Sigma is its model's).
-fn search_of(plan: &Plan) -> SearchConfig {
-    let defaults = SearchConfig::default();
-    SearchConfig {
-        margin: plan.torque_margin,
-        sigma: plan.sigma.as_slice().try_into().unwrap_or(defaults.sigma),
-        dt: plan.dt,
-        ..defaults
-    }
-}
-
-/// The optimal method's sets along `plan` on `problem` (the plan's arm and settings,
-/// [`search_of`]) at `--bins`, into viability.csv and .svg beside it (`out`).
-fn write_sets<A: ArmModel>(
+/// The optimal method's sets along `plan` on the Table I arm at `--bins`, into viability.csv
+/// and .svg beside it (`out`).
+fn write_sets(
     cli: &Cli,
-    problem: &planner::Problem<A>,
+    arm: &Arm,
+    path: &HandPath,
     plan: &Plan,
     out: &[OutFile; 2],
 ) -> Result<(), Error> {
-    let [a_in, a_out] = plan.ramp_acceleration;
-    let whole = RestToRest::new(problem, plan.hand_speed, a_in, a_out);
-    // the plan's samples from its ramp-in's start: its path starts n_in samples later
-    let on_path = plan
-        .phase
-        .iter()
-        .position(|&p| p == redundant_plan::plan::Phase::Path)
-        .unwrap_or(whole.n_in);
-    let first = on_path.saturating_sub(whole.n_in);
-    let states = (&plan.rx[first..], &plan.rv[first..]);
-    let points = planner::optimal::profile::profile(problem, &whole, cli.bins, plan.elbow, states);
+    let problem = planner::Problem::new(arm, path, &SearchConfig::of_plan(plan));
+    let points = planner::optimal::profile::profile_of_plan(&problem, plan, cli.bins);
     print_written(&report::write_viability(&points, out)?);
     Ok(())
 }
@@ -521,13 +499,7 @@ fn run_plan(cli: &Cli, arm: &Arm, path: &HandPath) -> Result<ExitCode, Error> {
         );
     }
     if let Some(files) = &sets {
-        let search = search_of(&plan);
-        write_sets(
-            cli,
-            &planner::Problem::new(arm, path, &search),
-            &plan,
-            files,
-        )?;
+        write_sets(cli, arm, path, &plan, files)?;
     }
     if cli.convergence {
         let fine = finer(cli);

@@ -5,13 +5,12 @@
 use super::{config_of, Cli};
 use redundant_plan::mujoco::Model;
 use redundant_plan::multibody::placed::PlacedRobot;
-use redundant_plan::multibody::robot::{robot_for_planning, Robot, PLANNED_JOINTS};
+use redundant_plan::multibody::robot::{robot_for_planning, Robot};
 use redundant_plan::output::OutFile;
 use redundant_plan::path::HandPath;
 use redundant_plan::plan::spatial_check::SpatialReport;
 use redundant_plan::plan::Plan;
 use redundant_plan::planner;
-use redundant_plan::planner::spatial::SpatialArm;
 use redundant_plan::report::{self, progress::SpeedProgress};
 use redundant_plan::Error;
 use std::path::Path;
@@ -41,8 +40,8 @@ pub(super) fn run_plan_spatial(
         plan.sections.len()
     );
     println!(
-        "  check by MuJoCo passed: nozzle within {:.2e} m of the path, axis within {:.1e} rad, speed error {:.1e}, tau error {:.1e} N m",
-        r.path_deviation_m, r.axis_error_rad, r.speed_error, r.tau_error
+        "  check by MuJoCo passed: nozzle within {:.2e} m of the path, orientation within {:.1e} rad, speed error {:.1e}, tau error {:.1e} N m",
+        r.path_deviation_m, r.orientation_error_rad, r.speed_error, r.tau_error
     );
     let list = |v: &[f64]| {
         v.iter()
@@ -59,9 +58,8 @@ pub(super) fn run_plan_spatial(
         cli.output.display()
     );
     if let Some(files) = &sets {
-        let arm = SpatialArm::<PLANNED_JOINTS>::new(&robot, path)?;
-        let problem = planner::Problem::of(&arm, path, &super::search_of(&plan), arm.sigma());
-        super::write_sets(cli, &problem, &plan, files)?;
+        let points = planner::profile_chain(&robot, path, &plan, cli.bins)?;
+        super::print_written(&report::write_viability(&points, files)?);
     }
     if cli.convergence {
         let fine = super::finer(cli);
@@ -82,11 +80,10 @@ pub(super) fn plan_checked(
     let config = config_of(cli, method);
     let progress = SpeedProgress::new(cli.quiet);
     let t0 = Instant::now();
-    let planned = planner::plan_spatial::<PLANNED_JOINTS>(robot, path, &config, &progress);
+    let checked = planner::checked_plan_chain(robot, path, &config, file, &progress);
     progress.finish();
-    let planned = planned?;
+    let (plan, report) = checked?;
     let secs = t0.elapsed().as_secs_f64();
-    let (plan, report) = planner::checked_plan_spatial(&planned, &config, file, path)?;
     Ok((plan, report, secs))
 }
 

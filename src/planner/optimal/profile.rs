@@ -4,6 +4,7 @@
 
 use super::grid::lookup;
 use crate::arm::Elbow;
+use crate::plan::{Phase, Plan};
 use crate::planner::model::ArmModel;
 use crate::planner::problem::Problem;
 use crate::planner::rest_to_rest::RestToRest;
@@ -58,4 +59,24 @@ pub fn profile<A: ArmModel>(
             }
         })
         .collect()
+}
+
+/// The profile along a plan of `problem`'s arm (its speed, ramps, branch and redundant
+/// states) with `bins` Rx bins: the plan's samples from its ramp-in's start.
+pub fn profile_of_plan<A: ArmModel>(
+    problem: &Problem<A>,
+    plan: &Plan,
+    bins: usize,
+) -> Vec<ProfilePoint> {
+    let [a_in, a_out] = plan.ramp_acceleration;
+    let whole = RestToRest::new(problem, plan.hand_speed, a_in, a_out);
+    // the plan's samples from its ramp-in's start: its path starts n_in samples later
+    let on_path = plan
+        .phase
+        .iter()
+        .position(|&p| p == Phase::Path)
+        .unwrap_or(whole.n_in);
+    let first = on_path.saturating_sub(whole.n_in);
+    let states = (&plan.rx[first..], &plan.rv[first..]);
+    profile(problem, &whole, bins, plan.elbow, states)
 }

@@ -1,5 +1,7 @@
 //! The crate's one error type. Every variant carries the fields needed to diagnose it.
 
+pub mod stop;
+
 use std::path::PathBuf;
 
 /// Everything that can go wrong, from a malformed file to an infeasible state.
@@ -142,16 +144,6 @@ pub enum Error {
         /// The folder searched.
         folder: std::path::PathBuf,
     },
-    /// An arm with one redundant DOF whose joint count the planner is not built for.
-    #[error("{}: a {joints}-joint arm with a {task} task; the planner is built for the 3-joint planar arm and 7-joint arms so far", model.display())]
-    JointCountNotBuilt {
-        /// The model file.
-        model: std::path::PathBuf,
-        /// Joints n.
-        joints: usize,
-        /// The task's name.
-        task: &'static str,
-    },
     /// A harness for an arm with no velocity-loop gains: neither its settings nor its model
     /// give them (only the Table I arm has defaults).
     #[error("no velocity-loop gains for this {joints}-joint arm: declare <numeric name=\"servo_kp\"> and <numeric name=\"servo_ki\"> in its model, or velocity_kp and velocity_ki in the harness settings (--config)")]
@@ -209,7 +201,7 @@ pub enum Error {
         /// Arc length where the deepest attempt stopped, m.
         s: f64,
         /// Why it stopped there (which limit of which joint, or what was missing).
-        stop: crate::planner::stop::Stop,
+        stop: stop::Stop,
     },
     /// A path from CAD/CAM (G-code or DXF) that cannot be planned as drawn.
     #[error("{0}")]
