@@ -19,6 +19,7 @@ pub mod plan;
 pub mod planner;
 pub mod redundancy;
 pub mod report;
+pub mod robot;
 pub mod sim;
 pub mod validate;
 

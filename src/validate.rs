@@ -3,16 +3,14 @@
 //! margin is needed, not how large). Uses both the planner and the simulator; the planner
 //! itself still knows nothing of the simulator.
 
-use crate::arm::Arm;
 use crate::error::{Error, Result};
 use crate::mujoco::Model;
-use crate::multibody::robot::Robot;
 use crate::path::HandPath;
 use crate::plan::Plan;
-use crate::planner::bound::{pointwise_bound, BoundPoint};
 use crate::planner::speed::{fastest, Schedule};
-use crate::planner::{plan, PlannerConfig};
-use crate::planner::{Progress, Quiet};
+use crate::planner::PlannerConfig;
+use crate::planner::Quiet;
+use crate::robot::Robot;
 use crate::sim::arm::SimArm;
 use crate::sim::config::HarnessConfig;
 use crate::sim::harness::Outcome;
@@ -72,78 +70,6 @@ struct Run {
     summary: Fig8Summary,
 }
 
-/// The arm a margin search plans for, as the planner reads it.
-#[derive(Debug, Clone, Copy)]
-pub enum Planning<'a> {
-    /// The Table I arm (closed forms): every method.
-    Table1(&'a Arm),
-    /// A 7-joint arm from its model's chain: every method.
-    Chain(&'a Robot),
-}
-
-/// The arm a model declares, read as the planner takes it: the Table I arm by its closed
-/// forms, else a 7-joint arm by its chain.
-#[derive(Debug)]
-pub enum LoadedArm {
-    /// The Table I arm.
-    Table1(Arm),
-    /// A 7-joint arm from its model's chain.
-    Chain(Robot),
-}
-
-impl LoadedArm {
-    /// The arm of `model` (read from `file`): refused with the closed form's reason for a
-    /// 3-joint model, else the chain's ([`crate::multibody::robot::robot_for_planning`]).
-    pub fn of(model: &Model, file: &Path) -> Result<LoadedArm> {
-        match Arm::from_model(model) {
-            Ok(arm) => Ok(LoadedArm::Table1(arm)),
-            Err(planar) => Ok(LoadedArm::Chain(
-                crate::multibody::robot::robot_for_planning(model, file, planar)?,
-            )),
-        }
-    }
-
-    /// The arm as a margin search plans for it.
-    pub fn planning(&self) -> Planning<'_> {
-        match self {
-            LoadedArm::Table1(arm) => Planning::Table1(arm),
-            LoadedArm::Chain(robot) => Planning::Chain(robot),
-        }
-    }
-}
-
-impl Planning<'_> {
-    /// `config`'s plan of `path` on this arm, the speeds tried reported to `progress`, once it
-    /// has passed the independent check (the plan check for the Table I arm, MuJoCo's for a
-    /// chain; `model_file`: the arm's model, recorded in the plan).
-    pub fn checked_plan(
-        &self,
-        path: &HandPath,
-        config: &PlannerConfig,
-        model_file: &Path,
-        progress: &dyn Progress,
-    ) -> Result<Plan> {
-        match self {
-            Planning::Table1(arm) => plan(arm, path, config, progress).and_then(|p| {
-                crate::planner::checked_plan(&p, config, arm, model_file, path).map(|c| c.0)
-            }),
-            Planning::Chain(robot) => {
-                crate::planner::checked_plan_chain(robot, path, config, model_file, progress)
-                    .map(|c| c.0)
-            }
-        }
-    }
-
-    /// The pointwise upper bound on the speed along `path` (every `ds` m) under the planning
-    /// limits with `margin` ([`crate::planner::bound`]).
-    pub fn bound(&self, path: &HandPath, margin: f64, ds: f64) -> Result<Vec<BoundPoint>> {
-        Ok(match self {
-            Planning::Table1(arm) => pointwise_bound(arm, path, margin, ds),
-            Planning::Chain(robot) => crate::planner::bound_chain(robot, path, margin, ds)?,
-        })
-    }
-}
-
 /// What a margin search plans and simulates: the model (and its file, recorded in the plans),
 /// the arm read from it, the path, the planner settings whose margin is searched, and the
 /// harness.
@@ -152,7 +78,7 @@ pub struct Setup<'a> {
     /// The MuJoCo model the harness simulates.
     pub model: &'a Model,
     /// The arm read from it.
-    pub arm: Planning<'a>,
+    pub arm: &'a dyn Robot,
     /// The model's file.
     pub model_file: &'a Path,
     /// The hand path.
@@ -205,7 +131,7 @@ impl Trials<'_> {
         let mut config = *base;
         config.search.margin = margin;
         let p = match arm.checked_plan(path, &config, model_file, &Quiet) {
-            Ok(p) => p,
+            Ok((p, _)) => p,
             Err(Error::Infeasible { .. }) => return Ok(None),
             Err(e) => return Err(e),
         };

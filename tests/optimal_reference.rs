@@ -20,8 +20,10 @@
 //! can: optimal is not more than TOLERANCE below it (the reference finds nothing faster than
 //! (optimal's speed + its 1 mm/s resolution) / (1 - TOLERANCE)), and the reference itself works
 //! (it finds a motion at 85 % of optimal's speed). At margin 0 the reference lies far below
-//! optimal, so that check is weak there; at margin 0.1 it is not: the reference finds a motion
-//! at 0.2983 m/s, optimal 0.2979 at 64 bins (0.13 % below) and 0.2993 at 128. TOLERANCE is the
+//! optimal, so that check is weak there and the test runs margin 0.1 alone (with
+//! REFERENCE_BISECT set, margin 0 too, for the figures); at margin 0.1 it is not: the reference
+//! finds a motion at 0.2983 m/s, optimal 0.2979 at 64 bins (0.13 % below) and 0.2993 at 128.
+//! TOLERANCE is the
 //! issue's 0.5 % (before the sets' edges were found at every sample, optimal gave 0.2958 here,
 //! 0.85 % below, and the tolerance was 1.5 %; the earlier 7-9 % shortfall fails either).
 
@@ -203,7 +205,14 @@ fn bisect(problem: &Problem, ramps: [f64; 2]) -> f64 {
 fn no_dense_dynamic_program_finds_a_motion_much_faster_than_optimal() {
     let (_, arm) = common::load();
     let path = corner();
-    for margin in [0.0, 0.1] {
+    // margin 0 only with the bisection: there the reference lies so far below optimal that its
+    // check could not fail
+    let margins: &[f64] = if std::env::var_os("REFERENCE_BISECT").is_some() {
+        &[0.0, 0.1]
+    } else {
+        &[0.1]
+    };
+    for &margin in margins {
         let (speed, ramps) = optimal(&arm, &path, margin);
         let c = config(margin);
         let problem = Problem::new(&arm, &path, &c.search);
@@ -221,12 +230,10 @@ fn no_dense_dynamic_program_finds_a_motion_much_faster_than_optimal() {
             100.0 * TOLERANCE
         );
         // the reference is no dead search: it finds motions well below optimal's speed
-        if margin == 0.1 {
-            assert!(
-                feasible(&problem, 0.85 * speed, ramps),
-                "the reference finds no motion at {:.4} m/s",
-                0.85 * speed
-            );
-        }
+        assert!(
+            feasible(&problem, 0.85 * speed, ramps),
+            "the reference finds no motion at {:.4} m/s",
+            0.85 * speed
+        );
     }
 }

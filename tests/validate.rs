@@ -11,10 +11,11 @@ use redundant_plan::validate::{validate, Setup, Validated};
 /// The margin search on the default path with the default planner and harness.
 fn validate_frame(range: [f64; 2], resolution: f64) -> redundant_plan::Result<Validated> {
     let (model, arm) = common::load();
+    let arm = redundant_plan::robot::table1::Table1(arm);
     let path = HandPath::from_file(&common::root().join("paths/frame.json")).unwrap();
     let setup = Setup {
         model: &model,
-        arm: redundant_plan::validate::Planning::Table1(&arm),
+        arm: &arm,
         model_file: &common::model_path(),
         path: &path,
         base: &PlannerConfig::default(),

@@ -16,7 +16,6 @@ use redundant_plan::sim::arm::SimArm;
 use redundant_plan::sim::config::HarnessConfig;
 use redundant_plan::sim::scenario::{fig6, fig6_chain, fig8, Fig6Config, Fig8Summary, OverLimit};
 use redundant_plan::sim::self_motion::SelfMotionConfig;
-use redundant_plan::validate::LoadedArm;
 use redundant_plan::Error;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -155,13 +154,11 @@ fn plan_default(
         ..PlannerConfig::default()
     };
     eprintln!("planning with the optimal method (viable sets over the redundant state)");
-    let arm = LoadedArm::of(model, model_file)?;
+    let arm = redundant_plan::robot::load(model)?;
     let progress = SpeedProgress::new(false);
-    let plan = arm
-        .planning()
-        .checked_plan(path, &config, model_file, &progress);
+    let plan = arm.checked_plan(path, &config, model_file, &progress);
     progress.finish();
-    let plan = plan?;
+    let (plan, _) = plan?;
     plan.write_to(out)?;
     eprintln!(
         "planned {:.4} m/s, written to {}",

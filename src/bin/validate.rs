@@ -7,9 +7,10 @@ use redundant_plan::planner::Quiet;
 use redundant_plan::planner::{Method, PlannerConfig};
 use redundant_plan::report::methods::MethodRow;
 use redundant_plan::report::simfiles::{run_files, write_fig8};
+use redundant_plan::robot::Robot;
 use redundant_plan::sim::arm::SimArm;
 use redundant_plan::sim::config::HarnessConfig;
-use redundant_plan::validate::{validate, LoadedArm, Planning, Setup, Trial};
+use redundant_plan::validate::{validate, Setup, Trial};
 use redundant_plan::Error;
 use redundant_plan::Refusal;
 use std::path::PathBuf;
@@ -57,7 +58,7 @@ struct Cli {
 fn methods_table(
     cli: &Cli,
     (model, model_file): (&redundant_plan::mujoco::Model, &std::path::Path),
-    arm: Planning<'_>,
+    arm: &dyn Robot,
     harness: &HarnessConfig,
 ) -> Result<(), Error> {
     let out =
@@ -113,7 +114,7 @@ fn methods_table(
 
 /// The path's pointwise bound (its minimum, m/s; NaN where it is refused) and its row (with
 /// the refusal).
-fn bound_row(arm: Planning<'_>, path: &HandPath) -> (f64, Vec<MethodRow>) {
+fn bound_row(arm: &dyn Robot, path: &HandPath) -> (f64, Vec<MethodRow>) {
     let t0 = std::time::Instant::now();
     let margin = PlannerConfig::default().search.margin;
     let bound = arm
@@ -129,7 +130,7 @@ fn bound_row(arm: Planning<'_>, path: &HandPath) -> (f64, Vec<MethodRow>) {
 }
 
 /// Each method's checked speed on the path (proposed with manual and automatic sections).
-fn method_rows(model_file: &std::path::Path, arm: Planning<'_>, path: &HandPath) -> Vec<MethodRow> {
+fn method_rows(model_file: &std::path::Path, arm: &dyn Robot, path: &HandPath) -> Vec<MethodRow> {
     use redundant_plan::planner::SectionMode;
     let variants = [
         ("proposed", Method::Proposed, SectionMode::Manual),
@@ -157,7 +158,7 @@ fn method_rows(model_file: &std::path::Path, arm: Planning<'_>, path: &HandPath)
             let t0 = std::time::Instant::now();
             let speed = arm
                 .checked_plan(path, &config, model_file, &Quiet)
-                .map(|p| p.hand_speed)
+                .map(|(p, _)| p.hand_speed)
                 .map_err(|e| e.to_string());
             MethodRow {
                 path: path.name().to_string(),
@@ -173,7 +174,7 @@ fn method_rows(model_file: &std::path::Path, arm: Planning<'_>, path: &HandPath)
 fn validated_rows(
     cli: &Cli,
     (model, model_file): (&redundant_plan::mujoco::Model, &std::path::Path),
-    arm: Planning<'_>,
+    arm: &dyn Robot,
     harness: &HarnessConfig,
     path: &HandPath,
 ) -> Vec<MethodRow> {
@@ -245,8 +246,8 @@ fn methods_of(cli: &Cli, model_file: &std::path::Path) -> Result<(), Error> {
     };
     let sim_arm = SimArm::from_model(&model, None)?;
     let harness = harness.for_arm_from(&sim_arm, cli.config.as_deref())?;
-    let loaded = LoadedArm::of(&model, model_file)?;
-    methods_table(cli, (&model, model_file), loaded.planning(), &harness)
+    let loaded = redundant_plan::robot::load(&model)?;
+    methods_table(cli, (&model, model_file), loaded.as_ref(), &harness)
 }
 
 /// One margin tried, as a line above the bar (on a terminal) or on stderr.
@@ -285,7 +286,7 @@ fn run(cli: &Cli) -> Result<(), Error> {
         Some(f) => HarnessConfig::from_file(f)?,
         None => HarnessConfig::default(),
     };
-    let loaded = LoadedArm::of(&model, &model_file)?;
+    let loaded = redundant_plan::robot::load(&model)?;
     // the harness settings judged for this arm before anything is planned
     let sim_arm = SimArm::from_model(&model, path.spec.frame)?;
     let harness = harness.for_arm_from(&sim_arm, cli.config.as_deref())?;
@@ -300,7 +301,7 @@ fn run(cli: &Cli) -> Result<(), Error> {
     let (out, dir) = destinations(&cli.output)?;
     let setup = Setup {
         model: &model,
-        arm: loaded.planning(),
+        arm: loaded.as_ref(),
         model_file: &model_file,
         path: &path,
         base: &base,

@@ -111,42 +111,20 @@ pub const MAX_JOINTS: usize = 8;
 
 /// Runs `$body` with the constant `$N` equal to `$n`, the joints of a chain (1 to
 /// [`MAX_JOINTS`]), so that a computation made at a fixed size serves any chain;
-/// `$other` for any other `$n` (a chain has at most `MAX_JOINTS`: `Chain::from_model`).
+/// `$other` for any other `$n` (a chain has at most `MAX_JOINTS`: `Chain::from_model`). With
+/// `@` and a list of sizes after `;`, those sizes alone.
 macro_rules! with_joints {
     ($n:expr, $N:ident => $body:expr, $other:expr) => {
+        $crate::multibody::with_joints!(@ $n, $N => $body, $other; 1 2 3 4 5 6 7 8)
+    };
+    (@ $n:expr, $N:ident => $body:expr, $other:expr; $($k:literal)*) => {
         match $n {
-            1 => {
-                const $N: usize = 1;
-                $body
-            }
-            2 => {
-                const $N: usize = 2;
-                $body
-            }
-            3 => {
-                const $N: usize = 3;
-                $body
-            }
-            4 => {
-                const $N: usize = 4;
-                $body
-            }
-            5 => {
-                const $N: usize = 5;
-                $body
-            }
-            6 => {
-                const $N: usize = 6;
-                $body
-            }
-            7 => {
-                const $N: usize = 7;
-                $body
-            }
-            8 => {
-                const $N: usize = 8;
-                $body
-            }
+            $(
+                $k => {
+                    const $N: usize = $k;
+                    $body
+                }
+            )*
             _ => $other,
         }
     };

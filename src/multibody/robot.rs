@@ -78,20 +78,25 @@ fn per_joint(values: &[f64], what: &str) -> Result<Vec<f64>> {
 impl Robot {
     /// Reads the arm from a loaded model (see the module's documentation).
     pub fn from_model(model: &Model) -> Result<Robot> {
-        let n = model.njnt();
+        let chain = Chain::from_model(model)?;
+        let n = chain.dof();
         let task: Arc<dyn Task> = match model.text("task") {
             None if n == 3 => Arc::new(Planar),
             None => return Err(field("text task", format!("missing: declare {TASK_NAMES}"))),
             Some(word) => task_named(word)
                 .ok_or_else(|| field("text task", format!("must be {TASK_NAMES}, got {word:?}")))?,
         };
-        Robot::with_task(model, task)
+        Robot::of_chain(model, chain, task)
     }
 
     /// Reads the arm from a loaded model with `task` as what its hand follows (a task of the
     /// caller's own; the model's `<text name="task">` is not read).
     pub fn with_task(model: &Model, task: Arc<dyn Task>) -> Result<Robot> {
-        let chain = Chain::from_model(model)?;
+        Robot::of_chain(model, Chain::from_model(model)?, task)
+    }
+
+    /// The arm of `model` whose chain is `chain` and whose hand follows `task`.
+    fn of_chain(model: &Model, chain: Chain, task: Arc<dyn Task>) -> Result<Robot> {
         let n = chain.dof();
         if task.rows() + 1 != n {
             return Err(Error::RedundancyDegree {
@@ -150,14 +155,13 @@ impl Robot {
     }
 }
 
-/// The arm of a model the closed form refused (`planar`: why) as the chain planner takes it:
-/// a 3-joint model that is no chain arm either gets the closed form's reason, a model that is
-/// no arm with one redundant DOF its own reason.
-pub fn robot_for_planning(model: &Model, _file: &std::path::Path, planar: Error) -> Result<Robot> {
-    match Robot::from_model(model) {
-        Ok(r) => Ok(r),
-        // neither reads it: a 3-joint model gets the closed form's reason, another the chain's
-        Err(e) if model.njnt() != 3 => Err(e),
-        Err(_) => Err(planar),
+/// The arm of a model the closed form refused (`planar`: why) as the chain planner takes it: a
+/// 3-joint model gets the closed form's reason (its task, x and y in the plane, is the Table I
+/// arm's: a 3-joint chain with a task of its own is built by [`Robot::with_task`]), any other
+/// model the chain's when it is no arm with one redundant DOF.
+pub fn robot_for_planning(model: &Model, planar: Error) -> Result<Robot> {
+    if model.njnt() == 3 {
+        return Err(planar);
     }
+    Robot::from_model(model)
 }

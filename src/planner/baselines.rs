@@ -13,9 +13,9 @@ use super::problem::{start_grid, Problem};
 use super::progress::Progress;
 use super::speed::{fastest_speed, Schedule};
 use super::step::{Choice, State};
-use super::stop::{Failure, Stop};
 use super::track::Track;
 use crate::arm::Elbow;
+use crate::error::stop::{Failure, Stop};
 use crate::error::Result;
 use rayon::prelude::*;
 

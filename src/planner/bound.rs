@@ -7,8 +7,8 @@
 
 use super::model::{ArmModel, LimitsOf, ModelConfig, ModelPoint, VectorOf};
 use super::step::{limits_of, Limits};
-use super::stop::Binding;
 use crate::arm::{Arm, Elbow, Vec3};
+use crate::error::stop::Binding;
 use crate::path::HandPath;
 use crate::redundancy::{TaskPoint, SIGMA_HAND_ANGLE};
 use rayon::prelude::*;

@@ -3,7 +3,7 @@
 
 use super::model::{ArmModel, ModelConfig, ModelPoint};
 use super::step::{Choice, Node, Step, Stepper};
-use super::stop::{Failure, Stop};
+use crate::error::stop::{Failure, Stop};
 
 /// Values of E closer than this are ties. E saturates far from the limits (both terms tend to
 /// 1 once the margins exceed a few units), and there its differences carry no information.

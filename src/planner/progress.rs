@@ -1,6 +1,6 @@
 //! Progress of a long search, reported to the front end (a progress line). A leaf module.
 
-use super::stop::Failure;
+use crate::error::stop::Failure;
 
 /// Progress of a search, for a progress line.
 pub trait Progress: Sync {

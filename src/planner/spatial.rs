@@ -25,29 +25,7 @@ pub const CHAIN_JOINTS: std::ops::RangeInclusive<usize> = 3..=7;
 /// for any other `$n`.
 macro_rules! with_planned_joints {
     ($n:expr, $N:ident => $body:expr, $other:expr) => {
-        match $n {
-            3 => {
-                const $N: usize = 3;
-                $body
-            }
-            4 => {
-                const $N: usize = 4;
-                $body
-            }
-            5 => {
-                const $N: usize = 5;
-                $body
-            }
-            6 => {
-                const $N: usize = 6;
-                $body
-            }
-            7 => {
-                const $N: usize = 7;
-                $body
-            }
-            _ => $other,
-        }
+        $crate::multibody::with_joints!(@ $n, $N => $body, $other; 3 4 5 6 7)
     };
 }
 pub(crate) use with_planned_joints;

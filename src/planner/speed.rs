@@ -5,7 +5,7 @@
 //! and stop modules only.
 
 use super::progress::Progress;
-use super::stop::{Failure, Stop};
+use crate::error::stop::{Failure, Stop};
 use crate::error::Error;
 
 /// How the bracket is found.

@@ -6,9 +6,9 @@
 //! on both sides of every acceleration jump inside it, and |qd| <= qd_lim at its end.
 
 use super::model::{ArmModel, FamilyOf, LimitsOf, ModelConfig, ModelPoint, VectorOf};
-use super::stop::Binding;
 use super::track::Track;
 use crate::arm::{Arm, Elbow};
+use crate::error::stop::Binding;
 use crate::redundancy::{Bounds, RedundantPoint, TaskPoint};
 use nalgebra::{Matrix2, Vector2};
 

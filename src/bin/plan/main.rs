@@ -1,27 +1,25 @@
 //! `plan`: the planner's command-line front end.
 
-mod spatial;
-
 use clap::{ArgGroup, CommandFactory, Parser};
-use redundant_plan::arm::Arm;
 use redundant_plan::cad;
 use redundant_plan::mujoco::Model;
-use redundant_plan::multibody::robot::robot_for_planning;
 use redundant_plan::output::OutFile;
 use redundant_plan::path::HandPath;
-use redundant_plan::plan::{check::check, Plan};
+use redundant_plan::plan::Plan;
 use redundant_plan::planner::bound::BoundPoint;
 use redundant_plan::planner::RampConfig;
 use redundant_plan::planner::SearchConfig;
 use redundant_plan::planner::{self, Method, PlannerConfig};
 use redundant_plan::report::progress::SpeedProgress;
+use redundant_plan::robot::{self, Checked, Robot};
 use redundant_plan::{report, Error};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 
 /// Plans the fastest constant-hand-speed motion of an arm with one redundant degree of freedom
-/// (the Table I 3-link arm, or a 7-joint chain such as models/iiwa14.xml) along a hand path
+/// (the Table I 3-link arm, or a chain of 3 to 7 joints such as models/iiwa14.xml and
+/// models/ur5e.xml) along a hand path
 /// (Okabe & Aiyama), writes it as plan.json and checks it independently.
 ///
 /// --check, --info, --bound and --table2 are modes of their own instead of planning: at most
@@ -173,33 +171,30 @@ struct Planned {
     plan: Plan,
     /// Planning time, s.
     secs: f64,
-    report: redundant_plan::plan::check::CheckReport,
+    report: Checked,
 }
 
 /// Plans and checks.
-fn plan_one(cli: &Cli, arm: &Arm, path: &HandPath, method: Method) -> Result<Planned, Error> {
+fn plan_one(cli: &Cli, arm: &dyn Robot, path: &HandPath, method: Method) -> Result<Planned, Error> {
     let progress = SpeedProgress::new(cli.quiet);
     let config = config_of(cli, method);
     let t0 = Instant::now();
-    let planned = planner::plan(arm, path, &config, &progress);
-    progress.finish();
-    let planned = planned?;
-    let secs = t0.elapsed().as_secs_f64();
     let model = model_of(cli, path);
-    let (plan, report) = planner::checked_plan(&planned, &config, arm, &model, path)?;
+    let checked = arm.checked_plan(path, &config, &model, &progress);
+    progress.finish();
+    let (plan, report) = checked?;
+    let secs = t0.elapsed().as_secs_f64();
     Ok(Planned { plan, secs, report })
 }
 
-fn print_summary(
-    plan: &Plan,
-    secs: f64,
-    r: &redundant_plan::plan::check::CheckReport,
-    out: &std::path::Path,
-) {
+fn print_summary(plan: &Plan, secs: f64, r: &Checked, out: &std::path::Path) {
     let stats = &plan.stats;
     println!(
-        "method {}: {:.4} m/s constant hand speed, planned in {:.2} s",
-        plan.method, plan.hand_speed, secs
+        "method {}: {:.4} m/s constant hand speed, planned in {:.2} s ({} joints)",
+        plan.method,
+        plan.hand_speed,
+        secs,
+        plan.joints()
     );
     if plan.method == planner::Method::Optimal.name() {
         println!(
@@ -219,17 +214,28 @@ fn print_summary(
             stats["connections"]
         );
     }
-    let ratio = |v: [f64; 3]| format!("{:.3} / {:.3} / {:.3}", v[0], v[1], v[2]);
+    let ratio = |v: &[f64]| {
+        let each: Vec<String> = v.iter().map(|x| format!("{x:.3}")).collect();
+        each.join(" / ")
+    };
+    let turn = r
+        .orientation_error_rad
+        .map(|e| format!(", orientation error {e:.1e} rad"))
+        .unwrap_or_default();
     println!(
-        "  check passed: path deviation {:.2e} m, speed error {:.1e}, tau error {:.1e} N m",
+        "  check passed: path deviation {:.2e} m{turn}, speed error {:.1e}, tau error {:.1e} N m",
         r.path_deviation_m, r.speed_error, r.tau_error
     );
+    let inside = r
+        .interval_torque_ratio
+        .as_ref()
+        .map(|v| format!(", intervals {}", ratio(v)))
+        .unwrap_or_default();
     println!(
-        "  peak |tau|/limit per joint: samples {}, intervals {}",
-        ratio(r.torque_ratio),
-        ratio(r.interval_torque_ratio)
+        "  peak |tau|/limit per joint: samples {}{inside}",
+        ratio(&r.torque_ratio)
     );
-    println!("  peak |qd|/limit per joint: {}", ratio(r.velocity_ratio));
+    println!("  peak |qd|/limit per joint: {}", ratio(&r.velocity_ratio));
     println!(
         "  {} samples ({:.3} s with ramps) written to {}",
         plan.len(),
@@ -244,17 +250,16 @@ fn print_written(files: &[PathBuf]) {
     println!("written: {}", names.join(", "));
 }
 
-/// The optimal method's sets along `plan` on the Table I arm at `--bins`, into viability.csv
-/// and .svg beside it (`out`).
+/// The optimal method's sets along `plan` at `--bins`, into viability.csv and .svg beside it
+/// (`out`).
 fn write_sets(
     cli: &Cli,
-    arm: &Arm,
+    arm: &dyn Robot,
     path: &HandPath,
     plan: &Plan,
     out: &[OutFile; 2],
 ) -> Result<(), Error> {
-    let problem = planner::Problem::new(arm, path, &SearchConfig::of_plan(plan));
-    let points = planner::optimal::profile::profile_of_plan(&problem, plan, cli.bins);
+    let points = arm.profile(path, plan, cli.bins)?;
     print_written(&report::write_viability(&points, out)?);
     Ok(())
 }
@@ -289,12 +294,9 @@ fn run_check(cli: &Cli, file: &Path) -> Result<ExitCode, Error> {
     let plan = Plan::read(file)?;
     let model = plan.locate_model(file, cli.model.as_deref())?;
     // the Table I arm's plans by its check, any other arm's by MuJoCo alone
-    let report = match Arm::from_file(&model) {
-        Ok((_, arm)) => check(&plan, &arm, &model).and_then(|r| json(&r)),
-        Err(_) => {
-            redundant_plan::plan::spatial_check::check_spatial(&plan, &model).and_then(|r| json(&r))
-        }
-    };
+    let report = robot::load_file(&model)?
+        .check(&plan, &model)
+        .and_then(|r| json(&r.report));
     Ok(match report {
         Ok(r) => {
             println!(
@@ -400,69 +402,39 @@ fn run(cli: &Cli, mode: Mode) -> Result<ExitCode, Error> {
         };
         Ok((path, file, model))
     };
-    let planning = |(arm, path)| -> Result<(Arm, HandPath), Error> {
-        planner::check_config(&config_of(cli, cli.method))?;
-        Ok((arm, path))
-    };
     match mode {
         Mode::Check(file) => run_check(cli, &file),
         Mode::Info => {
             let (path, file, model) = read()?;
-            let arm = match Arm::from_model(&model) {
-                Ok(arm) => arm,
-                // a 3-joint model the closed form refused is no other arm: its reason
-                Err(planar) if model.njnt() == 3 => return Err(planar),
-                Err(_) => return spatial::info_robot(&model, &file, &path),
-            };
-            print!("{}", report::arm_summary(&arm, &file.display().to_string()));
-            print!("{}", report::path_summary(&path, &arm));
+            let arm = robot::load(&model)?;
+            print!("{}", arm.summary(&file.display().to_string(), &path)?);
             Ok(ExitCode::SUCCESS)
         }
         Mode::Bound => {
-            let (path, file, model) = read()?;
+            let (path, _, model) = read()?;
             planner::check_config(&config_of(cli, cli.method))?;
-            let arm = redundant_plan::validate::LoadedArm::of(&model, &file)?;
-            run_bound(cli, |ds| arm.planning().bound(&path, cli.margin, ds))
+            let arm = robot::load(&model)?;
+            run_bound(cli, |ds| arm.bound(&path, cli.margin, ds))
         }
         Mode::Table2 => {
-            let (path, file, model) = read()?;
-            table2_on(cli, &path, &file, &model)
+            let (path, _, model) = read()?;
+            let arm = robot::load(&model)?;
+            planner::check_config(&config_of(cli, cli.method))?;
+            run_table2(cli, &|m| {
+                plan_one(cli, arm.as_ref(), &path, m).map(|p| (p.plan, p.secs))
+            })
         }
         Mode::Plan => {
-            let (path, file, model) = read()?;
-            match Arm::from_model(&model) {
-                Ok(arm) => {
-                    let (arm, path) = planning((arm, path))?;
-                    run_plan(cli, &arm, &path)
-                }
-                Err(planar) => spatial::run_plan_spatial(cli, (&model, &file), &path, planar),
-            }
-        }
-    }
-}
-
-/// `--table2` on the model's arm: the Table I arm by its closed forms and [`check`], a chain arm
-/// by its model's chain and the MuJoCo check; the settings checked before anything is planned.
-fn table2_on(cli: &Cli, path: &HandPath, file: &Path, model: &Model) -> Result<ExitCode, Error> {
-    match Arm::from_model(model) {
-        Ok(arm) => {
+            let (path, _, model) = read()?;
+            let arm = robot::load(&model)?;
             planner::check_config(&config_of(cli, cli.method))?;
-            run_table2(cli, &|m| {
-                plan_one(cli, &arm, path, m).map(|p| (p.plan, p.secs))
-            })
-        }
-        Err(planar) => {
-            let robot = robot_for_planning(model, file, planar)?;
-            planner::check_config(&config_of(cli, cli.method))?;
-            run_table2(cli, &|m| {
-                spatial::plan_checked(cli, (&robot, file), path, m).map(|(p, _, s)| (p, s))
-            })
+            run_plan(cli, arm.as_ref(), &path)
         }
     }
 }
 
 /// Plans with `--method`, writes the plan (and with optimal the sets and the convergence).
-fn run_plan(cli: &Cli, arm: &Arm, path: &HandPath) -> Result<ExitCode, Error> {
+fn run_plan(cli: &Cli, arm: &dyn Robot, path: &HandPath) -> Result<ExitCode, Error> {
     // every destination is checked before planning
     let out = OutFile::new(&cli.output)?;
     // the path planned, beside the plan, when it was not a JSON spec already

@@ -15,9 +15,9 @@ use super::motion::{first_with_ramps, ramp_in_feasible, Generated};
 use super::problem::{start_grid, Problem};
 use super::progress::Progress;
 use super::step::{Node, State, Step, Stepper};
-use super::stop::{Failure, Stop};
 use super::track::Track;
 use crate::arm::{Elbow, Vec3};
+use crate::error::stop::{Failure, Stop};
 use crate::plan::{Section, SectionKind};
 use pieces::{
     assemble, by_rank, nearest_pieces, section_samples, Arrival, EdgeTry, Entry, Link, Nearest,

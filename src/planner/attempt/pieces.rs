@@ -4,11 +4,11 @@
 //! nearest pieces and their order (`dist`, `nearest_pieces`, `by_rank`), and the chain from s0
 //! joined from the pieces (`assemble`).
 
+use crate::error::stop::Failure;
 use crate::plan::Section;
 use crate::planner::chain::{sample_of, Chain, EdgeState};
 use crate::planner::easy::{BackPath, Tried};
 use crate::planner::step::{Node, State};
-use crate::planner::stop::Failure;
 
 /// A piece of motion from s0 to the end of a difficult section.
 #[derive(Debug, Clone)]
