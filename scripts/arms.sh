@@ -23,6 +23,8 @@ for pair in "models/arm3.xml paths/frame.json" "models/iiwa14.xml paths/iiwa_fra
   sigma=$(grep -o -E 'Sigma \[[^]]*\]' <<<"$info" | sed 's/Sigma //' || true)
   [ -n "$task" ] || task="planar (2)"
   [ -n "$sigma" ] || sigma="[1, 1, 1]"
+  # a Sigma of one joint alone as Rx = q_i
+  sigma=$(awk -v s="$sigma" 'BEGIN { gsub(/[][ ]/, "", s); n = split(s, v, ","); one = 0; for (i = 1; i <= n; i++) { if (v[i] + 0 == 1) { if (one) { one = -1 } else if (!one) { one = i } } else if (v[i] + 0 != 0) { one = -1 } } if (one > 0) { printf "Rx = q%d", one } else { printf "[%s]", s } }')
   declare -A speed secs
   for m in optimal ra0 proposed; do
     line=$("$bin/plan" "$path" --model "$model" --method "$m" -o "$out/$name-$m.json" --quiet | head -1)
