@@ -202,3 +202,93 @@ fn arms_with_two_redundant_dof_or_none_are_refused_by_name() {
     // the iiwa holding only its nozzle's axis: 5 coordinates for 7 joints, two left over
     refused("models/iiwa14.xml", "axis");
 }
+
+/// The UR5e of `models/ur5e.xml` and of `models/ur5e.urdf` with its sidecar.
+fn both_ur5e() -> [(Model, Robot); 2] {
+    ["models/ur5e.xml", "models/ur5e.urdf"].map(|f| {
+        let model = Model::from_xml(&common::root().join(f)).unwrap();
+        let robot = Robot::from_model(&model).unwrap();
+        (model, robot)
+    })
+}
+
+#[test]
+fn the_ur5e_as_a_urdf_with_its_sidecar_is_the_same_arm() {
+    let [(mjcf, a), (urdf, b)] = both_ur5e();
+    assert_eq!(
+        (a.task.name(), &a.sigma, &a.start),
+        (b.task.name(), &b.sigma, &b.start)
+    );
+    assert_eq!(a.torque_limit, b.torque_limit);
+    assert_eq!(a.velocity_limit, b.velocity_limit);
+    assert_eq!((&a.coulomb, &a.viscous), (&b.coulomb, &b.viscous));
+    assert_eq!(mjcf.timestep(), urdf.timestep());
+    let peaks = |m: &Model| redundant_plan::arm::actuator_peaks(m, 6).unwrap();
+    assert_eq!(peaks(&mjcf), peaks(&urdf));
+    let mut rng = common::Rng::new(5);
+    for _ in 0..50 {
+        let q: Vec<f64> = (0..6).map(|_| rng.uniform(-3.0, 3.0)).collect();
+        let qd: Vec<f64> = (0..6).map(|_| rng.uniform(-2.0, 2.0)).collect();
+        let qdd: Vec<f64> = (0..6).map(|_| rng.uniform(-5.0, 5.0)).collect();
+        let (pa, pb) = (a.chain.placement(&q), b.chain.placement(&q));
+        let (ha, hb) = (a.chain.hand_frame(&pa), b.chain.hand_frame(&pb));
+        assert!((ha.pos - hb.pos).norm() < 1e-9, "{} vs {}", ha.pos, hb.pos);
+        assert!((ha.rot.column(2) - hb.rot.column(2)).norm() < 1e-9);
+        let (ta, tb) = (
+            a.chain.inverse_dynamics(&q, &qd, &qdd),
+            b.chain.inverse_dynamics(&q, &qd, &qdd),
+        );
+        // measured: up to 1e-8 relative (MuJoCo diagonalises the URDF's full nozzle inertia
+        // itself, and the body turns are written as roll/pitch/yaw)
+        assert!(
+            (&ta - &tb).norm() < 1e-6 * (1.0 + ta.norm()),
+            "{ta} vs {tb}"
+        );
+    }
+}
+
+#[test]
+fn the_ur5e_urdf_plans_the_speed_of_its_mjcf_and_needs_its_sidecar() {
+    let root = common::root();
+    // a corner of the shipped frame, 16 bins: both files plan it at one speed
+    let spec = r#"{"model": "models/ur5e.xml", "frame": {"origin": [0.45, 0.0, 0.2], "rpy_deg": [0, 0, 0]},
+        "start": [0.07, -0.06], "heading_deg": 0.0,
+        "segments": [{"line": 0.02}, {"arc": {"radius": 0.01, "angle_deg": 90}}, {"line": 0.02}]}"#;
+    let path = HandPath::from_json(spec, "corner").unwrap();
+    let config = PlannerConfig {
+        method: Method::Optimal,
+        bins: 16,
+        ..PlannerConfig::default()
+    };
+    let speeds: Vec<f64> = both_ur5e()
+        .iter()
+        .zip(["models/ur5e.xml", "models/ur5e.urdf"])
+        .map(|((_, robot), f)| {
+            let (plan, _) =
+                checked_plan_chain(robot, &path, &config, &root.join(f), &Quiet).unwrap();
+            plan.hand_speed
+        })
+        .collect();
+    assert_eq!(speeds[0], speeds[1], "{speeds:?}");
+    // without its sidecar: refused naming the file looked for, exit 2, nothing written
+    let dir = tempfile::tempdir().unwrap();
+    let lone = dir.path().join("ur5e.urdf");
+    std::fs::copy(root.join("models/ur5e.urdf"), &lone).unwrap();
+    let out_file = dir.path().join("plan.json");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_plan"))
+        .arg(root.join("paths/ur5e_frame.json"))
+        .args(["--quiet", "--model"])
+        .arg(&lone)
+        .arg("-o")
+        .arg(&out_file)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(
+        err.contains("a URDF needs its sidecar") && err.contains("ur5e.urdf.toml"),
+        "{err}"
+    );
+    assert!(!out_file.exists());
+}

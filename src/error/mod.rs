@@ -61,6 +61,24 @@ pub enum Error {
         /// Where it was looked for, in order.
         looked: Vec<PathBuf>,
     },
+    /// A URDF without its sidecar file (what a URDF cannot say: task, Sigma, hand, start).
+    #[error("{}: a URDF needs its sidecar {} (task, sigma, start and the hand's link and place; README, \"Your own arm\"): {reason}", urdf.display(), sidecar.display())]
+    UrdfSidecar {
+        /// The URDF file.
+        urdf: PathBuf,
+        /// The sidecar looked for.
+        sidecar: PathBuf,
+        /// Why it was not read (missing, malformed, a field out of place).
+        reason: String,
+    },
+    /// The URDF itself could not be read by the URDF parser (its `<limit>` tags).
+    #[error("{}: {reason}", urdf.display())]
+    Urdf {
+        /// The URDF file.
+        urdf: PathBuf,
+        /// The parser's message, or the joint whose limit is missing.
+        reason: String,
+    },
     /// The model loaded but does not describe the arm this tool plans for.
     #[error("model field {field}: {reason}")]
     ModelField {

@@ -9,6 +9,7 @@
 //!   `mj_step` silently reset the state) becomes [`Error::SimWarning`].
 
 mod ffi;
+pub mod urdf;
 
 use crate::error::{Error, Result};
 use nalgebra::DMatrix;
@@ -37,6 +38,10 @@ extern "C" fn on_error(msg: *const c_char) {
 extern "C" fn on_warning(msg: *const c_char) {
     eprintln!("warning: MuJoCo: {}", message(msg));
 }
+
+/// Held while MuJoCo parses a model file: its parser keeps the last model it read in one
+/// process-wide place, which a URDF's conversion reads back (`urdf`).
+static LOADING: std::sync::Mutex<()> = std::sync::Mutex::new(());
 
 /// Installs MuJoCo's error and warning handlers (once per process).
 pub fn install_handlers() {
@@ -195,8 +200,21 @@ model_array! {
 }
 
 impl Model {
-    /// Loads and compiles an MJCF file. MuJoCo's own error text is returned in the `Err`.
+    /// Loads and compiles an MJCF file, or a URDF with its sidecar ([`urdf`]). MuJoCo's own
+    /// error text is returned in the `Err`.
     pub fn from_xml(path: &Path) -> Result<Model> {
+        let _parsing = LOADING
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner);
+        if urdf::is_urdf(path) && path.is_file() {
+            return urdf::load(path);
+        }
+        Model::load_file(path)
+    }
+
+    /// The model file at `path` as MuJoCo reads it (MJCF, or a URDF as its own reader takes
+    /// it, without what [`urdf`] adds); the caller holds [`LOADING`].
+    fn load_file(path: &Path) -> Result<Model> {
         install_handlers();
         let load_err = |message: String| Error::ModelLoad {
             path: path.to_path_buf(),

@@ -115,12 +115,19 @@ pub struct Plan {
     pub ra: Vec<f64>,
 }
 
-/// SHA-256 of a file, hex.
+/// SHA-256 of a model file, hex (of a URDF, its bytes and then its sidecar's).
 pub fn sha256_file(path: &Path) -> Result<String> {
-    let bytes = std::fs::read(path).map_err(|source| Error::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let read = |p: &Path| {
+        std::fs::read(p).map_err(|source| Error::Io {
+            path: p.to_path_buf(),
+            source,
+        })
+    };
+    let mut bytes = read(path)?;
+    // a URDF's model is the URDF and its sidecar together
+    if crate::mujoco::urdf::is_urdf(path) {
+        bytes.extend(read(&crate::mujoco::urdf::sidecar_of(path))?);
+    }
     Ok(Sha256::digest(&bytes)
         .iter()
         .map(|b| format!("{b:02x}"))
