@@ -6,7 +6,7 @@
 //! the `urdf-rs` crate; MuJoCo drops them). The MJCF made of these is what the tool loads.
 //! Geoms and meshes are left out (contact is off and the masses are the URDF's inertials).
 
-use super::{ffi, Model};
+use super::{ffi, model::Model};
 use crate::error::{Error, Result};
 use serde::Deserialize;
 use std::ffi::CString;
@@ -59,8 +59,9 @@ pub fn is_urdf(path: &Path) -> bool {
         .is_some_and(|e| e.eq_ignore_ascii_case("urdf"))
 }
 
-/// Loads the URDF at `path` with its sidecar as one model (see the module's documentation).
-pub fn load(path: &Path) -> Result<Model> {
+/// Loads the URDF at `path` with its sidecar as one model (see the module's documentation);
+/// the caller holds the parser's lock (`LOADING`: [`Model::from_xml`]).
+pub(super) fn load(path: &Path) -> Result<Model> {
     let sidecar_path = sidecar_of(path);
     let refuse = |reason: String| Error::UrdfSidecar {
         urdf: path.to_path_buf(),
@@ -69,6 +70,18 @@ pub fn load(path: &Path) -> Result<Model> {
     };
     let text = std::fs::read_to_string(&sidecar_path).map_err(|e| refuse(e.to_string()))?;
     let sidecar: Sidecar = toml::from_str(&text).map_err(|e| refuse(e.message().to_string()))?;
+    // one word (the arm's loader names the tasks it knows), so it cannot break the MJCF
+    if sidecar.task.is_empty()
+        || !sidecar
+            .task
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '_')
+    {
+        return Err(refuse(format!(
+            "task must be one word such as axis, got {:?}",
+            sidecar.task
+        )));
+    }
     let raw = Model::load_file(path)?;
     let mjcf = last_xml(path)?;
     let names = joint_names(&raw)?;
@@ -139,7 +152,8 @@ fn last_xml(urdf: &Path) -> Result<String> {
         .map_err(|_| load_err("temporary path contains a NUL byte".into()))?;
     let mut buf = vec![0 as c_char; 1000];
     // SAFETY: `cpath` is NUL-terminated, `buf` has the length we pass; a null model makes
-    // MuJoCo write the last model it parsed (the URDF loaded just before, in this thread).
+    // MuJoCo write the last model it parsed, process-wide: the URDF loaded just before, since
+    // the caller holds `LOADING` across both.
     let ok = unsafe {
         ffi::mj_saveLastXML(
             cpath.as_ptr(),
@@ -272,8 +286,8 @@ fn assemble(
     ))
 }
 
-/// MuJoCo's MJCF without its geoms, assets, options and compiler settings (one element a
-/// line, as `mj_saveLastXML` writes them).
+/// MuJoCo's MJCF without its geoms, assets, options and sizes (one element a line, as
+/// `mj_saveLastXML` writes them; the compiler settings kept: angles, limits).
 fn kept_lines(mjcf: &str) -> String {
     let mut out = String::new();
     let mut skipping: Option<&str> = None;

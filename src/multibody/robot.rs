@@ -98,7 +98,8 @@ impl Robot {
     /// The arm of `model` whose chain is `chain` and whose hand follows `task`.
     fn of_chain(model: &Model, chain: Chain, task: Arc<dyn Task>) -> Result<Robot> {
         let n = chain.dof();
-        if task.rows() + 1 != n {
+        // a task picks at most the hand's six coordinates
+        if task.rows() + 1 != n || !(1..=6).contains(&task.rows()) {
             return Err(Error::RedundancyDegree {
                 task_rows: task.rows(),
                 joints: n,

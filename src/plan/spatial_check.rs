@@ -100,6 +100,8 @@ struct Checker<'a, 'm> {
     frame: WorkFrame,
     /// The model's task holding the hand's orientation along the path.
     task: Arc<dyn Task>,
+    /// The orientation held (hand -> world, 3x3): z along the frame's -z, x as at the key.
+    held: Matrix3<f64>,
     site: usize,
     joints: Joints,
     data: Data<'m>,
@@ -139,7 +141,7 @@ pub fn check_spatial_with(
     let path = HandPath::from_spec(plan.path.clone())?;
     let frame = plan.path.frame.unwrap_or(WorkFrame::BASE);
     let mut data = Data::new(&model);
-    let task = task_of(&model, task, (&mut data, site), &frame)?;
+    let (task, held) = task_of(&model, task, (&mut data, site), &frame)?;
     let qdd_max = plan
         .qdd
         .iter()
@@ -152,6 +154,7 @@ pub fn check_spatial_with(
         path,
         frame,
         task,
+        held,
         site,
         joints,
         data,
@@ -195,17 +198,7 @@ impl Checker<'_, '_> {
             return Err(fail("nozzle off the path", plan, k, detail));
         }
         let x = self.data.site_xmat(self.site).unwrap_or([f64::NAN; 9]);
-        // the task's orientation entries: its error with the hand's position on the target
-        let hand = Frame {
-            rot: Matrix3::from_row_slice(&x),
-            pos: tip,
-        };
-        let e = self.task.error(&hand, &tip);
-        let angle = e[3.min(self.task.rows())..self.task.rows()]
-            .iter()
-            .map(|v| v * v)
-            .sum::<f64>()
-            .sqrt();
+        let angle = self.orientation_error(&Matrix3::from_row_slice(&x), &tip);
         self.r.orientation_error_rad = self.r.orientation_error_rad.max(angle);
         if !within(angle, 1e-6) {
             let detail = format!("{angle:.3e} rad off");
@@ -222,6 +215,44 @@ impl Checker<'_, '_> {
             }
         }
         Ok(())
+    }
+
+    /// The hand's turn (rad) from the orientation its task holds, measured on MuJoCo's site
+    /// frame (`rot`, hand -> world, 3x3; its tip at `tip`): none for `planar`; for `axis` the
+    /// angle between the hand's z axis and the held one z*, atan2(|z x z*|, z . z*); for `pose`
+    /// the angle of E = R*^T R, atan2(|vee(E - E^T)| / 2, (tr E - 1) / 2) (both exact near 0,
+    /// where acos is not); a task of the caller's own by its own error (its m entries with the
+    /// hand on its target).
+    fn orientation_error(&self, rot: &Matrix3<f64>, tip: &Vector3<f64>) -> f64 {
+        let held = &self.held;
+        match self.task.name() {
+            "planar" => 0.0,
+            "axis" => {
+                let (z, zh) = (rot.column(2), held.column(2));
+                z.cross(&zh).norm().atan2(z.dot(&zh))
+            }
+            "pose" => {
+                let e = held.transpose() * rot;
+                let vee = Vector3::new(
+                    e[(2, 1)] - e[(1, 2)],
+                    e[(0, 2)] - e[(2, 0)],
+                    e[(1, 0)] - e[(0, 1)],
+                );
+                (0.5 * vee.norm()).atan2(0.5 * (e.trace() - 1.0))
+            }
+            _ => {
+                let hand = Frame {
+                    rot: *rot,
+                    pos: *tip,
+                };
+                let e = self.task.error(&hand, tip);
+                e[..self.task.rows()]
+                    .iter()
+                    .map(|v| v * v)
+                    .sum::<f64>()
+                    .sqrt()
+            }
+        }
     }
 
     /// Sample k's torque against MuJoCo's inverse dynamics plus the friction, and the torque,
@@ -372,7 +403,8 @@ impl Checker<'_, '_> {
         self.data.forward()?;
         let (jp, jr) = self.data.site_jacobian(self.site).unwrap_or_default();
         let n = q.len();
-        let rows = self.task.rows().min(n.saturating_sub(1));
+        // m = n - 1 (`task_of`)
+        let rows = self.task.rows();
         let cols: Vec<[f64; 6]> = (0..n)
             .map(|c| {
                 let col = |m: &DMatrix<f64>| Vector3::new(m[(0, c)], m[(1, c)], m[(2, c)]);
@@ -392,13 +424,14 @@ impl Checker<'_, '_> {
 
 /// `given` or the model's task (`<text name="task">`), holding the hand's z axis along the
 /// frame's -z, turned about it as MuJoCo puts the hand (`site`) at the model's start key (its x
-/// axis projected onto the plane): the orientation the plan's hand must keep.
+/// axis projected onto the plane), and that orientation (hand -> world, 3x3): what the plan's
+/// hand must keep. Refused when the task does not leave the arm one redundant DOF.
 fn task_of(
     model: &Model,
     given: Option<Arc<dyn Task>>,
     (data, site): (&mut Data, usize),
     frame: &WorkFrame,
-) -> Result<Arc<dyn Task>> {
+) -> Result<(Arc<dyn Task>, Matrix3<f64>)> {
     let field = |reason: String| Error::ModelField {
         field: "text task".into(),
         reason,
@@ -421,5 +454,12 @@ fn task_of(
         }
         None => frame.rotation().column(0).into_owned(),
     };
-    Ok(task.held_at(&frame.hand_rotation(&key_x)))
+    if task.rows() + 1 != model.nv() || task.rows() > 6 {
+        return Err(Error::RedundancyDegree {
+            task_rows: task.rows(),
+            joints: model.nv(),
+        });
+    }
+    let held = frame.hand_rotation(&key_x);
+    Ok((task.held_at(&held), held))
 }
