@@ -5,7 +5,7 @@
 //! inverse dynamics against mj_inverse, each to 1e-9 of the quantity's largest entry (Jdot qd
 //! to 1e-7: the difference quotient's own error).
 
-mod common;
+use crate::common;
 
 use common::Rng;
 use nalgebra::DMatrix;

@@ -3,7 +3,7 @@
 //! estimates follow their references, the observer's accuracy on a known trajectory,
 //! determinism, and the CLI.
 
-mod common;
+use crate::common;
 
 use redundant_plan::arm::Arm;
 use redundant_plan::mujoco::Model;

@@ -2,7 +2,7 @@
 //! work, symbolic links written through, no temporary file left or consumed, concurrent runs
 //! into one folder, the model found from the plan, an inconsistent plan refused by `sim`.
 
-mod common;
+use crate::common;
 
 use common::{run_bin, snapshot, Run};
 use std::path::{Path, PathBuf};

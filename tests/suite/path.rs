@@ -1,7 +1,7 @@
 //! src/path.rs: lengths, tangents and curvature of lines and arcs, the default frame's geometry,
 //! straight extensions, and a catalogue of malformed paths each refused with its message.
 
-mod common;
+use crate::common;
 
 use redundant_plan::arm::Vec2;
 use redundant_plan::path::HandPath;

@@ -2,7 +2,7 @@
 //! the minimum-torque-norm Ra (18), and the numerical version of the paper's V-A verification of
 //! the state equation (10).
 
-mod common;
+use crate::common;
 
 use common::Rng;
 use redundant_plan::arm::{Arm, Elbow, Vec2, Vec3};

@@ -4,7 +4,7 @@
 //! 8-neighbour expansion; the viable sets' lookup between bins; and the work counters of the
 //! partitioned search against the whole-path one.
 
-mod common;
+use crate::common;
 
 use redundant_plan::arm::Elbow;
 use redundant_plan::path::HandPath;

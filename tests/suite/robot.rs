@@ -2,7 +2,7 @@
 //! on its path (placed.rs) on the KUKA LBR iiwa 14: what the model declares, what is refused,
 //! the path followed from the start key, and the work frame.
 
-mod common;
+use crate::common;
 
 use redundant_plan::mujoco::{Data, Model, ObjType};
 use redundant_plan::multibody::placed::PlacedRobot;

@@ -2,7 +2,7 @@
 //! exit code and message fragment, run in a folder of its own whose content is compared before
 //! and after (nothing written, nothing replaced, nothing half-written).
 
-mod common;
+use crate::common;
 
 use common::{run_bin, snapshot};
 

@@ -6,7 +6,7 @@
 //! mutated files through the binaries, exit 2 with one `error:` line and nothing written, or a
 //! complete run.
 
-mod common;
+use crate::common;
 
 use common::Rng;
 use redundant_plan::arm::Arm;

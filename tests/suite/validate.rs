@@ -1,7 +1,7 @@
 //! The validated speed: the plan found passes the harness gate, and a slightly smaller margin
 //! (a faster plan) does not; the margin curve written as curve.csv holds every trial.
 
-mod common;
+use crate::common;
 
 use redundant_plan::path::HandPath;
 use redundant_plan::planner::PlannerConfig;

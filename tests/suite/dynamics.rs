@@ -2,7 +2,7 @@
 //! dynamics with viscous friction against mj_inverse, and the Coulomb term against MuJoCo's
 //! friction constraint rows on moving joints.
 
-mod common;
+use crate::common;
 
 use common::Rng;
 use redundant_plan::arm::Vec3;

@@ -6,7 +6,7 @@
 //! the surface ends on its target; and a state in a viable cell has an admissible Ra into the
 //! next sample's viable set.
 
-mod common;
+use crate::common;
 
 use redundant_plan::arm::Elbow;
 use redundant_plan::path::HandPath;

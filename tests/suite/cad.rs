@@ -2,7 +2,7 @@
 //! distance modes and arc forms; DXF chaining; a non-tangent corner refused by name, and
 //! rounded with --fillet (with the departure from the drawing it reports).
 
-mod common;
+use crate::common;
 
 use redundant_plan::arm::Vec2;
 use redundant_plan::cad::{self, gcode, Piece};

@@ -4,7 +4,7 @@
 //! position and angle in the plane, m = 3) is written here, beside the three the models name;
 //! and models with two redundant DOF or none refused by name.
 
-mod common;
+use crate::common;
 
 use redundant_plan::mujoco::Model;
 use redundant_plan::multibody::robot::Robot;

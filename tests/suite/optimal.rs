@@ -4,7 +4,7 @@
 //! on any shipped path; its search on the extraction itself (the fallback where the sets hold
 //! speeds no motion is extracted through), started above the optimum, comes back to it.
 
-mod common;
+use crate::common;
 
 use redundant_plan::path::HandPath;
 use redundant_plan::planner::{Method, PlannerConfig};

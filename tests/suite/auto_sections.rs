@@ -3,7 +3,7 @@
 //! sections (each arc plus a 10 mm lead), within the 1 mm/s resolution of the speed search, on
 //! every shipped path; its plans pass the independent check.
 
-mod common;
+use crate::common;
 
 use redundant_plan::path::HandPath;
 use redundant_plan::planner::{PlannerConfig, SectionMode};

@@ -1,6 +1,6 @@
 //! The `plan` front end as a user meets it: the default summary, and clear errors with exit 2.
 
-mod common;
+use crate::common;
 
 use std::process::Command;
 

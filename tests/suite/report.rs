@@ -2,7 +2,7 @@
 //! parser: the banner, the per-joint table equal to summary.json, the run's facts, every
 //! figure inline, every link resolving to a file of the folder.
 
-mod common;
+use crate::common;
 
 use common::page;
 use redundant_plan::plan::Plan;

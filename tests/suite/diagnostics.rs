@@ -2,7 +2,7 @@
 //! where (s) and which limit of which joint binds. Each case uses the Table I arm with one limit
 //! cut so that it, and no other, binds on the default path.
 
-mod common;
+use crate::common;
 
 use redundant_plan::path::HandPath;
 use redundant_plan::planner::{plan, PlannerConfig};

@@ -3,7 +3,7 @@
 //! the hand on the path; the gate fails when the servo gains make the loop chatter; an arm
 //! without servo gains is refused by name; the results folder has n joints' columns.
 
-mod common;
+use crate::common;
 
 use common::Rng;
 use redundant_plan::mujoco::{Data, Model, ObjType};

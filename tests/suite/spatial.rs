@@ -3,7 +3,7 @@
 //! down, Sigma . q = Rx), and the torque of its points is MuJoCo's inverse dynamics plus the
 //! friction model, for hand motions along the path.
 
-mod common;
+use crate::common;
 
 use common::Rng;
 use redundant_plan::arm::Elbow;

@@ -1,7 +1,7 @@
 //! Kinematics of src/arm.rs: J against finite differences of forward kinematics, Jdot against
 //! finite differences of J, IK∘FK round trips on both elbow branches, and the hand site in MuJoCo.
 
-mod common;
+use crate::common;
 
 use common::Rng;
 use redundant_plan::arm::{Elbow, Vec2, Vec3};

@@ -1,7 +1,7 @@
 //! The planner on the default path: every method's plan passes the independent check, the check
 //! can fail, proposed beats ra0, the output is deterministic, and the partition is sound.
 
-mod common;
+use crate::common;
 
 use redundant_plan::arm::Arm;
 use redundant_plan::path::HandPath;

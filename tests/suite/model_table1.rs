@@ -1,7 +1,7 @@
 //! models/arm3.xml against the paper's Table I, value by value. This is the only place that
 //! holds Table I's numbers: the code reads the arm from the model.
 
-mod common;
+use crate::common;
 
 fn close(a: f64, b: f64) -> bool {
     (a - b).abs() <= 1e-12 * b.abs().max(1.0)

@@ -14,7 +14,7 @@
 //!
 //! Every motion it finds is a real one (each step the stepper's, the last one by the continuity
 //! of Rv in Ra), so its fastest speed is a lower bound of the optimum; keeping one state per cell makes it pessimistic. Measured on
-//! this corner at margin 0 (`REFERENCE_BISECT=1 cargo test --release --test optimal_reference
+//! this corner at margin 0 (`REFERENCE_BISECT=1 cargo test --release --test suite optimal_reference
 //! -- --nocapture`): reference 0.3375 m/s, optimal 0.3750 m/s; with Rv cells of 0.02 rad/s and
 //! nine fractions it still finds no motion at 0.3740 m/s. So the test holds what a lower bound
 //! can: optimal is not more than TOLERANCE below it (the reference finds nothing faster than
@@ -27,7 +27,7 @@
 //! issue's 0.5 % (before the sets' edges were found at every sample, optimal gave 0.2958 here,
 //! 0.85 % below, and the tolerance was 1.5 %; the earlier 7-9 % shortfall fails either).
 
-mod common;
+use crate::common;
 
 use rayon::prelude::*;
 use redundant_plan::arm::{Arm, Elbow};
@@ -38,10 +38,26 @@ use redundant_plan::planner::{plan, Method, PlannerConfig, Problem, Quiet, RampC
 use std::collections::BTreeMap;
 use std::f64::consts::PI;
 
-/// Rx cells per branch over a full turn (and start states at rest).
-const RX_CELLS: usize = 360;
-/// Rv cell width, rad/s.
-const RV_CELL: f64 = 0.05;
+/// The program's grid: Rx cells per branch over a full turn (and start states at rest), and
+/// the Rv cell width, rad/s.
+#[derive(Clone, Copy)]
+struct Grid {
+    rx_cells: usize,
+    rv_cell: f64,
+}
+
+/// The grid the reference is judged on.
+const FINE: Grid = Grid {
+    rx_cells: 360,
+    rv_cell: 0.05,
+};
+/// A grid 4 x 4 times coarser (more pessimistic: fewer states kept), for the check that the
+/// program works end to end: a motion it finds on this grid is as real as on the fine one, at
+/// a sixteenth of the cost (about 100 s on the fine grid at 85 % of optimal's speed).
+const COARSE: Grid = Grid {
+    rx_cells: 90,
+    rv_cell: 0.2,
+};
 /// How far below the reference optimal may be: the issue's target.
 const TOLERANCE: f64 = 0.005;
 /// Fractions of the admissible Ra interval [F, G] stepped from each state.
@@ -70,10 +86,10 @@ fn config(margin: f64) -> PlannerConfig {
     c
 }
 
-/// The cell of a state: branch, Rx cell (of RX_CELLS over a turn), Rv cell (of width RV_CELL).
-fn cell(e: usize, x: &State) -> (usize, i64, i64) {
-    let rx = (x.rx + PI).rem_euclid(2.0 * PI) / (2.0 * PI) * RX_CELLS as f64;
-    (e, rx.floor() as i64, (x.rv / RV_CELL).floor() as i64)
+/// The cell of a state on `grid`: branch, Rx cell, Rv cell.
+fn cell(grid: Grid, e: usize, x: &State) -> (usize, i64, i64) {
+    let rx = (x.rx + PI).rem_euclid(2.0 * PI) / (2.0 * PI) * grid.rx_cells as f64;
+    (e, rx.floor() as i64, (x.rv / grid.rv_cell).floor() as i64)
 }
 
 /// The states one interval from `node` reaches with each fraction of its admissible Ra.
@@ -139,15 +155,15 @@ fn track(problem: &Problem, sd: f64, a: [f64; 2]) -> Track {
 }
 
 /// Whether a motion from rest to rest at hand speed sd (m/s) with ramps at a_in and a_out
-/// (m/s^2) exists on the grid.
-fn feasible(problem: &Problem, sd: f64, ramps: [f64; 2]) -> bool {
+/// (m/s^2) exists on `grid`.
+fn feasible(problem: &Problem, grid: Grid, sd: f64, ramps: [f64; 2]) -> bool {
     let track = track(problem, sd, ramps);
     let n = track.intervals();
     let steppers = Elbow::BOTH.map(|e| problem.stepper(&track, e));
     let mut layer: Vec<(usize, Node)> = (0..2)
-        .flat_map(|e| (0..RX_CELLS).map(move |i| (e, i)))
+        .flat_map(|e| (0..grid.rx_cells).map(move |i| (e, i)))
         .filter_map(|(e, i)| {
-            let rx = -PI + (i as f64 + 0.5) * 2.0 * PI / RX_CELLS as f64;
+            let rx = -PI + (i as f64 + 0.5) * 2.0 * PI / grid.rx_cells as f64;
             Some((e, steppers[e].node(0, State { rx, rv: 0.0 })?))
         })
         .collect();
@@ -164,7 +180,7 @@ fn feasible(problem: &Problem, sd: f64, ramps: [f64; 2]) -> bool {
         // one state per cell (the first reached, in a fixed order)
         let mut kept: BTreeMap<(usize, i64, i64), (usize, Node)> = BTreeMap::new();
         for (e, c) in reached {
-            kept.entry(cell(e, &c.x)).or_insert((e, c));
+            kept.entry(cell(grid, e, &c.x)).or_insert((e, c));
         }
         layer = kept.into_values().collect();
         if layer.is_empty() {
@@ -192,7 +208,7 @@ fn bisect(problem: &Problem, ramps: [f64; 2]) -> f64 {
     let (mut lo, mut hi) = (0.05, 0.8);
     while hi - lo > 5e-4 {
         let mid = 0.5 * (lo + hi);
-        if feasible(problem, mid, ramps) {
+        if feasible(problem, FINE, mid, ramps) {
             lo = mid;
         } else {
             hi = mid;
@@ -224,14 +240,15 @@ fn no_dense_dynamic_program_finds_a_motion_much_faster_than_optimal() {
         // bisects to 1 mm/s: its boundary lies in [speed, speed + 1 mm/s]) allowed for
         let over = (speed + c.search.resolution) / (1.0 - TOLERANCE);
         assert!(
-            !feasible(&problem, over, ramps),
+            !feasible(&problem, FINE, over, ramps),
             "margin {margin}: the reference finds a motion at {over:.4} m/s, over {:.1} % above \
              optimal's {speed:.4} (+ its resolution)",
             100.0 * TOLERANCE
         );
-        // the reference is no dead search: it finds motions well below optimal's speed
+        // the reference is no dead search: it finds motions well below optimal's speed, even on
+        // the coarse grid
         assert!(
-            feasible(&problem, 0.85 * speed, ramps),
+            feasible(&problem, COARSE, 0.85 * speed, ramps),
             "the reference finds no motion at {:.4} m/s",
             0.85 * speed
         );
