@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
 # The test suite as CI runs it: installs what the build needs, checks formatting and lints,
-# then runs every test (test profile built with optimisation, see Cargo.toml): the library's
-# and the binaries' unit tests, and the integration tests, which are one binary
-# (tests/suite/main.rs), so that one pool of test threads keeps both cores busy.
+# then runs every test (test profile built with optimisation, see Cargo.toml): they are one
+# binary (tests/suite/main.rs; the library and the binaries keep no unit tests, so they are
+# built once), so that one pool of test threads keeps both cores busy.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 cargo fmt --all -- --check
 cargo clippy --all-targets -- -D warnings
-cargo test --lib --bins --tests
+cargo test

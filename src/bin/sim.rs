@@ -49,7 +49,7 @@ struct Cli {
     /// its start key's pose).
     #[arg(long, value_name = "X,Y", default_value = "0.25,0.0", value_parser = parse_point)]
     point: [f64; 2],
-    /// Arm model (MJCF). Default: the plan's own model (as recorded, found relative to the
+    /// Arm model (MJCF or URDF). Default: the plan's own model (as recorded, found relative to the
     /// plan file's folder or a folder above it, or the working folder, checked by its
     /// SHA-256); without a plan, the path's model, else models/arm3.xml.
     #[arg(long)]

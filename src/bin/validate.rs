@@ -37,7 +37,7 @@ struct Cli {
     /// Output plan file (its results go beside it, in a folder of the same name).
     #[arg(short, long, default_value = "results/validated.json")]
     output: PathBuf,
-    /// Arm model (MJCF) [default: the path's own `model`, else models/arm3.xml].
+    /// Arm model (MJCF or URDF) [default: the path's own `model`, else models/arm3.xml].
     #[arg(long)]
     model: Option<PathBuf>,
     /// Planner whose margin is searched (optimal, the fastest, by default; proposed is the

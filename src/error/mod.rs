@@ -177,6 +177,17 @@ pub enum Error {
         /// Joints n.
         joints: usize,
     },
+    /// A chain arm whose joint count the planner is not built for (3 to 7: a task of 2 to 6 of
+    /// the hand's coordinates, one joint more).
+    #[error("the planner is built for chain arms of {lo} to {hi} joints (a task of {} to {} hand coordinates and one redundant joint); this arm has {joints}", lo - 1, hi - 1)]
+    ChainJoints {
+        /// Joints n.
+        joints: usize,
+        /// The joint counts built, lo..=hi.
+        lo: usize,
+        /// See `lo`.
+        hi: usize,
+    },
     /// No configuration of the start key's branch near this point and Rx (the arm follows one
     /// branch, by continuity).
     #[error("no configuration of the start key's branch near s = {s:.4} m, Rx = {rx:.4} rad")]

@@ -32,9 +32,10 @@ pub(crate) use with_planned_joints;
 
 /// The error for a chain arm whose joint count is outside [`CHAIN_JOINTS`].
 pub(crate) fn not_built(robot: &Robot) -> Error {
-    Error::RedundancyDegree {
-        task_rows: robot.task.rows(),
+    Error::ChainJoints {
         joints: robot.chain.dof(),
+        lo: *CHAIN_JOINTS.start(),
+        hi: *CHAIN_JOINTS.end(),
     }
 }
 

@@ -217,16 +217,3 @@ pub fn write_bound(
     .svg(&out[1].path)?;
     write_all(out, &[&csv, &svg])
 }
-
-#[cfg(test)]
-mod tests {
-    use super::csv_text;
-    use std::path::Path;
-
-    #[test]
-    fn csv_fields_are_quoted_where_they_need_it() {
-        let rows = [["a,b", "say \"hi\"", "1.5"], ["plain", "", "-2"]];
-        let text = csv_text(Path::new("t.csv"), &["x", "y", "z"], rows).unwrap_or_default();
-        assert_eq!(text, "x,y,z\n\"a,b\",\"say \"\"hi\"\"\",1.5\nplain,,-2\n");
-    }
-}

@@ -135,3 +135,11 @@ fn a_failing_fig6_run_names_the_joint_over_its_limit() {
     page::links_resolve(&p, &dir);
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn csv_fields_are_quoted_where_they_need_it() {
+    let rows = [["a,b", "say \"hi\"", "1.5"], ["plain", "", "-2"]];
+    let text = redundant_plan::report::csv_text(Path::new("t.csv"), &["x", "y", "z"], rows)
+        .unwrap_or_default();
+    assert_eq!(text, "x,y,z\n\"a,b\",\"say \"\"hi\"\"\",1.5\nplain,,-2\n");
+}

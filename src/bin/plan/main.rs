@@ -47,8 +47,9 @@ struct Cli {
     /// Output plan file.
     #[arg(short, long, default_value = "results/plan.json")]
     output: PathBuf,
-    /// Arm model (MJCF); the single source of truth for the arm [default: models/arm3.xml;
-    /// with --check, the plan's own model, found as `sim` finds it].
+    /// Arm model (MJCF, or a URDF with its sidecar NAME.urdf.toml); the single source of truth
+    /// for the arm [default: models/arm3.xml; with --check, the plan's own model, found as
+    /// `sim` finds it].
     #[arg(long)]
     model: Option<PathBuf>,
     /// How the proposed method partitions the path: manual (arcs plus --lead) or auto (where

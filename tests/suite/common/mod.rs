@@ -5,6 +5,7 @@ pub mod page;
 
 use redundant_plan::arm::{Arm, Vec3};
 use redundant_plan::mujoco::Model;
+use std::collections::BTreeMap;
 use std::path::PathBuf;
 
 /// SplitMix64: small, seeded, reproducible across platforms.
@@ -51,11 +52,24 @@ pub fn checked_speed(
     path: &redundant_plan::path::HandPath,
     config: &redundant_plan::planner::PlannerConfig,
 ) -> f64 {
-    let (_, arm) = load();
-    let planned =
-        redundant_plan::planner::plan(&arm, path, config, &redundant_plan::planner::Quiet).unwrap();
-    redundant_plan::planner::checked_plan(&planned, config, &arm, &model_path(), path).unwrap();
-    planned.speed
+    use std::sync::{Arc, Mutex, OnceLock};
+    // the suite is one binary: tests asking for the same plan (the frame's optimal at the
+    // defaults is asked for by several) share one planning
+    static SPEEDS: Mutex<BTreeMap<String, Arc<OnceLock<f64>>>> = Mutex::new(BTreeMap::new());
+    let key = format!("{:?} {config:?}", path.spec);
+    let cell = SPEEDS
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner)
+        .entry(key)
+        .or_default()
+        .clone();
+    *cell.get_or_init(|| {
+        let (_, arm) = load();
+        let quiet = &redundant_plan::planner::Quiet;
+        let planned = redundant_plan::planner::plan(&arm, path, config, quiet).unwrap();
+        redundant_plan::planner::checked_plan(&planned, config, &arm, &model_path(), path).unwrap();
+        planned.speed
+    })
 }
 
 /// What a binary printed and how it exited.
