@@ -295,6 +295,7 @@ impl OutDir {
     /// exchange, after which `staging` holds the old output (refused and swapped back when
     /// it holds files a run does not write). Public for its tests; [`OutDir::write`] is the
     /// way in.
+    #[doc(hidden)]
     pub fn swap_in(&self, staging: &Path) -> Result<()> {
         use rustix::fs::{renameat_with, RenameFlags, CWD};
         for _ in 0..16 {
@@ -331,6 +332,7 @@ impl OutDir {
     /// hold only a run's files) renamed aside, the new one renamed into place, the old one
     /// removed; when the second rename fails the old one is put back. The destination is absent
     /// for a moment in between. Public for its tests (no file system here lacks the flags).
+    #[doc(hidden)]
     pub fn swap_in_by_renames(&self, staging: &Path) -> Result<()> {
         let parent = folder_of(&self.target);
         let aside = tempfile::Builder::new()

@@ -146,7 +146,8 @@ model_array! {
 
 impl Model {
     /// The model file at `path` as MuJoCo reads it (MJCF, or a URDF as its own reader takes
-    /// it, without what [`urdf`] adds); the caller holds the parser's lock (`LOADING`, in [`Model::from_xml`]).
+    /// it, without what [`super::urdf`] adds); the caller holds the parser's lock (`LOADING`,
+    /// in [`Model::from_xml`]).
     pub(super) fn load_file(path: &Path) -> Result<Model> {
         let load_err = |message: String| Error::ModelLoad {
             path: path.to_path_buf(),
