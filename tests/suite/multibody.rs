@@ -405,3 +405,55 @@ fn the_closed_form_needs_spherical_joints_and_sigma_on_joint_3() {
     let (_, arm3) = load("arm3.xml");
     assert!(Srs::of(&arm3, &[1.0, 1.0, 1.0]).is_none());
 }
+
+#[test]
+fn the_axis_task_frees_the_turn_about_the_nozzle_and_its_jacobian_is_its_errors_rate() {
+    use nalgebra::{Rotation3, Unit, Vector3};
+    use redundant_plan::multibody::robot::Robot;
+    use redundant_plan::multibody::task::{Axis, Task};
+    use redundant_plan::multibody::Frame;
+    let held = Rotation3::from_euler_angles(0.3, -0.2, 0.5).into_inner();
+    let task = Axis::along(&held);
+    let at = |rot| Frame {
+        rot,
+        pos: Vector3::zeros(),
+    };
+    // the hand tilted by theta about e1: the turn back to the held axis is -theta about e1
+    let theta = 0.1;
+    let tilt = Rotation3::from_axis_angle(&Unit::new_normalize(task.e1), theta).into_inner();
+    let e = task.error(&at(tilt * held), &Vector3::zeros());
+    assert!((e[3] + theta).abs() < 1e-12 && e[4].abs() < 1e-12, "{e:?}");
+    // a turn about the nozzle's own axis costs nothing: the task's five entries stay 0
+    let spin = Rotation3::from_axis_angle(&Unit::new_normalize(task.axis), 0.7).into_inner();
+    let e = task.error(&at(spin * held), &Vector3::zeros());
+    assert!(e[..5].iter().all(|v| v.abs() < 1e-12), "{e:?}");
+    // on the UR5e at its start key, holding the nozzle's axis there: the task Jacobian is minus
+    // the rate of the task error (central differences, step 1e-6 rad)
+    let model = Model::from_xml(&common::root().join("models/ur5e.xml")).unwrap();
+    let robot = Robot::from_model(&model).unwrap();
+    let chain = &robot.chain;
+    let q0 = robot.start.clone().unwrap();
+    let p0 = chain.placement(&q0);
+    let hand = chain.hand_frame(&p0);
+    let task = robot.task.held_at(&hand.rot);
+    assert_eq!(task.rows(), 5);
+    let j = chain.task_jacobian(task.as_ref(), &p0);
+    let h = 1e-6;
+    for c in 0..q0.len() {
+        let error_at = |d: f64| {
+            let mut q = q0.clone();
+            q[c] += d;
+            chain.task_error(task.as_ref(), &chain.placement(&q), &hand.pos)
+        };
+        let rate = (error_at(h) - error_at(-h)) / (2.0 * h);
+        for r in 0..5 {
+            assert!(
+                (rate[r] + j[(r, c)]).abs() < 1e-6,
+                "joint {} row {r}: -de/dq {} vs J {}",
+                c + 1,
+                -rate[r],
+                j[(r, c)]
+            );
+        }
+    }
+}
