@@ -472,3 +472,70 @@ fn no_top_level_module_depends_on_itself_through_others() {
     let found = cycles(&deps);
     assert!(found.is_empty(), "top-level module cycles: {found:?}");
 }
+
+/// Whether `code` has `word` as a whole identifier.
+fn has_word(code: &str, word: &str) -> bool {
+    let ident = |c: char| c.is_alphanumeric() || c == '_';
+    code.match_indices(word).any(|(i, _)| {
+        let before = code[..i].chars().next_back().is_none_or(|c| !ident(c));
+        let after = code[i + word.len()..]
+            .chars()
+            .next()
+            .is_none_or(|c| !ident(c));
+        before && after
+    })
+}
+
+/// The files outside the arms' own modules (`arm` and `redundancy`: the Table I arm;
+/// `multibody`: the chain; `robot`: the front door) that still name a concrete arm type (the
+/// Table I arm's `Arm`, the chain's `multibody::robot::Robot`): the twin stacks of issue 24,
+/// not taken apart yet. The list may only shrink: a new file naming an arm fails, and so does
+/// a listed one that no longer does (take it off the list).
+const STILL_NAMING_AN_ARM: [&str; 12] = [
+    "bin/sim.rs",
+    "path.rs",
+    "plan/check.rs",
+    "planner/bound.rs",
+    "planner/mod.rs",
+    "planner/model.rs",
+    "planner/problem.rs",
+    "planner/spatial.rs",
+    "planner/step.rs",
+    "sim/arm.rs",
+    "sim/scenario.rs",
+    "sim/self_motion.rs",
+];
+
+#[test]
+fn below_the_robot_module_only_the_listed_files_name_a_concrete_arm() {
+    assert!(has_word("use a::Arm;", "Arm") && !has_word("ArmModel SimArm", "Arm"));
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    // the library's files and the binaries' (crates of their own, but code all the same)
+    let mut files = Vec::new();
+    rust_files(&src, &mut files);
+    let mut dirs = vec![src.join("bin")];
+    while let Some(dir) = dirs.pop() {
+        for e in std::fs::read_dir(&dir).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                dirs.push(p);
+            } else if p.extension().is_some_and(|x| x == "rs") {
+                files.push(p);
+            }
+        }
+    }
+    let own = ["arm.rs", "redundancy.rs", "multibody/", "robot/"];
+    let mut naming: Vec<String> = files
+        .iter()
+        .map(|f| f.strip_prefix(&src).unwrap().to_string_lossy().into_owned())
+        .filter(|rel| !own.iter().any(|o| rel.starts_with(o)))
+        .filter(|rel| {
+            let code = code_of(&std::fs::read_to_string(src.join(rel)).unwrap());
+            let chain_robot = code.contains("multibody::robot::Robot")
+                || (code.contains("multibody::robot::{") && has_word(&code, "Robot"));
+            has_word(&code, "Arm") || chain_robot
+        })
+        .collect();
+    naming.sort();
+    assert_eq!(naming, STILL_NAMING_AN_ARM, "files naming a concrete arm");
+}
