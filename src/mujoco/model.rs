@@ -83,7 +83,23 @@ pub(super) unsafe fn slice<'a, T>(ptr: *const T, len: usize) -> &'a [T] {
 
 macro_rules! model_array {
     ($(#[$doc:meta] $name:ident : $ty:ty, $count:ident, $width:expr;)*) => {
-        impl Model {
+        /// MuJoCo's error message in `buf` (zeroed before MuJoCo wrote into it), on one line: its
+/// message may span several.
+pub(super) fn message_in(buf: &[c_char]) -> String {
+    if buf.last() != Some(&0) {
+        return String::from("(unterminated message)");
+    }
+    // SAFETY: `buf` ends with a NUL (checked above), so the message is NUL-terminated inside it.
+    let msg = unsafe { CStr::from_ptr(buf.as_ptr()) }.to_string_lossy();
+    let lines: Vec<&str> = msg
+        .lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty())
+        .collect();
+    lines.join("; ").replace(":; ", ": ")
+}
+
+impl Model {
             $(
                 #[$doc]
                 pub fn $name(&self) -> &[$ty] {
@@ -179,16 +195,7 @@ impl Model {
             )
         };
         if ptr.is_null() {
-            // SAFETY: MuJoCo writes a NUL-terminated message into `buf` (zeroed beforehand).
-            let msg = unsafe { CStr::from_ptr(buf.as_ptr()) }.to_string_lossy();
-            // one line: MuJoCo's message may span several
-            let one_line: Vec<&str> = msg
-                .lines()
-                .map(str::trim)
-                .filter(|l| !l.is_empty())
-                .collect();
-            let joined = one_line.join("; ").replace(":; ", ": ");
-            return Err(load_err(joined));
+            return Err(load_err(message_in(&buf)));
         }
         Ok(Model { ptr })
     }
@@ -245,6 +252,20 @@ impl Model {
         // SAFETY: the model is valid and `cname` NUL-terminated.
         let id = unsafe { ffi::mj_name2id(self.ptr, kind.raw(), cname.as_ptr()) };
         usize::try_from(id).ok()
+    }
+
+    /// Name of object `id` of `kind`, or `None` when it has none (or there is no such object).
+    pub fn id2name(&self, kind: ObjType, id: usize) -> Option<String> {
+        let id = i32::try_from(id).ok()?;
+        // SAFETY: the model is valid; MuJoCo returns null (also for an id out of range) or a
+        // NUL-terminated name it owns for the model's lifetime.
+        let ptr = unsafe { ffi::mj_id2name(self.ptr, kind.raw(), id) };
+        // SAFETY: non-null, NUL-terminated (above), read before the model can be dropped.
+        (!ptr.is_null()).then(|| {
+            unsafe { CStr::from_ptr(ptr) }
+                .to_string_lossy()
+                .into_owned()
+        })
     }
 
     /// The custom `<text name=... data=...>` field's data, or `None` when it is absent or not

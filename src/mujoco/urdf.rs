@@ -6,7 +6,10 @@
 //! the `urdf-rs` crate; MuJoCo drops them). The MJCF made of these is what the tool loads.
 //! Geoms and meshes are left out (contact is off and the masses are the URDF's inertials).
 
-use super::{ffi, model::Model};
+use super::{
+    ffi,
+    model::{Model, ObjType},
+};
 use crate::error::{Error, Result};
 use serde::Deserialize;
 use std::ffi::CString;
@@ -96,13 +99,7 @@ pub(super) fn load(path: &Path) -> Result<Model> {
         }
     }
     let edited = assemble(&mjcf, &sidecar, &limits, &names).map_err(refuse)?;
-    let file = tempfile::Builder::new()
-        .suffix(".xml")
-        .tempfile()
-        .map_err(|source| Error::Io {
-            path: std::env::temp_dir(),
-            source,
-        })?;
+    let file = temp_xml()?;
     std::fs::write(file.path(), edited).map_err(|source| Error::Io {
         path: file.path().to_path_buf(),
         source,
@@ -114,36 +111,30 @@ pub(super) fn load(path: &Path) -> Result<Model> {
 fn joint_names(model: &Model) -> Result<Vec<String>> {
     (0..model.njnt())
         .map(|j| {
-            joint_name(model, j).ok_or_else(|| Error::ModelField {
-                field: format!("joint {}", j + 1),
-                reason: "has no name: a URDF joint always has one".into(),
-            })
+            model
+                .id2name(ObjType::Joint, j)
+                .ok_or_else(|| Error::ModelField {
+                    field: format!("joint {}", j + 1),
+                    reason: "has no name: a URDF joint always has one".into(),
+                })
         })
         .collect()
 }
 
-/// The name of joint `j`, or `None` when it has none.
-fn joint_name(model: &Model, j: usize) -> Option<String> {
-    let id = i32::try_from(j).ok()?;
-    // SAFETY: the model is valid; MuJoCo returns null or a NUL-terminated name it owns.
-    let ptr = unsafe { ffi::mj_id2name(model.ptr, ffi::mjOBJ_JOINT as i32, id) };
-    // SAFETY: non-null names are NUL-terminated and live as long as the model.
-    (!ptr.is_null()).then(|| {
-        unsafe { std::ffi::CStr::from_ptr(ptr) }
-            .to_string_lossy()
-            .into_owned()
-    })
-}
-
-/// The MJCF MuJoCo keeps of the model it loaded last (the URDF just read), as text.
-fn last_xml(urdf: &Path) -> Result<String> {
-    let out = tempfile::Builder::new()
+/// A new temporary `.xml` file (removed when dropped).
+fn temp_xml() -> Result<tempfile::NamedTempFile> {
+    tempfile::Builder::new()
         .suffix(".xml")
         .tempfile()
         .map_err(|source| Error::Io {
             path: std::env::temp_dir(),
             source,
-        })?;
+        })
+}
+
+/// The MJCF MuJoCo keeps of the model it loaded last (the URDF just read), as text.
+fn last_xml(urdf: &Path) -> Result<String> {
+    let out = temp_xml()?;
     let load_err = |message: String| Error::ModelLoad {
         path: urdf.to_path_buf(),
         message,
@@ -163,8 +154,7 @@ fn last_xml(urdf: &Path) -> Result<String> {
         )
     };
     if ok == 0 {
-        // SAFETY: MuJoCo writes a NUL-terminated message into `buf` (zeroed beforehand).
-        let msg = unsafe { std::ffi::CStr::from_ptr(buf.as_ptr()) }.to_string_lossy();
+        let msg = super::model::message_in(&buf);
         return Err(load_err(format!("could not write it as MJCF: {msg}")));
     }
     std::fs::read_to_string(out.path()).map_err(|source| Error::Io {
