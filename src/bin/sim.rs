@@ -6,8 +6,6 @@ use redundant_plan::mujoco::Model;
 use redundant_plan::multibody::robot::Robot;
 use redundant_plan::output::{OutDir, OutFile};
 use redundant_plan::path::HandPath;
-use redundant_plan::plan::check::check_consistency;
-use redundant_plan::plan::spatial_check::check_spatial;
 use redundant_plan::plan::Plan;
 use redundant_plan::planner::{self, PlannerConfig};
 use redundant_plan::report::progress::SpeedProgress;
@@ -222,7 +220,7 @@ fn run(cli: &Cli) -> Result<ExitCode, Error> {
     };
     let arm = SimArm::from_model(&model, plan.path.frame)?;
     let config = config.for_arm_from(&arm, cli.config.as_deref())?;
-    consistent(&plan, &arm, &model_file).map_err(|e| Error::InFile {
+    consistent(&plan, &model, &model_file).map_err(|e| Error::InFile {
         path: plan_file.clone(),
         source: Box::new(e),
     })?;
@@ -232,14 +230,11 @@ fn run(cli: &Cli) -> Result<ExitCode, Error> {
     Ok(gate(&arm.torque_limit, summary.failure))
 }
 
-/// An inconsistent plan is refused (exit 2): for the Table I arm by the check's consistency
-/// part (its limits are what the simulation judges), for other arms by the whole MuJoCo check
-/// (`plan::spatial_check`, limits included).
-fn consistent(plan: &Plan, arm: &SimArm, model_file: &Path) -> Result<(), Error> {
-    match arm.planar_arm() {
-        Some(arm) => check_consistency(plan, arm, model_file).map(|_| ()),
-        None => check_spatial(plan, model_file).map(|_| ()),
-    }
+/// An inconsistent plan is refused (exit 2) by the check's consistency part (its limits are
+/// what the simulation judges).
+fn consistent(plan: &Plan, model: &Model, model_file: &Path) -> Result<(), Error> {
+    let robot = redundant_plan::robot::load(model)?;
+    robot.check_consistency(plan, model_file).map(|_| ())
 }
 
 /// The fig6 scenario: the hand held still at --point (the Table I arm) or at the start key's

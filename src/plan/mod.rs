@@ -2,7 +2,6 @@
 //! writes and the simulator reads. Arrays are per sample, sample k at t = k dt.
 
 pub mod check;
-pub mod spatial_check;
 
 use crate::error::{Error, Result};
 use crate::output::OutFile;

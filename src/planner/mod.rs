@@ -42,6 +42,7 @@ use motion::{Found, Generated, Motion};
 pub use problem::Problem;
 pub use progress::{Progress, Quiet};
 use std::path::Path;
+use std::sync::Arc;
 pub use stop::{Binding, Failure, Stop};
 
 /// A planned motion and how it was found.
@@ -178,12 +179,12 @@ impl<V: std::ops::Index<usize, Output = f64>> Planned<V> {
 pub fn checked_plan(
     planned: &Planned,
     config: &PlannerConfig,
-    arm: &Arm,
     model_file: &Path,
     path: &HandPath,
 ) -> Result<(Plan, CheckReport)> {
     let plan = planned.plan_file(config, model_file, path)?;
-    let report = check(&plan, arm, model_file)?;
+    let task = crate::multibody::task::Planar;
+    let report = check(&plan, model_file, Some(Arc::new(task)))?;
     Ok((plan, report))
 }
 
@@ -206,21 +207,21 @@ where
 }
 
 /// The plan file of an N-joint arm's planned motion once it has passed the independent check
-/// by MuJoCo ([`crate::plan::spatial_check`]), with the check's report.
+/// by MuJoCo ([`crate::plan::check`], the model's task), with the check's report.
 pub fn checked_plan_spatial<const N: usize>(
     planned: &Planned<nalgebra::SVector<f64, N>>,
     config: &PlannerConfig,
     model_file: &Path,
     path: &HandPath,
-) -> Result<(Plan, crate::plan::spatial_check::SpatialReport)> {
+) -> Result<(Plan, CheckReport)> {
     let plan = planned.plan_file(config, model_file, path)?;
-    let report = crate::plan::spatial_check::check_spatial(&plan, model_file)?;
+    let report = check(&plan, model_file, None)?;
     Ok((plan, report))
 }
 
 /// Plans `path` on the chain arm `robot` (any joint count in [`spatial::CHAIN_JOINTS`]) with
 /// `config`'s method and checks the plan by MuJoCo against `model_file`
-/// ([`crate::plan::spatial_check::check_spatial_with`], the hand judged by the robot's task):
+/// ([`crate::plan::check::check`], the hand judged by the robot's task):
 /// the plan file and the check's report.
 pub fn checked_plan_chain(
     robot: &crate::multibody::robot::Robot,
@@ -228,14 +229,14 @@ pub fn checked_plan_chain(
     config: &PlannerConfig,
     model_file: &Path,
     progress: &dyn Progress,
-) -> Result<(Plan, crate::plan::spatial_check::SpatialReport)> {
+) -> Result<(Plan, CheckReport)> {
     spatial::with_planned_joints!(
         robot.chain.dof(),
         N => {
             let planned = plan_spatial::<N>(robot, path, config, progress)?;
             let plan = planned.plan_file(config, model_file, path)?;
             let task = Some(robot.task.clone());
-            let report = crate::plan::spatial_check::check_spatial_with(&plan, model_file, task)?;
+            let report = check(&plan, model_file, task)?;
             Ok((plan, report))
         },
         Err(spatial::not_built(robot))

@@ -1,36 +1,24 @@
 //! Any serial chain with one redundant DOF behind [`Robot`] (3 to 7 joints; a planar, pose or
 //! axis task, or the caller's own): the chain planner at the arm's joint count, and the check
-//! by MuJoCo alone (`plan::spatial_check`).
+//! by MuJoCo alone (`plan::check`).
 
-use super::interface::{Checked, Robot};
+use super::interface::Robot;
 use crate::error::Result;
 use crate::multibody::placed::PlacedRobot;
 use crate::multibody::robot::Robot as Chain;
+use crate::multibody::task::Task;
 use crate::path::HandPath;
-use crate::plan::spatial_check::{check_spatial_with, SpatialReport};
+use crate::plan::check::CheckReport;
 use crate::plan::Plan;
 use crate::planner::bound::BoundPoint;
 use crate::planner::optimal::profile::ProfilePoint;
 use crate::planner::{bound_chain, checked_plan_chain, profile_chain, PlannerConfig, Progress};
 use std::path::Path;
+use std::sync::Arc;
 
 /// A chain arm read from its model.
 #[derive(Debug, Clone)]
 pub struct ChainArm(pub Chain);
-
-/// What the check by MuJoCo measured.
-fn checked(r: SpatialReport) -> Checked {
-    Checked {
-        path_deviation_m: r.path_deviation_m,
-        orientation_error_rad: Some(r.orientation_error_rad),
-        speed_error: r.speed_error,
-        tau_error: r.tau_error,
-        torque_ratio: r.torque_ratio.clone(),
-        interval_torque_ratio: None,
-        velocity_ratio: r.velocity_ratio.clone(),
-        report: serde_json::to_value(&r).unwrap_or_default(),
-    }
-}
 
 impl Robot for ChainArm {
     fn joints(&self) -> usize {
@@ -42,12 +30,11 @@ impl Robot for ChainArm {
         config: &PlannerConfig,
         model_file: &Path,
         progress: &dyn Progress,
-    ) -> Result<(Plan, Checked)> {
-        let (plan, report) = checked_plan_chain(&self.0, path, config, model_file, progress)?;
-        Ok((plan, checked(report)))
+    ) -> Result<(Plan, CheckReport)> {
+        checked_plan_chain(&self.0, path, config, model_file, progress)
     }
-    fn check(&self, plan: &Plan, model_file: &Path) -> Result<Checked> {
-        check_spatial_with(plan, model_file, Some(self.0.task.clone())).map(checked)
+    fn task(&self) -> Arc<dyn Task> {
+        self.0.task.clone()
     }
     fn bound(&self, path: &HandPath, margin: f64, ds: f64) -> Result<Vec<BoundPoint>> {
         bound_chain(&self.0, path, margin, ds)

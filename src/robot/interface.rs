@@ -1,35 +1,15 @@
-//! The trait every arm is planned through ([`Robot`]) and what its check reports
-//! ([`Checked`]).
+//! The trait every arm is planned through ([`Robot`]).
 
 use crate::error::Result;
+use crate::multibody::task::Task;
 use crate::path::HandPath;
+use crate::plan::check::{check, check_consistency, CheckReport};
 use crate::plan::Plan;
 use crate::planner::bound::BoundPoint;
 use crate::planner::optimal::profile::ProfilePoint;
 use crate::planner::{PlannerConfig, Progress};
 use std::path::Path;
-
-/// What the independent check of a plan measured, for any arm.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
-pub struct Checked {
-    /// Max hand distance from the path, m.
-    pub path_deviation_m: f64,
-    /// Max turn of the hand from the orientation its task holds, rad (`None`: the check of
-    /// the Table I arm, whose task holds none).
-    pub orientation_error_rad: Option<f64>,
-    /// Max relative hand-speed error in the path phase.
-    pub speed_error: f64,
-    /// Max |plan tau - recomputed tau|, N m.
-    pub tau_error: f64,
-    /// Peak |tau| / limit per joint at the samples (n).
-    pub torque_ratio: Vec<f64>,
-    /// Peak |tau| / limit per joint inside the intervals (n), where the check judges them.
-    pub interval_torque_ratio: Option<Vec<f64>>,
-    /// Peak |qd| / qd_lim per joint (n).
-    pub velocity_ratio: Vec<f64>,
-    /// The check's whole report (its own fields), as `plan --check` prints it.
-    pub report: serde_json::Value,
-}
+use std::sync::Arc;
 
 /// An arm with one redundant DOF as the commands use it.
 pub trait Robot: std::fmt::Debug + Sync {
@@ -44,9 +24,18 @@ pub trait Robot: std::fmt::Debug + Sync {
         config: &PlannerConfig,
         model_file: &Path,
         progress: &dyn Progress,
-    ) -> Result<(Plan, Checked)>;
+    ) -> Result<(Plan, CheckReport)>;
+    /// The task the hand follows (planar, pose, axis or the model's own), as the check
+    /// judges it.
+    fn task(&self) -> Arc<dyn Task>;
     /// The independent check of a plan file against `model_file` (`plan --check`).
-    fn check(&self, plan: &Plan, model_file: &Path) -> Result<Checked>;
+    fn check(&self, plan: &Plan, model_file: &Path) -> Result<CheckReport> {
+        check(plan, model_file, Some(self.task()))
+    }
+    /// The check's consistency part alone (the limits are what a simulation judges).
+    fn check_consistency(&self, plan: &Plan, model_file: &Path) -> Result<CheckReport> {
+        check_consistency(plan, model_file, Some(self.task()))
+    }
     /// The pointwise upper bound on the speed along `path` every `ds` m, under the planning
     /// limits with `margin` (`plan --bound`).
     fn bound(&self, path: &HandPath, margin: f64, ds: f64) -> Result<Vec<BoundPoint>>;

@@ -11,7 +11,8 @@ pub mod interface;
 pub mod summary;
 pub mod table1;
 
-pub use interface::{Checked, Robot};
+pub use crate::plan::check::CheckReport;
+pub use interface::Robot;
 
 use crate::arm::Arm;
 use crate::error::Result;

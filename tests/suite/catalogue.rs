@@ -412,7 +412,7 @@ fn catalogue() -> Vec<Case> {
             "sim",
             &["e.json", "--model", M, "--out", "run"],
             &[("e.json", "EDIT_SIGMA")],
-            "unsupported Sigma",
+            "Rx, Rv inconsistent with q, qd",
         ),
         case(
             "sim: another model",

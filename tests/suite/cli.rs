@@ -107,28 +107,34 @@ fn plan_text_with(
 }
 
 #[test]
-fn untrackable_paths_end_with_exit_2_naming_s_and_why() {
+fn a_path_beyond_reach_ends_with_exit_2_and_a_0_2_mm_corner_is_planned() {
     let dir = temp("untrackable");
-    let cases = [
-        // beyond the outer reach half-way along
-        (
-            r#"{"start": [0.35, 0.0], "heading_deg": 0, "segments": [{"line": 0.1}]}"#,
-            "at s = 0.05",
-        ),
-        // a 0.2 mm corner: planned, but passed in 4 samples; the check says why it refuses it
-        (
-            r#"{"start": [0.25, 0], "heading_deg": 0, "segments": [{"line": 0.02},
-                {"arc": {"radius": 0.0002, "angle_deg": 90}}, {"line": 0.02}]}"#,
-            "on an arc of radius 0.20 mm passed in",
-        ),
-    ];
-    for (i, (text, want)) in cases.iter().enumerate() {
-        let (out, out_file) = plan_text(&dir, i, text);
-        assert_eq!(out.status.code(), Some(2), "{text}");
-        let err = String::from_utf8_lossy(&out.stderr);
-        assert!(err.contains(want), "{err}");
-        assert!(!out_file.exists(), "no plan is written on failure");
-    }
+    // beyond the outer reach half-way along
+    let text = r#"{"start": [0.35, 0.0], "heading_deg": 0, "segments": [{"line": 0.1}]}"#;
+    let (out, out_file) = plan_text(&dir, 0, text);
+    assert_eq!(out.status.code(), Some(2), "{text}");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("at s = 0.05"), "{err}");
+    assert!(!out_file.exists(), "no plan is written on failure");
+    // a 0.2 mm corner, passed in 4 samples (0.0817 m/s): the check allows the trapezoid rule
+    // its own error on the turn, and the harness follows it (sim: 0.945 tau_lim, the hand within
+    // 0.066 mm, measured)
+    let text = r#"{"start": [0.25, 0], "heading_deg": 0, "segments": [{"line": 0.02},
+        {"arc": {"radius": 0.0002, "angle_deg": 90}}, {"line": 0.02}]}"#;
+    let (out, out_file) = plan_text(&dir, 1, text);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let check = plan(&["--check", out_file.to_str().unwrap()]);
+    assert_eq!(
+        check.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&check.stderr)
+    );
 }
 
 #[test]

@@ -196,7 +196,7 @@ fn small_plan(arm: &Arm) -> Plan {
         redundant_plan::planner::plan(arm, &path, &config, &redundant_plan::planner::Quiet)
             .unwrap();
     let (plan, _) =
-        redundant_plan::planner::checked_plan(&planned, &config, arm, &common::model_path(), &path)
+        redundant_plan::planner::checked_plan(&planned, &config, &common::model_path(), &path)
             .unwrap();
     plan
 }
@@ -261,8 +261,12 @@ fn mutated_paths_plans_and_settings_are_accepted_or_refused_in_one_line() {
                 let p = Plan::from_json(&m, "fuzz").map_err(|e| e.to_string())?;
                 if checked < 300 && p != plan {
                     checked += 1;
-                    redundant_plan::plan::check::check_consistency(&p, &arm, &model)
-                        .map_err(|e| e.to_string())?;
+                    redundant_plan::plan::check::check_consistency(
+                        &p,
+                        &model,
+                        Some(common::planar()),
+                    )
+                    .map_err(|e| e.to_string())?;
                 }
                 Ok(())
             },

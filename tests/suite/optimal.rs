@@ -125,7 +125,7 @@ fn the_search_on_extraction_finds_the_fastest_extracted_speed_below_a_failed_one
         sections: sections::whole(&path),
         stats: Default::default(),
     };
-    checked_plan(&planned, &settings, &arm, &common::model_path(), &path)
+    checked_plan(&planned, &settings, &common::model_path(), &path)
         .expect("the motion passes the independent check");
     // nothing extracted down to its floor (half the failed speed, above the optimum): the
     // search gives up, infeasible

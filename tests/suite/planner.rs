@@ -6,8 +6,8 @@ use crate::common;
 use redundant_plan::arm::Arm;
 use redundant_plan::path::HandPath;
 use redundant_plan::plan::Phase;
+use redundant_plan::plan::Plan;
 use redundant_plan::plan::SectionKind;
-use redundant_plan::plan::{check::check, Plan};
 use redundant_plan::planner::sections::partition;
 use redundant_plan::planner::Quiet;
 use redundant_plan::planner::{plan, Method, PlannerConfig};
@@ -39,9 +39,8 @@ fn plans() -> &'static [(Method, Plan); 3] {
 
 #[test]
 fn every_method_plans_a_motion_that_passes_the_check() {
-    let (arm, _) = setup();
     for (method, p) in plans() {
-        let r = check(p, &arm, &common::model_path()).unwrap_or_else(|e| panic!("{method:?}: {e}"));
+        let r = common::check(p).unwrap_or_else(|e| panic!("{method:?}: {e}"));
         assert!(
             p.hand_speed >= 0.15,
             "{method:?} reached only {} m/s",
@@ -136,7 +135,6 @@ fn a_start_at_rest_in_rv_is_not_always_reachable_by_a_ramp() {
 
 #[test]
 fn the_check_fails_on_perturbed_plans() {
-    let (arm, _) = setup();
     let good = &plans()[0].1;
     let k = good.len() / 2;
     // a perturbed q is caught by the finite differences of the interval before it, or as the
@@ -182,29 +180,30 @@ fn the_check_fails_on_perturbed_plans() {
         (disordered, vec!["phases out of order"]),
         (bad_rx, vec!["Rx, Rv inconsistent with q, qd"]),
         (bad_rv, vec!["Rx, Rv inconsistent with q, qd"]),
-        (other_sigma, vec!["unsupported Sigma"]),
+        (other_sigma, vec!["Rx, Rv inconsistent with q, qd"]),
         (steep_ramp, vec!["hand speed off the ramp's trapezoid"]),
         (soft_stop, vec!["hand speed off the ramp's trapezoid"]),
-        (bad_q, vec!["hand off the path", "qd inconsistent with q"]),
-        (bad_qd, vec!["qd inconsistent", "hand speed not constant"]),
+        (bad_q, vec!["hand off the path", "q does not integrate qd"]),
+        (
+            bad_qd,
+            vec!["does not integrate", "hand speed not constant"],
+        ),
         (bad_tau, vec!["planned torque differs"]),
         (over, vec!["torque limit"]),
     ];
     for (plan, want) in cases {
-        let err = check(&plan, &arm, &common::model_path())
-            .expect_err(want[0])
-            .to_string();
+        let err = common::check(&plan).expect_err(want[0]).to_string();
         assert!(want.iter().any(|w| err.contains(w)), "{err}");
     }
     let mut nan = good.clone();
     nan.rv[3] = f64::NAN;
-    assert!(check(&nan, &arm, &common::model_path())
+    assert!(common::check(&nan)
         .unwrap_err()
         .to_string()
         .contains("not finite"));
     let mut short = good.clone();
     short.tau.pop();
-    assert!(check(&short, &arm, &common::model_path())
+    assert!(common::check(&short)
         .unwrap_err()
         .to_string()
         .contains("plan tau: has"));

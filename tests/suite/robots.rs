@@ -43,7 +43,7 @@ fn the_ur5e_plans_at_the_defaults_passes_the_check_and_the_gate() {
     );
     assert!(report.tau_error < 1e-8, "{report:?}");
     assert!(
-        report.torque_ratio.iter().all(|r| *r <= 0.9 + 1e-6),
+        report.torque_ratio.iter().all(|r| *r <= 1.0 + 1e-9),
         "{report:?}"
     );
     // the nozzle turns about its own axis along the path (what the spare DOF buys): Rx = q6

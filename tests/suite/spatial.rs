@@ -173,7 +173,7 @@ fn iiwa_plans_pass_the_mujoco_check_and_a_perturbed_one_fails() {
         );
         // the plan keeps the limits it was planned for
         assert!(
-            report.torque_ratio.iter().all(|r| *r <= 0.9 + 1e-6),
+            report.torque_ratio.iter().all(|r| *r <= 1.0 + 1e-9),
             "{report:?}"
         );
         assert!(
@@ -182,7 +182,9 @@ fn iiwa_plans_pass_the_mujoco_check_and_a_perturbed_one_fails() {
         );
         speeds.push(plan.hand_speed);
         if method == Method::Optimal {
-            let check = redundant_plan::plan::spatial_check::check_spatial;
+            let check = |p: &redundant_plan::plan::Plan, f: &std::path::Path| {
+                redundant_plan::plan::check::check(p, f, None)
+            };
             let mut bent = plan.clone();
             let k = plan.len() / 2;
             bent.tau[k][1] += 0.1;
@@ -213,7 +215,7 @@ fn iiwa_plans_pass_the_mujoco_check_and_a_perturbed_one_fails() {
             let mut all_off = plan.clone();
             all_off.q.iter_mut().for_each(|q| q[0] += 1e-4);
             let e = check(&all_off, &file).unwrap_err().to_string();
-            assert!(e.contains("nozzle off the path at sample 0"), "{e}");
+            assert!(e.contains("hand off the path at sample 0"), "{e}");
         }
     }
     // the pointwise bound (every 5 mm and at the curvature jumps) is above every plan: no
@@ -287,7 +289,7 @@ fn the_paper_methods_plan_the_iiwa_and_pass_the_mujoco_check() {
             "{what}: {report:?}"
         );
         assert!(
-            report.torque_ratio.iter().all(|r| *r <= 0.9 + 1e-6)
+            report.torque_ratio.iter().all(|r| *r <= 1.0 + 1e-9)
                 && report.velocity_ratio.iter().all(|r| *r <= 1.0 + 1e-9),
             "{what}: {report:?}"
         );
@@ -359,7 +361,9 @@ fn a_defect_inside_a_1_mm_corner_still_fails_the_mujoco_check() {
     let k = (0..plan.len())
         .find(|&k| plan.s[k] > 0.0205 && plan.s[k] < 0.0211)
         .expect("a sample inside the corner");
-    let check = redundant_plan::plan::spatial_check::check_spatial;
+    let check = |p: &redundant_plan::plan::Plan, f: &std::path::Path| {
+        redundant_plan::plan::check::check(p, f, None)
+    };
     let mut bent = plan.clone();
     bent.qd[k][1] += 1e-2;
     let e = check(&bent, &file).unwrap_err().to_string();

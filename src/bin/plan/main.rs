@@ -11,7 +11,7 @@ use redundant_plan::planner::RampConfig;
 use redundant_plan::planner::SearchConfig;
 use redundant_plan::planner::{self, Method, PlannerConfig};
 use redundant_plan::report::progress::SpeedProgress;
-use redundant_plan::robot::{self, Checked, Robot};
+use redundant_plan::robot::{self, CheckReport, Robot};
 use redundant_plan::{report, Error};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -172,7 +172,7 @@ struct Planned {
     plan: Plan,
     /// Planning time, s.
     secs: f64,
-    report: Checked,
+    report: CheckReport,
 }
 
 /// Plans and checks.
@@ -188,7 +188,7 @@ fn plan_one(cli: &Cli, arm: &dyn Robot, path: &HandPath, method: Method) -> Resu
     Ok(Planned { plan, secs, report })
 }
 
-fn print_summary(plan: &Plan, secs: f64, r: &Checked, out: &std::path::Path) {
+fn print_summary(plan: &Plan, secs: f64, r: &CheckReport, out: &std::path::Path) {
     let stats = &plan.stats;
     println!(
         "method {}: {:.4} m/s constant hand speed, planned in {:.2} s ({} joints)",
@@ -219,22 +219,15 @@ fn print_summary(plan: &Plan, secs: f64, r: &Checked, out: &std::path::Path) {
         let each: Vec<String> = v.iter().map(|x| format!("{x:.3}")).collect();
         each.join(" / ")
     };
-    let turn = r
-        .orientation_error_rad
-        .map(|e| format!(", orientation error {e:.1e} rad"))
-        .unwrap_or_default();
     println!(
-        "  check passed: path deviation {:.2e} m{turn}, speed error {:.1e}, tau error {:.1e} N m",
-        r.path_deviation_m, r.speed_error, r.tau_error
+        "  check passed: path deviation {:.2e} m, orientation error {:.1e} rad, speed error \
+         {:.1e}, tau error {:.1e} N m",
+        r.path_deviation_m, r.orientation_error_rad, r.speed_error, r.tau_error
     );
-    let inside = r
-        .interval_torque_ratio
-        .as_ref()
-        .map(|v| format!(", intervals {}", ratio(v)))
-        .unwrap_or_default();
     println!(
-        "  peak |tau|/limit per joint: samples {}{inside}",
-        ratio(&r.torque_ratio)
+        "  peak |tau|/limit per joint: samples {}, intervals {}",
+        ratio(&r.torque_ratio),
+        ratio(&r.interval_torque_ratio)
     );
     println!("  peak |qd|/limit per joint: {}", ratio(&r.velocity_ratio));
     println!(
@@ -294,10 +287,10 @@ fn model_of(cli: &Cli, path: &HandPath) -> PathBuf {
 fn run_check(cli: &Cli, file: &Path) -> Result<ExitCode, Error> {
     let plan = Plan::read(file)?;
     let model = plan.locate_model(file, cli.model.as_deref())?;
-    // the Table I arm's plans by its check, any other arm's by MuJoCo alone
+    // by MuJoCo alone, the hand judged by the arm's task
     let report = robot::load_file(&model)?
         .check(&plan, &model)
-        .and_then(|r| json(&r.report));
+        .and_then(|r| json(&r));
     Ok(match report {
         Ok(r) => {
             println!(

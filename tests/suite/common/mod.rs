@@ -67,7 +67,7 @@ pub fn checked_speed(
         let (_, arm) = load();
         let quiet = &redundant_plan::planner::Quiet;
         let planned = redundant_plan::planner::plan(&arm, path, config, quiet).unwrap();
-        redundant_plan::planner::checked_plan(&planned, config, &arm, &model_path(), path).unwrap();
+        redundant_plan::planner::checked_plan(&planned, config, &model_path(), path).unwrap();
         planned.speed
     })
 }
@@ -201,4 +201,17 @@ pub fn scratch(paths: &[(&str, String)]) -> tempfile::TempDir {
         std::fs::write(work.join("paths").join(name), text).unwrap();
     }
     dir
+}
+
+/// The independent check of a Table I arm's plan against models/arm3.xml, the hand judged by
+/// the planar task.
+pub fn check(
+    plan: &redundant_plan::plan::Plan,
+) -> Result<redundant_plan::plan::check::CheckReport, redundant_plan::Error> {
+    redundant_plan::plan::check::check(plan, &model_path(), Some(planar()))
+}
+
+/// The Table I arm's task.
+pub fn planar() -> std::sync::Arc<dyn redundant_plan::multibody::task::Task> {
+    std::sync::Arc::new(redundant_plan::multibody::task::Planar)
 }
