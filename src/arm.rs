@@ -439,11 +439,6 @@ impl Arm {
         self.jacobian_dot_of(&self.pose(q), qd)
     }
 
-    /// Jdot·qd (2), m/s^2, at q; see [`Arm::jacobian_dot_qd_of`].
-    pub fn jacobian_dot_qd(&self, q: &Vec3, qd: &Vec3) -> Vec2 {
-        self.jacobian_dot_qd_of(&self.pose(q), qd)
-    }
-
     /// M(q) (3x3), kg m^2; see [`Arm::mass_matrix_of`].
     pub fn mass_matrix(&self, q: &Vec3) -> Mat3 {
         self.mass_matrix_of(&self.pose(q))

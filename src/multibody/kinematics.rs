@@ -206,13 +206,4 @@ impl Chain {
         }
         out
     }
-
-    /// Jdot qd of the hand at joint velocity qd (n, rad/s): the hand's linear (m/s^2) and
-    /// angular (rad/s^2) acceleration at qdd = 0 without gravity.
-    pub fn hand_jdot_qd(&self, p: &Placement, qd: &[f64]) -> (V3, V3) {
-        let last = p.n.saturating_sub(1);
-        let m = self.motion(p, qd, &[0.0; MAX_JOINTS], V3::zeros());
-        let x = self.hand_frame(p).pos;
-        (m[last].point_acc(&p.anchors[last], &x), m[last].alpha)
-    }
 }

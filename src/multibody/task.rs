@@ -211,12 +211,6 @@ impl Chain {
         padded(task_columns(task, &dp, &dr))
     }
 
-    /// Jdot qd (m): the hand's acceleration at qdd = 0 in the task's coordinates.
-    pub fn task_jdot_qd(&self, task: &dyn Task, p: &Placement, qd: &[f64]) -> DVector<f64> {
-        let (lin, ang) = self.hand_jdot_qd(p, qd);
-        DVector::from_column_slice(&task.pick(&lin, &ang)[..task.rows()])
-    }
-
     /// The task error (m) from the hand at a placement to `target` (3, m).
     pub fn task_error(&self, task: &dyn Task, p: &Placement, target: &V3) -> DVector<f64> {
         let e = self.task_error_entries(task, p, target);

@@ -190,7 +190,7 @@ pub fn checked_plan(
 
 /// Plans the fastest constant-hand-speed motion of an N-joint arm read from its model along
 /// `path`, with any method (the paper's search runs on the arm's seeded inverse kinematics).
-pub fn plan_spatial<const N: usize>(
+fn plan_spatial<const N: usize>(
     robot: &crate::multibody::robot::Robot,
     path: &HandPath,
     config: &PlannerConfig,
@@ -204,19 +204,6 @@ where
     let problem = Problem::of(&arm, path, &config.search, arm.sigma());
     let (found, sections) = run_method(&problem, config, progress)?;
     Ok(Planned::of(found, robot.sigma.clone(), sections))
-}
-
-/// The plan file of an N-joint arm's planned motion once it has passed the independent check
-/// by MuJoCo ([`crate::plan::check`], the model's task), with the check's report.
-pub fn checked_plan_spatial<const N: usize>(
-    planned: &Planned<nalgebra::SVector<f64, N>>,
-    config: &PlannerConfig,
-    model_file: &Path,
-    path: &HandPath,
-) -> Result<(Plan, CheckReport)> {
-    let plan = planned.plan_file(config, model_file, path)?;
-    let report = check(&plan, model_file, None)?;
-    Ok((plan, report))
 }
 
 /// Plans `path` on the chain arm `robot` (any joint count in [`spatial::CHAIN_JOINTS`]) with

@@ -35,7 +35,7 @@ fn jacobian_dot_matches_finite_differences() {
         let fd = (arm.jacobian(&(q + h * qd)) - arm.jacobian(&(q - h * qd))) / (2.0 * h);
         assert!((fd - arm.jacobian_dot(&q, &qd)).norm() < 1e-6);
         let jdq = arm.jacobian_dot(&q, &qd) * qd;
-        assert!((jdq - arm.jacobian_dot_qd(&q, &qd)).norm() < 1e-10);
+        assert!((jdq - arm.jacobian_dot_qd_of(&arm.pose(&q), &qd)).norm() < 1e-10);
     }
 }
 

@@ -106,10 +106,7 @@ fn worst_over_states(file: &std::path::Path, seed: u64) -> [f64; 6] {
         let jp_fd = (plus.0 - minus.0) / (2.0 * h);
         let jr_fd = (plus.1 - minus.1) / (2.0 * h);
         let (jp_dot, jr_dot) = chain.hand_jacobian_dot(&p, &qd);
-        let mj_jdot_qd = &jp_fd * nalgebra::DVector::from_column_slice(&qd);
-        let (ours, _) = chain.hand_jdot_qd(&p, &qd);
         worst[2] = worst[2]
-            .max(relative(ours.as_slice(), mj_jdot_qd.as_slice()))
             .max(relative(jp_dot.as_slice(), jp_fd.as_slice()))
             .max(relative(jr_dot.as_slice(), jr_fd.as_slice()));
     }

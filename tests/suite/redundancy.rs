@@ -80,7 +80,8 @@ fn redundant_state_round_trip() {
         // the joint motion realises the hand motion (2)
         assert!((arm.forward_kinematics(&motion.q) - task.r).norm() < 1e-12);
         assert!((arm.jacobian(&motion.q) * motion.qd - task.rd).norm() < 1e-10);
-        let rdd = arm.jacobian(&motion.q) * motion.qdd + arm.jacobian_dot_qd(&motion.q, &motion.qd);
+        let rdd = arm.jacobian(&motion.q) * motion.qdd
+            + arm.jacobian_dot_qd_of(&arm.pose(&motion.q), &motion.qd);
         assert!((rdd - task.rdd).norm() < 1e-8);
         let back = redundant_from_joint(&arm, &sigma(), &motion).unwrap();
         assert!(

@@ -151,9 +151,7 @@ fn short_path() -> HandPath {
 
 #[test]
 fn iiwa_plans_pass_the_mujoco_check_and_a_perturbed_one_fails() {
-    use redundant_plan::planner::{
-        checked_plan_spatial, plan_spatial, Method, PlannerConfig, Quiet,
-    };
+    use redundant_plan::planner::{checked_plan_chain, Method, PlannerConfig, Quiet};
     let (_, robot, _) = setup();
     let path = short_path();
     let file = common::root().join("models/iiwa14.xml");
@@ -164,8 +162,7 @@ fn iiwa_plans_pass_the_mujoco_check_and_a_perturbed_one_fails() {
             bins: 16,
             ..PlannerConfig::default()
         };
-        let planned = plan_spatial::<7>(&robot, &path, &config, &Quiet).unwrap();
-        let (plan, report) = checked_plan_spatial(&planned, &config, &file, &path).unwrap();
+        let (plan, report) = checked_plan_chain(&robot, &path, &config, &file, &Quiet).unwrap();
         assert_eq!(plan.joints(), 7);
         assert!(
             report.tau_error < 1e-8 && report.path_deviation_m < 1e-6,
@@ -250,9 +247,7 @@ fn iiwa_plans_pass_the_mujoco_check_and_a_perturbed_one_fails() {
 #[test]
 fn the_paper_methods_plan_the_iiwa_and_pass_the_mujoco_check() {
     use redundant_plan::plan::SectionKind;
-    use redundant_plan::planner::{
-        checked_plan_spatial, plan_spatial, Method, PlannerConfig, Quiet, SectionMode,
-    };
+    use redundant_plan::planner::{checked_plan_chain, Method, PlannerConfig, Quiet, SectionMode};
     let (_, robot, _) = setup();
     let path = short_path();
     let file = common::root().join("models/iiwa14.xml");
@@ -267,9 +262,10 @@ fn the_paper_methods_plan_the_iiwa_and_pass_the_mujoco_check() {
         c
     };
     let ra0 = coarse(Method::Ra0);
-    let v_ra0 = plan_spatial::<7>(&robot, &path, &ra0, &Quiet)
+    let v_ra0 = checked_plan_chain(&robot, &path, &ra0, &file, &Quiet)
         .unwrap()
-        .speed;
+        .0
+        .hand_speed;
     for (method, sections) in [
         (Method::Proposed, SectionMode::Manual),
         (Method::Previous, SectionMode::Manual),
@@ -279,8 +275,7 @@ fn the_paper_methods_plan_the_iiwa_and_pass_the_mujoco_check() {
             sections,
             ..coarse(method)
         };
-        let planned = plan_spatial::<7>(&robot, &path, &config, &Quiet).unwrap();
-        let (plan, report) = checked_plan_spatial(&planned, &config, &file, &path).unwrap();
+        let (plan, report) = checked_plan_chain(&robot, &path, &config, &file, &Quiet).unwrap();
         let what = format!("{} ({sections:?})", plan.method);
         assert_eq!(plan.dt, 4e-3);
         eprintln!("{what}: {:.4} m/s (ra0 {v_ra0:.4})", plan.hand_speed);
@@ -340,7 +335,7 @@ fn configurations_beyond_the_seed_table_are_refused() {
 
 #[test]
 fn a_defect_inside_a_1_mm_corner_still_fails_the_mujoco_check() {
-    use redundant_plan::planner::{checked_plan_spatial, plan_spatial, PlannerConfig, Quiet};
+    use redundant_plan::planner::{checked_plan_chain, PlannerConfig, Quiet};
     // the short path with a 1 mm corner, turned across the reach (as paths/iiwa_tight.json)
     let text = std::fs::read_to_string(common::root().join("paths/iiwa_tight.json")).unwrap();
     let mut spec: serde_json::Value = serde_json::from_str(&text).unwrap();
@@ -355,8 +350,7 @@ fn a_defect_inside_a_1_mm_corner_still_fails_the_mujoco_check() {
         bins: 16,
         ..PlannerConfig::default()
     };
-    let planned = plan_spatial::<7>(&robot, &path, &config, &Quiet).unwrap();
-    let (plan, _) = checked_plan_spatial(&planned, &config, &file, &path).unwrap();
+    let (plan, _) = checked_plan_chain(&robot, &path, &config, &file, &Quiet).unwrap();
     // a sample in the middle of the arc (0.02 m to 0.02 + 1.57 mm)
     let k = (0..plan.len())
         .find(|&k| plan.s[k] > 0.0205 && plan.s[k] < 0.0211)

@@ -9,7 +9,7 @@ use common::Rng;
 use redundant_plan::mujoco::{Data, Model, ObjType};
 use redundant_plan::path::HandPath;
 use redundant_plan::plan::Plan;
-use redundant_plan::planner::{checked_plan_spatial, plan_spatial, Method, PlannerConfig, Quiet};
+use redundant_plan::planner::{checked_plan_chain, Method, PlannerConfig, Quiet};
 use redundant_plan::sim::arm::SimArm;
 use redundant_plan::sim::config::HarnessConfig;
 use redundant_plan::sim::scenario::fig8;
@@ -39,9 +39,8 @@ fn default_plan() -> &'static Plan {
             bins: 16,
             ..PlannerConfig::default()
         };
-        let planned = plan_spatial::<7>(&robot, &path, &config, &Quiet).unwrap();
         let file = root.join("models/iiwa14.xml");
-        checked_plan_spatial(&planned, &config, &file, &path)
+        checked_plan_chain(&robot, &path, &config, &file, &Quiet)
             .unwrap()
             .0
     })
