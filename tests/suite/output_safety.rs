@@ -306,7 +306,7 @@ fn sim_refuses_an_inconsistent_plan_and_judges_a_consistent_one() {
         (
             "sigma",
             serde_json::json!([1.0, 2.0, 1.0]),
-            "unsupported Sigma",
+            "Rx, Rv inconsistent with q, qd",
         ),
         (
             "hand_speed",

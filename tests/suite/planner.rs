@@ -50,10 +50,9 @@ fn every_method_plans_a_motion_that_passes_the_check() {
             r.path_deviation_m < 1e-9 && r.speed_error < 1e-9,
             "{method:?}: {r:?}"
         );
-        assert!(
-            r.torque_ratio.iter().all(|t| *t <= 1.0 + 1e-9),
-            "{method:?}: {r:?}"
-        );
+        // torque-bound: a joint within 1 % of its planning limit (the check refuses above it)
+        let peak = r.torque_ratio.iter().fold(0.0f64, |m, t| m.max(*t));
+        assert!(peak > 0.99, "{method:?}: {r:?}");
         // the plan starts and ends at rest, with the ramps on the path's straight extensions
         let (first, last) = (0, p.len() - 1);
         assert!(p.qd[first]
@@ -168,6 +167,10 @@ fn the_check_fails_on_perturbed_plans() {
     bad_rx.rx[k] += 1e-6;
     let mut bad_rv = good.clone();
     bad_rv.rv[k] -= 1e-6;
+    // Ra enters only the interval rules: the acceleration at the interval's end with Ra held
+    let mut bad_ra = good.clone();
+    bad_ra.ra[k] += 2.0;
+    let ra_failure = format!("qd does not integrate qdd at sample {k}");
     let mut other_sigma = good.clone();
     other_sigma.sigma = vec![1.0, 1.0, 2.0];
     let mut steep_ramp = good.clone();
@@ -180,6 +183,7 @@ fn the_check_fails_on_perturbed_plans() {
         (disordered, vec!["phases out of order"]),
         (bad_rx, vec!["Rx, Rv inconsistent with q, qd"]),
         (bad_rv, vec!["Rx, Rv inconsistent with q, qd"]),
+        (bad_ra, vec![ra_failure.as_str()]),
         (other_sigma, vec!["Rx, Rv inconsistent with q, qd"]),
         (steep_ramp, vec!["hand speed off the ramp's trapezoid"]),
         (soft_stop, vec!["hand speed off the ramp's trapezoid"]),

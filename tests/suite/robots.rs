@@ -42,10 +42,9 @@ fn the_ur5e_plans_at_the_defaults_passes_the_check_and_the_gate() {
         "{report:?}"
     );
     assert!(report.tau_error < 1e-8, "{report:?}");
-    assert!(
-        report.torque_ratio.iter().all(|r| *r <= 1.0 + 1e-9),
-        "{report:?}"
-    );
+    // torque-bound: a joint at its planning limit (the check refuses anything above)
+    let peak = report.torque_ratio.iter().fold(0.0f64, |m, r| m.max(*r));
+    assert!(peak > 0.99, "{report:?}");
     // the nozzle turns about its own axis along the path (what the spare DOF buys): Rx = q6
     let (lo, hi) = plan
         .rx

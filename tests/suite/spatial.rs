@@ -168,15 +168,10 @@ fn iiwa_plans_pass_the_mujoco_check_and_a_perturbed_one_fails() {
             report.tau_error < 1e-8 && report.path_deviation_m < 1e-6,
             "{report:?}"
         );
-        // the plan keeps the limits it was planned for
-        assert!(
-            report.torque_ratio.iter().all(|r| *r <= 1.0 + 1e-9),
-            "{report:?}"
-        );
-        assert!(
-            report.velocity_ratio.iter().all(|r| *r <= 1.0 + 1e-9),
-            "{report:?}"
-        );
+        // the speed is limit-bound: some joint's torque or speed within 1 % of its limit (the
+        // check itself refuses anything above)
+        let ratios = report.torque_ratio.iter().chain(&report.velocity_ratio);
+        assert!(ratios.fold(0.0f64, |m, r| m.max(*r)) > 0.99, "{report:?}");
         speeds.push(plan.hand_speed);
         if method == Method::Optimal {
             let check = |p: &redundant_plan::plan::Plan, f: &std::path::Path| {
@@ -283,9 +278,10 @@ fn the_paper_methods_plan_the_iiwa_and_pass_the_mujoco_check() {
             report.tau_error < 1e-8 && report.path_deviation_m < 1e-6,
             "{what}: {report:?}"
         );
+        // limit-bound (the check refuses anything above the limits)
+        let ratios = report.torque_ratio.iter().chain(&report.velocity_ratio);
         assert!(
-            report.torque_ratio.iter().all(|r| *r <= 1.0 + 1e-9)
-                && report.velocity_ratio.iter().all(|r| *r <= 1.0 + 1e-9),
+            ratios.fold(0.0f64, |m, r| m.max(*r)) > 0.99,
             "{what}: {report:?}"
         );
         // the spare DOF used by the search: never slower than Ra = 0 beyond the resolution

@@ -42,6 +42,21 @@ fn row(a: &[Vec<f64>], k: usize) -> DVector<f64> {
     DVector::from_column_slice(&a[k])
 }
 
+/// Interval k's ends: q_k, q_k+1 (rad), qd_k, qd_k+1 (rad/s), each n.
+fn ends(plan: &Plan, k: usize) -> [DVector<f64>; 4] {
+    [
+        row(&plan.q, k),
+        row(&plan.q, k + 1),
+        row(&plan.qd, k),
+        row(&plan.qd, k + 1),
+    ]
+}
+
+/// The tangent's turn between samples (omega dt, rad) up to which the trapezoid rule's error
+/// on a turn is granted ([`Checker::turning_error`]): its first term A (omega dt)^2 / 12 is
+/// within 2 % of the whole series there; beyond it the samples do not resolve the turn and no allowance is made.
+pub const RESOLVED_TURN: f64 = 1.0;
+
 /// The hand's acceleration along the ramp over interval k, m/s^2 (+a_in on the ramp-in and
 /// into the path, -a_out out of it); `None` while the arm holds at rest.
 fn ramp_sdd(plan: &Plan, k: usize) -> Option<f64> {
@@ -60,12 +75,7 @@ impl Checker<'_, '_> {
     /// curvature jump, plus the rule's own error on a turn), then the ramp's or the path's rules.
     pub(super) fn interval(&mut self, k: usize) -> Result<()> {
         let plan = self.plan;
-        let (q0, q1, v0, v1) = (
-            row(&plan.q, k),
-            row(&plan.q, k + 1),
-            row(&plan.qd, k),
-            row(&plan.qd, k + 1),
-        );
+        let [q0, q1, v0, v1] = ends(plan, k);
         let jumps: Vec<f64> = (self.jumps.iter().copied())
             .filter(|&sj| sj > plan.s[k] && sj < plan.s[k + 1])
             .collect();
@@ -94,16 +104,20 @@ impl Checker<'_, '_> {
     /// amplitude: the joints' rates turn with the hand's tangent at omega = v kappa (kappa the
     /// larger |curvature| at the interval's ends), and for a rate A sin(omega t) the rule's error
     /// is A (omega dt)^2 / 12. 2.3e-3 on a 2 mm arc at 0.33 m/s and 1 ms; 9e-5 on the iiwa's
-    /// 10 mm corners.
+    /// 10 mm corners. None where omega dt exceeds [`RESOLVED_TURN`].
     fn turning_error(&self, k: usize) -> f64 {
         let plan = self.plan;
-
         let kappa = [plan.s[k], plan.s[k + 1]]
             .map(|s| self.path.point(s).curvature.abs())
             .into_iter()
             .fold(0.0, f64::max);
-        // (omega dt)^2 / 12 with omega = v kappa
-        (plan.hand_speed * kappa * plan.dt).powi(2) / 12.0
+        // omega dt = v kappa dt
+        let turn = plan.hand_speed * kappa * plan.dt;
+        if turn > RESOLVED_TURN {
+            return 0.0;
+        }
+        // (omega dt)^2 / 12
+        turn * turn / 12.0
     }
 
     /// A ramp interval: qdd against qd (first order: no end-of-interval acceleration to average
@@ -112,6 +126,7 @@ impl Checker<'_, '_> {
     fn ramp_interval(&mut self, k: usize) -> Result<()> {
         let (plan, dt) = (self.plan, self.plan.dt);
         let (q1, v0, v1) = (row(&plan.q, k + 1), row(&plan.qd, k), row(&plan.qd, k + 1));
+        // |(qd_k+1 - qd_k) / dt - qdd_k| / max |qdd|
         let e = ((&v1 - &v0) / dt - row(&plan.qdd, k)).amax() / self.qdd_max;
         self.r.ramp_qd_fd_error = self.r.ramp_qd_fd_error.max(e);
         if !within(e, tol::RAMP_QD_FD) {
@@ -133,6 +148,7 @@ impl Checker<'_, '_> {
             );
             return Err(fail("hand speed off the ramp's trapezoid", plan, k, detail));
         }
+        // rdd = f'(s) sdd at the interval's end
         let rdd = self.path.point_left(plan.s[k + 1]).f1 * sdd;
         let qdd_end = self.redundant_qdd(k + 1, (&q1, &v1), &rdd, plan.ra[k])?;
         self.interval_torques(k, &[(q1, v1, qdd_end, 1.0)])
@@ -143,20 +159,18 @@ impl Checker<'_, '_> {
     /// Ra held and on both sides of every jump.
     fn path_interval(&mut self, k: usize, jumps: &[f64]) -> Result<()> {
         let (plan, dt) = (self.plan, self.plan.dt);
-        let (q0, q1, v0, v1) = (
-            row(&plan.q, k),
-            row(&plan.q, k + 1),
-            row(&plan.qd, k),
-            row(&plan.qd, k + 1),
-        );
+        let [q0, q1, v0, v1] = ends(plan, k);
         let (sd, ra, qdd_k) = (plan.hand_speed, plan.ra[k], row(&plan.qdd, k));
+        // on the path rdd = f''(s) sd^2
         let end_rdd = self.path.point_left(plan.s[k + 1]).f2 * sd * sd;
         let qdd_end = self.redundant_qdd(k + 1, (&q1, &v1), &end_rdd, ra)?;
         let (mut mean, mut phi0, mut qdd0) = (DVector::zeros(q0.len()), 0.0, qdd_k.clone());
         let mut points = Vec::new();
         for &sj in jumps {
+            // the jump's fraction of the interval: phi = (s_j - s_k) / (s_k+1 - s_k)
             let phi = (sj - plan.s[k]) / (plan.s[k + 1] - plan.s[k]);
-            // the state at the jump by Taylor expansion from the interval's start (qdd_k holds)
+            // the state at the jump by Taylor expansion from the interval's start (qdd_k holds):
+            // q = q_k + h qd_k + h^2 qdd_k / 2, qd = qd_k + h qdd_k, h = phi dt
             let h = phi * dt;
             let q = &q0 + h * &v0 + 0.5 * h * h * &qdd_k;
             let qd = &v0 + h * &qdd_k;
@@ -172,6 +186,7 @@ impl Checker<'_, '_> {
         }
         mean += (1.0 - phi0) * 0.5 * (&qdd0 + &qdd_end);
         points.push((q1, v1.clone(), qdd_end, 1.0));
+        // |(qd_k+1 - qd_k) / dt - mean qdd| / max |qdd|
         let e = ((&v1 - &v0) / dt - mean).amax() / self.qdd_max;
         self.r.qd_fd_error = self.r.qd_fd_error.max(e);
         if !within(e, tol::QD_FD + self.turning_error(k)) {
@@ -275,6 +290,7 @@ impl Checker<'_, '_> {
         let target = self
             .task
             .pick(&self.frame.direction(rdd), &Vector3::zeros());
+        // A = [J; U^T] ((m + 1) x n, n = m + 1), b = [rdd - Jdot qd; Ra]
         let a = DMatrix::from_fn(m + 1, m + 1, |r, c| if r < m { j[(r, c)] } else { u[c] });
         let b = DVector::from_fn(
             m + 1,

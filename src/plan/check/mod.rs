@@ -345,6 +345,7 @@ impl Checker<'_, '_> {
         }
         if plan.phase[k] == Phase::Path {
             let speed = self.hand_speed(&plan.qd[k]);
+            // ||Jp qd| - sd| / sd
             let e = (speed - plan.hand_speed).abs() / plan.hand_speed;
             self.r.speed_error = self.r.speed_error.max(e);
             if !within(e, tol::SPEED) {
