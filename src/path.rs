@@ -4,7 +4,7 @@
 //! A positive arc angle turns left (counter-clockwise). Outside [0, L] the path continues along
 //! its end tangents as straight lines (the lead-in and lead-out of the ramps).
 
-use crate::arm::{Arm, Vec2};
+use crate::arm::Vec2;
 use crate::error::{Error, Result};
 use nalgebra::{Matrix3, Rotation3, Vector3};
 use serde::{Deserialize, Serialize};
@@ -431,11 +431,10 @@ impl HandPath {
             .collect()
     }
 
-    /// Checks that every point (sampled every `step` m and at every segment end) is inside the
-    /// arm's reachable annulus (and not within [`MIN_BASE_DISTANCE`] of the base); the first
-    /// point out of reach is reported with its s.
-    pub fn check_reach(&self, arm: &Arm, step: f64) -> Result<()> {
-        let (rmin, rmax) = arm.reach();
+    /// Checks that every point (sampled every `step` m and at every segment end) is inside a
+    /// planar arm's reachable annulus about its base, radii `(rmin, rmax)` (m; and not within
+    /// [`MIN_BASE_DISTANCE`] of the base); the first point out of reach is reported with its s.
+    pub fn check_reach(&self, (rmin, rmax): (f64, f64), step: f64) -> Result<()> {
         let n = (self.length / step).ceil().max(1.0) as usize;
         let samples = (0..=n).map(|k| self.length * k as f64 / n as f64);
         let ends = self.segments.iter().map(|seg| seg.s0);

@@ -3,7 +3,6 @@
 use clap::{Parser, ValueEnum};
 use redundant_plan::arm::DEFAULT_MODEL;
 use redundant_plan::mujoco::Model;
-use redundant_plan::multibody::robot::Robot;
 use redundant_plan::output::{OutDir, OutFile};
 use redundant_plan::path::HandPath;
 use redundant_plan::plan::Plan;
@@ -12,8 +11,7 @@ use redundant_plan::report::progress::SpeedProgress;
 use redundant_plan::report::simfiles::{run_files, write_fig6, write_fig8};
 use redundant_plan::sim::arm::SimArm;
 use redundant_plan::sim::config::HarnessConfig;
-use redundant_plan::sim::scenario::{fig6, fig6_chain, fig8, Fig6Config, Fig8Summary, OverLimit};
-use redundant_plan::sim::self_motion::SelfMotionConfig;
+use redundant_plan::sim::scenario::{fig6, fig8, Fig6Scenario, Fig8Summary, OverLimit};
 use redundant_plan::Error;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -249,19 +247,8 @@ fn run_fig6(cli: &Cli, config: &HarnessConfig) -> Result<ExitCode, Error> {
     let model = Model::from_xml(&model_file)?;
     let sim_arm = SimArm::from_model(&model, None)?;
     let config = &config.for_arm_from(&sim_arm, cli.config.as_deref())?;
-    let (reference, out, est, summary) = match sim_arm.planar_arm() {
-        Some(arm) => {
-            let scenario = Fig6Config {
-                point: cli.point,
-                ..Fig6Config::default()
-            };
-            fig6(&model, arm, &scenario, config)?
-        }
-        None => {
-            let robot = Robot::from_model(&model)?;
-            fig6_chain(&model, &robot, &SelfMotionConfig::default(), config)?
-        }
-    };
+    let scenario = Fig6Scenario::for_arm(&sim_arm, cli.point);
+    let (reference, out, est, summary) = fig6(&model, &scenario, config)?;
     let dir = out_dir.write(|tmp| write_fig6(tmp, &reference, &out, &est, &summary))?;
     let peaks: Vec<String> = summary
         .peak_torque_ratio

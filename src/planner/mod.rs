@@ -70,7 +70,7 @@ pub fn plan(
     progress: &dyn Progress,
 ) -> Result<Planned> {
     check_config(config)?;
-    path.check_reach(arm, 1e-3)?;
+    path.check_reach(arm.reach(), 1e-3)?;
     let problem = Problem::new(arm, path, &config.search);
     let (found, sections) = run_method(&problem, config, progress)?;
     Ok(Planned::of(found, config.search.sigma.to_vec(), sections))

@@ -45,7 +45,7 @@ pub fn arm_summary(arm: &Arm, model_file: &str) -> String {
 /// The path's length, segments and junctions, and whether the arm reaches every point.
 pub fn path_summary(path: &HandPath, arm: &Arm) -> String {
     let mut out = path_summary_plain(path);
-    let reach = match path.check_reach(arm, 1e-3) {
+    let reach = match path.check_reach(arm.reach(), 1e-3) {
         Ok(()) => "every point within reach".to_string(),
         Err(e) => e.to_string(),
     };

@@ -11,7 +11,7 @@ use super::self_motion::{
     bang_bang, rk4_step, self_motion_estimates, self_motion_reference, SelfMotionConfig,
 };
 use crate::arm::{Arm, Elbow, Vec2, Vec3};
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::mujoco::Model;
 use crate::multibody::robot::Robot;
 use crate::path::HandPath;
@@ -285,47 +285,54 @@ pub fn fig6_estimates(arm: &Arm, out: &Outcome, counts: u64) -> Result<Vec<[f64;
         .collect()
 }
 
-/// Runs fig6 on the Table I arm (the hand held at `scenario.point`) and summarises it.
-pub fn fig6(
-    model: &Model,
-    arm: &Arm,
-    scenario: &Fig6Config,
-    config: &HarnessConfig,
-) -> Result<(Fig6Reference, Outcome, Vec<[f64; 3]>, Fig6Summary)> {
+/// A fig6 run: the reference, the harness's outcome, the estimated (Rx, Rv, Ra) per sample
+/// and the summary.
+pub type Fig6Run = (Fig6Reference, Outcome, Vec<[f64; 3]>, Fig6Summary);
+
+impl Fig6Scenario {
+    /// The scenario fig6 runs on `arm`: on the Table I arm the hand held at `point` (x, y, m),
+    /// on a chain arm at its start key's pose; the default bang-bang Ra on both.
+    pub fn for_arm(arm: &SimArm, point: [f64; 2]) -> Fig6Scenario {
+        match arm.planar_arm() {
+            Some(_) => Fig6Scenario::Planar(Fig6Config {
+                point,
+                ..Fig6Config::default()
+            }),
+            None => Fig6Scenario::Chain(SelfMotionConfig::default()),
+        }
+    }
+}
+
+/// Runs fig6 on the model's arm and summarises it: the Table I arm's by its closed forms (the
+/// hand held at the scenario's point), a chain arm's by its chain (the hand held at its start
+/// key's pose). A Table I scenario on another arm is refused.
+pub fn fig6(model: &Model, scenario: &Fig6Scenario, config: &HarnessConfig) -> Result<Fig6Run> {
     // the model's own servo gains, if it declares them
     let sim_arm = SimArm::from_model(model, None)?;
     let config = &config.for_arm(&sim_arm)?;
-    let reference = fig6_reference(arm, scenario, config.host_period)?;
-    let out = run(model, &sim_arm, config, &reference.joints)?;
-    let est = fig6_estimates(arm, &out, config.encoder_counts)?;
-    let summary = fig6_summary(
-        (&reference, &out, &est),
-        &sim_arm,
-        Fig6Scenario::Planar(*scenario),
-        config,
-    );
-    Ok((reference, out, est, summary))
-}
-
-/// Runs fig6 on a chain arm (the hand held at its start key's pose, the elbow swung by the
-/// bang-bang Ra of `scenario`) and summarises it.
-pub fn fig6_chain(
-    model: &Model,
-    robot: &Robot,
-    scenario: &SelfMotionConfig,
-    config: &HarnessConfig,
-) -> Result<(Fig6Reference, Outcome, Vec<[f64; 3]>, Fig6Summary)> {
-    let sim_arm = SimArm::from_model(model, None)?;
-    let config = &config.for_arm(&sim_arm)?;
-    let reference = self_motion_reference(robot, scenario, config.host_period)?;
-    let out = run(model, &sim_arm, config, &reference.joints)?;
-    let est = self_motion_estimates(robot, &out, config.encoder_counts)?;
-    let summary = fig6_summary(
-        (&reference, &out, &est),
-        &sim_arm,
-        Fig6Scenario::Chain(*scenario),
-        config,
-    );
+    let (dt, counts) = (config.host_period, config.encoder_counts);
+    let (reference, out, est) = match (scenario, sim_arm.planar_arm()) {
+        (Fig6Scenario::Planar(s), Some(arm)) => {
+            let reference = fig6_reference(arm, s, dt)?;
+            let out = run(model, &sim_arm, config, &reference.joints)?;
+            let est = fig6_estimates(arm, &out, counts)?;
+            (reference, out, est)
+        }
+        (Fig6Scenario::Chain(s), _) => {
+            let robot = Robot::from_model(model)?;
+            let reference = self_motion_reference(&robot, s, dt)?;
+            let out = run(model, &sim_arm, config, &reference.joints)?;
+            let est = self_motion_estimates(&robot, &out, counts)?;
+            (reference, out, est)
+        }
+        (Fig6Scenario::Planar(_), None) => {
+            return Err(Error::ModelField {
+                field: "joint".into(),
+                reason: "a hand point held in the plane is the Table I arm's fig6".into(),
+            })
+        }
+    };
+    let summary = fig6_summary((&reference, &out, &est), &sim_arm, *scenario, config);
     Ok((reference, out, est, summary))
 }
 

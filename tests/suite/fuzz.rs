@@ -222,7 +222,7 @@ fn mutated_paths_plans_and_settings_are_accepted_or_refused_in_one_line() {
                 || {
                     let p = HandPath::from_json(&m, "fuzz").map_err(|e| e.to_string())?;
                     accepted += 1;
-                    p.check_reach(&arm, 1e-3).map_err(|e| e.to_string())
+                    p.check_reach(arm.reach(), 1e-3).map_err(|e| e.to_string())
                 },
                 &mut bad,
             );

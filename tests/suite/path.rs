@@ -172,13 +172,13 @@ fn malformed_paths_are_refused_with_their_message() {
 #[test]
 fn a_point_out_of_reach_is_reported_with_its_s() {
     let (_, arm) = common::load();
-    frame().check_reach(&arm, 1e-3).unwrap();
+    frame().check_reach(arm.reach(), 1e-3).unwrap();
     let p = HandPath::from_json(
         r#"{"start": [0.3, 0.0], "heading_deg": 0, "segments": [{"line": 0.2}]}"#,
         "x",
     )
     .unwrap();
-    let err = p.check_reach(&arm, 1e-3).unwrap_err();
+    let err = p.check_reach(arm.reach(), 1e-3).unwrap_err();
     match err {
         redundant_plan::Error::Unreachable { s, x, .. } => {
             assert!(

@@ -97,14 +97,15 @@ fn the_sim_page_shows_what_summary_json_holds() {
 fn a_failing_fig6_run_names_the_joint_over_its_limit() {
     use redundant_plan::report::simfiles::write_fig6;
     use redundant_plan::sim::config::HarnessConfig;
-    use redundant_plan::sim::scenario::{fig6, Fig6Config};
-    let (m, arm) = common::load();
+    use redundant_plan::sim::scenario::{fig6, Fig6Config, Fig6Scenario};
+    let (m, _) = common::load();
     // four times the bang-bang amplitude asks more torque than the motors may give
     let hard = Fig6Config {
         amplitude: 80.0,
         ..Fig6Config::default()
     };
-    let (reference, out, est, s) = fig6(&m, &arm, &hard, &HarnessConfig::default()).unwrap();
+    let (reference, out, est, s) =
+        fig6(&m, &Fig6Scenario::Planar(hard), &HarnessConfig::default()).unwrap();
     let dir = temp("fig6");
     std::fs::create_dir_all(&dir).unwrap();
     write_fig6(&dir, &reference, &out, &est, &s).unwrap();

@@ -16,7 +16,7 @@ use redundant_plan::report::simfiles::FIG8_FILES;
 use redundant_plan::sim::arm::SimArm;
 use redundant_plan::sim::config::HarnessConfig;
 use redundant_plan::sim::observer::{quantise, Tracker3};
-use redundant_plan::sim::scenario::{fig6, fig8, Fig6Config};
+use redundant_plan::sim::scenario::{fig6, fig8, Fig6Config, Fig6Scenario};
 use std::sync::OnceLock;
 
 fn make(margin: f64) -> Plan {
@@ -146,9 +146,13 @@ fn the_gate_passes_the_default_plan_and_trips_on_margin_zero_or_a_slow_current_l
 
 #[test]
 fn fig6_estimates_follow_the_references() {
-    let (m, arm) = model();
-    let (reference, _, est, s) =
-        fig6(&m, &arm, &Fig6Config::default(), &HarnessConfig::default()).unwrap();
+    let (m, _) = model();
+    let (reference, _, est, s) = fig6(
+        &m,
+        &Fig6Scenario::Planar(Fig6Config::default()),
+        &HarnessConfig::default(),
+    )
+    .unwrap();
     // Rx is read from the angles directly (quantisation 4.8e-5 rad against a 0.15 rad swing);
     // Rv through the observer's speed (lag about 3 / 300 s on 0.1 s ramps);
     // Ra through its acceleration: the bang-bang steps take about 10 ms to follow and the
@@ -402,8 +406,12 @@ fn a_reference_of_unequal_lengths_is_an_error_not_a_panic() {
 #[test]
 fn fig6_gates_on_the_torque_limits_too() {
     let (m, arm) = model();
-    let (_, out, _, calm) =
-        fig6(&m, &arm, &Fig6Config::default(), &HarnessConfig::default()).unwrap();
+    let (_, out, _, calm) = fig6(
+        &m,
+        &Fig6Scenario::Planar(Fig6Config::default()),
+        &HarnessConfig::default(),
+    )
+    .unwrap();
     // measured 0.21 / 0.58 / 0.79 of tau_lim at the default 20 rad/s^2
     assert!(calm.pass && calm.failure.is_none(), "{calm:?}");
     let peak = |j: usize| out.peak_torque[j] / arm.torque_limit[j];
@@ -413,7 +421,7 @@ fn fig6_gates_on_the_torque_limits_too() {
         amplitude: 80.0,
         ..Fig6Config::default()
     };
-    let (_, out, _, s) = fig6(&m, &arm, &hard, &HarnessConfig::default()).unwrap();
+    let (_, out, _, s) = fig6(&m, &Fig6Scenario::Planar(hard), &HarnessConfig::default()).unwrap();
     assert!(!s.pass, "{s:?}");
     let redundant_plan::sim::scenario::OverLimit {
         joint: j,

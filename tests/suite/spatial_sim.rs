@@ -181,17 +181,16 @@ fn sim_runs_an_iiwa_plan_and_fig6_from_the_command_line() {
 
 #[test]
 fn fig6_on_the_iiwa_swings_the_elbow_with_the_hand_still() {
-    use redundant_plan::sim::scenario::fig6_chain;
+    use redundant_plan::sim::scenario::{fig6, Fig6Scenario};
     use redundant_plan::sim::self_motion::SelfMotionConfig;
     let (model, _, _) = setup();
     let robot = redundant_plan::multibody::robot::Robot::from_model(&model).unwrap();
-    let (reference, out, _, s) = fig6_chain(
-        &model,
-        &robot,
-        &SelfMotionConfig::default(),
-        &HarnessConfig::default(),
-    )
-    .unwrap();
+    let scenario = Fig6Scenario::Chain(SelfMotionConfig::default());
+    let (reference, out, _, s) = fig6(&model, &scenario, &HarnessConfig::default()).unwrap();
+    // the Table I arm's scenario (a hand point in its plane) is refused on another arm
+    let planar = Fig6Scenario::Planar(redundant_plan::sim::scenario::Fig6Config::default());
+    let e = fig6(&model, &planar, &HarnessConfig::default()).unwrap_err();
+    assert!(e.to_string().contains("the Table I arm's fig6"), "{e}");
     // the hand where the start key puts it, by MuJoCo's site: exactly in the reference, within
     // 0.2 mm in the simulated run (the servos close their loops on 2^17-count encoders: one
     // count, 4.8e-5 rad, moves the nozzle by up to 0.05 mm, and which count a joint settles on
