@@ -5,8 +5,9 @@
 use redundant_plan::arm::Arm;
 use redundant_plan::mujoco::Data;
 use redundant_plan::path::HandPath;
+use redundant_plan::planner::PlannerConfig;
 use redundant_plan::planner::Quiet;
-use redundant_plan::planner::{plan, PlannerConfig};
+use redundant_plan::robot::table1::plan;
 use redundant_plan::sim::config::HarnessConfig;
 use redundant_plan::sim::harness::{run, Reference};
 use std::path::Path;

@@ -5,7 +5,8 @@
 use redundant_plan::arm::Arm;
 use redundant_plan::path::HandPath;
 use redundant_plan::planner::Quiet;
-use redundant_plan::planner::{plan, Method, PlannerConfig};
+use redundant_plan::planner::{Method, PlannerConfig};
+use redundant_plan::robot::table1::plan;
 use std::path::Path;
 use std::time::Instant;
 

@@ -7,10 +7,10 @@
 
 use super::model::{ArmModel, LimitsOf, ModelConfig, ModelPoint, VectorOf};
 use super::step::{limits_of, Limits};
-use crate::arm::{Arm, Elbow, Vec3};
+use crate::arm::Elbow;
 use crate::error::stop::Binding;
 use crate::path::HandPath;
-use crate::redundancy::{TaskPoint, SIGMA_HAND_ANGLE};
+use crate::redundancy::TaskPoint;
 use rayon::prelude::*;
 use serde::Serialize;
 
@@ -207,12 +207,6 @@ fn bound_at<A: ArmModel>(u: &Under<A>, s: f64) -> BoundPoint {
         speed: lo,
         binding,
     }
-}
-
-/// The bound of the Table I arm along the path every `ds` (m) and at every curvature jump,
-/// under the planning limits with `margin`.
-pub fn pointwise_bound(arm: &Arm, path: &HandPath, margin: f64, ds: f64) -> Vec<BoundPoint> {
-    pointwise_bound_of(arm, Vec3::from(SIGMA_HAND_ANGLE), path, margin, ds)
 }
 
 /// The bound of any arm (with its Sigma, n) along the path every `ds` (m) and at every

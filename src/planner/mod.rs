@@ -27,22 +27,19 @@ pub mod speed;
 pub mod step;
 pub mod track;
 
-use crate::arm::Arm;
 pub use crate::error::stop;
 use crate::error::Result;
 use crate::path::HandPath;
-use crate::plan::check::{check, CheckReport};
 use crate::plan::{self, Plan, Section};
 pub use chain::{Chain, EdgeState, Stats};
 pub use config::{
     check_config, Method, PlannerConfig, RampConfig, SearchConfig, SectionMode, MIN_BINS,
 };
-use model::{ArmModel, VectorOf};
+pub use model::{ArmModel, VectorOf};
 use motion::{Found, Generated, Motion};
 pub use problem::Problem;
 pub use progress::{Progress, Quiet};
 use std::path::Path;
-use std::sync::Arc;
 pub use stop::{Binding, Failure, Stop};
 
 /// A planned motion and how it was found.
@@ -62,18 +59,21 @@ pub struct Planned<V = crate::arm::Vec3> {
     pub stats: Stats,
 }
 
-/// Plans the fastest constant-hand-speed motion along `path` with the chosen method.
-pub fn plan(
-    arm: &Arm,
+/// Plans the fastest constant-hand-speed motion of `arm` (any arm behind [`ArmModel`], with
+/// Sigma `sigma`, n) along `path` with `config`'s method (the speeds tried reported to
+/// `progress`).
+pub fn plan_on<A: ArmModel>(
+    arm: &A,
+    sigma: VectorOf<A::Point>,
     path: &HandPath,
     config: &PlannerConfig,
     progress: &dyn Progress,
-) -> Result<Planned> {
+) -> Result<Planned<VectorOf<A::Point>>> {
     check_config(config)?;
-    path.check_reach(arm.reach(), 1e-3)?;
-    let problem = Problem::new(arm, path, &config.search);
+    let problem = Problem::of(arm, path, &config.search, sigma);
     let (found, sections) = run_method(&problem, config, progress)?;
-    Ok(Planned::of(found, config.search.sigma.to_vec(), sections))
+    let sigma = (0..arm.joints()).map(|i| sigma[i]).collect();
+    Ok(Planned::of(found, sigma, sections))
 }
 
 /// The sections `config`'s method plans over: the paper's (arcs with their leads, or measured
@@ -172,97 +172,4 @@ impl<V: std::ops::Index<usize, Output = f64>> Planned<V> {
             ra: samples.iter().map(|m| m.ra).collect(),
         })
     }
-}
-
-/// The plan file of a planned motion ([`Planned::plan_file`]) once it has passed the
-/// independent [`check`], with the check's report: what every command writes or simulates.
-pub fn checked_plan(
-    planned: &Planned,
-    config: &PlannerConfig,
-    model_file: &Path,
-    path: &HandPath,
-) -> Result<(Plan, CheckReport)> {
-    let plan = planned.plan_file(config, model_file, path)?;
-    let task = crate::multibody::task::Planar;
-    let report = check(&plan, model_file, Some(Arc::new(task)))?;
-    Ok((plan, report))
-}
-
-/// Plans the fastest constant-hand-speed motion of an N-joint arm read from its model along
-/// `path`, with any method (the paper's search runs on the arm's seeded inverse kinematics).
-fn plan_spatial<const N: usize>(
-    robot: &crate::multibody::robot::Robot,
-    path: &HandPath,
-    config: &PlannerConfig,
-    progress: &dyn Progress,
-) -> Result<Planned<nalgebra::SVector<f64, N>>>
-where
-    nalgebra::Const<N>: crate::multibody::Factorable<N>,
-{
-    check_config(config)?;
-    let arm = spatial::SpatialArm::<N>::new(robot, path)?;
-    let problem = Problem::of(&arm, path, &config.search, arm.sigma());
-    let (found, sections) = run_method(&problem, config, progress)?;
-    Ok(Planned::of(found, robot.sigma.clone(), sections))
-}
-
-/// Plans `path` on the chain arm `robot` (any joint count in [`spatial::CHAIN_JOINTS`]) with
-/// `config`'s method and checks the plan by MuJoCo against `model_file`
-/// ([`crate::plan::check::check`], the hand judged by the robot's task):
-/// the plan file and the check's report.
-pub fn checked_plan_chain(
-    robot: &crate::multibody::robot::Robot,
-    path: &HandPath,
-    config: &PlannerConfig,
-    model_file: &Path,
-    progress: &dyn Progress,
-) -> Result<(Plan, CheckReport)> {
-    spatial::with_planned_joints!(
-        robot.chain.dof(),
-        N => {
-            let planned = plan_spatial::<N>(robot, path, config, progress)?;
-            let plan = planned.plan_file(config, model_file, path)?;
-            let task = Some(robot.task.clone());
-            let report = check(&plan, model_file, task)?;
-            Ok((plan, report))
-        },
-        Err(spatial::not_built(robot))
-    )
-}
-
-/// The pointwise bound on the speed ([`bound::pointwise_bound_of`]) of the chain arm `robot`
-/// (any joint count in [`spatial::CHAIN_JOINTS`]) along `path` every `ds` (m), with `margin`.
-pub fn bound_chain(
-    robot: &crate::multibody::robot::Robot,
-    path: &HandPath,
-    margin: f64,
-    ds: f64,
-) -> Result<Vec<bound::BoundPoint>> {
-    spatial::with_planned_joints!(
-        robot.chain.dof(),
-        N => {
-            let arm = spatial::SpatialArm::<N>::new(robot, path)?;
-            Ok(bound::pointwise_bound_of(&arm, arm.sigma(), path, margin, ds))
-        },
-        Err(spatial::not_built(robot))
-    )
-}
-
-/// The viable sets along `plan` ([`optimal::profile::profile_of_plan`]) of the chain arm
-/// `robot` (any joint count in [`spatial::CHAIN_JOINTS`]) with `bins` Rx bins.
-pub fn profile_chain(
-    robot: &crate::multibody::robot::Robot,
-    path: &HandPath,
-    plan: &Plan,
-    bins: usize,
-) -> Result<Vec<optimal::profile::ProfilePoint>> {
-    spatial::with_planned_joints!(
-        robot.chain.dof(),
-        N => {
-            let arm = spatial::SpatialArm::<N>::new(robot, path)?;
-            let problem = Problem::of(&arm, path, &SearchConfig::of_plan(plan), arm.sigma());
-            Ok(optimal::profile::profile_of_plan(&problem, plan, bins))
-        },
-        Err(spatial::not_built(robot))
-    )
 }

@@ -1,13 +1,12 @@
 //! The arm as the planner sees it, whatever its joints: at a path point and a redundant pose
 //! Rx (on an inverse-kinematics branch) a configuration, and with Rv a point that carries what
-//! (6), (10), (13), (14) and (18) need. Every method plans through this trait; the Table I
-//! arm's closed forms (`arm`, `redundancy`) implement it here.
+//! (6), (10), (13), (14) and (18) need. Every method plans through this trait; each arm
+//! implements it in its own file: the Table I arm's closed forms in `robot/table1.rs`, a chain
+//! arm's in `spatial.rs`.
 
-use crate::arm::{Arm, Elbow, Vec2, Vec3};
+use crate::arm::{Elbow, Vec2, Vec3};
 use crate::error::Result;
-use crate::redundancy::{
-    state_rate, Bounds, Configuration, Point, PointConfig, RedundantPoint, TaskPoint,
-};
+use crate::redundancy::{Bounds, Configuration, Point, PointConfig, TaskPoint};
 use nalgebra::SVector;
 use std::fmt::Debug;
 use std::ops::{Index, IndexMut};
@@ -209,75 +208,5 @@ where
     }
     fn with_hand_acceleration(&self, rdd: Vec2) -> Self {
         Point::with_hand_acceleration(self, rdd)
-    }
-}
-
-impl ArmModel for Arm {
-    type Config = Configuration;
-    type Point = RedundantPoint;
-
-    fn joints(&self) -> usize {
-        3
-    }
-    fn torque_limit(&self) -> [f64; 3] {
-        self.torque_limit
-    }
-    fn velocity_limit(&self) -> [f64; 3] {
-        self.velocity_limit
-    }
-    fn scaled(&self, limits: &[f64; 3], factor: f64) -> [f64; 3] {
-        limits.map(|t| t * factor)
-    }
-    fn configuration(
-        &self,
-        sigma: &Vec3,
-        _s: f64,
-        r: &Vec2,
-        rx: f64,
-        branch: Elbow,
-    ) -> Result<Configuration> {
-        Configuration::new(self, sigma, r, rx, branch)
-    }
-    fn point(
-        &self,
-        sigma: &Vec3,
-        config: Configuration,
-        task: &TaskPoint,
-        rv: f64,
-    ) -> RedundantPoint {
-        RedundantPoint::from_config(self, sigma, config, task, rv)
-    }
-    type FamilyParts = ();
-    fn family(&self, config: Configuration, task: &TaskPoint) -> Family<Configuration, ()> {
-        Family {
-            config,
-            task: *task,
-            parts: (),
-        }
-    }
-    fn family_point(
-        &self,
-        sigma: &Vec3,
-        family: &Family<Configuration, ()>,
-        rv: f64,
-    ) -> RedundantPoint {
-        self.point(sigma, family.config, &family.task, rv)
-    }
-    fn state_rate(
-        &self,
-        sigma: &Vec3,
-        config: &Configuration,
-        rd: &Vec2,
-        rv: f64,
-        ra: f64,
-    ) -> [f64; 2] {
-        state_rate(self, sigma, config, rd, rv, ra)
-    }
-    fn with_coulomb_sign(&self, p: &RedundantPoint, i: usize, sign: f64) -> RedundantPoint {
-        p.with_coulomb_sign(self, i, sign)
-    }
-    fn rest_torque(&self, _config: &Configuration) -> Vec3 {
-        // the arm moves in a horizontal plane: gravity exerts no joint torque
-        Vec3::zeros()
     }
 }

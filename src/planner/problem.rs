@@ -7,12 +7,12 @@ use super::config::{RampConfig, SearchConfig};
 use super::model::{ArmModel, LimitsOf, VectorOf};
 use super::step::{limits_of, Limits, Stepper};
 use super::track::Track;
-use crate::arm::{Arm, Elbow, Vec3};
+use crate::arm::Elbow;
 use crate::path::HandPath;
 
 /// Everything a method needs besides its own settings.
 #[derive(Debug)]
-pub struct Problem<'a, A: ArmModel = Arm> {
+pub struct Problem<'a, A: ArmModel> {
     /// The arm.
     pub arm: &'a A,
     /// The hand path.
@@ -34,14 +34,6 @@ impl<A: ArmModel> Clone for Problem<'_, A> {
 }
 
 impl<A: ArmModel> Copy for Problem<'_, A> {}
-
-impl<'a> Problem<'a> {
-    /// The problem of `path` on the Table I arm under the search settings (margin, Sigma, dt,
-    /// ramps).
-    pub fn new(arm: &'a Arm, path: &'a HandPath, config: &SearchConfig) -> Problem<'a> {
-        Problem::of(arm, path, config, Vec3::from(config.sigma))
-    }
-}
 
 impl<'a, A: ArmModel> Problem<'a, A> {
     /// The problem of `path` on any arm with its Sigma, under the search settings (margin,

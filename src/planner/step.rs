@@ -7,7 +7,7 @@
 
 use super::model::{ArmModel, FamilyOf, LimitsOf, ModelConfig, ModelPoint, VectorOf};
 use super::track::Track;
-use crate::arm::{Arm, Elbow};
+use crate::arm::Elbow;
 use crate::error::stop::Binding;
 use crate::redundancy::{Bounds, RedundantPoint, TaskPoint};
 use nalgebra::{Matrix2, Vector2};
@@ -18,18 +18,11 @@ pub const AMBIGUOUS_SPEED: f64 = 0.02;
 
 /// Planning limits: the arm's tau_lim scaled by (1 - margin), and qd_lim (n each).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Limits<L = [f64; 3]> {
+pub struct Limits<L> {
     /// Torque limits used while planning, N m.
     pub torque: L,
     /// Joint velocity limits, rad/s.
     pub velocity: L,
-}
-
-impl Limits {
-    /// tau_lim (1 - margin) and qd_lim of the Table I arm.
-    pub fn new(arm: &Arm, margin: f64) -> Limits {
-        limits_of(arm, margin)
-    }
 }
 
 /// tau_lim (1 - margin) and qd_lim of any arm.
@@ -90,7 +83,7 @@ pub type BackStep<P> = (Node<P>, Step<P>);
 
 /// Steps along a track on one elbow branch under given limits.
 #[derive(Debug)]
-pub struct Stepper<'a, A: ArmModel = Arm> {
+pub struct Stepper<'a, A: ArmModel> {
     /// The arm.
     pub arm: &'a A,
     /// Sigma (n).

@@ -8,13 +8,72 @@ use crate::multibody::placed::PlacedRobot;
 use crate::multibody::robot::Robot as Chain;
 use crate::multibody::task::Task;
 use crate::path::HandPath;
-use crate::plan::check::CheckReport;
+use crate::plan::check::{check, CheckReport};
 use crate::plan::Plan;
+use crate::planner::bound::pointwise_bound_of;
 use crate::planner::bound::BoundPoint;
+use crate::planner::optimal::profile::profile_of_plan;
 use crate::planner::optimal::profile::ProfilePoint;
-use crate::planner::{bound_chain, checked_plan_chain, profile_chain, PlannerConfig, Progress};
+use crate::planner::spatial::{not_built, with_planned_joints, SpatialArm};
+use crate::planner::{check_config, plan_on, PlannerConfig, Problem, Progress, SearchConfig};
 use std::path::Path;
 use std::sync::Arc;
+
+/// Plans `path` on the chain arm `robot` (any joint count in
+/// [`crate::planner::spatial::CHAIN_JOINTS`]) with `config`'s method and checks the plan by
+/// MuJoCo against `model_file` (the hand judged by the robot's task): the plan file and the
+/// check's report.
+pub fn checked_plan_chain(
+    robot: &Chain,
+    path: &HandPath,
+    config: &PlannerConfig,
+    model_file: &Path,
+    progress: &dyn Progress,
+) -> Result<(Plan, CheckReport)> {
+    check_config(config)?;
+    with_planned_joints!(
+        robot.chain.dof(),
+        N => {
+            let arm = SpatialArm::<N>::new(robot, path)?;
+            let planned = plan_on(&arm, arm.sigma(), path, config, progress)?;
+            let plan = planned.plan_file(config, model_file, path)?;
+            let report = check(&plan, model_file, Some(robot.task.clone()))?;
+            Ok((plan, report))
+        },
+        Err(not_built(robot))
+    )
+}
+
+/// The pointwise bound on the speed of the chain arm `robot` along `path` every `ds` (m), with
+/// `margin`.
+fn bound_chain(robot: &Chain, path: &HandPath, margin: f64, ds: f64) -> Result<Vec<BoundPoint>> {
+    with_planned_joints!(
+        robot.chain.dof(),
+        N => {
+            let arm = SpatialArm::<N>::new(robot, path)?;
+            Ok(pointwise_bound_of(&arm, arm.sigma(), path, margin, ds))
+        },
+        Err(not_built(robot))
+    )
+}
+
+/// The viable sets along `plan` of the chain arm `robot` with `bins` Rx bins.
+fn profile_chain(
+    robot: &Chain,
+    path: &HandPath,
+    plan: &Plan,
+    bins: usize,
+) -> Result<Vec<ProfilePoint>> {
+    with_planned_joints!(
+        robot.chain.dof(),
+        N => {
+            let arm = SpatialArm::<N>::new(robot, path)?;
+            let problem = Problem::of(&arm, path, &SearchConfig::of_plan(plan), arm.sigma());
+            Ok(profile_of_plan(&problem, plan, bins))
+        },
+        Err(not_built(robot))
+    )
+}
 
 /// A chain arm read from its model.
 #[derive(Debug, Clone)]

@@ -5,8 +5,9 @@
 use crate::common;
 
 use redundant_plan::path::HandPath;
-use redundant_plan::planner::{plan, PlannerConfig};
+use redundant_plan::planner::PlannerConfig;
 use redundant_plan::planner::{Binding, Quiet, SearchConfig, Stop};
+use redundant_plan::robot::table1::plan;
 use redundant_plan::Error;
 
 /// The planner's error on the default path for an arm changed by `cut`, refusing speeds below

@@ -193,11 +193,15 @@ fn small_plan(arm: &Arm) -> Plan {
     let mut config = redundant_plan::planner::PlannerConfig::default();
     config.search.ramp.acceleration = 20.0;
     let planned =
-        redundant_plan::planner::plan(arm, &path, &config, &redundant_plan::planner::Quiet)
+        redundant_plan::robot::table1::plan(arm, &path, &config, &redundant_plan::planner::Quiet)
             .unwrap();
-    let (plan, _) =
-        redundant_plan::planner::checked_plan(&planned, &config, &common::model_path(), &path)
-            .unwrap();
+    let (plan, _) = redundant_plan::robot::table1::checked_plan(
+        &planned,
+        &config,
+        &common::model_path(),
+        &path,
+    )
+    .unwrap();
     plan
 }
 

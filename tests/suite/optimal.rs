@@ -32,7 +32,7 @@ fn optimal_is_at_least_proposed_which_beats_ra0_below_the_bound_on_every_shipped
         let opt = speed(&path, Method::Optimal, 64);
         let proposed = speed(&path, Method::Proposed, 64);
         let ra0 = speed(&path, Method::Ra0, 64);
-        let bound = redundant_plan::planner::bound::pointwise_bound(&arm, &path, 0.1, 1e-2);
+        let bound = redundant_plan::robot::table1::pointwise_bound(&arm, &path, 0.1, 1e-2);
         let min = bound.iter().map(|b| b.speed).fold(f64::INFINITY, f64::min);
         assert!(
             opt >= proposed && proposed > ra0 && opt < min,
@@ -82,7 +82,8 @@ fn on_the_default_path_a_larger_margin_never_plans_faster() {
 #[test]
 fn the_search_on_extraction_finds_the_fastest_extracted_speed_below_a_failed_one() {
     use redundant_plan::planner::optimal::{extracted_below, optimal};
-    use redundant_plan::planner::{checked_plan, sections, Planned, Problem, Quiet, RampConfig};
+    use redundant_plan::planner::{sections, Planned, Quiet, RampConfig};
+    use redundant_plan::robot::table1::checked_plan;
     // a corner of the frame (6 mm, a 5 mm arc through 90 degrees, 6 mm), steep ramps: seconds
     let (_, arm) = common::load();
     let path = HandPath::from_json(
@@ -101,7 +102,7 @@ fn the_search_on_extraction_finds_the_fastest_extracted_speed_below_a_failed_one
         ..RampConfig::default()
     };
     let config = settings.search;
-    let problem = Problem::new(&arm, &path, &config);
+    let problem = redundant_plan::robot::table1::problem(&arm, &path, &config);
     let v = optimal(&problem, &config, 64, &Quiet)
         .unwrap()
         .generated

@@ -34,7 +34,8 @@ use redundant_plan::arm::{Arm, Elbow};
 use redundant_plan::path::HandPath;
 use redundant_plan::planner::step::{Choice, Node, State, Stepper};
 use redundant_plan::planner::track::{Profile, Track};
-use redundant_plan::planner::{plan, Method, PlannerConfig, Problem, Quiet, RampConfig};
+use redundant_plan::planner::{Method, PlannerConfig, Problem, Quiet, RampConfig};
+use redundant_plan::robot::table1::plan;
 use std::collections::BTreeMap;
 use std::f64::consts::PI;
 
@@ -93,7 +94,7 @@ fn cell(grid: Grid, e: usize, x: &State) -> (usize, i64, i64) {
 }
 
 /// The states one interval from `node` reaches with each fraction of its admissible Ra.
-fn children(st: &Stepper, node: &Node) -> Vec<Node> {
+fn children(st: &Stepper<Arm>, node: &Node) -> Vec<Node> {
     FRACTIONS
         .iter()
         .filter_map(|&f| st.step(node, Choice::Fraction(f)).map(|s| s.next))
@@ -103,7 +104,7 @@ fn children(st: &Stepper, node: &Node) -> Vec<Node> {
 /// Whether `node` (at the last-but-one sample) can end at rest: the Rv reached over the
 /// fractions of its admissible Ra spans 0 (it grows with Ra by (10), continuously), so some
 /// admissible Ra in between ends at Rv = 0.
-fn reaches_rest(st: &Stepper, node: &Node) -> bool {
+fn reaches_rest(st: &Stepper<Arm>, node: &Node) -> bool {
     let rvs: Vec<f64> = children(st, node).iter().map(|n| n.x.rv).collect();
     rvs.iter().any(|&v| v <= 0.0) && rvs.iter().any(|&v| v >= 0.0)
 }
@@ -140,7 +141,7 @@ impl Profile for Trapezoid {
 
 /// The track from rest to rest at sd (m/s) with ramps of whole samples at a = [a_in, a_out]
 /// (m/s^2; as planned, so sd / (a dt) is a whole number to rounding).
-fn track(problem: &Problem, sd: f64, a: [f64; 2]) -> Track {
+fn track(problem: &Problem<Arm>, sd: f64, a: [f64; 2]) -> Track {
     let dt = problem.dt;
     let n_path = (problem.path.length / (sd * dt) - 1e-9).ceil().max(1.0) as usize;
     let [n_in, n_out] = a.map(|a| (sd / (a * dt)).round().max(2.0) as usize);
@@ -156,7 +157,7 @@ fn track(problem: &Problem, sd: f64, a: [f64; 2]) -> Track {
 
 /// Whether a motion from rest to rest at hand speed sd (m/s) with ramps at a_in and a_out
 /// (m/s^2) exists on `grid`.
-fn feasible(problem: &Problem, grid: Grid, sd: f64, ramps: [f64; 2]) -> bool {
+fn feasible(problem: &Problem<Arm>, grid: Grid, sd: f64, ramps: [f64; 2]) -> bool {
     let track = track(problem, sd, ramps);
     let n = track.intervals();
     let steppers = Elbow::BOTH.map(|e| problem.stepper(&track, e));
@@ -204,7 +205,7 @@ fn optimal(arm: &Arm, path: &HandPath, margin: f64) -> (f64, [f64; 2]) {
 
 /// With REFERENCE_BISECT set, the reference's own fastest speed by bisection (slow; for the
 /// figures in the README).
-fn bisect(problem: &Problem, ramps: [f64; 2]) -> f64 {
+fn bisect(problem: &Problem<Arm>, ramps: [f64; 2]) -> f64 {
     let (mut lo, mut hi) = (0.05, 0.8);
     while hi - lo > 5e-4 {
         let mid = 0.5 * (lo + hi);
@@ -231,7 +232,7 @@ fn no_dense_dynamic_program_finds_a_motion_much_faster_than_optimal() {
     for &margin in margins {
         let (speed, ramps) = optimal(&arm, &path, margin);
         let c = config(margin);
-        let problem = Problem::new(&arm, &path, &c.search);
+        let problem = redundant_plan::robot::table1::problem(&arm, &path, &c.search);
         if std::env::var_os("REFERENCE_BISECT").is_some() {
             let r = bisect(&problem, ramps);
             eprintln!("margin {margin}: optimal {speed:.4} m/s, reference {r:.4} m/s");

@@ -10,7 +10,8 @@ use redundant_plan::plan::Plan;
 use redundant_plan::plan::SectionKind;
 use redundant_plan::planner::sections::partition;
 use redundant_plan::planner::Quiet;
-use redundant_plan::planner::{plan, Method, PlannerConfig};
+use redundant_plan::planner::{Method, PlannerConfig};
+use redundant_plan::robot::table1::plan;
 use std::sync::OnceLock;
 
 fn setup() -> (Arm, HandPath) {
@@ -98,7 +99,7 @@ fn proposed_and_previous_reach_the_same_speed() {
 fn a_start_at_rest_in_rv_is_not_always_reachable_by_a_ramp() {
     use redundant_plan::arm::{Elbow, Vec3};
     use redundant_plan::planner::motion::ramp_in_feasible;
-    use redundant_plan::planner::step::{Limits, State, Stepper};
+    use redundant_plan::planner::step::{State, Stepper};
     use redundant_plan::planner::track::Track;
     use redundant_plan::planner::RampConfig;
     let (arm, path) = setup();
@@ -107,7 +108,7 @@ fn a_start_at_rest_in_rv_is_not_always_reachable_by_a_ramp() {
     let st = Stepper {
         arm: &arm,
         sigma: Vec3::from(redundant_plan::redundancy::SIGMA_HAND_ANGLE),
-        limits: Limits::new(&arm, 0.1),
+        limits: redundant_plan::planner::step::limits_of(&arm, 0.1),
         elbow: Elbow::Positive,
         track: &track,
     };
@@ -263,7 +264,7 @@ fn partition_has_no_gap_and_no_overlap() {
 #[test]
 fn every_plan_stays_below_the_pointwise_bound() {
     let (arm, path) = setup();
-    let bound = redundant_plan::planner::bound::pointwise_bound(&arm, &path, 0.1, 5e-3);
+    let bound = redundant_plan::robot::table1::pointwise_bound(&arm, &path, 0.1, 5e-3);
     let min = bound.iter().map(|b| b.speed).fold(f64::INFINITY, f64::min);
     for (method, p) in plans() {
         assert!(
@@ -295,7 +296,7 @@ fn every_plan_stays_below_the_pointwise_bound() {
 fn automatic_sections_cover_the_corners_of_the_frame() {
     let (arm, path) = setup();
     let config = redundant_plan::planner::SearchConfig::default();
-    let problem = redundant_plan::planner::Problem::new(&arm, &path, &config);
+    let problem = redundant_plan::robot::table1::problem(&arm, &path, &config);
     let sections = redundant_plan::planner::auto::partition(&problem, &config);
     assert_eq!(sections[0].s0, 0.0);
     assert_eq!(sections.last().unwrap().s1, path.length);
@@ -322,11 +323,11 @@ fn automatic_sections_cover_the_corners_of_the_frame() {
 #[test]
 fn diagnostics_name_the_binding_joint_and_limit() {
     use redundant_plan::arm::{Elbow, Vec3};
-    use redundant_plan::planner::step::{Limits, State, Stepper};
+    use redundant_plan::planner::step::{State, Stepper};
     use redundant_plan::planner::track::Track;
     let (arm, path) = setup();
     let track = Track::constant_speed(&path, 0.2, 1e-3);
-    let limits = Limits::new(&arm, 0.1);
+    let limits = redundant_plan::planner::step::limits_of(&arm, 0.1);
     let st = Stepper {
         arm: &arm,
         sigma: Vec3::new(1.0, 1.0, 1.0),

@@ -8,30 +8,30 @@
 
 use crate::common;
 
-use redundant_plan::arm::Elbow;
+use redundant_plan::arm::{Arm, Elbow};
 use redundant_plan::path::HandPath;
 use redundant_plan::planner::easy::{connect, follow_path, forward_reference, BackPath, Surface};
 use redundant_plan::planner::optimal::grid::{bin_rx, lookup, Cell};
 use redundant_plan::planner::optimal::viability::sample_cells;
 use redundant_plan::planner::problem::rx_grid;
 use redundant_plan::planner::step::{Choice, Node, State, Step, Stepper};
-use redundant_plan::planner::{Problem, SearchConfig};
+use redundant_plan::planner::SearchConfig;
 
 /// Sample where the connections start and end (an easy stretch of the frame at 0.2 m/s).
 const K0: usize = 200;
 const K1: usize = 320;
 
 /// Runs `f` on the stepper of the frame at 0.2 m/s, positive elbow, default settings.
-fn on_frame(f: impl FnOnce(&Stepper)) {
+fn on_frame(f: impl FnOnce(&Stepper<Arm>)) {
     let (_, arm) = common::load();
     let path = HandPath::from_file(&common::root().join("paths/frame.json")).unwrap();
-    let problem = Problem::new(&arm, &path, &SearchConfig::default());
+    let problem = redundant_plan::robot::table1::problem(&arm, &path, &SearchConfig::default());
     let track = problem.track(0.2);
     f(&problem.stepper(&track, Elbow::Positive));
 }
 
 /// Start nodes at K0 (Rv = 0) with their natural path to K1.
-fn starts(st: &Stepper) -> Vec<(Node, BackPath)> {
+fn starts(st: &Stepper<Arm>) -> Vec<(Node, BackPath)> {
     rx_grid(24)
         .filter_map(|rx| {
             let x0 = st.node(K0, State { rx, rv: 0.0 })?;
@@ -42,7 +42,7 @@ fn starts(st: &Stepper) -> Vec<(Node, BackPath)> {
 
 /// The steps run from `x0` sample by sample, each replayed by the stepper with its own Ra, and
 /// end on `x1` (1e-10 rad, 1e-8 rad/s).
-fn ends_on(st: &Stepper, x0: &Node, steps: &[Step], x1: &State) {
+fn ends_on(st: &Stepper<Arm>, x0: &Node, steps: &[Step], x1: &State) {
     let mut node = *x0;
     for s in steps {
         let again = st.step(&node, Choice::Exact(s.ra)).expect("replays");
@@ -164,7 +164,7 @@ fn a_connection_through_the_surface_ends_on_its_target() {
 /// The Rv reached grows with Ra (by dt per unit, (10)) and the Rx reached hardly moves: the
 /// distance from the next set at the Rx reached is sampled over the fraction of [F, G] (where
 /// the stepper takes a step there) and bisected where it changes sign.
-fn lands(st: &Stepper, node: &Node, next: &[Cell]) -> bool {
+fn lands(st: &Stepper<Arm>, node: &Node, next: &[Cell]) -> bool {
     // how far the step at fraction f lands below (< 0) or above (> 0) the next set
     let miss = |f: f64| -> Option<f64> {
         let x = st.step(node, Choice::Fraction(f))?.next.x;
@@ -204,7 +204,7 @@ fn lands(st: &Stepper, node: &Node, next: &[Cell]) -> bool {
 fn a_state_in_a_viable_cell_has_a_step_into_the_next_viable_set() {
     let (_, arm) = common::load();
     let path = HandPath::from_file(&common::root().join("paths/frame.json")).unwrap();
-    let problem = Problem::new(&arm, &path, &SearchConfig::default());
+    let problem = redundant_plan::robot::table1::problem(&arm, &path, &SearchConfig::default());
     let track = problem.track(0.2);
     let steppers = Elbow::BOTH.map(|e| problem.stepper(&track, e));
     let (n, bins) = (track.intervals(), 64);

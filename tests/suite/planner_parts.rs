@@ -6,7 +6,7 @@
 
 use crate::common;
 
-use redundant_plan::arm::Elbow;
+use redundant_plan::arm::{Arm, Elbow};
 use redundant_plan::path::HandPath;
 use redundant_plan::planner::difficult::evaluation;
 use redundant_plan::planner::easy::grow_back;
@@ -26,7 +26,7 @@ fn a_backward_step_is_undone_by_a_forward_step() {
     let (_, arm) = common::load();
     let path = frame();
     let config = SearchConfig::default();
-    let problem = Problem::new(&arm, &path, &config);
+    let problem = redundant_plan::robot::table1::problem(&arm, &path, &config);
     let track = problem.track(0.2);
     let mut checked = 0;
     for elbow in Elbow::BOTH {
@@ -57,10 +57,10 @@ fn a_backward_step_is_undone_by_a_forward_step() {
 
 /// Runs `f` with the frame's problem (default settings), its track at 0.2 m/s and the stepper
 /// of the positive elbow branch.
-fn on_frame(f: impl FnOnce(&Problem, &Track, &Stepper)) {
+fn on_frame(f: impl FnOnce(&Problem<Arm>, &Track, &Stepper<Arm>)) {
     let (_, arm) = common::load();
     let path = frame();
-    let problem = Problem::new(&arm, &path, &SearchConfig::default());
+    let problem = redundant_plan::robot::table1::problem(&arm, &path, &SearchConfig::default());
     let track = problem.track(0.2);
     let st = problem.stepper(&track, Elbow::Positive);
     f(&problem, &track, &st);
@@ -71,7 +71,7 @@ fn a_path_grown_backwards_replays_forwards() {
     on_frame(|_, _, st| replays(st));
 }
 
-fn replays(st: &Stepper) {
+fn replays(st: &Stepper<Arm>) {
     let mut checked = 0;
     for rx in rx_grid(8) {
         let Some(origin) = st.node(600, State { rx, rv: 0.0 }) else {
@@ -103,7 +103,7 @@ fn the_evaluation_is_the_velocity_margin_term_plus_the_torque_room_term() {
     on_frame(evaluation_terms);
 }
 
-fn evaluation_terms(problem: &Problem, track: &Track, st: &Stepper) {
+fn evaluation_terms(problem: &Problem<Arm>, track: &Track, st: &Stepper<Arm>) {
     let mut checked = 0;
     for k in (0..track.intervals()).step_by(113) {
         for rx in rx_grid(36) {
@@ -268,7 +268,8 @@ fn the_lookup_interpolates_between_bins_and_stops_at_empty_ones() {
 
 #[test]
 fn the_partitioned_search_connects_easy_sections_the_whole_path_search_has_none() {
-    use redundant_plan::planner::{plan, Method, PlannerConfig, Quiet};
+    use redundant_plan::planner::{Method, PlannerConfig, Quiet};
+    use redundant_plan::robot::table1::plan;
     let (_, arm) = common::load();
     let path = frame();
     let run = |method| {

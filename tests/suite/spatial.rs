@@ -151,7 +151,8 @@ fn short_path() -> HandPath {
 
 #[test]
 fn iiwa_plans_pass_the_mujoco_check_and_a_perturbed_one_fails() {
-    use redundant_plan::planner::{checked_plan_chain, Method, PlannerConfig, Quiet};
+    use redundant_plan::planner::{Method, PlannerConfig, Quiet};
+    use redundant_plan::robot::chain::checked_plan_chain;
     let (_, robot, _) = setup();
     let path = short_path();
     let file = common::root().join("models/iiwa14.xml");
@@ -242,7 +243,8 @@ fn iiwa_plans_pass_the_mujoco_check_and_a_perturbed_one_fails() {
 #[test]
 fn the_paper_methods_plan_the_iiwa_and_pass_the_mujoco_check() {
     use redundant_plan::plan::SectionKind;
-    use redundant_plan::planner::{checked_plan_chain, Method, PlannerConfig, Quiet, SectionMode};
+    use redundant_plan::planner::{Method, PlannerConfig, Quiet, SectionMode};
+    use redundant_plan::robot::chain::checked_plan_chain;
     let (_, robot, _) = setup();
     let path = short_path();
     let file = common::root().join("models/iiwa14.xml");
@@ -331,7 +333,8 @@ fn configurations_beyond_the_seed_table_are_refused() {
 
 #[test]
 fn a_defect_inside_a_1_mm_corner_still_fails_the_mujoco_check() {
-    use redundant_plan::planner::{checked_plan_chain, PlannerConfig, Quiet};
+    use redundant_plan::planner::{PlannerConfig, Quiet};
+    use redundant_plan::robot::chain::checked_plan_chain;
     // the short path with a 1 mm corner, turned across the reach (as paths/iiwa_tight.json)
     let text = std::fs::read_to_string(common::root().join("paths/iiwa_tight.json")).unwrap();
     let mut spec: serde_json::Value = serde_json::from_str(&text).unwrap();

@@ -491,13 +491,8 @@ fn has_word(code: &str, word: &str) -> bool {
 /// Table I arm's `Arm`, the chain's `multibody::robot::Robot`): the twin stacks of issue 24,
 /// not taken apart yet. The list may only shrink: a new file naming an arm fails, and so does
 /// a listed one that no longer does (take it off the list).
-const STILL_NAMING_AN_ARM: [&str; 9] = [
-    "planner/bound.rs",
-    "planner/mod.rs",
-    "planner/model.rs",
-    "planner/problem.rs",
+const STILL_NAMING_AN_ARM: [&str; 4] = [
     "planner/spatial.rs",
-    "planner/step.rs",
     "sim/arm.rs",
     "sim/scenario.rs",
     "sim/self_motion.rs",

@@ -66,8 +66,8 @@ pub fn checked_speed(
     *cell.get_or_init(|| {
         let (_, arm) = load();
         let quiet = &redundant_plan::planner::Quiet;
-        let planned = redundant_plan::planner::plan(&arm, path, config, quiet).unwrap();
-        redundant_plan::planner::checked_plan(&planned, config, &model_path(), path).unwrap();
+        let planned = redundant_plan::robot::table1::plan(&arm, path, config, quiet).unwrap();
+        redundant_plan::robot::table1::checked_plan(&planned, config, &model_path(), path).unwrap();
         planned.speed
     })
 }
