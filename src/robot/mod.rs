@@ -3,8 +3,9 @@
 //! arm, and [`load`], which reads it from a model. Two implementations: the Table I arm by its
 //! closed forms (`table1`, the fast path whose outputs the regression keeps byte-identical) and
 //! any serial chain with one redundant DOF by its model's chain (`chain`: the iiwa, the UR5e,
-//! an arm of 3 to 7 joints with a planar, pose or axis task). Nothing outside this module names
-//! the concrete arm it plans.
+//! an arm of 3 to 7 joints with a planar, pose or axis task). Commands and the planner reach an
+//! arm only through this module (the files that still name one are listed in
+//! `tests/suite/structure.rs`).
 
 pub mod chain;
 pub mod interface;

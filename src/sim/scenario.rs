@@ -285,8 +285,8 @@ pub fn fig6_estimates(arm: &Arm, out: &Outcome, counts: u64) -> Result<Vec<[f64;
         .collect()
 }
 
-/// A fig6 run: the reference, the harness's outcome, the estimated (Rx, Rv, Ra) per sample
-/// and the summary.
+/// A fig6 run: the reference, the harness's outcome, the estimated (Rx rad, Rv rad/s, Ra
+/// rad/s^2) per sample and the summary.
 pub type Fig6Run = (Fig6Reference, Outcome, Vec<[f64; 3]>, Fig6Summary);
 
 impl Fig6Scenario {
@@ -327,7 +327,7 @@ pub fn fig6(model: &Model, scenario: &Fig6Scenario, config: &HarnessConfig) -> R
         }
         (Fig6Scenario::Planar(_), None) => {
             return Err(Error::ModelField {
-                field: "joint".into(),
+                field: "fig6 scenario".into(),
                 reason: "a hand point held in the plane is the Table I arm's fig6".into(),
             })
         }

@@ -135,6 +135,21 @@ fn a_path_beyond_reach_ends_with_exit_2_and_a_0_2_mm_corner_is_planned() {
         "{}",
         String::from_utf8_lossy(&check.stderr)
     );
+    // the allowance does not hide a defect inside the corner: qd bent by 10 mrad/s there
+    let mut bent: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&out_file).unwrap()).unwrap();
+    let s = bent["s"].as_array().unwrap();
+    let k = (0..s.len())
+        .find(|&k| s[k].as_f64().is_some_and(|s| s > 0.02 && s < 0.0203))
+        .expect("a sample on the arc");
+    let qd = bent["qd"][k][1].as_f64().unwrap();
+    bent["qd"][k][1] = serde_json::json!(qd + 1e-2);
+    let bent_file = dir.join("bent.json");
+    std::fs::write(&bent_file, bent.to_string()).unwrap();
+    let check = plan(&["--check", bent_file.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&check.stderr);
+    assert_eq!(check.status.code(), Some(1), "{err}");
+    assert!(err.contains("does not integrate"), "{err}");
 }
 
 #[test]

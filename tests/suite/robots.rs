@@ -39,7 +39,7 @@ fn the_ur5e_plans_at_the_defaults_passes_the_check_and_the_gate() {
     let (plan, report) = checked_plan_chain(&robot, &path, &config, &file, &Quiet).unwrap();
     assert_eq!(plan.joints(), 6);
     assert!(
-        report.path_deviation_m < 1e-9 && report.orientation_error_rad < 1e-9,
+        report.path_deviation_m < 1e-9 && report.orientation_error_rad.is_some_and(|e| e < 1e-9),
         "{report:?}"
     );
     assert!(report.tau_error < 1e-8, "{report:?}");
@@ -149,7 +149,10 @@ fn a_four_joint_arm_with_a_task_of_its_own_plans_and_passes_the_check() {
         assert_eq!(plan.joints(), 4);
         assert!(plan.hand_speed > 0.05, "{}", plan.hand_speed);
         // the hand's angle held: the check judges the task's third row
-        assert!(report.orientation_error_rad < 1e-9, "{report:?}");
+        assert!(
+            report.orientation_error_rad.is_some_and(|e| e < 1e-9),
+            "{report:?}"
+        );
         let phi0 = plan.q[0].iter().sum::<f64>();
         for q in &plan.q {
             assert!((q.iter().sum::<f64>() - phi0).abs() < 1e-9);

@@ -219,10 +219,13 @@ fn print_summary(plan: &Plan, secs: f64, r: &CheckReport, out: &std::path::Path)
         let each: Vec<String> = v.iter().map(|x| format!("{x:.3}")).collect();
         each.join(" / ")
     };
+    let turn = r
+        .orientation_error_rad
+        .map(|e| format!(", orientation error {e:.1e} rad"))
+        .unwrap_or_default();
     println!(
-        "  check passed: path deviation {:.2e} m, orientation error {:.1e} rad, speed error \
-         {:.1e}, tau error {:.1e} N m",
-        r.path_deviation_m, r.orientation_error_rad, r.speed_error, r.tau_error
+        "  check passed: path deviation {:.2e} m{turn}, speed error {:.1e}, tau error {:.1e} N m",
+        r.path_deviation_m, r.speed_error, r.tau_error
     );
     println!(
         "  peak |tau|/limit per joint: samples {}, intervals {}",

@@ -64,8 +64,9 @@ pub struct CheckReport {
     /// Max hand distance from the path, m.
     pub path_deviation_m: f64,
     /// Max turn of the hand from the orientation its task holds (as much of it as the task
-    /// holds: none for `planar`, the nozzle's axis for `axis`), rad.
-    pub orientation_error_rad: f64,
+    /// holds: the nozzle's axis for `axis`, all of it for `pose`), rad; `None` for `planar`,
+    /// which holds none.
+    pub orientation_error_rad: Option<f64>,
     /// Max relative hand-speed error in the path phase.
     pub speed_error: f64,
     /// Max |plan tau - MuJoCo tau|, N m.
@@ -224,6 +225,8 @@ fn run(
     let frame = plan.path.frame.unwrap_or(WorkFrame::BASE);
     let mut data = Data::new(&model);
     let (task, held) = task_of(&model, task, (&mut data, site), &frame)?;
+    // the planar task holds no orientation: nothing to report
+    let turn = (task.name() != "planar").then_some(0.0);
     let qdd_max = plan
         .qdd
         .iter()
@@ -241,6 +244,7 @@ fn run(
         joints,
         data,
         r: CheckReport {
+            orientation_error_rad: turn,
             torque_ratio: vec![0.0; n],
             interval_torque_ratio: vec![0.0; n],
             velocity_ratio: vec![0.0; n],
@@ -338,7 +342,9 @@ impl Checker<'_, '_> {
         }
         let x = self.data.site_xmat(self.site).unwrap_or([f64::NAN; 9]);
         let angle = self.orientation_error(&Matrix3::from_row_slice(&x), &tip);
-        self.r.orientation_error_rad = self.r.orientation_error_rad.max(angle);
+        if let Some(e) = &mut self.r.orientation_error_rad {
+            *e = e.max(angle);
+        }
         if !within(angle, tol::ORIENTATION) {
             let detail = format!("{angle:.3e} rad off");
             return Err(fail("hand's orientation off its task", plan, k, detail));
