@@ -147,80 +147,68 @@ impl Default for RampConfig {
 
 /// Fewest Rx bins per branch the optimal method accepts.
 pub const MIN_BINS: usize = 8;
+/// Most Rx bins per branch the optimal method accepts (its sets grow with them: 1024 bins
+/// plan the frame in about 50 s).
+pub const MAX_BINS: usize = 4096;
+/// The bins' range as a refusal states it.
+const BINS_RANGE: &str = "8 to 4096 Rx bins per branch (0.8 rad apart at most)";
 
 /// Every setting of `c` in its range (an [`Error::Setting`] naming the first that is not).
 pub fn check_config(c: &PlannerConfig) -> Result<()> {
     let s = &c.search;
-    let positive = |x: f64| x > 0.0 && x.is_finite();
+    // lo <= x <= hi (false for NaN): every setting bounded, so that no setting alone makes the
+    // work or the memory unbounded (the path bounds those)
+    let range = |name, x: f64, (lo, hi): (f64, f64), reason| (name, x, lo <= x && x <= hi, reason);
+    let count = |x: usize| x as f64;
     let checks: [(&'static str, f64, bool, &'static str); 14] = [
-        ("dt", s.dt, positive(s.dt), "> 0 s"),
-        (
-            "resolution",
-            s.resolution,
-            positive(s.resolution),
-            "> 0 m/s",
-        ),
-        ("grid Rx spacing", s.grid[0], positive(s.grid[0]), "> 0 rad"),
-        (
+        range("dt", s.dt, (1e-4, 1e-2), "0.1 to 10 ms"),
+        range("resolution", s.resolution, (1e-5, 1.0), "1e-5 to 1 m/s"),
+        range("grid Rx spacing", s.grid[0], (1e-3, 1.0), "1e-3 to 1 rad"),
+        range(
             "grid Rv spacing",
             s.grid[1],
-            positive(s.grid[1]),
-            "> 0 rad/s",
+            (1e-3, 10.0),
+            "1e-3 to 10 rad/s",
         ),
-        ("keep", s.keep as f64, s.keep >= 1, ">= 1 edge state"),
-        (
+        range("keep", count(s.keep), (1.0, 1e4), "1 to 10000 edge states"),
+        range(
             "tries per terminal",
-            s.tries_per_terminal as f64,
-            s.tries_per_terminal >= 1,
-            ">= 1",
+            count(s.tries_per_terminal),
+            (1.0, 1e3),
+            "1 to 1000",
         ),
-        (
-            "ramp hold",
-            s.ramp.hold,
-            s.ramp.hold >= 0.0 && s.ramp.hold.is_finite(),
-            ">= 0 s",
-        ),
+        range("ramp hold", s.ramp.hold, (0.0, 10.0), "0 to 10 s"),
         (
             "margin",
             s.margin,
             (0.0..1.0).contains(&s.margin),
             "0 <= margin < 1",
         ),
-        (
+        range(
             "initial speed",
             s.initial_speed,
-            s.initial_speed > 0.0 && s.initial_speed.is_finite(),
-            "> 0 m/s",
+            (1e-4, 10.0),
+            "1e-4 to 10 m/s",
         ),
-        (
+        range(
             "lowest speed",
             s.lowest_speed,
-            s.lowest_speed > 0.0 && s.lowest_speed.is_finite(),
-            "> 0 m/s",
+            (1e-4, 10.0),
+            "1e-4 to 10 m/s",
         ),
-        (
-            "speed step",
-            s.speed_step,
-            s.speed_step > 0.0 && s.speed_step.is_finite(),
-            "> 0 m/s",
-        ),
-        (
-            "lead",
-            c.lead,
-            c.lead >= 0.0 && c.lead.is_finite(),
-            ">= 0 m",
-        ),
-        (
+        range("speed step", s.speed_step, (1e-4, 1.0), "1e-4 to 1 m/s"),
+        range("lead", c.lead, (0.0, 10.0), "0 to 10 m"),
+        range(
             "ramp acceleration",
             s.ramp.acceleration,
-            s.ramp.acceleration > 0.0 && s.ramp.acceleration.is_finite(),
-            "> 0 m/s^2",
+            (1e-2, 1e3),
+            "0.01 to 1000 m/s^2",
         ),
-        (
+        range(
             "bins",
-            c.bins as f64,
-            c.bins >= MIN_BINS,
-            ">= 8 Rx bins per branch (0.8 rad apart at most)",
+            count(c.bins),
+            (count(MIN_BINS), count(MAX_BINS)),
+            BINS_RANGE,
         ),
     ];
     crate::error::check_settings(&checks)

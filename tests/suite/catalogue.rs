@@ -254,6 +254,36 @@ fn catalogue() -> Vec<Case> {
             &[],
             "invalid setting bins = 0",
         ),
+        // bounds that keep the work and the memory finite: a step of 1e-300 m/s looped for
+        // ever, a ramp of 1e-300 m/s^2 overflowed a capacity, 1e11 bins asked for 6.4 TB
+        case(
+            "speed step too small",
+            "plan",
+            &["line.json", "--model", M, "--speed-step", "1e-300"],
+            &[],
+            "invalid setting speed step = 1e-300: 1e-4 to 1 m/s",
+        ),
+        case(
+            "ramp acceleration too small",
+            "plan",
+            &["line.json", "--model", M, "--ramp-acceleration", "1e-300"],
+            &[],
+            "invalid setting ramp acceleration = 1e-300: 0.01 to 1000 m/s^2",
+        ),
+        case(
+            "too many bins",
+            "plan",
+            &["line.json", "--model", M, "--bins", "100000000000"],
+            &[],
+            "invalid setting bins = 1e11: 8 to 4096",
+        ),
+        case(
+            "initial speed too high",
+            "plan",
+            &["line.json", "--model", M, "--initial-speed", "1e6"],
+            &[],
+            "invalid setting initial speed = 1000000: 1e-4 to 10 m/s",
+        ),
         case(
             "zero initial speed",
             "plan",
