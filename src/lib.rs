@@ -24,3 +24,19 @@ pub mod sim;
 pub mod validate;
 
 pub use error::{exit_code, Error, Refusal, Result};
+
+/// `println!` for the commands' report on stdout, where a closed stdout (a pager quit early,
+/// `| head`) is not an error: the line is dropped and the command goes on to its own exit code
+/// (its verdict), where `println!` would panic with exit 101. `say!(part: ...)` is `print!`.
+#[macro_export]
+macro_rules! say {
+    (part: $($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = write!(std::io::stdout(), $($arg)*);
+    }};
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        // a closed stdout loses the report, not the verdict
+        let _ = writeln!(std::io::stdout(), $($arg)*);
+    }};
+}

@@ -255,25 +255,28 @@ fn run_fig6(cli: &Cli, config: &HarnessConfig) -> Result<ExitCode, Error> {
         .iter()
         .map(|r| format!("{r:.3}"))
         .collect();
-    println!(
+    redundant_plan::say!(
         "fig6: RMS error / range: Rx {:.3}, Rv {:.3}, Ra {:.3}; peak |tau|/tau_lim {}",
         summary.rx_rms_rel,
         summary.rv_rms_rel,
         summary.ra_rms_rel,
         peaks.join(" / ")
     );
-    println!("files in {}", dir.display());
+    redundant_plan::say!("files in {}", dir.display());
     Ok(gate(&sim_arm.torque_limit, summary.failure))
 }
 
 /// The fig8 run's lines on stdout.
 fn print_fig8(plan: &Plan, summary: &Fig8Summary, dir: &Path) {
-    println!(
+    redundant_plan::say!(
         "{} plan at {:.4} m/s (margin {}), {} physics steps",
-        plan.method, plan.hand_speed, plan.torque_margin, summary.steps
+        plan.method,
+        plan.hand_speed,
+        plan.torque_margin,
+        summary.steps
     );
     for (j, s) in summary.joints.iter().enumerate() {
-        println!(
+        redundant_plan::say!(
             "  joint {}: peak |tau|/tau_lim {:.3} ({:+.1} % over the planned bound) at {:.3} s; tracking RMS {:.2e} max {:.2e} rad",
             j + 1,
             s.peak_torque_ratio,
@@ -283,13 +286,13 @@ fn print_fig8(plan: &Plan, summary: &Fig8Summary, dir: &Path) {
             s.max_tracking_error_rad
         );
     }
-    println!(
+    redundant_plan::say!(
         "  hand: max deviation {:.3} mm, speed error RMS {:.2} % max {:.2} %",
         summary.max_hand_deviation_mm,
         summary.hand_speed_error_rms_pct,
         summary.hand_speed_error_max_pct
     );
-    println!("  files in {}", dir.display());
+    redundant_plan::say!("  files in {}", dir.display());
 }
 
 /// The torque gate: exit 0 with PASS when no joint left tau_lim (N m, per joint), else exit 1
@@ -297,7 +300,7 @@ fn print_fig8(plan: &Plan, summary: &Fig8Summary, dir: &Path) {
 fn gate(torque_limit: &[f64], failure: Option<OverLimit>) -> ExitCode {
     match failure {
         None => {
-            println!("PASS: every joint's torque stays within tau_lim");
+            redundant_plan::say!("PASS: every joint's torque stays within tau_lim");
             ExitCode::SUCCESS
         }
         Some(OverLimit {

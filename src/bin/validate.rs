@@ -107,8 +107,8 @@ fn methods_table(
         });
     }
     let md = redundant_plan::report::methods::write_methods(&rows, &out)?;
-    print!("{md}");
-    println!("written: results/methods.md, results/methods.csv");
+    redundant_plan::say!(part: "{md}");
+    redundant_plan::say!("written: results/methods.md, results/methods.csv");
     Ok(())
 }
 
@@ -323,14 +323,14 @@ fn run(cli: &Cli) -> Result<(), Error> {
         .iter()
         .map(|j| j.peak_torque_ratio)
         .collect();
-    println!(
+    redundant_plan::say!(
         "validated speed {:.4} m/s at margin {:.4}; simulated peak |tau|/tau_lim {}",
         v.plan.hand_speed,
         v.plan.torque_margin,
         peaks(&r)
     );
     print_curve(&v);
-    println!(
+    redundant_plan::say!(
         "{} margins tried (curve.csv); plan {}, results in {}",
         v.trials.len(),
         cli.output.display(),
@@ -376,23 +376,23 @@ fn gate(t: &Trial) -> &'static str {
 /// The margin curve (margin, planned speed, simulated peaks), and how far the validated speed
 /// lies below the plan at margin 0 when that was tried.
 fn print_curve(v: &redundant_plan::validate::Validated) {
-    println!("margin  speed [m/s]  simulated peak |tau|/tau_lim  gate");
+    redundant_plan::say!("margin  speed [m/s]  simulated peak |tau|/tau_lim  gate");
     for t in &redundant_plan::validate::by_margin(&v.trials) {
         match (t.speed, &t.peak_torque_ratio) {
             (Some(s), Some(r)) => {
-                println!(
+                redundant_plan::say!(
                     "{:.4}  {s:.4}       {}          {}",
                     t.margin,
                     peaks(r),
                     gate(t)
                 )
             }
-            _ => println!("{:.4}  no motion", t.margin),
+            _ => redundant_plan::say!("{:.4}  no motion", t.margin),
         }
     }
     let v_plan = v.plan.hand_speed;
     if let Some((m, below)) = redundant_plan::validate::below_least_margin(v_plan, &v.trials) {
-        println!(
+        redundant_plan::say!(
             "validated speed {v_plan:.4} m/s is {below:.1} % below the plan at margin {m:.4} (the smallest tried)"
         );
     }

@@ -476,3 +476,41 @@ fn a_model_with_impossible_physics_is_refused_naming_the_joint() {
         assert!(!out.exists());
     }
 }
+
+#[test]
+fn a_closed_stdout_loses_the_report_not_the_verdict() {
+    // as `sim PLAN | true`: the reader gone before the command prints (println! panicked with
+    // exit 101 there); the command's own exit code (the short plan passes the gate) and its
+    // files stay
+    let (dir, line) = with_line("closed-stdout");
+    let (plan, run, again) = (
+        common::short_plan(),
+        dir.join("run"),
+        dir.join("again.json"),
+    );
+    let cases = [
+        (
+            env!("CARGO_BIN_EXE_sim"),
+            vec![s(&plan), "--out", s(&run)],
+            &run,
+        ),
+        (
+            env!("CARGO_BIN_EXE_plan"),
+            vec![s(&line), "--method", "proposed", "-o", s(&again)],
+            &again,
+        ),
+    ];
+    for (exe, args, made) in cases {
+        let (reader, writer) = std::io::pipe().unwrap();
+        drop(reader);
+        let r = std::process::Command::new(exe)
+            .args(&args)
+            .current_dir(common::root())
+            .stdout(writer)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&r.stderr);
+        assert_eq!(r.status.code(), Some(0), "{exe}: {err}");
+        assert!(made.exists() && !err.contains("panicked"), "{exe}: {err}");
+    }
+}

@@ -190,7 +190,7 @@ fn plan_one(cli: &Cli, arm: &dyn Robot, path: &HandPath, method: Method) -> Resu
 
 fn print_summary(plan: &Plan, secs: f64, r: &CheckReport, out: &std::path::Path) {
     let stats = &plan.stats;
-    println!(
+    redundant_plan::say!(
         "method {}: {:.4} m/s constant hand speed, planned in {:.2} s ({} joints)",
         plan.method,
         plan.hand_speed,
@@ -198,12 +198,12 @@ fn print_summary(plan: &Plan, secs: f64, r: &CheckReport, out: &std::path::Path)
         plan.joints()
     );
     if plan.method == planner::Method::Optimal.name() {
-        println!(
+        redundant_plan::say!(
             "  viable sets over (Rx, Rv), both elbow branches; speeds tried {}",
             stats["speeds"]
         );
     } else {
-        println!(
+        redundant_plan::say!(
             "  sections {} ({} difficult); speeds tried {}, edge states {}, connections {}",
             plan.sections.len(),
             plan.sections
@@ -223,17 +223,19 @@ fn print_summary(plan: &Plan, secs: f64, r: &CheckReport, out: &std::path::Path)
         .orientation_error_rad
         .map(|e| format!(", orientation error {e:.1e} rad"))
         .unwrap_or_default();
-    println!(
+    redundant_plan::say!(
         "  check passed: path deviation {:.2e} m{turn}, speed error {:.1e}, tau error {:.1e} N m",
-        r.path_deviation_m, r.speed_error, r.tau_error
+        r.path_deviation_m,
+        r.speed_error,
+        r.tau_error
     );
-    println!(
+    redundant_plan::say!(
         "  peak |tau|/limit per joint: samples {}, intervals {}",
         ratio(&r.torque_ratio),
         ratio(&r.interval_torque_ratio)
     );
-    println!("  peak |qd|/limit per joint: {}", ratio(&r.velocity_ratio));
-    println!(
+    redundant_plan::say!("  peak |qd|/limit per joint: {}", ratio(&r.velocity_ratio));
+    redundant_plan::say!(
         "  {} samples ({:.3} s with ramps) written to {}",
         plan.len(),
         (plan.len() - 1) as f64 * plan.dt,
@@ -244,7 +246,7 @@ fn print_summary(plan: &Plan, secs: f64, r: &CheckReport, out: &std::path::Path)
 /// One line naming the files written.
 fn print_written(files: &[PathBuf]) {
     let names: Vec<String> = files.iter().map(|p| p.display().to_string()).collect();
-    println!("written: {}", names.join(", "));
+    redundant_plan::say!("written: {}", names.join(", "));
 }
 
 /// The optimal method's sets along `plan` at `--bins`, into viability.csv and .svg beside it
@@ -296,13 +298,13 @@ fn run_check(cli: &Cli, file: &Path) -> Result<ExitCode, Error> {
         .and_then(|r| json(&r));
     Ok(match report {
         Ok(r) => {
-            println!(
+            redundant_plan::say!(
                 "{}: check passed ({:.4} m/s, {} samples)",
                 file.display(),
                 plan.hand_speed,
                 plan.len()
             );
-            println!("{r}");
+            redundant_plan::say!("{r}");
             ExitCode::SUCCESS
         }
         Err(e @ Error::Check { .. }) => {
@@ -330,7 +332,7 @@ fn run_bound(
     let written = report::write_bound(&points, &out)?;
     let worst = points.iter().min_by(|a, b| a.speed.total_cmp(&b.speed));
     if let Some(w) = worst {
-        println!("pointwise bound (margin {}): minimum {:.4} m/s at s = {:.4} m ({}), {} points in {:.1} s", cli.margin, w.speed, w.s, w.binding.short(), points.len(), t0.elapsed().as_secs_f64());
+        redundant_plan::say!("pointwise bound (margin {}): minimum {:.4} m/s at s = {:.4} m ({}), {} points in {:.1} s", cli.margin, w.speed, w.s, w.binding.short(), points.len(), t0.elapsed().as_secs_f64());
     }
     print_written(&written);
     Ok(ExitCode::SUCCESS)
@@ -354,7 +356,7 @@ fn run_table2(cli: &Cli, plan_method: PlanMethod) -> Result<ExitCode, Error> {
         });
     }
     let written = report::write_table2(&rows, &out)?;
-    print!(
+    redundant_plan::say!(part:
         "{}",
         std::fs::read_to_string(&written[0]).unwrap_or_default()
     );
@@ -404,7 +406,7 @@ fn run(cli: &Cli, mode: Mode) -> Result<ExitCode, Error> {
         Mode::Info => {
             let (path, file, model) = read()?;
             let arm = robot::load(&model)?;
-            print!("{}", arm.summary(&file.display().to_string(), &path)?);
+            redundant_plan::say!(part: "{}", arm.summary(&file.display().to_string(), &path)?);
             Ok(ExitCode::SUCCESS)
         }
         Mode::Bound => {
@@ -462,7 +464,7 @@ fn run_plan(cli: &Cli, arm: &dyn Robot, path: &HandPath) -> Result<ExitCode, Err
     if let Some((file, staged)) = staged {
         staged.commit()?;
         let from = cli.path.display();
-        println!(
+        redundant_plan::say!(
             "  the path planned (from {from}) written to {}",
             file.path.display()
         );
@@ -492,7 +494,7 @@ fn finer(cli: &Cli) -> Cli {
 /// `--convergence`'s line: the optimal speed of `plan` at `--bins` and of `fine` at twice the
 /// bins (planned in `secs` s), and the change.
 fn print_convergence(cli: &Cli, plan: &Plan, fine: &Plan, secs: f64) {
-    println!(
+    redundant_plan::say!(
         "convergence: {:.4} m/s at {} bins, {:.4} m/s at {} bins ({secs:.2} s); change {:+.4} m/s",
         plan.hand_speed,
         cli.bins,
