@@ -7,8 +7,12 @@
 //! G30, G53) after a cut ends the stroke: a cut after it is refused (two strokes, or a stop).
 //! After G28/G30/G53 the position is unknown until a move gives absolute X and Y; X or Y
 //! without a motion mode (after G80) is refused. The program starts at the origin.
-//! Z, F, S, H, M and T words and the modal settings G40, G43, G49, G54-G59, G61, G61.1, G64,
-//! G91.1, G94 are ignored (none moves the nozzle in XY).
+//! Z, F, S, H, N and T words, M codes but M0, M1 (a stop: it ends the stroke, as G4), M2 and
+//! M30 (the program's end: nothing after it is read), and the modal settings G40, G43, G49,
+//! G54-G59, G61, G61.1, G64, G91.1, G94 are ignored (none moves the nozzle in XY); P is read as
+//! a dwell's time with G4 alone. Any other word (A, B, C, U, V, W, K, Q, E, ..., a number with an
+//! exponent, which G-code has not) and a comment not closed on its line are refused naming
+//! the line: the reader never guesses.
 
 use super::piece::Piece;
 use crate::arm::Vec2;
@@ -80,8 +84,91 @@ pub fn read(file: &Path) -> Result<Vec<Piece>> {
     parse(&src)
 }
 
+/// What a block's G and M codes do: their words, and whether the block moves home or in
+/// machine coordinates (the code), dwells (G4) or ends the program (M2, M30).
+struct Codes<'a> {
+    args: Vec<(char, &'a Value, gcode::core::Span)>,
+    leaves: Option<String>,
+    dwell: bool,
+    ends: bool,
+}
+
+/// The G and M codes of `block` (on `line`) applied to `st`: M0 and M1 end the stroke as G4.
+fn codes<'a>(st: &mut State, block: &'a gcode::Block, line: usize) -> Result<Codes<'a>> {
+    let mut c = Codes {
+        args: Vec::new(),
+        leaves: None,
+        dwell: false,
+        ends: false,
+    };
+    for code in &block.codes {
+        let args = match code {
+            Code::General(g) => {
+                match modal(st, g.number, line)? {
+                    Effect::Leaves(code) => c.leaves = Some(code),
+                    Effect::Dwell => {
+                        st.end_stroke(line, "G4");
+                        c.dwell = true;
+                    }
+                    Effect::Mode => {}
+                }
+                &g.args
+            }
+            Code::Miscellaneous(m) => {
+                match (m.number.major(), m.number.minor()) {
+                    (0 | 1, None) => st.end_stroke(line, &format!("M{}", m.number.major())),
+                    (2 | 30, None) => c.ends = true,
+                    _ => {}
+                }
+                &m.args
+            }
+            _ => continue,
+        };
+        c.args
+            .extend(args.iter().map(|a| (a.letter, &a.value, a.span)));
+    }
+    Ok(c)
+}
+
+/// Every "(" comment closed on its own line (a ";" comment runs to the line's end).
+fn comments_closed(src: &str) -> Result<()> {
+    for (i, text) in src.lines().enumerate() {
+        let mut open = false;
+        for c in text.chars() {
+            match (c, open) {
+                (';', false) => break,
+                ('(', false) => open = true,
+                (')', true) => open = false,
+                _ => {}
+            }
+        }
+        if open {
+            return Err(Error::Cad(CadProblem::OpenComment { line: i + 1 }));
+        }
+    }
+    Ok(())
+}
+
+/// Why a word's letter is not read (`None`: it is, or it is ignored as documented); `after` is
+/// the character before the letter in the source, `dwell` whether the block holds G4.
+fn refused_word(letter: char, after: Option<char>, dwell: bool) -> Option<&'static str> {
+    match letter {
+        'X' | 'Y' | 'I' | 'J' | 'R' | 'Z' | 'F' | 'S' | 'H' | 'T' | 'N' => None,
+        'P' if dwell => None,
+        'E' if after.is_some_and(|c| c.is_ascii_digit() || c == '.') => {
+            Some("a number with an exponent (G-code numbers have none: write it in full)")
+        }
+        'P' => Some("P outside a G4 dwell (on an arc: extra turns) is not read"),
+        'A' | 'B' | 'C' => Some("a rotary axis; the nozzle's path is planar"),
+        'U' | 'V' | 'W' => Some("a parallel axis; the nozzle's path is X and Y"),
+        'K' => Some("an arc centre's Z offset (arcs outside XY); give I and J"),
+        _ => Some("not a word of this reader (X, Y, Z, I, J, R, F, S, H, T, N; P with G4)"),
+    }
+}
+
 /// The cutting moves of a G-code program, m.
 pub fn parse(src: &str) -> Result<Vec<Piece>> {
+    comments_closed(src)?;
     let program = gcode::parse(src).map_err(|d| {
         let first = d.iter().next();
         Error::Cad(CadProblem::Syntax {
@@ -103,18 +190,12 @@ pub fn parse(src: &str) -> Result<Vec<Piece>> {
     for block in &program.blocks {
         let line = block.span.line + 1;
         let mut words = Words::default();
-        let mut args = Vec::new();
-        let mut leaves = None;
-        for code in &block.codes {
-            if let Code::General(g) = code {
-                match modal(&mut st, g.number, line)? {
-                    Effect::Leaves(c) => leaves = Some(c),
-                    Effect::Dwell => st.end_stroke(line, "G4"),
-                    Effect::Mode => {}
-                }
-                args.extend(g.args.iter().map(|a| (a.letter, &a.value, a.span)));
-            }
-        }
+        let Codes {
+            mut args,
+            leaves,
+            dwell,
+            ends,
+        } = codes(&mut st, block, line)?;
         if let Some(code) = leaves {
             st.end_stroke(line, &code);
             st.known = false;
@@ -127,8 +208,13 @@ pub fn parse(src: &str) -> Result<Vec<Piece>> {
                 .map(|w| (w.letter, &w.value, w.span)),
         );
         for (letter, value, span) in args {
+            let letter = letter.to_ascii_uppercase();
+            let after = src.get(..span.start).and_then(|s| s.chars().next_back());
+            if let Some(why) = refused_word(letter, after, dwell) {
+                return Err(Error::Cad(CadProblem::Word { line, letter, why }));
+            }
             let v = number(src, value, span, line)?;
-            match letter.to_ascii_uppercase() {
+            match letter {
                 'X' => words.x = Some(v),
                 'Y' => words.y = Some(v),
                 'I' => words.i = Some(v),
@@ -138,6 +224,10 @@ pub fn parse(src: &str) -> Result<Vec<Piece>> {
             }
         }
         motion(&mut st, &words, line)?;
+        if ends {
+            // M2 or M30: the program ends after this block's move
+            break;
+        }
     }
     Ok(st.pieces)
 }

@@ -110,6 +110,35 @@ fn gcode_that_is_not_one_planar_stroke_is_refused_by_line() {
     refused("G1 X0 Y0\nG3 X10 Y0 I4 J0\n", "line 2: the arc's end is");
     refused("G2 X10 Y0 R2\n", "line 1: radius");
     refused("G33 X1\n", "line 1: G33 is not supported");
+    // a reader never guesses: words it does not read, exponents, open comments (each was read
+    // as something else and planned with exit 0)
+    refused(
+        "G1 X1\nG1 X2 (feed on\nG1 X3\n",
+        "line 2: a comment \"(\" is not closed",
+    );
+    refused(
+        "G1 X1e2\n",
+        "line 1: E is not read: a number with an exponent",
+    );
+    refused(
+        "G1 X2.9e2\n",
+        "line 1: E is not read: a number with an exponent",
+    );
+    refused("G1 X1 A30\n", "line 1: A is not read: a rotary axis");
+    refused("G1 X1 W2\n", "line 1: W is not read: a parallel axis");
+    refused("G1 X1\nG3 X0 Y1 I-1 J0 P2\n", "line 2: P is not read");
+    refused("G1 X1\nG2 X0 Y1 I-1 K0\n", "line 2: K is not read");
+    refused("G1 X1 E0.5\n", "line 1: E is not read: not a word");
+    refused("G1 X1\nM0\nG1 X2\n", "line 3: a cut after the M0 on line 2");
+    refused("G1 X1\nM1\nG1 X2\n", "line 3: a cut after the M1 on line 2");
+    // the program ends at M2 or M30: what follows is not part of it
+    for end in ["M2", "M30"] {
+        let p = gcode::parse(&format!("G1 X1\nG1 X2 {end}\nG1 X3 Y5\n")).unwrap();
+        assert!(
+            p.len() == 2 && close(p[1].ends().1, Vec2::new(0.002, 0.0)),
+            "{end}"
+        );
+    }
     // a rapid after the last cut (back to the home position) is not part of the path
     assert_eq!(gcode::parse("G1 X1\nG0 X0 Y0\n").unwrap().len(), 1);
 }
