@@ -101,9 +101,12 @@ fn codes<'a>(st: &mut State, block: &'a gcode::Block, line: usize) -> Result<Cod
         dwell: false,
         ends: false,
     };
+    // the block's code in each modal group: motion, units, distance mode
+    let mut groups: [Option<String>; 3] = Default::default();
     for code in &block.codes {
         let args = match code {
             Code::General(g) => {
+                one_per_group(&mut groups, g.number, line)?;
                 match modal(st, g.number, line)? {
                     Effect::Leaves(code) => c.leaves = Some(code),
                     Effect::Dwell => {
@@ -128,6 +131,30 @@ fn codes<'a>(st: &mut State, block: &'a gcode::Block, line: usize) -> Result<Cod
             .extend(args.iter().map(|a| (a.letter, &a.value, a.span)));
     }
     Ok(c)
+}
+
+/// G code `n` (on `line`) as the only one of its modal group in its block (`groups`: the
+/// codes seen so far for motion G0-G3/G80, units G20/G21, distance G90/G91).
+fn one_per_group(
+    groups: &mut [Option<String>; 3],
+    n: gcode::core::Number,
+    line: usize,
+) -> Result<()> {
+    let group = match (n.major(), n.minor()) {
+        (0..=3 | 80, None) => 0,
+        (20 | 21, None) => 1,
+        (90 | 91, None) => 2,
+        _ => return Ok(()),
+    };
+    let code = format!("G{}", n.major());
+    match groups[group].replace(code.clone()) {
+        Some(first) => Err(Error::Cad(CadProblem::ModalConflict {
+            line,
+            first,
+            second: code,
+        })),
+        None => Ok(()),
+    }
 }
 
 /// Every "(" comment closed on its own line (a ";" comment runs to the line's end).
@@ -327,6 +354,9 @@ fn motion(st: &mut State, w: &Words, line: usize) -> Result<()> {
 /// A G2 (clockwise) or G3 (`ccw`) arc from the current point to `to`, m.
 fn arc(st: &State, w: &Words, to: Vec2, ccw: bool, line: usize) -> Result<Piece> {
     let a = st.at;
+    if w.r.is_some() && (w.i.is_some() || w.j.is_some()) {
+        return Err(Error::Cad(CadProblem::ArcBothForms { line }));
+    }
     let c = match w.r {
         Some(r) => centre_of_radius(a, to, r * st.unit, ccw, line)?,
         // I and J: the centre relative to the start, whatever G90/G91

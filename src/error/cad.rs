@@ -14,6 +14,22 @@ pub enum CadProblem {
         /// What it would mean, and why it is not taken.
         why: &'static str,
     },
+    /// Two codes of one modal group in one block: two motions, two units or two distance modes.
+    #[error("G-code line {line}: {first} and {second} in one block set the same mode; which one holds is not guessed")]
+    ModalConflict {
+        /// Line.
+        line: usize,
+        /// The first code.
+        first: String,
+        /// The second.
+        second: String,
+    },
+    /// An arc given both by its radius R and by its centre I/J.
+    #[error("G-code line {line}: an arc given by R and by I/J at once; give one of them")]
+    ArcBothForms {
+        /// Line.
+        line: usize,
+    },
     /// A comment opened with "(" and not closed on its line (RS-274 closes it there).
     #[error("G-code line {line}: a comment \"(\" is not closed on its line")]
     OpenComment {

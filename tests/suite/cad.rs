@@ -130,6 +130,16 @@ fn gcode_that_is_not_one_planar_stroke_is_refused_by_line() {
     refused("G1 X1\nG2 X0 Y1 I-1 K0\n", "line 2: K is not read");
     refused("G1 X1 E0.5\n", "line 1: E is not read: not a word");
     refused("G1 X1\nM0\nG1 X2\n", "line 3: a cut after the M0 on line 2");
+    refused(
+        "G1 X1\nG0 G1 X2\n",
+        "line 2: G0 and G1 in one block set the same mode",
+    );
+    refused("G20 G21 G1 X1\n", "line 1: G20 and G21 in one block");
+    refused("G90 G91 G1 X1\n", "line 1: G90 and G91 in one block");
+    refused(
+        "G1 X1\nG3 X0 Y1 R1 I-1 J0\n",
+        "line 2: an arc given by R and by I/J",
+    );
     refused("G1 X1\nM1\nG1 X2\n", "line 3: a cut after the M1 on line 2");
     // the program ends at M2 or M30: what follows is not part of it
     for end in ["M2", "M30"] {
