@@ -124,6 +124,23 @@ fn check_writable_folder(dir: &Path) -> Result<()> {
     })
 }
 
+/// Refuses `path` when it is one of `inputs`: the same file by any name (a link, a relative
+/// path), by device and inode.
+pub fn not_an_input(path: &Path, inputs: &[&Path]) -> Result<()> {
+    use std::os::unix::fs::MetadataExt;
+    let id = |p: &Path| fs::metadata(p).ok().map(|m| (m.dev(), m.ino()));
+    match (
+        id(path),
+        inputs.iter().find(|i| id(i).is_some() && id(i) == id(path)),
+    ) {
+        (Some(_), Some(input)) => {
+            let input = input.to_path_buf();
+            Err(refuse(path, Refusal::IsAnInput { input }))
+        }
+        _ => Ok(()),
+    }
+}
+
 /// One output file, checked when made, written atomically by [`OutFile::write`].
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct OutFile {
@@ -134,6 +151,12 @@ pub struct OutFile {
 }
 
 impl OutFile {
+    /// [`OutFile::new`] for a `path` that is none of `inputs` ([`not_an_input`]).
+    pub fn apart_from(path: &Path, inputs: &[&Path]) -> Result<OutFile> {
+        not_an_input(path, inputs)?;
+        OutFile::new(path)
+    }
+
     /// Checks that `path` may be written: absent or a regular file (through a symbolic link),
     /// in a folder that exists or can be created, and that the process may write.
     pub fn new(path: &Path) -> Result<OutFile> {

@@ -350,6 +350,12 @@ pub enum Refusal {
     /// Symbolic links that lead to each other.
     #[error("a loop of symbolic links")]
     LinkLoop,
+    /// The destination is one of the run's own inputs (the same file, by any name).
+    #[error("refusing to write over {}, an input of this run", input.display())]
+    IsAnInput {
+        /// The input as given.
+        input: PathBuf,
+    },
     /// The destination was replaced by other processes on every try.
     #[error("the folder kept changing while it was being replaced (other runs?); try again")]
     KeptChanging,

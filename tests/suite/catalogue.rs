@@ -256,6 +256,29 @@ fn catalogue() -> Vec<Case> {
         ),
         // bounds that keep the work and the memory finite: a step of 1e-300 m/s looped for
         // ever, a ramp of 1e-300 m/s^2 overflowed a capacity, 1e11 bins asked for 6.4 TB
+        // a plan written over the run's own path or model (`plan a.nc -o a.nc` replaced the
+        // user's G-code)
+        case(
+            "plan over its own path",
+            "plan",
+            &["line.json", "--model", M, "-o", "line.json"],
+            &[],
+            "line.json: refusing to write over line.json, an input of this run",
+        ),
+        case(
+            "plan over its own G-code",
+            "plan",
+            &["a.nc", "--model", M, "-o", "a.nc"],
+            &[("a.nc", "G21 G90\nG0 X250 Y0\nG1 X270 Y0\n")],
+            "a.nc: refusing to write over a.nc, an input of this run",
+        ),
+        case(
+            "plan over its own model",
+            "plan",
+            &["line.json", "--model", M, "-o", M],
+            &[],
+            "refusing to write over",
+        ),
         case(
             "speed step too small",
             "plan",

@@ -3,7 +3,7 @@
 use clap::{ArgGroup, CommandFactory, Parser};
 use redundant_plan::cad;
 use redundant_plan::mujoco::Model;
-use redundant_plan::output::OutFile;
+use redundant_plan::output::{not_an_input, OutFile};
 use redundant_plan::path::HandPath;
 use redundant_plan::plan::Plan;
 use redundant_plan::planner::bound::BoundPoint;
@@ -424,6 +424,14 @@ fn run(cli: &Cli, mode: Mode) -> Result<ExitCode, Error> {
             })
         }
         Mode::Plan => {
+            // neither output is a file given on the command line, before anything is read (the
+            // model a path names is checked once it is read)
+            let given: Vec<&Path> = [Some(cli.path.as_path()), cli.model.as_deref()]
+                .into_iter()
+                .flatten()
+                .collect();
+            not_an_input(&cli.output, &given)?;
+            not_an_input(&cli.output.with_extension("path.json"), &given)?;
             let (path, _, model) = read()?;
             let arm = robot::load(&model)?;
             planner::check_config(&config_of(cli, cli.method))?;
@@ -434,12 +442,17 @@ fn run(cli: &Cli, mode: Mode) -> Result<ExitCode, Error> {
 
 /// Plans with `--method`, writes the plan (and with optimal the sets and the convergence).
 fn run_plan(cli: &Cli, arm: &dyn Robot, path: &HandPath) -> Result<ExitCode, Error> {
-    // every destination is checked before planning
-    let out = OutFile::new(&cli.output)?;
+    // every destination is checked before planning, none of them an input of the run
+    let model = model_of(cli, path);
+    let inputs = [cli.path.as_path(), model.as_path()];
+    let out = OutFile::apart_from(&cli.output, &inputs)?;
     // the path planned, beside the plan, when it was not a JSON spec already
     let path_out = match cad::Format::of(&cli.path) {
         cad::Format::Json => None,
-        _ => Some(OutFile::new(&cli.output.with_extension("path.json"))?),
+        _ => Some(OutFile::apart_from(
+            &cli.output.with_extension("path.json"),
+            &inputs,
+        )?),
     };
     let sets = sets_outputs(cli)?;
     let Planned {
