@@ -239,7 +239,7 @@ impl Checker<'_, '_> {
 
     /// The task Jacobian J (m x n; m/rad and rad/rad) at the configuration last placed: the
     /// task's rows of the site's stacked [Jp; Jr].
-    fn task_jacobian(&self) -> DMatrix<f64> {
+    pub(super) fn task_jacobian(&self) -> DMatrix<f64> {
         let (jp, jr) = self.data.site_jacobian(self.site).unwrap_or_default();
         let col = |m: &DMatrix<f64>, c: usize| Vector3::new(m[(0, c)], m[(1, c)], m[(2, c)]);
         let cols: Vec<[f64; 6]> = (0..jp.ncols())
@@ -248,11 +248,10 @@ impl Checker<'_, '_> {
         DMatrix::from_fn(self.task.rows(), cols.len(), |r, c| cols[c][r])
     }
 
-    /// U (n) at the configuration last placed: the generalised cross product of the task
-    /// Jacobian's m = n - 1 rows (entry i: (-1)^i det(J without column i)), normalised,
-    /// Sigma . U > 0 (sample k names a failure).
-    pub(super) fn null_vector(&self, k: usize) -> Result<DVector<f64>> {
-        let j = self.task_jacobian();
+    /// U (n) of the task Jacobian `j` (m x n, m = n - 1): the generalised cross product of its
+    /// rows (entry i: (-1)^i det(J without column i)), normalised, Sigma . U > 0 (sample k
+    /// names a failure).
+    pub(super) fn null_vector(&self, j: &DMatrix<f64>, k: usize) -> Result<DVector<f64>> {
         let n = j.ncols();
         // c_i = (-1)^i det(J without column i)
         let c = DVector::from_fn(n, |i, _| {
@@ -285,7 +284,8 @@ impl Checker<'_, '_> {
     ) -> Result<DVector<f64>> {
         let jdot_qd = self.jdot_qd(q, qd)?;
         self.place(q.as_slice());
-        let (j, u) = (self.task_jacobian(), self.null_vector(k)?);
+        let j = self.task_jacobian();
+        let u = self.null_vector(&j, k)?;
         let m = j.nrows();
         let target = self
             .task

@@ -314,7 +314,7 @@ impl Checker<'_, '_> {
         self.data.forward()?;
         self.pose(k)?;
         // (7) and (19): Rx = Sigma . q, Rv = U^T qd
-        let u = self.null_vector(k)?;
+        let u = self.null_vector(&self.task_jacobian(), k)?;
         let sigma = DVector::from_column_slice(&plan.sigma);
         let (q, qd) = (&plan.q[k], &plan.qd[k]);
         let rx = sigma.dot(&DVector::from_column_slice(q));
