@@ -332,10 +332,10 @@ impl HandPath {
 
     /// Index of the segment that holds s: s0 <= s < s0 + length, the last one for s >= L.
     pub fn segment_index(&self, s: f64) -> usize {
+        // the last segment starting at or before s, by bisection (the starts never decrease)
         self.segments
-            .iter()
-            .rposition(|seg| s >= seg.s0)
-            .unwrap_or(0)
+            .partition_point(|seg| seg.s0 <= s)
+            .saturating_sub(1)
     }
 
     /// f, f', f'' and curvature at s (m), taking the piece that starts at s where the curvature
@@ -372,11 +372,11 @@ impl HandPath {
         if s > self.length {
             return self.extension(s, self.segments.len() - 1);
         }
+        // the last segment starting before s, by bisection
         let i = self
             .segments
-            .iter()
-            .rposition(|seg| s > seg.s0)
-            .unwrap_or(0);
+            .partition_point(|seg| seg.s0 < s)
+            .saturating_sub(1);
         self.on_segment(s, i)
     }
 

@@ -7,6 +7,7 @@
 pub mod chain;
 pub mod dxf;
 pub mod gcode;
+pub mod join;
 pub mod piece;
 
 pub use chain::{corners, fillet, spec, Corner, Rounded};

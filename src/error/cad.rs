@@ -1,6 +1,8 @@
 //! Why a G-code or DXF drawing cannot be planned as drawn: [`CadProblem`], one named variant
 //! per cause, each naming the line (or the entity) it met.
 
+use super::shown;
+
 /// Why a G-code or DXF path cannot be planned as drawn (lines counted from 1, points in m).
 #[derive(Debug, thiserror::Error)]
 pub enum CadProblem {
@@ -158,12 +160,64 @@ pub enum CadProblem {
         radius: f64,
     },
     /// An entity in another plane than XY (its extrusion direction is not +-z).
-    #[error("DXF: an {kind} is drawn in a plane other than XY (extrusion direction {normal:?})")]
+    #[error("DXF: {entity} is drawn in a plane other than XY (extrusion direction {normal:?})")]
     DxfPlane {
-        /// The entity's type.
-        kind: &'static str,
+        /// The entity: its place in the file, type and handle.
+        entity: String,
         /// Its extrusion direction.
         normal: [f64; 3],
+    },
+    /// A LINE whose ends lie at different heights: a 3-D line, not one of the plane's.
+    #[error("DXF: {entity} runs from z = {} m to z = {} m: the path is drawn in one XY plane", shown(*from), shown(*to))]
+    DxfNotFlat {
+        /// The entity.
+        entity: String,
+        /// Its start's height, m.
+        from: f64,
+        /// Its end's, m.
+        to: f64,
+    },
+    /// An entity at another height than the path's first.
+    #[error("DXF: {entity} lies at z = {} m, {first} at z = {} m: the path is drawn in one XY plane", shown(*z), shown(*z0))]
+    DxfHeight {
+        /// The entity.
+        entity: String,
+        /// Its height, m.
+        z: f64,
+        /// The first entity of the path.
+        first: String,
+        /// Its height, m.
+        z0: f64,
+    },
+    /// A number of an entity that is not finite or outside what the format means by it.
+    #[error("DXF: {entity}: {what} {} is outside {range}", shown(*value))]
+    DxfValue {
+        /// The entity.
+        entity: String,
+        /// Which number.
+        what: &'static str,
+        /// As read.
+        value: f64,
+        /// Its range, as the message says it.
+        range: &'static str,
+    },
+    /// An INSERT of a block with geometry: blocks are not expanded.
+    #[error("DXF: {entity} places block \"{block}\", whose entities include {drawn} that are not annotation; blocks are not expanded: explode the block and save again")]
+    DxfBlock {
+        /// The INSERT.
+        entity: String,
+        /// The block's name.
+        block: String,
+        /// How many of its entities are not annotation.
+        drawn: usize,
+    },
+    /// An INSERT of a block the drawing does not hold.
+    #[error("DXF: {entity} places block \"{block}\", which the drawing does not hold")]
+    DxfBlockMissing {
+        /// The INSERT.
+        entity: String,
+        /// The block's name.
+        block: String,
     },
     /// The path rebuilt from the pieces' lengths, radii and turns does not pass through the
     /// drawing (small turns at junctions taken as tangent add up).
@@ -188,16 +242,22 @@ pub enum CadProblem {
         message: String,
     },
     /// A DXF entity that would be part of the path but is not read.
-    #[error("DXF: {kind} entities are not read (LINE, ARC and LWPOLYLINE are); convert it")]
+    #[error("DXF: {entity} is not read (LINE, ARC and LWPOLYLINE are); convert it")]
     DxfEntity {
-        /// The entity's type.
-        kind: String,
+        /// The entity: its place in the file, type and handle.
+        entity: String,
     },
     /// DXF units other than lengths this reader scales.
     #[error("DXF: drawing units {units} are not supported (millimetres, centimetres, metres, inches, or none: millimetres)")]
     DxfUnits {
         /// As the header says.
         units: String,
+    },
+    /// A $INSUNITS code that names no unit (the codes are 0 to 24).
+    #[error("DXF: $INSUNITS {code} names no unit (the codes are 0 to 24; 4 is millimetres)")]
+    DxfUnitsCode {
+        /// As written.
+        code: String,
     },
     /// DXF entities that do not join the chain.
     #[error(

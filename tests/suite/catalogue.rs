@@ -75,6 +75,14 @@ const EMPTY: &str = r#"{"start": [0.25, 0.0], "heading_deg": 0, "segments": []}"
 const FAR: &str = r#"{"start": [0.35, 0.0], "heading_deg": 0, "segments": [{"line": 0.1}]}"#;
 const AT_BASE: &str = r#"{"start": [0.0, 0.0], "heading_deg": 0, "segments": [{"line": 0.01}]}"#;
 
+/// DXF drawings the reader once misread (ASCII, mm): a LINE rising 5 mm, an INSERT of a block
+/// with a line, $INSUNITS 999, an ARC ending at 1e300 degrees, a date the dxf crate panics on.
+const DXF_TILTED: &str = "0\nSECTION\n2\nENTITIES\n0\nLINE\n5\n1A\n8\n0\n10\n250\n20\n0\n30\n0\n11\n250\n21\n-30\n31\n5\n0\nENDSEC\n0\nEOF\n";
+const DXF_INSERT: &str = "0\nSECTION\n2\nBLOCKS\n0\nBLOCK\n2\nPART\n10\n0\n20\n0\n30\n0\n0\nLINE\n5\n3A\n8\n0\n10\n0\n20\n0\n30\n0\n11\n10\n21\n0\n31\n0\n0\nENDBLK\n0\nENDSEC\n0\nSECTION\n2\nENTITIES\n0\nLINE\n5\n1A\n8\n0\n10\n250\n20\n0\n30\n0\n11\n250\n21\n-30\n31\n0\n0\nINSERT\n5\n4D\n8\n0\n2\nPART\n10\n250\n20\n0\n30\n0\n0\nENDSEC\n0\nEOF\n";
+const DXF_UNITS: &str = "0\nSECTION\n2\nHEADER\n9\n$INSUNITS\n70\n999\n0\nENDSEC\n0\nSECTION\n2\nENTITIES\n0\nLINE\n5\n1A\n8\n0\n10\n250\n20\n0\n30\n0\n11\n250\n21\n-30\n31\n0\n0\nENDSEC\n0\nEOF\n";
+const DXF_ANGLE: &str = "0\nSECTION\n2\nENTITIES\n0\nARC\n5\n2C\n8\n0\n10\n250\n20\n0\n30\n0\n40\n10\n50\n0\n51\n1e300\n0\nENDSEC\n0\nEOF\n";
+const DXF_PANIC: &str = "0\nSECTION\n2\nENTITIES\n0\nLINE\n5\n1A\n8\n0\n10\n250\n20\n0\n30\n0\n11\n250\n21\n-30\n31\n0\n0\nENDSEC\n0\nSECTION\n2\nOBJECTS\n0\nLAYER_INDEX\n5\n77\n100\nAcDbLayerIndex\n40\n1e300\n0\nENDSEC\n0\nEOF\n";
+
 /// The model copy in every case folder.
 const M: &str = "m.xml";
 
@@ -254,8 +262,70 @@ fn catalogue() -> Vec<Case> {
             &[],
             "invalid setting bins = 0",
         ),
-        // bounds that keep the work and the memory finite: a step of 1e-300 m/s looped for
-        // ever, a ramp of 1e-300 m/s^2 overflowed a capacity, 1e11 bins asked for 6.4 TB
+        // CAM files the readers would have misread and planned with exit 0
+        case(
+            "G-code comment never closed",
+            "plan",
+            &["a.nc", "--model", M],
+            &[("a.nc", "G0 X250 Y0\nG1 X260 (feed on\nG1 X270\n")],
+            "a.nc: G-code line 2: a comment \"(\" is not closed on its line",
+        ),
+        case(
+            "G-code number with an exponent",
+            "plan",
+            &["a.nc", "--model", M],
+            &[("a.nc", "G0 X250 Y0\nG1 X2.6e2\n")],
+            "line 2: E is not read: a number with an exponent",
+        ),
+        case(
+            "G-code rotary axis word",
+            "plan",
+            &["a.nc", "--model", M],
+            &[("a.nc", "G0 X250 Y0\nG1 X260 A30\n")],
+            "line 2: A is not read",
+        ),
+        case(
+            "G-code two motion codes in a block",
+            "plan",
+            &["a.nc", "--model", M],
+            &[("a.nc", "G0 X250 Y0\nG0 G1 X260\n")],
+            "line 2: G0 and G1 in one block set the same mode",
+        ),
+        case(
+            "DXF 3-D line",
+            "plan",
+            &["a.dxf", "--model", M],
+            &[("a.dxf", DXF_TILTED)],
+            "a.dxf: DXF: entity 1 (LINE, handle 1A) runs from z = 0 m to z = 0.005 m",
+        ),
+        case(
+            "DXF block with geometry",
+            "plan",
+            &["a.dxf", "--model", M],
+            &[("a.dxf", DXF_INSERT)],
+            "entity 2 (INSERT, handle 4D) places block \"PART\"",
+        ),
+        case(
+            "DXF units code naming no unit",
+            "plan",
+            &["a.dxf", "--model", M],
+            &[("a.dxf", DXF_UNITS)],
+            "a.dxf: DXF: $INSUNITS 999 names no unit",
+        ),
+        case(
+            "DXF arc angle of 1e300 degrees",
+            "plan",
+            &["a.dxf", "--model", M],
+            &[("a.dxf", DXF_ANGLE)],
+            "the end angle 1e300 is outside [-3600, 3600] degrees",
+        ),
+        case(
+            "DXF that panics the dxf crate",
+            "plan",
+            &["a.dxf", "--model", M],
+            &[("a.dxf", DXF_PANIC)],
+            "a.dxf: DXF: the DXF reader failed on this file",
+        ),
         // a plan written over the run's own path or model (`plan a.nc -o a.nc` replaced the
         // user's G-code)
         case(
@@ -279,6 +349,8 @@ fn catalogue() -> Vec<Case> {
             &[],
             "refusing to write over",
         ),
+        // bounds that keep the work and the memory finite: a step of 1e-300 m/s looped for
+        // ever, a ramp of 1e-300 m/s^2 overflowed a capacity, 1e11 bins asked for 6.4 TB
         case(
             "speed step too small",
             "plan",

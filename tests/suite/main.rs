@@ -7,6 +7,7 @@ mod catalogue;
 mod cli;
 mod common;
 mod diagnostics;
+mod dxf;
 mod dynamics;
 mod fuzz;
 mod kinematics;

@@ -73,6 +73,7 @@ pub fn checked_speed(
 }
 
 /// What a binary printed and how it exited.
+#[derive(Debug)]
 pub struct Run {
     /// Exit code (None: killed by a signal).
     pub code: Option<i32>,
