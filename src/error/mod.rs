@@ -46,6 +46,14 @@ pub enum Error {
         /// MuJoCo's error text.
         message: String,
     },
+    /// A model file whose XML could not be read for the files it includes.
+    #[error("model {}: its XML could not be read for the files it includes: {message}", path.display())]
+    ModelXml {
+        /// The MJCF file (the main one or an included one).
+        path: PathBuf,
+        /// The XML reader's words.
+        message: String,
+    },
     /// The model file named does not exist, or is not a file.
     #[error("model {}: {what} (looked for {})", path.display(), looked.display())]
     NoModelFile {

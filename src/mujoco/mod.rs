@@ -9,6 +9,7 @@
 //!   `mj_step` silently reset the state) becomes [`Error::SimWarning`].
 
 mod ffi;
+pub mod files;
 mod model;
 pub mod urdf;
 

@@ -47,6 +47,7 @@ pub enum SectionKind {
 
 /// A section [s0, s1] of the path, m.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Section {
     /// Easy or difficult.
     pub kind: SectionKind,
@@ -58,15 +59,21 @@ pub struct Section {
 
 /// The model a plan was made for.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct ModelRef {
     /// MJCF file as given to the planner.
     pub file: String,
+    /// The same file's absolute path when it was planned (a plan moved out of the project
+    /// still finds its model; none in plans that did not record it).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub absolute: Option<String>,
     /// SHA-256 of its bytes, hex.
     pub sha256: String,
 }
 
 /// A plan: header, sections, and per-sample trajectories.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Plan {
     /// Always [`FORMAT`].
     pub format: String,
@@ -92,6 +99,9 @@ pub struct Plan {
     pub ramp_acceleration: [f64; 2],
     /// Planner statistics.
     pub stats: serde_json::Value,
+    /// SHA-256 of what the plan check cannot verify from the motion (method, elbow, sections
+    /// and stats, [`Plan::metadata_digest`]), hex: an edit of them is refused on reading.
+    pub metadata_sha256: String,
     /// Time of each sample, s.
     pub t: Vec<f64>,
     /// Arc length of each sample, m.
@@ -114,7 +124,9 @@ pub struct Plan {
     pub ra: Vec<f64>,
 }
 
-/// SHA-256 of a model file, hex (of a URDF, its bytes and then its sidecar's).
+/// SHA-256 of a model, hex: of its files' bytes one after the other (an MJCF and the files
+/// it includes and names as assets, [`crate::mujoco::files::model_files`]; a URDF and its
+/// sidecar).
 pub fn sha256_file(path: &Path) -> Result<String> {
     let read = |p: &Path| {
         std::fs::read(p).map_err(|source| Error::Io {
@@ -122,10 +134,15 @@ pub fn sha256_file(path: &Path) -> Result<String> {
             source,
         })
     };
-    let mut bytes = read(path)?;
     // a URDF's model is the URDF and its sidecar together
-    if crate::mujoco::urdf::is_urdf(path) {
-        bytes.extend(read(&crate::mujoco::urdf::sidecar_of(path))?);
+    let files = if crate::mujoco::urdf::is_urdf(path) {
+        vec![path.to_path_buf(), crate::mujoco::urdf::sidecar_of(path)]
+    } else {
+        crate::mujoco::files::model_files(path)?
+    };
+    let mut bytes = Vec::new();
+    for file in files {
+        bytes.extend(read(&file)?);
     }
     Ok(Sha256::digest(&bytes)
         .iter()
@@ -181,7 +198,31 @@ impl Plan {
     pub fn from_json(text: &str, what: &str) -> Result<Plan> {
         let plan: Plan = crate::json::from_named(text, what, &PLAN_OBJECTS)?;
         plan.validate_structure()?;
+        plan.check_metadata()?;
         Ok(plan)
+    }
+
+    /// SHA-256 of the fields the plan check cannot verify from the motion, hex: the JSON
+    /// array [method, elbow, sections, stats] as serde_json writes it.
+    pub fn metadata_digest(&self) -> String {
+        let fields = (&self.method, self.elbow, &self.sections, &self.stats);
+        let text = serde_json::to_string(&fields).unwrap_or_default();
+        Sha256::digest(text.as_bytes())
+            .iter()
+            .map(|b| format!("{b:02x}"))
+            .collect()
+    }
+
+    /// Refuses a plan whose method, elbow, sections or stats were edited after planning.
+    fn check_metadata(&self) -> Result<()> {
+        let digest = self.metadata_digest();
+        if digest == self.metadata_sha256 {
+            return Ok(());
+        }
+        Err(bad(
+            "metadata_sha256",
+            "the plan's method, elbow, sections or stats were edited after planning (their SHA-256 is not the one recorded); plan again".into(),
+        ))
     }
 
     /// The structure is valid and the plan was made for `model_file` (its SHA-256 matches).
@@ -224,6 +265,12 @@ impl Plan {
             let here = std::path::absolute(recorded).unwrap_or_else(|_| recorded.to_path_buf());
             if !looked.contains(&here) {
                 looked.push(here);
+            }
+        }
+        // where it was when planned: a plan moved out of the project still finds it
+        if let Some(at) = self.model.absolute.as_ref().map(PathBuf::from) {
+            if !looked.contains(&at) {
+                looked.push(at);
             }
         }
         let matches = |c: &&PathBuf| sha256_file(c).is_ok_and(|h| h == self.model.sha256);

@@ -141,10 +141,12 @@ impl<V: std::ops::Index<usize, Output = f64>> Planned<V> {
         let dt = config.search.dt;
         let n = self.sigma.len();
         let arr = |v: &V| (0..n).map(|i| v[i]).collect::<Vec<f64>>();
-        Ok(Plan {
+        let absolute = std::path::absolute(model_file).ok();
+        let mut plan = Plan {
             format: plan::FORMAT.to_string(),
             model: plan::ModelRef {
                 file: model_file.display().to_string(),
+                absolute: absolute.map(|a| a.display().to_string()),
                 sha256: plan::sha256_file(model_file)?,
             },
             method: config.method.name().to_string(),
@@ -160,6 +162,7 @@ impl<V: std::ops::Index<usize, Output = f64>> Planned<V> {
                 planned.motion.ramp_out_acceleration,
             ],
             stats: serde_json::to_value(planned.stats).unwrap_or(serde_json::Value::Null),
+            metadata_sha256: String::new(),
             t: (0..samples.len()).map(|k| k as f64 * dt).collect(),
             s: samples.iter().map(|m| m.s).collect(),
             phase: samples.iter().map(|m| m.phase).collect(),
@@ -170,6 +173,8 @@ impl<V: std::ops::Index<usize, Output = f64>> Planned<V> {
             rx: samples.iter().map(|m| m.rx).collect(),
             rv: samples.iter().map(|m| m.rv).collect(),
             ra: samples.iter().map(|m| m.ra).collect(),
-        })
+        };
+        plan.metadata_sha256 = plan.metadata_digest();
+        Ok(plan)
     }
 }

@@ -11,7 +11,31 @@ pub trait Progress: Sync {
     /// Called after each difficult section of an attempt: sections done of `total`, and how
     /// many edge states there joined the motion.
     fn section(&self, _sd: f64, _done: usize, _total: usize, _alive: usize) {}
+    /// Called during the work on one speed, every [`ALONG_EVERY`] samples: the stage and the
+    /// arc length it has reached, s (m; below 0 and past the path's length on the ramps).
+    fn along(&self, _sd: f64, _stage: Stage, _s: f64) {}
 }
+
+/// What the work on one speed is doing, for [`Progress::along`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Stage {
+    /// The viable sets, computed backwards from the end at rest.
+    Sets,
+    /// The motion, extracted forwards through them.
+    Extraction,
+}
+
+impl std::fmt::Display for Stage {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Stage::Sets => "viable sets",
+            Stage::Extraction => "extraction",
+        })
+    }
+}
+
+/// How often, in samples, the work on one speed reports where it is (0.5 s of motion).
+pub const ALONG_EVERY: usize = 500;
 
 /// No progress output.
 pub struct Quiet;

@@ -2,15 +2,23 @@
 //! indicatif spinner with the speed being tried and how many were tried; in a log (stderr not
 //! a terminal) a plain line per speed and outcome.
 
+use crate::planner::progress::Stage;
 use crate::planner::{Failure, Progress};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
+use std::sync::Mutex;
 use std::time::Instant;
+
+/// The least time between two lines of where the work on one speed is, in a log, s.
+const ALONG_LINE_EVERY: f64 = 2.0;
 
 /// Progress on stderr: on a terminal an indicatif spinner with the speed being tried and the
 /// speeds tried so far; otherwise (a log, CI) a plain line per speed and outcome.
 pub struct SpeedProgress {
     start: Instant,
+    /// When the last line was printed (a log gets a line of where the work is at most every
+    /// [`ALONG_LINE_EVERY`]).
+    last_line: Mutex<Instant>,
     /// The spinner, on a terminal and unless --quiet.
     bar: Option<ProgressBar>,
     quiet: bool,
@@ -31,9 +39,26 @@ impl SpeedProgress {
         });
         SpeedProgress {
             start: Instant::now(),
+            last_line: Mutex::new(Instant::now()),
             bar,
             quiet,
         }
+    }
+
+    /// Prints a line to stderr (a log) and notes when.
+    fn line(&self, text: &str) {
+        eprintln!("{text}");
+        if let Ok(mut last) = self.last_line.lock() {
+            *last = Instant::now();
+        }
+    }
+
+    /// Seconds since the last line printed.
+    fn since_last_line(&self) -> f64 {
+        self.last_line
+            .lock()
+            .map(|last| last.elapsed().as_secs_f64())
+            .unwrap_or(f64::INFINITY)
     }
 
     /// Clears the spinner (planning is over).
@@ -60,10 +85,20 @@ impl Progress for SpeedProgress {
                 bar.inc(1);
                 bar.set_message(format!("trying {sd:.4} m/s{with}"));
             }
-            None => eprintln!(
+            None => self.line(&format!(
                 "[{:6.2} s] trying {sd:.4} m/s{with}",
                 self.start.elapsed().as_secs_f64()
+            )),
+        }
+    }
+    fn along(&self, sd: f64, stage: Stage, s: f64) {
+        let text = format!("{sd:.4} m/s: {stage} at s = {s:.3} m");
+        match &self.bar {
+            Some(bar) => bar.set_message(text),
+            None if !self.quiet && self.since_last_line() >= ALONG_LINE_EVERY => self.line(
+                &format!("[{:6.2} s]   {text}", self.start.elapsed().as_secs_f64()),
             ),
+            None => {}
         }
     }
     fn section(&self, sd: f64, done: usize, total: usize, alive: usize) {
@@ -78,12 +113,12 @@ impl Progress for SpeedProgress {
             return;
         }
         match (found, failure) {
-            (true, _) => eprintln!("           {sd:.4} m/s: motion found"),
-            (false, Some(f)) => eprintln!(
+            (true, _) => self.line(&format!("           {sd:.4} m/s: motion found")),
+            (false, Some(f)) => self.line(&format!(
                 "           {sd:.4} m/s: none (stopped at s = {:.4} m: {})",
                 f.s, f.stop
-            ),
-            (false, None) => eprintln!("           {sd:.4} m/s: none"),
+            )),
+            (false, None) => self.line(&format!("           {sd:.4} m/s: none")),
         }
     }
 }

@@ -138,6 +138,42 @@ fn catalogue() -> Vec<Case> {
             &[("e.json", "EDIT_MODEL_ARRAY")],
             "e.json: model must be an object with named fields, not an array",
         ),
+        // what the check cannot verify from the motion is refused when edited
+        case(
+            "check: method edited",
+            "plan",
+            &["--check", "e.json", "--model", M],
+            &[("e.json", "EDIT_METHOD")],
+            "the plan's method, elbow, sections or stats were edited after planning",
+        ),
+        case(
+            "sim: elbow edited",
+            "sim",
+            &["e.json", "--model", M, "--out", "r"],
+            &[("e.json", "EDIT_ELBOW")],
+            "the plan's method, elbow, sections or stats were edited after planning",
+        ),
+        case(
+            "check: sections edited",
+            "plan",
+            &["--check", "e.json", "--model", M],
+            &[("e.json", "EDIT_SECTIONS")],
+            "were edited after planning",
+        ),
+        case(
+            "check: unknown key",
+            "plan",
+            &["--check", "e.json", "--model", M],
+            &[("e.json", "EDIT_UNKNOWN")],
+            "e.json: unknown field `speed_override`",
+        ),
+        case(
+            "check: unknown key in the model",
+            "plan",
+            &["--check", "e.json", "--model", M],
+            &[("e.json", "EDIT_MODEL_UNKNOWN")],
+            "unknown field `mesh`",
+        ),
         judged(
             "check: a consistent plan over its limits",
             "plan",
@@ -494,7 +530,7 @@ fn catalogue() -> Vec<Case> {
             "plan",
             &["--check", "line.json", "--model", M],
             &[],
-            "missing field `format`",
+            "line.json: unknown field `start`",
         ),
         case(
             "check: plan as an array",
@@ -513,8 +549,8 @@ fn catalogue() -> Vec<Case> {
         case(
             "check: plan model not found",
             "plan",
-            &["--check", "plan.json"],
-            &[],
+            &["--check", "e.json"],
+            &[("e.json", "EDIT_MODEL_GONE")],
             "was not found; looked for",
         ),
         // sim
@@ -707,6 +743,21 @@ fn fixture(content: &str, plan: &str, model: &str) -> String {
             v["model"] = serde_json::json!([m["file"], m["sha256"]]);
         }),
         "EDIT_MARGIN" => edit(&|v| v["torque_margin"] = serde_json::json!(0.5)),
+        "EDIT_METHOD" => edit(&|v| v["method"] = serde_json::json!("ra0")),
+        "EDIT_MODEL_GONE" => {
+            edit(&|v| v["model"]["absolute"] = serde_json::json!("/nowhere/m.xml"))
+        }
+        "EDIT_ELBOW" => edit(&|v| {
+            let flipped = if v["elbow"] == "positive" {
+                "negative"
+            } else {
+                "positive"
+            };
+            v["elbow"] = serde_json::json!(flipped)
+        }),
+        "EDIT_SECTIONS" => edit(&|v| v["sections"] = serde_json::json!([])),
+        "EDIT_UNKNOWN" => edit(&|v| v["speed_override"] = serde_json::json!(2.0)),
+        "EDIT_MODEL_UNKNOWN" => edit(&|v| v["model"]["mesh"] = serde_json::json!("a.stl")),
         other => other.to_string(),
     }
 }

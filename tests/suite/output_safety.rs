@@ -390,9 +390,21 @@ fn the_model_is_found_from_the_plan_not_the_working_folder() {
         &inside,
     );
     assert!(r.code == Some(0) || r.code == Some(1), "{}", r.stderr);
-    // the same plan outside the project: the error says where it looked, on one line
+    // the same plan outside the project finds its model where it was when planned
     let lost = elsewhere.join("lost.json");
     std::fs::copy(&plan, &lost).unwrap();
+    let r = run_bin(
+        "sim",
+        &[s(&lost), "--out", s(&elsewhere.join("moved"))],
+        &elsewhere,
+    );
+    assert!(r.code == Some(0) || r.code == Some(1), "{}", r.stderr);
+    // and when that is gone too, the error says where it looked, on one line
+    let mut v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&lost).unwrap()).unwrap();
+    let gone = elsewhere.join("gone/arm3.xml");
+    v["model"]["absolute"] = serde_json::json!(s(&gone));
+    std::fs::write(&lost, v.to_string()).unwrap();
     let r = run_bin(
         "sim",
         &[s(&lost), "--out", s(&elsewhere.join("lost"))],
@@ -402,11 +414,9 @@ fn the_model_is_found_from_the_plan_not_the_working_folder() {
         &r,
         "the plan's model models/arm3.xml (with the plan's SHA-256) was not found; looked for",
     );
-    assert!(
-        r.stderr.contains(s(&elsewhere.join("models/arm3.xml"))),
-        "{}",
-        r.stderr
-    );
+    for looked in [elsewhere.join("models/arm3.xml"), gone] {
+        assert!(r.stderr.contains(s(&looked)), "{}", r.stderr);
+    }
     assert!(!elsewhere.join("lost").exists());
     // --model names it
     let model = common::model_path();
@@ -513,4 +523,48 @@ fn a_closed_stdout_loses_the_report_not_the_verdict() {
         assert_eq!(r.status.code(), Some(0), "{exe}: {err}");
         assert!(made.exists() && !err.contains("panicked"), "{exe}: {err}");
     }
+}
+
+#[test]
+fn a_plan_made_for_a_model_with_includes_is_another_models_after_an_included_file_changes() {
+    // the Table I model with its actuators in an included file
+    let dir = temp("include");
+    let xml = std::fs::read_to_string(common::model_path()).unwrap();
+    let (a, b) = (
+        xml.find("<actuator>").unwrap(),
+        xml.find("</actuator>").unwrap() + 11,
+    );
+    let actuators = format!("<mujoco>{}</mujoco>", &xml[a..b]);
+    std::fs::write(dir.join("actuators.xml"), &actuators).unwrap();
+    let main = format!(
+        "{}<include file=\"actuators.xml\"/>{}",
+        &xml[..a],
+        &xml[b..]
+    );
+    std::fs::write(dir.join("m.xml"), main).unwrap();
+    std::fs::write(dir.join("line.json"), common::LINE_PATH).unwrap();
+    let args = [
+        "line.json",
+        "--model",
+        "m.xml",
+        "--method",
+        "ra0",
+        "-o",
+        "p.json",
+    ];
+    let r = run_bin("plan", &args, &dir);
+    assert_eq!(r.code, Some(0), "{}", r.stderr);
+    let r = run_bin("plan", &["--check", "p.json"], &dir);
+    assert_eq!(r.code, Some(0), "{}", r.stderr);
+    // a stronger motor in the included file: the same top-level file, another model
+    let stronger = actuators.replacen(
+        "forcerange=\"-2.700 2.700\"",
+        "forcerange=\"-2.800 2.800\"",
+        1,
+    );
+    assert_ne!(stronger, actuators);
+    std::fs::write(dir.join("actuators.xml"), stronger).unwrap();
+    let r = run_bin("plan", &["--check", "p.json", "--model", "m.xml"], &dir);
+    refused(&r, "the plan was made for another model");
+    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -11,6 +11,7 @@ use crate::planner::chain::Chain;
 use crate::planner::model::{ArmModel, ModelPoint, VectorOf};
 use crate::planner::motion::{last_interval, Generated};
 use crate::planner::problem::Problem;
+use crate::planner::progress::ALONG_EVERY;
 use crate::planner::rest_to_rest::RestToRest;
 use crate::planner::step::{Choice, Node, State, Step, Stepper};
 
@@ -182,8 +183,10 @@ fn search<A: ArmModel>(
     steppers: &[Stepper<A>; 2],
     v: &Viability,
     starts: &[(usize, State)],
+    along: &dyn Fn(f64),
 ) -> Option<Extracted<A::Point>> {
-    let n = steppers[0].track.intervals();
+    let track = steppers[0].track;
+    let n = track.intervals();
     let first: Vec<Kept<A::Point>> = starts
         .iter()
         .filter_map(|&(e, x)| {
@@ -199,6 +202,9 @@ fn search<A: ArmModel>(
         .collect();
     let mut layers = vec![first];
     while layers.len() <= n {
+        if layers.len() % ALONG_EVERY == 0 {
+            along(track.samples[layers.len()].s);
+        }
         let next = next_layer(steppers, v, layers.last()?);
         if next.is_empty() {
             return None;
@@ -292,12 +298,13 @@ pub fn extract<A: ArmModel>(
     problem: &Problem<A>,
     whole: &RestToRest,
     v: &Viability,
+    along: &dyn Fn(f64),
 ) -> Option<Generated<VectorOf<A::Point>>> {
     let track = &whole.track;
     let hold = (problem.ramp.hold / problem.dt).round() as usize;
     let steppers = Elbow::BOTH.map(|elbow| problem.stepper(track, elbow));
     let starts = starts(v);
-    let Extracted { e, nodes, ras } = search(&steppers, v, &starts).or_else(|| {
+    let Extracted { e, nodes, ras } = search(&steppers, v, &starts, along).or_else(|| {
         starts
             .iter()
             .take(DEPTH_STARTS)

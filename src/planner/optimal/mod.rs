@@ -17,6 +17,7 @@ use super::chain::Stats;
 use super::model::{ArmModel, VectorOf};
 use super::motion::Found;
 use super::problem::Problem;
+use super::progress::{Progress, Stage, ALONG_EVERY};
 use super::rest_to_rest::{Leg, RestToRest};
 use super::speed::{fastest_speed, Schedule};
 use super::track::Track;
@@ -42,7 +43,12 @@ const MAX_REFINE: usize = 8;
 /// the centre to 1/16 bin: on the frame at margin 0.1 the highest speed with sets was about
 /// 0.2835 m/s at 64 bins, as with uniform 256 bins; uniform 128, 256, 512, 1024 bins gave
 /// 0.2825, 0.2835, 0.2850, 0.2860 m/s, uniform 64 bins less than 0.268.)
-pub fn viability<A: ArmModel>(problem: &Problem<A>, track: &Track, bins: usize) -> Viability {
+pub fn viability<A: ArmModel>(
+    problem: &Problem<A>,
+    track: &Track,
+    bins: usize,
+    along: &dyn Fn(f64),
+) -> Viability {
     let n = track.intervals();
     let mut sets: Vec<[Vec<Cell>; 2]> = vec![[Vec::new(), Vec::new()]; n + 1];
     let steppers = Elbow::BOTH.map(|elbow| problem.stepper(track, elbow));
@@ -52,6 +58,9 @@ pub fn viability<A: ArmModel>(problem: &Problem<A>, track: &Track, bins: usize) 
     let mut b = bins;
     let mut emptied = None;
     for k in (0..=n).rev() {
+        if k % ALONG_EVERY == 0 {
+            along(track.samples[k].s);
+        }
         sets[k] = if k == n {
             rest_cells(&steppers, k, bins)
         } else {
@@ -102,13 +111,16 @@ fn sets_at<A: ArmModel>(
     problem: &Problem<A>,
     sd: f64,
     bins: usize,
+    progress: &dyn Progress,
 ) -> std::result::Result<Sets, Failure> {
     let a = problem.ramp.acceleration;
     let (mut a_in, mut a_out) = (a, a);
     let floor = a / 2f64.powi(RAMP_HALVINGS as i32);
     loop {
         let whole = RestToRest::new(problem, sd, a_in, a_out);
-        let v = viability(problem, &whole.track, bins);
+        let v = viability(problem, &whole.track, bins, &|s| {
+            progress.along(sd, Stage::Sets, s)
+        });
         let at_rest = || {
             v.sets[0]
                 .iter()
@@ -134,13 +146,21 @@ fn sets_at<A: ArmModel>(
     }
 }
 
+/// The extraction's report of where it is, for `extract`.
+fn along(progress: &dyn Progress, sd: f64) -> impl Fn(f64) + '_ {
+    move |s| progress.along(sd, Stage::Extraction, s)
+}
+
 /// The progress of the speed search over the sets: failures as they are; a success is only
 /// viable sets (the motion is reported when it is extracted), so it is not reported as found.
-struct SetsProgress<'a>(&'a dyn super::progress::Progress);
+struct SetsProgress<'a>(&'a dyn Progress);
 
-impl super::progress::Progress for SetsProgress<'_> {
+impl Progress for SetsProgress<'_> {
     fn speed(&self, sd: f64, edge_states: usize) {
         self.0.speed(sd, edge_states);
+    }
+    fn along(&self, sd: f64, stage: Stage, s: f64) {
+        self.0.along(sd, stage, s);
     }
     fn outcome(&self, sd: f64, found: bool, failure: Option<&Failure>) {
         if !found {
@@ -164,13 +184,13 @@ pub fn optimal<A: ArmModel>(
     problem: &Problem<A>,
     config: &super::config::SearchConfig,
     bins: usize,
-    progress: &dyn super::progress::Progress,
+    progress: &dyn Progress,
 ) -> crate::Result<Found<VectorOf<A::Point>>> {
     let mut stats = Stats::default();
     let mut try_at = |sd: f64| {
         stats.speeds += 1;
         progress.speed(sd, 0);
-        sets_at(problem, sd, bins)
+        sets_at(problem, sd, bins, progress)
     };
     // a first probe at twice the initial speed, then geometric steps up (after a success) or
     // down (after a failure) until the other outcome brackets the optimum; an infeasible speed
@@ -190,12 +210,12 @@ pub fn optimal<A: ArmModel>(
         if i > 0 {
             stats.speeds += 1;
             progress.speed(sd, 0);
-            sets = sets_at(problem, sd, bins);
+            sets = sets_at(problem, sd, bins, progress);
         }
         let found = sets
             .as_ref()
             .ok()
-            .and_then(|s| extract(problem, &s.whole, &s.v));
+            .and_then(|s| extract(problem, &s.whole, &s.v, &along(progress, sd)));
         if let Some(generated) = found {
             progress.outcome(sd, true, None);
             return Ok(Found { generated, stats });
@@ -229,14 +249,14 @@ pub fn extracted_below<A: ArmModel>(
     config: &super::config::SearchConfig,
     bins: usize,
     failed: f64,
-    progress: &dyn super::progress::Progress,
+    progress: &dyn Progress,
 ) -> crate::Result<(super::motion::Generated<VectorOf<A::Point>>, usize)> {
     let mut tried = 0;
     let mut attempt = |sd: f64| {
         tried += 1;
         progress.speed(sd, 0);
-        let r = sets_at(problem, sd, bins).and_then(|sets| {
-            extract(problem, &sets.whole, &sets.v).ok_or(Failure {
+        let r = sets_at(problem, sd, bins, progress).and_then(|sets| {
+            extract(problem, &sets.whole, &sets.v, &along(progress, sd)).ok_or(Failure {
                 s: 0.0,
                 stop: Stop::NotExtracted,
             })

@@ -33,7 +33,7 @@ pub fn profile<A: ArmModel>(
     (rx, rv): (&[f64], &[f64]),
 ) -> Vec<ProfilePoint> {
     let track = &whole.track;
-    let v = super::viability(problem, track, bins);
+    let v = super::viability(problem, track, bins, &|_| {});
     let e = (elbow == Elbow::Negative) as usize;
     let share = |k: usize, b: usize| {
         let set = &v.sets[k][b];
