@@ -1,5 +1,5 @@
 //! The optimal method against the path's length: the default path (paths/frame.json, 0.27 m)
-//! and a 9.95 m path (31 turns and 200 degrees of a 50 mm circle about (0.25, 0) m), the
+//! and a 9.91 m path (31 turns and 200 degrees of a 50 mm circle about (0.25, 0) m), the
 //! default configuration, medians over runs in one run, and their ratio beside the ratio of
 //! the lengths. `cargo bench --bench long_path [-- RUNS]`.
 

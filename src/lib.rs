@@ -21,6 +21,7 @@ pub mod redundancy;
 pub mod report;
 pub mod robot;
 pub mod sim;
+pub mod staging;
 pub mod validate;
 
 pub use error::{exit_code, Error, Refusal, Result};

@@ -199,6 +199,8 @@ impl OutFile {
 /// when dropped uncommitted.
 pub struct Staged {
     tmp: tempfile::NamedTempFile,
+    /// Registered for removal on an interrupt while it waits.
+    _live: crate::staging::Live,
     target: PathBuf,
     path: PathBuf,
 }
@@ -225,6 +227,7 @@ fn staged_file(target: &Path, path: &Path, bytes: &[u8]) -> Result<Staged> {
         .permissions(Permissions::from_mode(NEW_FILE_MODE))
         .tempfile_in(&dir)
         .map_err(io(&dir))?;
+    let live = crate::staging::Live::new(tmp.path());
     // from here on an error drops `tmp`, which removes it
     if let Some(mode) = existing {
         tmp.as_file()
@@ -235,6 +238,7 @@ fn staged_file(target: &Path, path: &Path, bytes: &[u8]) -> Result<Staged> {
     tmp.as_file().sync_all().map_err(io(path))?;
     Ok(Staged {
         tmp,
+        _live: live,
         target: target.to_path_buf(),
         path: path.to_path_buf(),
     })
@@ -247,6 +251,12 @@ fn hidden_prefix(target: &Path) -> String {
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
     format!(".{name}.")
+}
+
+/// A staging folder registered for removal on an interrupt: removed, then unregistered.
+struct LiveDir {
+    dir: tempfile::TempDir,
+    _live: crate::staging::Live,
 }
 
 /// One results folder, checked when made, replaced atomically by [`OutDir::write`].
@@ -303,14 +313,17 @@ impl OutDir {
         let now = OutDir::new(&self.path, &self.ours)?;
         let parent = folder_of(&now.target);
         fs::create_dir_all(&parent).map_err(io(&parent))?;
-        let staging = tempfile::Builder::new()
+        let dir = tempfile::Builder::new()
             .prefix(&hidden_prefix(&now.target))
             .permissions(Permissions::from_mode(NEW_FOLDER_MODE))
             .tempdir_in(&parent)
             .map_err(io(&parent))?;
-        write(staging.path())?;
-        sync_files(staging.path())?;
-        now.swap_in(staging.path())?;
+        let live = crate::staging::Live::new(dir.path());
+        // removed before it is unregistered (fields drop in order)
+        let staging = LiveDir { dir, _live: live };
+        write(staging.dir.path())?;
+        sync_files(staging.dir.path())?;
+        now.swap_in(staging.dir.path())?;
         Ok(self.path.clone())
     }
 

@@ -267,6 +267,15 @@ impl HandPath {
                 reason: format!("start must be finite, got {:?}", spec.start),
             });
         }
+        // a start farther than the longest path from the base: no arm's reach is that long
+        let from_base = spec.start[0].hypot(spec.start[1]);
+        if from_base > MAX_PATH_LENGTH {
+            return Err(Error::Path {
+                reason: format!(
+                    "start is {from_base:.4e} m from the base: farther than {MAX_PATH_LENGTH} m is not within an arm's reach"
+                ),
+            });
+        }
         if !(spec.heading_deg.is_finite() && spec.heading_deg.abs() <= 360.0) {
             return Err(Error::Path {
                 reason: format!(

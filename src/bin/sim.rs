@@ -319,5 +319,7 @@ fn gate(torque_limit: &[f64], failure: Option<OverLimit>) -> ExitCode {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    // an interrupted run removes what it was writing
+    redundant_plan::staging::remove_on_interrupt();
     redundant_plan::exit_code(run(&cli))
 }

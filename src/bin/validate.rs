@@ -400,5 +400,7 @@ fn print_curve(v: &redundant_plan::validate::Validated) {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    // an interrupted run removes what it was writing
+    redundant_plan::staging::remove_on_interrupt();
     redundant_plan::exit_code(run(&cli).map(|()| ExitCode::SUCCESS))
 }

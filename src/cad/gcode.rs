@@ -12,7 +12,8 @@
 //! G54-G59, G61, G61.1, G64, G91.1, G94 are ignored (none moves the nozzle in XY); P is read as
 //! a dwell's time with G4 alone. Any other word (A, B, C, U, V, W, K, Q, E, ..., a number with an
 //! exponent, which G-code has not) and a comment not closed on its line are refused naming
-//! the line: the reader never guesses.
+//! the line: the reader never guesses. A UTF-8 byte-order mark is skipped; line ends are LF,
+//! CR LF or CR.
 
 use super::piece::Piece;
 use crate::arm::Vec2;
@@ -195,6 +196,15 @@ fn refused_word(letter: char, after: Option<char>, dwell: bool) -> Option<&'stat
 
 /// The cutting moves of a G-code program, m.
 pub fn parse(src: &str) -> Result<Vec<Piece>> {
+    // a UTF-8 byte-order mark is no part of the program, and a lone CR (an old Mac's line
+    // end) ends a line as LF and CR LF do
+    let src = src.strip_prefix('\u{feff}').unwrap_or(src);
+    let src: std::borrow::Cow<str> = if src.contains('\r') {
+        src.replace("\r\n", "\n").replace('\r', "\n").into()
+    } else {
+        src.into()
+    };
+    let src = src.as_ref();
     comments_closed(src)?;
     let program = gcode::parse(src).map_err(|d| {
         let first = d.iter().next();
@@ -376,7 +386,10 @@ fn arc(st: &State, w: &Words, to: Vec2, ccw: bool, line: usize) -> Result<Piece>
 /// The centre of the arc of radius |r| from a to b (r < 0: the longer arc), m.
 fn centre_of_radius(a: Vec2, b: Vec2, r: f64, ccw: bool, line: usize) -> Result<Vec2> {
     let half = 0.5 * (b - a).norm();
-    if r.abs() < half - ARC_TOLERANCE || half == 0.0 || r == 0.0 {
+    if half <= ARC_TOLERANCE && r != 0.0 {
+        return Err(Error::Cad(CadProblem::ArcFullCircleByRadius { line }));
+    }
+    if r.abs() < half - ARC_TOLERANCE || r == 0.0 {
         return Err(Error::Cad(CadProblem::ArcTooSmall {
             line,
             radius: r.abs(),

@@ -104,6 +104,12 @@ pub enum CadProblem {
         /// End radius, m.
         end: f64,
     },
+    /// An R arc that ends where it starts: every circle of that radius through the point fits.
+    #[error("G-code line {line}: an arc by R that ends where it starts (a full circle) has no one centre; give its centre by I/J")]
+    ArcFullCircleByRadius {
+        /// Line.
+        line: usize,
+    },
     /// An R arc whose radius is shorter than half its chord.
     #[error("G-code line {line}: radius {radius:.6} m is shorter than half the chord, {half_chord:.6} m")]
     ArcTooSmall {

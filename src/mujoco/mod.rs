@@ -4,7 +4,8 @@
 //! This module holds all of the crate's `unsafe` code. Conventions:
 //! - MuJoCo's default error handler prints "Press Enter to exit", waits on stdin and exits the
 //!   process; [`install_handlers`] (called by [`Model::from_xml`]) replaces it with one that
-//!   prints the message and exits with status 3 without waiting, and routes warnings to stderr.
+//!   prints the message and exits with status 3 without waiting; warnings are kept, not
+//!   printed: a model MuJoCo warns about while loading is refused with its words.
 //! - After every [`Data::step`] the warning counters are read; any warning (a NaN in qpos makes
 //!   `mj_step` silently reset the state) becomes [`Error::SimWarning`].
 
@@ -40,8 +41,34 @@ extern "C" fn on_error(msg: *const c_char) {
     std::process::exit(3);
 }
 
+/// The most warnings kept per thread (a long simulation's repeated ones are counted by MuJoCo).
+const KEPT_WARNINGS: usize = 16;
+
+thread_local! {
+    /// MuJoCo's warnings on this thread since the last [`take_warnings`]: its handler keeps
+    /// them and prints nothing (a load's warning refuses the model; a step's is read from
+    /// MuJoCo's counters as [`Error::SimWarning`]).
+    static WARNINGS: std::cell::RefCell<Vec<String>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
 extern "C" fn on_warning(msg: *const c_char) {
-    eprintln!("warning: MuJoCo: {}", message(msg));
+    let text = message(msg);
+    WARNINGS.with(|w| {
+        if let Ok(mut w) = w.try_borrow_mut() {
+            if w.len() < KEPT_WARNINGS {
+                w.push(text);
+            }
+        }
+    });
+}
+
+/// MuJoCo's warnings on this thread since the last call (oldest first).
+fn take_warnings() -> Vec<String> {
+    WARNINGS.with(|w| {
+        w.try_borrow_mut()
+            .map(|mut w| std::mem::take(&mut *w))
+            .unwrap_or_default()
+    })
 }
 
 /// Held while MuJoCo parses a model file: its parser keeps the last model it read in one
@@ -74,10 +101,21 @@ impl Model {
             .lock()
             .unwrap_or_else(std::sync::PoisonError::into_inner);
         install_handlers();
-        if urdf::is_urdf(path) && path.is_file() {
-            return urdf::load(path);
+        take_warnings();
+        let loaded = if urdf::is_urdf(path) && path.is_file() {
+            urdf::load(path)
+        } else {
+            Model::load_file(path)
+        }?;
+        // a model MuJoCo warns about (a NaN in its XML) is refused, with MuJoCo's words
+        let warnings = take_warnings();
+        if let Some(first) = warnings.first() {
+            return Err(Error::ModelLoad {
+                path: path.to_path_buf(),
+                message: format!("MuJoCo warned: {first}"),
+            });
         }
-        Model::load_file(path)
+        Ok(loaded)
     }
 }
 

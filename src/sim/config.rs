@@ -38,6 +38,13 @@ pub struct HarnessConfig {
     pub smoother_half_window: usize,
 }
 
+/// The largest velocity-loop gain kp, N m s/rad: far above any servo's (the shipped arms'
+/// largest is 584), and low enough that the loop's command to MuJoCo stays finite (a gain of
+/// 1e300 made it raise BADCTRL, which named no setting).
+pub const MAX_KP: f64 = 1e5;
+/// The largest velocity-loop gain ki, N m/rad (the shipped arms' largest is 11690).
+pub const MAX_KI: f64 = 1e7;
+
 /// The Table I arm's velocity-loop proportional gains, N m s/rad (joint 3 chatters above about
 /// 2 M33 / dt = 0.6 at a 0.1 ms servo loop).
 pub const TABLE1_KP: [f64; 3] = [1.0, 0.3, 0.03];
@@ -137,16 +144,27 @@ impl HarnessConfig {
             ),
         ];
         crate::error::check_settings(&checks)?;
-        for (name, gains) in [
-            ("velocity_kp", &self.velocity_kp),
-            ("velocity_ki", &self.velocity_ki),
-        ] {
+        self.check_gains()
+    }
+
+    /// Every velocity-loop gain within its range ([`MAX_KP`], [`MAX_KI`]).
+    fn check_gains(&self) -> Result<()> {
+        let gains = [
+            (
+                "velocity_kp",
+                &self.velocity_kp,
+                MAX_KP,
+                "0 to 1e5 N m s/rad",
+            ),
+            ("velocity_ki", &self.velocity_ki, MAX_KI, "0 to 1e7 N m/rad"),
+        ];
+        for (name, gains, max, reason) in gains {
             let gains = gains.as_deref().unwrap_or_default();
-            if let Some(g) = gains.iter().find(|g| !(g.is_finite() && **g >= 0.0)) {
+            if let Some(g) = gains.iter().find(|g| !(0.0..=max).contains(*g)) {
                 return Err(Error::Setting {
                     name,
                     value: *g,
-                    reason: "must be finite and >= 0",
+                    reason,
                 });
             }
         }
@@ -193,6 +211,8 @@ impl HarnessConfig {
                 None => return Err(Error::ServoGainsMissing { joints: n }),
             }
         }
+        // the model's own gains too
+        out.check_gains()?;
         Ok(out)
     }
 }

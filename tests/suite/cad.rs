@@ -149,6 +149,22 @@ fn gcode_that_is_not_one_planar_stroke_is_refused_by_line() {
             "{end}"
         );
     }
+    // a byte-order mark is no word, and a lone CR ends a line as LF does
+    let bom = gcode::parse("\u{feff}G21 G90\nG0 X250 Y0\nG1 X270 Y0\n").unwrap();
+    assert!(
+        bom.len() == 1 && close(bom[0].ends().1, Vec2::new(0.27, 0.0)),
+        "{bom:?}"
+    );
+    let cr = gcode::parse("G21 G90\rG0 X250 Y0\rG1 X270 Y0\rG1 X280\r").unwrap();
+    assert!(
+        cr.len() == 2 && close(cr[1].ends().1, Vec2::new(0.28, 0.0)),
+        "{cr:?}"
+    );
+    refused("G1 X1\rG1 X2 A3\r", "line 2: A is not read");
+    refused(
+        "G2 X0 Y0 R5\n",
+        "line 1: an arc by R that ends where it starts",
+    );
     // a rapid after the last cut (back to the home position) is not part of the path
     assert_eq!(gcode::parse("G1 X1\nG0 X0 Y0\n").unwrap().len(), 1);
 }

@@ -72,6 +72,8 @@ const HUGE_HEADING: &str =
     r#"{"start": [0.25, 0.0], "heading_deg": 1e300, "segments": [{"line": 0.1}]}"#;
 const TINY: &str = r#"{"start": [0.25, 0.0], "heading_deg": 0, "segments": [{"line": 1e-9}]}"#;
 const EMPTY: &str = r#"{"start": [0.25, 0.0], "heading_deg": 0, "segments": []}"#;
+const FAR_START: &str =
+    r#"{"start": [1e300, 0.0], "heading_deg": 0, "segments": [{"line": 0.01}]}"#;
 const FAR: &str = r#"{"start": [0.35, 0.0], "heading_deg": 0, "segments": [{"line": 0.1}]}"#;
 const AT_BASE: &str = r#"{"start": [0.0, 0.0], "heading_deg": 0, "segments": [{"line": 0.01}]}"#;
 
@@ -361,6 +363,43 @@ fn catalogue() -> Vec<Case> {
             &["a.dxf", "--model", M],
             &[("a.dxf", DXF_PANIC)],
             "a.dxf: DXF: the DXF reader failed on this file",
+        ),
+        case(
+            "G-code full circle by R",
+            "plan",
+            &["a.nc", "--model", M],
+            &[("a.nc", "G0 X250 Y0\nG2 X250 Y0 R10\n")],
+            "line 2: an arc by R that ends where it starts (a full circle) has no one centre",
+        ),
+        // messages: one line, MuJoCo's warning inside it, no 300-digit number
+        case(
+            "path starting 1e300 m away",
+            "plan",
+            &["p.json", "--model", M],
+            &[("p.json", FAR_START)],
+            "start is 1.0000e300 m from the base: farther than 10 m",
+        ),
+        case(
+            "model with a NaN",
+            "plan",
+            &["line.json", "--model", "nan.xml"],
+            &[("nan.xml", "NAN_MODEL")],
+            "nan.xml: MuJoCo warned: XML contains a 'NaN'",
+        ),
+        case(
+            "sim: velocity_ki of 1e300",
+            "sim",
+            &[
+                "plan.json",
+                "--model",
+                M,
+                "--config",
+                "k.toml",
+                "--out",
+                "r",
+            ],
+            &[("k.toml", "velocity_ki = [1e300, 6.0, 0.6]\n")],
+            "invalid setting velocity_ki = 1e300: 0 to 1e7 N m/rad",
         ),
         // a plan written over the run's own path or model (`plan a.nc -o a.nc` replaced the
         // user's G-code)
@@ -722,6 +761,7 @@ fn fixture(content: &str, plan: &str, model: &str) -> String {
         serde_json::to_string(&v).unwrap()
     };
     match content {
+        "NAN_MODEL" => model.replacen(r#"damping="0.10""#, r#"damping="nan""#, 1),
         "NEG_DAMPING" => model.replacen(r#"damping="0.10""#, r#"damping="-0.10""#, 1),
         "TWO_JOINTS" => {
             let a = model.find(r#"<body name="link3""#).unwrap();
@@ -805,7 +845,9 @@ fn every_named_bad_input_is_refused_with_its_message_and_nothing_written() {
         let clap = c.want.starts_with("invalid value")
             || c.want.starts_with("unexpected")
             || c.want.starts_with("expected two");
-        let one_line = r.stderr.lines().count() == 1 && r.stderr.ends_with('\n');
+        // one line, and short: no 300-digit number in it
+        let one_line =
+            r.stderr.lines().count() == 1 && r.stderr.ends_with('\n') && r.stderr.len() < 400;
         let ok = r.code == Some(c.code)
             && (c.code == 1 || r.stderr.starts_with("error: "))
             && (clap || one_line)

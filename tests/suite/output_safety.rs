@@ -568,3 +568,45 @@ fn a_plan_made_for_a_model_with_includes_is_another_models_after_an_included_fil
     refused(&r, "the plan was made for another model");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn an_interrupted_sim_leaves_the_folder_as_it_was() {
+    let dir = temp("interrupt");
+    let plan = common::short_plan();
+    let model = common::model_path();
+    let before = snapshot(&dir);
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_sim"))
+        .args([s(&plan), "--model", s(&model), "--out", "run"])
+        .current_dir(&dir)
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Ctrl-C once the results are being staged (a hidden ".run." folder beside them)
+    let staging = || {
+        std::fs::read_dir(&dir).unwrap().any(|e| {
+            e.unwrap()
+                .file_name()
+                .to_string_lossy()
+                .starts_with(".run.")
+        })
+    };
+    let t0 = std::time::Instant::now();
+    while !staging() && t0.elapsed().as_secs() < 60 {
+        std::thread::sleep(std::time::Duration::from_millis(1));
+    }
+    assert!(staging(), "no staging folder within 60 s");
+    let pid = child.id().to_string();
+    let kill = std::process::Command::new("kill")
+        .args(["-INT", &pid])
+        .status();
+    assert!(kill.unwrap().success());
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(130), "{stderr}");
+    assert!(
+        stderr.ends_with("interrupted: the outputs being written were removed\n"),
+        "{stderr}"
+    );
+    assert_eq!(snapshot(&dir), before, "{stderr}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

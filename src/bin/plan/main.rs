@@ -460,8 +460,8 @@ fn run_plan(cli: &Cli, arm: &dyn Robot, path: &HandPath) -> Result<ExitCode, Err
         secs,
         report: r,
     } = plan_one(cli, arm, path, cli.method)?;
-    // the path staged, the plan written, then the path renamed: a failure before the plan is
-    // in place leaves neither
+    // both written whole to temporaries first, then renamed one right after the other (the
+    // path, then the plan): a failure before the renames leaves neither
     let staged = match &path_out {
         Some(file) => {
             let text = serde_json::to_string_pretty(&path.spec).map_err(|source| Error::Json {
@@ -472,10 +472,17 @@ fn run_plan(cli: &Cli, arm: &dyn Robot, path: &HandPath) -> Result<ExitCode, Err
         }
         None => None,
     };
-    plan.write_to(&out)?;
+    let staged_plan = out.stage(plan.to_json()?.as_bytes())?;
+    let path_written = match staged {
+        Some((file, staged)) => {
+            staged.commit()?;
+            Some(file)
+        }
+        None => None,
+    };
+    staged_plan.commit()?;
     print_summary(&plan, secs, &r, &cli.output);
-    if let Some((file, staged)) = staged {
-        staged.commit()?;
+    if let Some(file) = path_written {
         let from = cli.path.display();
         redundant_plan::say!(
             "  the path planned (from {from}) written to {}",
@@ -519,6 +526,8 @@ fn print_convergence(cli: &Cli, plan: &Plan, fine: &Plan, secs: f64) {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    // an interrupted run removes what it was writing
+    redundant_plan::staging::remove_on_interrupt();
     let mode = Mode::of(&cli);
     redundant_plan::exit_code(run(&cli, mode))
 }
