@@ -575,7 +575,7 @@ fn an_interrupted_sim_leaves_the_folder_as_it_was() {
     let plan = common::short_plan();
     let model = common::model_path();
     let before = snapshot(&dir);
-    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_sim"))
+    let child = std::process::Command::new(env!("CARGO_BIN_EXE_sim"))
         .args([s(&plan), "--model", s(&model), "--out", "run"])
         .current_dir(&dir)
         .stderr(std::process::Stdio::piped())
