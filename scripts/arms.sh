@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
-# The shipped arms side by side (README, "Your own arm"): for each arm and its shipped path,
+# The shipped arms side by side (README, "Results"): for each arm and its shipped path,
 # the speeds of optimal, ra0 and proposed at the defaults with their planning times, and the
 # simulated peak of the optimal plan (sim, fig8, the model's servo). Release build; one plan at
 # a time (the machine has 2 cores: timings taken side by side would mean nothing).
-#   bash scripts/arms.sh            writes results/arms.md and prints it
+#   bash scripts/arms.sh            writes results/arms.md, prints it, and puts it in the README
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -39,3 +39,18 @@ for pair in "models/arm3.xml paths/frame.json" "models/iiwa14.xml paths/iiwa_fra
 done
 echo "$table" > results/arms.md
 cat results/arms.md
+# the README's results: the table between its markers, with the commit it was measured at
+commit=$(git rev-parse --short HEAD 2>/dev/null || echo unknown)
+block="$table
+
+One run each, release build on this 2-core machine, one plan at a time (\`bash scripts/arms.sh\`
+at $commit)."
+BLOCK="$block" python3 - README.md <<'PY'
+import os, sys
+p = sys.argv[1]
+s = open(p).read()
+begin, end = "<!-- begin scripts/arms.sh -->\n", "\n<!-- end scripts/arms.sh -->"
+a, b = s.index(begin) + len(begin), s.index(end)
+open(p, "w").write(s[:a] + os.environ["BLOCK"] + s[b:])
+PY
+echo "README.md: results table updated"

@@ -5,7 +5,7 @@
 //! horizontal plane (no gravity torque): n = 3 joints, m = 2 task coordinates (the tip of
 //! link 3), Sigma = [1, 1, 1] so the redundant pose Rx = q1 + q2 + q3 is the hand's
 //! orientation. Other arms with one redundant DOF declare their task, Sigma and start
-//! configuration in their model (`multibody::robot`; README, "Your own arm").
+//! configuration in their model (`multibody::robot`; docs/arms.md).
 
 pub mod arm;
 pub mod cad;

@@ -1,4 +1,4 @@
-//! Where the commands write, and how: the output policy (README, "Output safety").
+//! Where the commands write, and how: the output policy (docs/output-safety.md).
 //!
 //! - Every destination is checked when a command starts, before any planning or simulation:
 //!   [`OutFile::new`] and [`OutDir::new`] refuse what they would not replace (a device, FIFO,

@@ -73,7 +73,7 @@ pub enum Error {
         looked: Vec<PathBuf>,
     },
     /// A URDF without its sidecar file (what a URDF cannot say: task, Sigma, hand, start).
-    #[error("{}: a URDF needs its sidecar {} (task, sigma, start and the hand's link and place; README, \"Your own arm\"): {reason}", urdf.display(), sidecar.display())]
+    #[error("{}: a URDF needs its sidecar {} (task, sigma, start and the hand's link and place; docs/arms.md): {reason}", urdf.display(), sidecar.display())]
     UrdfSidecar {
         /// The URDF file.
         urdf: PathBuf,

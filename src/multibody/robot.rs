@@ -1,5 +1,5 @@
-//! An arm with one redundant degree of freedom as its model declares it (README, "Your own
-//! arm"): the serial chain, the task (`<text name="task">`: planar, pose or axis), Sigma
+//! An arm with one redundant degree of freedom as its model declares it (docs/arms.md):
+//! the serial chain, the task (`<text name="task">`: planar, pose or axis), Sigma
 //! (`<numeric name="sigma">`, n values), the start configuration (`<key name="start">`, the
 //! inverse kinematics' branch, followed by continuity), the torque and velocity limits (n
 //! values each) and each joint's Coulomb (`frictionloss`) and viscous (`damping`) friction.

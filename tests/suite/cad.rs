@@ -217,6 +217,30 @@ fn a_square_corner_is_refused_by_name_and_planned_with_a_fillet() {
     assert!(close(path.segments[1].p0, Vec2::new(0.245, -0.03)));
 }
 
+#[test]
+fn the_papers_methods_plan_a_1_mm_corner_with_a_motion_their_check_accepts() {
+    // a 1 mm fillet: about five samples of the corner at the speed found (the paper's methods
+    // once failed their own check there: "qdd inconsistent with qd", "torque limit inside the
+    // interval 0.982 > 0.810 N m")
+    let nc = temp("corner1.nc");
+    std::fs::write(&nc, CORNER_NC).unwrap();
+    for method in ["proposed", "previous"] {
+        let out = temp(&format!("corner1-{method}.json"));
+        let args = [
+            nc.to_str().unwrap(),
+            "--fillet",
+            "0.001",
+            "--method",
+            method,
+        ];
+        let r = plan(&[&args[..], &["--quiet", "-o", out.to_str().unwrap()]].concat());
+        assert_eq!(r.code, Some(0), "{method}: {}", r.stderr);
+        let r = plan(&["--check", out.to_str().unwrap()]);
+        assert_eq!(r.code, Some(0), "{method}: {}", r.stderr);
+        assert!(r.stdout.contains("check passed"), "{}", r.stdout);
+    }
+}
+
 /// A DXF of two LINEs meeting at a square corner, the second drawn towards the corner.
 fn corner_dxf(file: &Path) {
     use dxf::entities::{Entity, EntityType, Line};

@@ -204,7 +204,7 @@ fn optimal(arm: &Arm, path: &HandPath, margin: f64) -> (f64, [f64; 2]) {
 }
 
 /// With REFERENCE_BISECT set, the reference's own fastest speed by bisection (slow; for the
-/// figures in the README).
+/// figures in docs/results.md).
 fn bisect(problem: &Problem<Arm>, ramps: [f64; 2]) -> f64 {
     let (mut lo, mut hi) = (0.05, 0.8);
     while hi - lo > 5e-4 {

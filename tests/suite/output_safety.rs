@@ -1,4 +1,4 @@
-//! The output policy as a user meets it (README, "Output safety"): what is refused before any
+//! The output policy as a user meets it (docs/output-safety.md): what is refused before any
 //! work, symbolic links written through, no temporary file left or consumed, concurrent runs
 //! into one folder, the model found from the plan, an inconsistent plan refused by `sim`.
 
