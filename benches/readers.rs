@@ -51,37 +51,37 @@ fn straight_gcode(n: usize) -> String {
     out
 }
 
+/// The median time of `f` over `rounds` runs, s.
+fn timed(rounds: usize, f: &dyn Fn()) -> f64 {
+    let mut per: Vec<f64> = (0..rounds)
+        .map(|_| {
+            let t0 = Instant::now();
+            f();
+            t0.elapsed().as_secs_f64()
+        })
+        .collect();
+    median(&mut per)
+}
+
 fn main() {
     let rounds = runs(5).max(1);
     println!("CAD readers, {rounds} rounds each (median)");
     for n in [1_000, 10_000, 100_000] {
         let text = square_dxf(n);
-        let mut per = Vec::with_capacity(rounds);
-        for _ in 0..rounds {
-            let t0 = Instant::now();
+        let t = timed(rounds, &|| {
             let pieces = dxf::parse(text.as_bytes()).expect("the square reads");
             assert_eq!(pieces.len(), n);
-            per.push(t0.elapsed().as_secs_f64());
-        }
-        let t = median(&mut per);
-        println!(
-            "dxf   {n:>7} LINEs: {t:8.4} s, {:.2} us per entity",
-            t * 1e6 / n as f64
-        );
+        });
+        let us = t * 1e6 / n as f64;
+        println!("dxf   {n:>7} LINEs: {t:8.4} s, {us:.2} us per entity");
     }
     for n in [1_000, 10_000, 100_000] {
         let text = straight_gcode(n);
-        let mut per = Vec::with_capacity(rounds);
-        for _ in 0..rounds {
-            let t0 = Instant::now();
+        let t = timed(rounds, &|| {
             let pieces = gcode::parse(&text).expect("the program reads");
             assert_eq!(pieces.len(), n);
-            per.push(t0.elapsed().as_secs_f64());
-        }
-        let t = median(&mut per);
-        println!(
-            "gcode {n:>7} lines: {t:8.4} s, {:.2} us per line",
-            t * 1e6 / n as f64
-        );
+        });
+        let us = t * 1e6 / n as f64;
+        println!("gcode {n:>7} lines: {t:8.4} s, {us:.2} us per line");
     }
 }
