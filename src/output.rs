@@ -221,13 +221,17 @@ fn staged_file(target: &Path, path: &Path, bytes: &[u8]) -> Result<Staged> {
     let dir = folder_of(target);
     fs::create_dir_all(&dir).map_err(io(&dir))?;
     let existing = fs::metadata(target).ok().map(|m| m.permissions());
-    let mut tmp = tempfile::Builder::new()
-        .prefix(&hidden_prefix(target))
-        .suffix(".tmp")
-        .permissions(Permissions::from_mode(NEW_FILE_MODE))
-        .tempfile_in(&dir)
-        .map_err(io(&dir))?;
-    let live = crate::staging::Live::new(tmp.path());
+    // made and registered as one step: an interrupt never finds it unregistered
+    let (mut tmp, live) = crate::staging::uninterrupted(|| {
+        let tmp = tempfile::Builder::new()
+            .prefix(&hidden_prefix(target))
+            .suffix(".tmp")
+            .permissions(Permissions::from_mode(NEW_FILE_MODE))
+            .tempfile_in(&dir)
+            .map_err(io(&dir))?;
+        let live = crate::staging::Live::new(tmp.path());
+        Ok::<_, Error>((tmp, live))
+    })?;
     // from here on an error drops `tmp`, which removes it
     if let Some(mode) = existing {
         tmp.as_file()
@@ -313,17 +317,22 @@ impl OutDir {
         let now = OutDir::new(&self.path, &self.ours)?;
         let parent = folder_of(&now.target);
         fs::create_dir_all(&parent).map_err(io(&parent))?;
-        let dir = tempfile::Builder::new()
-            .prefix(&hidden_prefix(&now.target))
-            .permissions(Permissions::from_mode(NEW_FOLDER_MODE))
-            .tempdir_in(&parent)
-            .map_err(io(&parent))?;
-        let live = crate::staging::Live::new(dir.path());
-        // removed before it is unregistered (fields drop in order)
-        let staging = LiveDir { dir, _live: live };
+        // made and registered as one step; removed before it is unregistered (fields drop in
+        // order)
+        let staging = crate::staging::uninterrupted(|| {
+            let dir = tempfile::Builder::new()
+                .prefix(&hidden_prefix(&now.target))
+                .permissions(Permissions::from_mode(NEW_FOLDER_MODE))
+                .tempdir_in(&parent)
+                .map_err(io(&parent))?;
+            let live = crate::staging::Live::new(dir.path());
+            Ok::<_, Error>(LiveDir { dir, _live: live })
+        })?;
         write(staging.dir.path())?;
         sync_files(staging.dir.path())?;
-        now.swap_in(staging.dir.path())?;
+        // the exchange and its check as one step: an interrupt never removes the staging folder
+        // while it holds the user's old folder unchecked
+        crate::staging::uninterrupted(|| now.swap_in(staging.dir.path()))?;
         Ok(self.path.clone())
     }
 

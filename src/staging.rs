@@ -9,6 +9,10 @@ use std::sync::Mutex;
 
 /// The staging paths alive now.
 static LIVE: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+/// Held by a step an interrupt must not split (making a staging path and registering it, an
+/// exchange and its check, the renames of two outputs that belong together): the interrupt
+/// handler waits for it.
+static UNSPLIT: Mutex<()> = Mutex::new(());
 
 /// Exit status of an interrupted command (128 + SIGINT, as a shell reports Ctrl-C).
 pub const INTERRUPTED: i32 = 130;
@@ -37,12 +41,20 @@ impl Drop for Live {
     }
 }
 
+/// Runs `f` whole: an interrupt meanwhile is handled after it.
+pub fn uninterrupted<T>(f: impl FnOnce() -> T) -> T {
+    let _whole = UNSPLIT.lock();
+    f()
+}
+
 /// Installs the interrupt handler of a command: every live staging path is removed, then the
 /// process exits with [`INTERRUPTED`]. Where no handler can be installed (one is already),
 /// an interrupt ends the command as before.
 pub fn remove_on_interrupt() {
     let _ = ctrlc::set_handler(|| {
-        // the lock is held to the exit: no new staging path is made meanwhile
+        // after any step that must not be split, and to the exit: no new staging path is
+        // made meanwhile
+        let _whole = UNSPLIT.lock();
         let live = LIVE.lock();
         if let Ok(live) = &live {
             live.iter().for_each(|p| remove(p));

@@ -221,9 +221,13 @@ fn validated_rows(
         .collect()
 }
 
-/// The validated plan's file and its results folder (the file's path without `.json`).
-fn destinations(output: &std::path::Path) -> Result<(OutFile, OutDir), Error> {
-    let file = OutFile::new(output)?;
+/// The validated plan's file and its results folder (the file's path without `.json`); the
+/// file is none of `inputs`.
+fn destinations(
+    output: &std::path::Path,
+    inputs: &[&std::path::Path],
+) -> Result<(OutFile, OutDir), Error> {
+    let file = OutFile::apart_from(output, inputs)?;
     if output.extension().is_none_or(|e| e != "json") {
         return Err(Error::Output {
             path: output.to_path_buf(),
@@ -297,8 +301,12 @@ fn run(cli: &Cli) -> Result<(), Error> {
         method: cli.method,
         ..PlannerConfig::default()
     };
-    // every destination is checked now, not after the search
-    let (out, dir) = destinations(&cli.output)?;
+    // every destination is checked now, not after the search, and none is an input
+    let mut read = vec![cli.path.clone()];
+    read.extend(redundant_plan::plan::model_files(&model_file)?);
+    read.extend(cli.config.clone());
+    let inputs: Vec<&std::path::Path> = read.iter().map(PathBuf::as_path).collect();
+    let (out, dir) = destinations(&cli.output, &inputs)?;
     let setup = Setup {
         model: &model,
         arm: loaded.as_ref(),

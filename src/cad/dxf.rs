@@ -62,20 +62,47 @@ fn without_dates(bytes: &[u8]) -> Vec<u8> {
 }
 
 /// The header's $INSUNITS as written (the dxf crate reads a code naming no unit as none),
-/// or None when the header has none. ASCII: the line after its group code 70; binary
-/// (R12's one-byte or R13's two-byte group codes): the little-endian i16 after the code.
+/// or None when the header has none: the value of the variable named by a group code 9 (a
+/// `$INSUNITS` in a comment or a text is no header variable).
 fn written_units(bytes: &[u8]) -> Option<String> {
-    const NAME: &[u8] = b"$INSUNITS";
-    let at = bytes.windows(NAME.len()).position(|w| w == NAME)? + NAME.len();
-    let rest = &bytes[at..];
-    if let Some(binary) = rest.strip_prefix(b"\0") {
-        let value = binary
-            .strip_prefix(&[70, 0])
-            .or_else(|| binary.strip_prefix(&[70]))?;
-        return Some(i16::from_le_bytes([*value.first()?, *value.get(1)?]).to_string());
+    const BINARY: &[u8] = b"AutoCAD Binary DXF";
+    if bytes.starts_with(BINARY) {
+        binary_units(bytes)
+    } else {
+        ascii_units(bytes)
     }
-    let mut lines = rest.split(|&b| b == b'\n').skip(1).map(|l| l.trim_ascii());
-    (lines.next()? == b"70").then(|| String::from_utf8_lossy(lines.next().unwrap_or(b"")).into())
+}
+
+/// $INSUNITS of an ASCII DXF: the lines "9", "$INSUNITS", "70", value.
+fn ascii_units(bytes: &[u8]) -> Option<String> {
+    let lines: Vec<&[u8]> = bytes
+        .split(|&b| b == b'\n')
+        .map(|l| l.trim_ascii())
+        .collect();
+    let at = lines
+        .windows(3)
+        .position(|w| w[0] == b"9" && w[1] == b"$INSUNITS" && w[2] == b"70")?;
+    Some(String::from_utf8_lossy(lines.get(at + 3)?).into_owned())
+}
+
+/// $INSUNITS of a binary DXF (R12's one-byte or R13's two-byte group codes): the name after
+/// the group code 9, then the code 70 and a little-endian i16.
+fn binary_units(bytes: &[u8]) -> Option<String> {
+    const NAME: &[u8] = b"$INSUNITS\0";
+    let mut from = 0;
+    while let Some(i) = bytes[from..].windows(NAME.len()).position(|w| w == NAME) {
+        let at = from + i;
+        let named = bytes[..at].ends_with(&[9, 0]) || bytes[..at].ends_with(&[9]);
+        let rest = &bytes[at + NAME.len()..];
+        let value = rest
+            .strip_prefix(&[70, 0])
+            .or_else(|| rest.strip_prefix(&[70]));
+        if let (true, Some(v)) = (named, value) {
+            return Some(i16::from_le_bytes([*v.first()?, *v.get(1)?]).to_string());
+        }
+        from = at + NAME.len();
+    }
+    None
 }
 
 thread_local! {
@@ -133,8 +160,17 @@ pub fn parse(bytes: &[u8]) -> Result<Vec<Piece>> {
 
 /// An entity as messages name it: its place in the ENTITIES section, type and handle.
 fn named(n: usize, entity: &Entity) -> String {
-    let kind = format!("{:?}", entity.specific);
-    let kind = kind.split('(').next().unwrap_or("unknown").to_uppercase();
+    let kind = match &entity.specific {
+        EntityType::Line(_) => "LINE".to_string(),
+        EntityType::Arc(_) => "ARC".to_string(),
+        EntityType::LwPolyline(_) => "LWPOLYLINE".to_string(),
+        EntityType::Insert(_) => "INSERT".to_string(),
+        // another type: its name, from its Debug text (the entity is refused or ignored)
+        other => {
+            let text = format!("{other:?}");
+            text.split('(').next().unwrap_or("unknown").to_uppercase()
+        }
+    };
     let handle = entity.common.handle.as_string();
     format!("entity {} ({kind}, handle {handle})", n + 1)
 }

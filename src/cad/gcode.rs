@@ -15,7 +15,7 @@
 //! the line: the reader never guesses. A UTF-8 byte-order mark is skipped; line ends are LF,
 //! CR LF or CR.
 
-use super::piece::Piece;
+use super::piece::{Piece, JOIN_TOLERANCE};
 use crate::arm::Vec2;
 use crate::error::{io, CadProblem, Error, Result};
 use gcode::{Code, Value};
@@ -386,7 +386,8 @@ fn arc(st: &State, w: &Words, to: Vec2, ccw: bool, line: usize) -> Result<Piece>
 /// The centre of the arc of radius |r| from a to b (r < 0: the longer arc), m.
 fn centre_of_radius(a: Vec2, b: Vec2, r: f64, ccw: bool, line: usize) -> Result<Vec2> {
     let half = 0.5 * (b - a).norm();
-    if half <= ARC_TOLERANCE && r != 0.0 {
+    // ends that meet (within the join tolerance, 1 um): a full circle, every centre at |r| fits
+    if half <= 0.5 * JOIN_TOLERANCE && r != 0.0 {
         return Err(Error::Cad(CadProblem::ArcFullCircleByRadius { line }));
     }
     if r.abs() < half - ARC_TOLERANCE || r == 0.0 {

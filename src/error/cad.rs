@@ -1,7 +1,7 @@
 //! Why a G-code or DXF drawing cannot be planned as drawn: [`CadProblem`], one named variant
 //! per cause, each naming the line (or the entity) it met.
 
-use super::shown;
+use super::shown::shown;
 
 /// Why a G-code or DXF path cannot be planned as drawn (lines counted from 1, points in m).
 #[derive(Debug, thiserror::Error)]
@@ -105,7 +105,7 @@ pub enum CadProblem {
         end: f64,
     },
     /// An R arc that ends where it starts: every circle of that radius through the point fits.
-    #[error("G-code line {line}: an arc by R that ends where it starts (a full circle) has no one centre; give its centre by I/J")]
+    #[error("G-code line {line}: an arc by R that ends where it starts (within 1 um: a full circle) has no one centre; give its centre by I/J")]
     ArcFullCircleByRadius {
         /// Line.
         line: usize,

@@ -1,9 +1,11 @@
 //! The crate's one error type. Every variant carries the fields needed to diagnose it.
 
 pub mod cad;
+mod shown;
 pub mod stop;
 
 pub use cad::CadProblem;
+use shown::shown;
 
 use std::path::PathBuf;
 
@@ -410,16 +412,6 @@ pub fn check_settings(checks: &[(&'static str, f64, bool, &'static str)]) -> Res
             reason,
         }),
         None => Ok(()),
-    }
-}
-
-/// A number as a message shows it: as written for 1e-4 <= |x| < 1e9 (and 0), else in
-/// scientific notation (never a 300-digit decimal).
-pub(crate) fn shown(x: f64) -> String {
-    if x == 0.0 || (1e-4..1e9).contains(&x.abs()) || !x.is_finite() {
-        x.to_string()
-    } else {
-        format!("{x:e}")
     }
 }
 

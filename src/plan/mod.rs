@@ -100,7 +100,9 @@ pub struct Plan {
     /// Planner statistics.
     pub stats: serde_json::Value,
     /// SHA-256 of what the plan check cannot verify from the motion (method, elbow, sections
-    /// and stats, [`Plan::metadata_digest`]), hex: an edit of them is refused on reading.
+    /// and stats, [`Plan::metadata_digest`]), hex: an edit of them is refused on reading (empty
+    /// in a plan an older version wrote, which is refused too).
+    #[serde(default)]
     pub metadata_sha256: String,
     /// Time of each sample, s.
     pub t: Vec<f64>,
@@ -124,9 +126,20 @@ pub struct Plan {
     pub ra: Vec<f64>,
 }
 
-/// SHA-256 of a model, hex: of its files' bytes one after the other (an MJCF and the files
-/// it includes and names as assets, [`crate::mujoco::files::model_files`]; a URDF and its
-/// sidecar).
+/// The files a model is read from: an MJCF and the files it includes and names as assets
+/// ([`crate::mujoco::files::model_files`]); a URDF and its sidecar.
+pub fn model_files(path: &Path) -> Result<Vec<PathBuf>> {
+    // a URDF's model is the URDF and its sidecar together
+    if crate::mujoco::urdf::is_urdf(path) {
+        return Ok(vec![
+            path.to_path_buf(),
+            crate::mujoco::urdf::sidecar_of(path),
+        ]);
+    }
+    crate::mujoco::files::model_files(path)
+}
+
+/// SHA-256 of a model, hex: of its files' bytes one after the other ([`model_files`]).
 pub fn sha256_file(path: &Path) -> Result<String> {
     let read = |p: &Path| {
         std::fs::read(p).map_err(|source| Error::Io {
@@ -134,14 +147,8 @@ pub fn sha256_file(path: &Path) -> Result<String> {
             source,
         })
     };
-    // a URDF's model is the URDF and its sidecar together
-    let files = if crate::mujoco::urdf::is_urdf(path) {
-        vec![path.to_path_buf(), crate::mujoco::urdf::sidecar_of(path)]
-    } else {
-        crate::mujoco::files::model_files(path)?
-    };
     let mut bytes = Vec::new();
-    for file in files {
+    for file in model_files(path)? {
         bytes.extend(read(&file)?);
     }
     Ok(Sha256::digest(&bytes)
@@ -215,6 +222,12 @@ impl Plan {
 
     /// Refuses a plan whose method, elbow, sections or stats were edited after planning.
     fn check_metadata(&self) -> Result<()> {
+        if self.metadata_sha256.is_empty() {
+            return Err(bad(
+                "metadata_sha256",
+                "missing: the plan was written by an older version of this tool, whose plans do not record what was checked; plan again".into(),
+            ));
+        }
         let digest = self.metadata_digest();
         if digest == self.metadata_sha256 {
             return Ok(());

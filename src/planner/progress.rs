@@ -34,8 +34,9 @@ impl std::fmt::Display for Stage {
     }
 }
 
-/// How often, in samples, the work on one speed reports where it is (0.5 s of motion).
-pub const ALONG_EVERY: usize = 500;
+/// How often, in samples, the work on one speed reports where it is (50 ms of motion; the
+/// front end decides how often it shows it).
+pub const ALONG_EVERY: usize = 50;
 
 /// No progress output.
 pub struct Quiet;

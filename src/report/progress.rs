@@ -92,12 +92,16 @@ impl Progress for SpeedProgress {
         }
     }
     fn along(&self, sd: f64, stage: Stage, s: f64) {
-        let text = format!("{sd:.4} m/s: {stage} at s = {s:.3} m");
+        let text = || format!("{sd:.4} m/s: {stage} at s = {s:.3} m");
         match &self.bar {
-            Some(bar) => bar.set_message(text),
-            None if !self.quiet && self.since_last_line() >= ALONG_LINE_EVERY => self.line(
-                &format!("[{:6.2} s]   {text}", self.start.elapsed().as_secs_f64()),
-            ),
+            Some(bar) => bar.set_message(text()),
+            None if !self.quiet && self.since_last_line() >= ALONG_LINE_EVERY => {
+                self.line(&format!(
+                    "[{:6.2} s]   {}",
+                    self.start.elapsed().as_secs_f64(),
+                    text()
+                ))
+            }
             None => {}
         }
     }

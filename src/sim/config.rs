@@ -192,6 +192,17 @@ impl HarnessConfig {
             (None, 3) => (Some(TABLE1_KP.to_vec()), Some(TABLE1_KI.to_vec())),
             (None, _) => (None, None),
         };
+        // the model's own gains in the settings' ranges, named as the model's
+        let model_gains = [("servo_kp", &kp, MAX_KP), ("servo_ki", &ki, MAX_KI)];
+        for (name, gains, max) in model_gains {
+            let gains = gains.as_deref().unwrap_or_default();
+            if let Some(g) = gains.iter().find(|g| !(0.0..=max).contains(*g)) {
+                return Err(Error::ModelField {
+                    field: format!("numeric {name}"),
+                    reason: format!("{g} is outside 0 to {max:e}"),
+                });
+            }
+        }
         let mut out = self.clone();
         out.velocity_kp = out.velocity_kp.or(kp);
         out.velocity_ki = out.velocity_ki.or(ki);
@@ -211,8 +222,6 @@ impl HarnessConfig {
                 None => return Err(Error::ServoGainsMissing { joints: n }),
             }
         }
-        // the model's own gains too
-        out.check_gains()?;
         Ok(out)
     }
 }

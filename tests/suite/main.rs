@@ -11,6 +11,7 @@ mod dxf;
 mod dynamics;
 mod fuzz;
 mod kinematics;
+mod model_files;
 mod model_table1;
 mod multibody;
 mod optimal;

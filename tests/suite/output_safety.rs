@@ -526,50 +526,6 @@ fn a_closed_stdout_loses_the_report_not_the_verdict() {
 }
 
 #[test]
-fn a_plan_made_for_a_model_with_includes_is_another_models_after_an_included_file_changes() {
-    // the Table I model with its actuators in an included file
-    let dir = temp("include");
-    let xml = std::fs::read_to_string(common::model_path()).unwrap();
-    let (a, b) = (
-        xml.find("<actuator>").unwrap(),
-        xml.find("</actuator>").unwrap() + 11,
-    );
-    let actuators = format!("<mujoco>{}</mujoco>", &xml[a..b]);
-    std::fs::write(dir.join("actuators.xml"), &actuators).unwrap();
-    let main = format!(
-        "{}<include file=\"actuators.xml\"/>{}",
-        &xml[..a],
-        &xml[b..]
-    );
-    std::fs::write(dir.join("m.xml"), main).unwrap();
-    std::fs::write(dir.join("line.json"), common::LINE_PATH).unwrap();
-    let args = [
-        "line.json",
-        "--model",
-        "m.xml",
-        "--method",
-        "ra0",
-        "-o",
-        "p.json",
-    ];
-    let r = run_bin("plan", &args, &dir);
-    assert_eq!(r.code, Some(0), "{}", r.stderr);
-    let r = run_bin("plan", &["--check", "p.json"], &dir);
-    assert_eq!(r.code, Some(0), "{}", r.stderr);
-    // a stronger motor in the included file: the same top-level file, another model
-    let stronger = actuators.replacen(
-        "forcerange=\"-2.700 2.700\"",
-        "forcerange=\"-2.800 2.800\"",
-        1,
-    );
-    assert_ne!(stronger, actuators);
-    std::fs::write(dir.join("actuators.xml"), stronger).unwrap();
-    let r = run_bin("plan", &["--check", "p.json", "--model", "m.xml"], &dir);
-    refused(&r, "the plan was made for another model");
-    let _ = std::fs::remove_dir_all(&dir);
-}
-
-#[test]
 fn an_interrupted_sim_leaves_the_folder_as_it_was() {
     let dir = temp("interrupt");
     let plan = common::short_plan();

@@ -443,8 +443,11 @@ fn run(cli: &Cli, mode: Mode) -> Result<ExitCode, Error> {
 /// Plans with `--method`, writes the plan (and with optimal the sets and the convergence).
 fn run_plan(cli: &Cli, arm: &dyn Robot, path: &HandPath) -> Result<ExitCode, Error> {
     // every destination is checked before planning, none of them an input of the run
+    // the path file and every file the model is read from (its includes, its sidecar)
     let model = model_of(cli, path);
-    let inputs = [cli.path.as_path(), model.as_path()];
+    let mut read = vec![cli.path.clone()];
+    read.extend(redundant_plan::plan::model_files(&model).unwrap_or_else(|_| vec![model.clone()]));
+    let inputs: Vec<&Path> = read.iter().map(PathBuf::as_path).collect();
     let out = OutFile::apart_from(&cli.output, &inputs)?;
     // the path planned, beside the plan, when it was not a JSON spec already
     let path_out = match cad::Format::of(&cli.path) {
@@ -461,7 +464,7 @@ fn run_plan(cli: &Cli, arm: &dyn Robot, path: &HandPath) -> Result<ExitCode, Err
         report: r,
     } = plan_one(cli, arm, path, cli.method)?;
     // both written whole to temporaries first, then renamed one right after the other (the
-    // path, then the plan): a failure before the renames leaves neither
+    // path, then the plan): a failure before the renames leaves neither, an interrupt waits
     let staged = match &path_out {
         Some(file) => {
             let text = serde_json::to_string_pretty(&path.spec).map_err(|source| Error::Json {
@@ -473,14 +476,18 @@ fn run_plan(cli: &Cli, arm: &dyn Robot, path: &HandPath) -> Result<ExitCode, Err
         None => None,
     };
     let staged_plan = out.stage(plan.to_json()?.as_bytes())?;
-    let path_written = match staged {
-        Some((file, staged)) => {
-            staged.commit()?;
-            Some(file)
-        }
-        None => None,
-    };
-    staged_plan.commit()?;
+    // the two renames as one step: an interrupt comes after both
+    let path_written = redundant_plan::staging::uninterrupted(|| {
+        let written = match staged {
+            Some((file, staged)) => {
+                staged.commit()?;
+                Some(file)
+            }
+            None => None,
+        };
+        staged_plan.commit()?;
+        Ok::<_, Error>(written)
+    })?;
     print_summary(&plan, secs, &r, &cli.output);
     if let Some(file) = path_written {
         let from = cli.path.display();
