@@ -132,7 +132,15 @@ fn a_symbolic_link_is_written_through_and_stays_a_link() {
     for (link, target) in [("to_old.json", "old.json"), ("to_new.json", "new.json")] {
         let r = run_bin(
             "plan",
-            &[s(&path), "-o", s(&dir.join(link)), "--quiet"],
+            // the output policy is the same for every method: the cheapest on this line
+            &[
+                s(&path),
+                "-o",
+                s(&dir.join(link)),
+                "--quiet",
+                "--method",
+                "proposed",
+            ],
             &common::root(),
         );
         assert_eq!(r.code, Some(0), "{}", r.stderr);
@@ -181,7 +189,14 @@ fn temporary_files_are_unique_never_left_and_never_consumed() {
     std::fs::write(dir.join("x.json.partial"), "mine").unwrap();
     let r = run_bin(
         "plan",
-        &[s(&path), "-o", s(&dir.join("x.json")), "--quiet"],
+        &[
+            s(&path),
+            "-o",
+            s(&dir.join("x.json")),
+            "--quiet",
+            "--method",
+            "proposed",
+        ],
         &common::root(),
     );
     assert_eq!(r.code, Some(0), "{}", r.stderr);
