@@ -151,7 +151,7 @@ fn plan_default(
     };
     eprintln!("planning with the optimal method (viable sets over the redundant state)");
     let arm = redundant_plan::robot::load(model)?;
-    let progress = SpeedProgress::new(false);
+    let progress = SpeedProgress::new(false).along_path(path.length);
     let plan = arm.checked_plan(path, &config, model_file, &progress);
     progress.finish();
     let (plan, _) = plan?;

@@ -22,6 +22,8 @@ pub struct SpeedProgress {
     /// The spinner, on a terminal and unless --quiet.
     bar: Option<ProgressBar>,
     quiet: bool,
+    /// The path's length, m, when known: a failure past it is said to be on a ramp.
+    length: Option<f64>,
 }
 
 impl SpeedProgress {
@@ -42,6 +44,25 @@ impl SpeedProgress {
             last_line: Mutex::new(Instant::now()),
             bar,
             quiet,
+            length: None,
+        }
+    }
+
+    /// The same, saying where on the motion a failure is for a path of `length` m (on the
+    /// ramp-in before s = 0, on the ramp-out past s = length).
+    pub fn along_path(self, length: f64) -> SpeedProgress {
+        SpeedProgress {
+            length: Some(length),
+            ..self
+        }
+    }
+
+    /// Where s (m) lies: on the path, or how far before or past it on a ramp.
+    fn place(&self, s: f64) -> String {
+        match self.length {
+            Some(_) if s < 0.0 => format!("on the ramp-in, {:.4} m before the path", -s),
+            Some(l) if s > l => format!("on the ramp-out, {:.4} m past the path's end", s - l),
+            _ => format!("at s = {s:.4} m"),
         }
     }
 
@@ -92,7 +113,7 @@ impl Progress for SpeedProgress {
         }
     }
     fn along(&self, sd: f64, stage: Stage, s: f64) {
-        let text = || format!("{sd:.4} m/s: {stage} at s = {s:.3} m");
+        let text = || format!("{sd:.4} m/s: {stage} {}", self.place(s));
         match &self.bar {
             Some(bar) => bar.set_message(text()),
             None if !self.quiet && self.since_last_line() >= ALONG_LINE_EVERY => {
@@ -119,10 +140,29 @@ impl Progress for SpeedProgress {
         match (found, failure) {
             (true, _) => self.line(&format!("           {sd:.4} m/s: motion found")),
             (false, Some(f)) => self.line(&format!(
-                "           {sd:.4} m/s: none (stopped at s = {:.4} m: {})",
-                f.s, f.stop
+                "           {sd:.4} m/s: none (stopped {}: {})",
+                self.place(f.s),
+                f.stop
             )),
             (false, None) => self.line(&format!("           {sd:.4} m/s: none")),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::SpeedProgress;
+
+    #[test]
+    fn a_failure_is_placed_on_the_path_or_on_a_ramp() {
+        let p = SpeedProgress::new(true).along_path(0.045);
+        assert_eq!(p.place(0.02), "at s = 0.0200 m");
+        assert_eq!(p.place(-0.01), "on the ramp-in, 0.0100 m before the path");
+        assert_eq!(
+            p.place(18.4984),
+            "on the ramp-out, 18.4534 m past the path's end"
+        );
+        // without the path's length, s alone
+        assert_eq!(SpeedProgress::new(true).place(18.4984), "at s = 18.4984 m");
     }
 }

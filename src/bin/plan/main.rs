@@ -177,7 +177,7 @@ struct Planned {
 
 /// Plans and checks.
 fn plan_one(cli: &Cli, arm: &dyn Robot, path: &HandPath, method: Method) -> Result<Planned, Error> {
-    let progress = SpeedProgress::new(cli.quiet);
+    let progress = SpeedProgress::new(cli.quiet).along_path(path.length);
     let config = config_of(cli, method);
     let t0 = Instant::now();
     let model = model_of(cli, path);
