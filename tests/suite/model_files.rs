@@ -51,11 +51,9 @@ fn an_mjcf_is_read_from_its_includes_and_assets_as_mujoco_resolves_them() {
     assert_eq!(files, [urdf.clone(), urdf.with_extension("urdf.toml")]);
 }
 
-#[test]
-fn a_plan_made_for_a_model_with_includes_is_another_models_after_an_included_file_changes() {
-    // the Table I model with its actuators in an included file
-    let dir = tempfile::tempdir().unwrap();
-    let dir = dir.path();
+/// The Table I model as `dir/m.xml` with its actuators in `dir/actuators.xml` (included), and
+/// the short line as `dir/line.json`; the included file's text.
+fn with_included_actuators(dir: &std::path::Path) -> String {
     let xml = std::fs::read_to_string(common::model_path()).unwrap();
     let (a, b) = (
         xml.find("<actuator>").unwrap(),
@@ -70,6 +68,14 @@ fn a_plan_made_for_a_model_with_includes_is_another_models_after_an_included_fil
     );
     std::fs::write(dir.join("m.xml"), main).unwrap();
     std::fs::write(dir.join("line.json"), common::LINE_PATH).unwrap();
+    actuators
+}
+
+#[test]
+fn a_plan_made_for_a_model_with_includes_is_another_models_after_an_included_file_changes() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    let actuators = with_included_actuators(dir);
     let args = [
         "line.json",
         "--model",
@@ -97,22 +103,9 @@ fn a_plan_made_for_a_model_with_includes_is_another_models_after_an_included_fil
 
 #[test]
 fn plan_never_writes_over_a_file_its_model_includes() {
-    let dir = tempfile::tempdir().unwrap();
-    let d = dir.path();
-    let xml = std::fs::read_to_string(common::model_path()).unwrap();
-    let (a, b) = (
-        xml.find("<actuator>").unwrap(),
-        xml.find("</actuator>").unwrap() + 11,
-    );
-    let actuators = format!("<mujoco>{}</mujoco>", &xml[a..b]);
-    std::fs::write(d.join("actuators.xml"), &actuators).unwrap();
-    let main = format!(
-        "{}<include file=\"actuators.xml\"/>{}",
-        &xml[..a],
-        &xml[b..]
-    );
-    std::fs::write(d.join("m.xml"), main).unwrap();
-    std::fs::write(d.join("line.json"), common::LINE_PATH).unwrap();
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    let actuators = with_included_actuators(d);
     let args = ["line.json", "--model", "m.xml", "-o", "actuators.xml"];
     let r = run_bin("plan", &args, d);
     refused(
