@@ -314,6 +314,16 @@ impl OutDir {
     /// Runs `write` into a fresh staging folder beside the destination, flushes what it wrote,
     /// and swaps it in; the staging folder (then holding the old output) is removed.
     pub fn write(&self, write: impl FnOnce(&Path) -> Result<()>) -> Result<PathBuf> {
+        self.write_then(write, || Ok(()))
+    }
+
+    /// [`OutDir::write`], then `then` (renaming a staged file that belongs with the folder)
+    /// in the same step as the folder's exchange: an interrupt comes before both or after both.
+    pub fn write_then(
+        &self,
+        write: impl FnOnce(&Path) -> Result<()>,
+        then: impl FnOnce() -> Result<()>,
+    ) -> Result<PathBuf> {
         let now = OutDir::new(&self.path, &self.ours)?;
         let parent = folder_of(&now.target);
         fs::create_dir_all(&parent).map_err(io(&parent))?;
@@ -330,9 +340,12 @@ impl OutDir {
         })?;
         write(staging.dir.path())?;
         sync_files(staging.dir.path())?;
-        // the exchange and its check as one step: an interrupt never removes the staging folder
-        // while it holds the user's old folder unchecked
-        crate::staging::uninterrupted(|| now.swap_in(staging.dir.path()))?;
+        // the exchange, its check and `then` as one step: an interrupt never removes the staging
+        // folder while it holds the user's old folder unchecked, nor splits the pair
+        crate::staging::uninterrupted(|| {
+            now.swap_in(staging.dir.path())?;
+            then()
+        })?;
         Ok(self.path.clone())
     }
 

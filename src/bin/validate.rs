@@ -320,11 +320,13 @@ fn run(cli: &Cli) -> Result<(), Error> {
         b.finish_and_clear();
     }
     let v = v?;
-    // the plan staged, the folder swapped in, then the plan renamed: a failure leaves neither
+    // the plan staged, the folder swapped in, then the plan renamed, the two renames as one
+    // step: a failure before them leaves neither, an interrupt waits for both
     let staged = out.stage(v.plan.to_json()?.as_bytes())?;
-    let dir =
-        dir.write(|tmp| write_fig8(tmp, (&sim_arm, &v.plan), &v.outcome, &v.summary, &v.trials))?;
-    staged.commit()?;
+    let dir = dir.write_then(
+        |tmp| write_fig8(tmp, (&sim_arm, &v.plan), &v.outcome, &v.summary, &v.trials),
+        || staged.commit(),
+    )?;
     let r: Vec<f64> = v
         .summary
         .joints
