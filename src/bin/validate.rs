@@ -302,8 +302,7 @@ fn run(cli: &Cli) -> Result<(), Error> {
         ..PlannerConfig::default()
     };
     // every destination is checked now, not after the search, and none is an input
-    let mut read = vec![cli.path.clone()];
-    read.extend(redundant_plan::plan::model_files(&model_file)?);
+    let mut read = redundant_plan::plan::run_inputs(&cli.path, &model_file)?;
     read.extend(cli.config.clone());
     let inputs: Vec<&std::path::Path> = read.iter().map(PathBuf::as_path).collect();
     let (out, dir) = destinations(&cli.output, &inputs)?;

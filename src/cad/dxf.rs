@@ -36,21 +36,28 @@ const DATE_VARIABLES: [&str; 6] = [
     "$TDUSRTIMER",
 ];
 
-/// An ASCII DXF document (in any code page) without the header's [`DATE_VARIABLES`] (each
-/// four lines: the group code 9, the name, the value's code and the value).
-fn without_dates(bytes: &[u8]) -> Vec<u8> {
+/// An ASCII DXF document (in any code page) read once, line by line: the document without the
+/// header's [`DATE_VARIABLES`] (each four lines: the group code 9, the name, the value's code
+/// and the value), and its $INSUNITS as written (the lines "9", "$INSUNITS", "70", value: a
+/// `$INSUNITS` in a comment or a text is no header variable).
+fn without_dates(bytes: &[u8]) -> (Vec<u8>, Option<String>) {
     let lines: Vec<&[u8]> = bytes.split(|&b| b == b'\n').collect();
-    let is = |line: &[u8], word: &str| line.trim_ascii() == word.as_bytes();
+    let is = |i: usize, word: &str| {
+        lines
+            .get(i)
+            .is_some_and(|l| l.trim_ascii() == word.as_bytes())
+    };
     let mut kept: Vec<u8> = Vec::with_capacity(bytes.len());
+    let mut units = None;
     let mut i = 0;
     while i < lines.len() {
-        let dated = is(lines[i], "9")
-            && lines
-                .get(i + 1)
-                .is_some_and(|n| DATE_VARIABLES.iter().any(|d| is(n, d)));
-        if dated {
+        if is(i, "9") && DATE_VARIABLES.iter().any(|d| is(i + 1, d)) {
             i += 4;
             continue;
+        }
+        if units.is_none() && is(i, "9") && is(i + 1, "$INSUNITS") && is(i + 2, "70") {
+            let value = lines.get(i + 3).map(|l| l.trim_ascii()).unwrap_or_default();
+            units = Some(String::from_utf8_lossy(value).into_owned());
         }
         kept.extend_from_slice(lines[i]);
         if i + 1 < lines.len() {
@@ -58,31 +65,19 @@ fn without_dates(bytes: &[u8]) -> Vec<u8> {
         }
         i += 1;
     }
-    kept
+    (kept, units)
 }
 
 /// The header's $INSUNITS as written (the dxf crate reads a code naming no unit as none),
-/// or None when the header has none: the value of the variable named by a group code 9 (a
-/// `$INSUNITS` in a comment or a text is no header variable).
-fn written_units(bytes: &[u8]) -> Option<String> {
+/// or None when the header has none: `ascii` (what [`without_dates`] found) for an ASCII
+/// document, else from the binary one.
+fn written_units(bytes: &[u8], ascii: Option<String>) -> Option<String> {
     const BINARY: &[u8] = b"AutoCAD Binary DXF";
     if bytes.starts_with(BINARY) {
         binary_units(bytes)
     } else {
-        ascii_units(bytes)
+        ascii
     }
-}
-
-/// $INSUNITS of an ASCII DXF: the lines "9", "$INSUNITS", "70", value.
-fn ascii_units(bytes: &[u8]) -> Option<String> {
-    let lines: Vec<&[u8]> = bytes
-        .split(|&b| b == b'\n')
-        .map(|l| l.trim_ascii())
-        .collect();
-    let at = lines
-        .windows(3)
-        .position(|w| w[0] == b"9" && w[1] == b"$INSUNITS" && w[2] == b"70")?;
-    Some(String::from_utf8_lossy(lines.get(at + 3)?).into_owned())
 }
 
 /// $INSUNITS of a binary DXF (R12's one-byte or R13's two-byte group codes): the name after
@@ -130,7 +125,7 @@ fn quietly<T>(f: impl FnOnce() -> T + std::panic::UnwindSafe) -> std::thread::Re
 
 /// The lines and arcs of a DXF document (ASCII or binary), chained end to end, m.
 pub fn parse(bytes: &[u8]) -> Result<Vec<Piece>> {
-    let bytes = without_dates(bytes);
+    let (bytes, ascii_units) = without_dates(bytes);
     let refused = |message: String| {
         Error::Cad(CadProblem::DxfRead {
             message: message.replace(['\n', '\r'], " "),
@@ -140,7 +135,10 @@ pub fn parse(bytes: &[u8]) -> Result<Vec<Piece>> {
     let loaded = quietly(|| dxf::Drawing::load(&mut std::io::Cursor::new(&bytes)))
         .map_err(|_| refused("the DXF reader failed on this file".into()))?;
     let drawing = loaded.map_err(|e| refused(e.to_string()))?;
-    let unit = unit(written_units(&bytes), drawing.header.default_drawing_units)?;
+    let unit = unit(
+        written_units(&bytes, ascii_units),
+        drawing.header.default_drawing_units,
+    )?;
     let mut plane: Option<(f64, String)> = None;
     let mut pieces = Vec::new();
     for (n, entity) in drawing.entities().enumerate() {

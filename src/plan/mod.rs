@@ -139,6 +139,14 @@ pub fn model_files(path: &Path) -> Result<Vec<PathBuf>> {
     crate::mujoco::files::model_files(path)
 }
 
+/// The files a run reads: its path file and every file its model is read from
+/// ([`model_files`]), for the outputs to keep apart from.
+pub fn run_inputs(path: &Path, model: &Path) -> Result<Vec<PathBuf>> {
+    let mut files = vec![path.to_path_buf()];
+    files.extend(model_files(model)?);
+    Ok(files)
+}
+
 /// SHA-256 of a model, hex: of its files' bytes one after the other ([`model_files`]).
 pub fn sha256_file(path: &Path) -> Result<String> {
     let read = |p: &Path| {

@@ -159,11 +159,10 @@ impl HarnessConfig {
             ("velocity_ki", &self.velocity_ki, MAX_KI, "0 to 1e7 N m/rad"),
         ];
         for (name, gains, max, reason) in gains {
-            let gains = gains.as_deref().unwrap_or_default();
-            if let Some(g) = gains.iter().find(|g| !(0.0..=max).contains(*g)) {
+            if let Some(value) = out_of_range(gains, max) {
                 return Err(Error::Setting {
                     name,
-                    value: *g,
+                    value,
                     reason,
                 });
             }
@@ -195,8 +194,7 @@ impl HarnessConfig {
         // the model's own gains in the settings' ranges, named as the model's
         let model_gains = [("servo_kp", &kp, MAX_KP), ("servo_ki", &ki, MAX_KI)];
         for (name, gains, max) in model_gains {
-            let gains = gains.as_deref().unwrap_or_default();
-            if let Some(g) = gains.iter().find(|g| !(0.0..=max).contains(*g)) {
+            if let Some(g) = out_of_range(gains, max) {
                 return Err(Error::ModelField {
                     field: format!("numeric {name}"),
                     reason: format!("{g} is outside 0 to {max:e}"),
@@ -224,4 +222,10 @@ impl HarnessConfig {
         }
         Ok(out)
     }
+}
+
+/// The first gain outside 0 to `max` (NaN included), if any.
+fn out_of_range(gains: &Option<Vec<f64>>, max: f64) -> Option<f64> {
+    let gains = gains.as_deref().unwrap_or_default();
+    gains.iter().copied().find(|g| !(0.0..=max).contains(g))
 }

@@ -444,9 +444,7 @@ fn run(cli: &Cli, mode: Mode) -> Result<ExitCode, Error> {
 fn run_plan(cli: &Cli, arm: &dyn Robot, path: &HandPath) -> Result<ExitCode, Error> {
     // every destination is checked before planning, none of them an input of the run
     // the path file and every file the model is read from (its includes, its sidecar)
-    let model = model_of(cli, path);
-    let mut read = vec![cli.path.clone()];
-    read.extend(redundant_plan::plan::model_files(&model).unwrap_or_else(|_| vec![model.clone()]));
+    let read = redundant_plan::plan::run_inputs(&cli.path, &model_of(cli, path))?;
     let inputs: Vec<&Path> = read.iter().map(PathBuf::as_path).collect();
     let out = OutFile::apart_from(&cli.output, &inputs)?;
     // the path planned, beside the plan, when it was not a JSON spec already

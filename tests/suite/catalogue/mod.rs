@@ -49,13 +49,9 @@ pub(super) const fn judged(
     writes: Option<&'static str>,
 ) -> Case {
     Case {
-        name,
-        bin,
-        args,
-        files,
         code: 1,
-        want,
         writes,
+        ..case(name, bin, args, files, want)
     }
 }
 
