@@ -8,10 +8,11 @@ use redundant_plan::path::HandPath;
 use redundant_plan::plan::Plan;
 use redundant_plan::planner::{self, PlannerConfig};
 use redundant_plan::report::progress::SpeedProgress;
-use redundant_plan::report::simfiles::{run_files, write_fig6, write_fig8};
+use redundant_plan::report::simfiles::{run_files, write_fig6, write_fig8, write_servo_range};
 use redundant_plan::sim::arm::SimArm;
 use redundant_plan::sim::config::HarnessConfig;
 use redundant_plan::sim::scenario::{fig6, fig8, Fig6Scenario, Fig8Summary, OverLimit};
+use redundant_plan::sim::servo_range::{peak, run_range, worst, Servo, ServoRange};
 use redundant_plan::Error;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -55,6 +56,13 @@ struct Cli {
     /// Table I arm).
     #[arg(long, value_name = "PATH", conflicts_with = "plan")]
     path: Option<PathBuf>,
+    /// Also run the plan at the 16 corners of a range of servos around the settings' (in
+    /// parallel): the range in a TOML file (keys gain_scale, current_lag, encoder_counts,
+    /// friction_scale, each [low, high]), or without FILE the built-in one (gains x0.5 to x2,
+    /// current lag 0.1 to 0.5 ms, 2^13 to 2^17 counts/rev, friction -20 % to +20 %). Exit 1
+    /// unless every run passes; servo_range.csv in the results folder.
+    #[arg(long, value_name = "FILE", num_args = 0..=1)]
+    servo_range: Option<Option<PathBuf>>,
 }
 
 /// Where `sim` without a plan writes the plan it makes.
@@ -169,14 +177,20 @@ fn run(cli: &Cli) -> Result<ExitCode, Error> {
         Some(f) => HarnessConfig::from_file(f)?,
         None => HarnessConfig::default(),
     };
+    // the range read before anything is planned, simulated or written
+    let range = match &cli.servo_range {
+        None => None,
+        Some(None) => Some(ServoRange::default()),
+        Some(Some(f)) => Some(ServoRange::from_file(f)?),
+    };
     if cli.scenario == Scenario::Fig6 {
-        if cli.plan.is_some() || cli.path.is_some() {
+        if cli.plan.is_some() || cli.path.is_some() || range.is_some() {
             // fig6 holds the hand still: it plans nothing and runs no plan
             use clap::CommandFactory;
             Cli::command()
                 .error(
                     clap::error::ErrorKind::ArgumentConflict,
-                    "--scenario fig6 takes no plan file and no --path (the hand is held still)",
+                    "--scenario fig6 takes no plan file, no --path and no --servo-range (the hand is held still)",
                 )
                 .exit();
         }
@@ -222,10 +236,63 @@ fn run(cli: &Cli) -> Result<ExitCode, Error> {
         path: plan_file.clone(),
         source: Box::new(e),
     })?;
-    let (out, summary) = fig8(&model, &arm, &plan, &config)?;
-    let dir = out_dir.write(|tmp| write_fig8(tmp, (&arm, &plan), &out, &summary, &[]))?;
-    print_fig8(&plan, &summary, &dir);
-    Ok(gate(&arm.torque_limit, summary.failure))
+    simulate((&model, &arm), &plan, &config, range.as_ref(), &out_dir)
+}
+
+/// The plan run at the settings (and, with a range, at its servos), written into `out_dir`;
+/// the exit code of the gate (over the range, when one is given).
+fn simulate(
+    (model, arm): (&Model, &SimArm),
+    plan: &Plan,
+    config: &HarnessConfig,
+    range: Option<&ServoRange>,
+    out_dir: &OutDir,
+) -> Result<ExitCode, Error> {
+    let (out, summary) = fig8(model, arm, plan, config)?;
+    let runs = match range {
+        Some(r) => {
+            eprintln!("running the plan at the 16 servos of the range");
+            run_range(model, arm, plan, config, r)?
+        }
+        None => Vec::new(),
+    };
+    let dir = out_dir.write(|tmp| {
+        write_fig8(tmp, (arm, plan), &out, &summary, &[])?;
+        match range {
+            Some(_) => write_servo_range(tmp, arm.joints(), &runs),
+            None => Ok(()),
+        }
+    })?;
+    print_fig8(plan, &summary, &dir);
+    let nominal = gate(&arm.torque_limit, summary.failure);
+    match range {
+        Some(_) if nominal == ExitCode::SUCCESS => Ok(range_verdict(&runs)),
+        _ => Ok(nominal),
+    }
+}
+
+/// The verdict over the servo range: how many of its runs pass, the worst one (its joint, its
+/// peak and its servo); exit 1 unless every run passes.
+fn range_verdict(runs: &[(Servo, Fig8Summary)]) -> ExitCode {
+    let passed = runs.iter().filter(|(_, s)| s.pass).count();
+    if let Some((servo, s)) = worst(runs) {
+        let (j, ratio) = peak(s);
+        redundant_plan::say!(
+            "servo range: worst peak |tau|/tau_lim {ratio:.3} on joint {} at {servo}",
+            j + 1
+        );
+    }
+    if passed == runs.len() {
+        redundant_plan::say!("PASS over the servo range: all {} servos", runs.len());
+        ExitCode::SUCCESS
+    } else {
+        eprintln!(
+            "FAIL over the servo range: {} of {} servos exceed tau_lim (servo_range.csv)",
+            runs.len() - passed,
+            runs.len()
+        );
+        ExitCode::from(1)
+    }
 }
 
 /// An inconsistent plan is refused (exit 2) by the check's consistency part (its limits are

@@ -48,6 +48,9 @@ pub enum Error {
         /// MuJoCo's error text.
         message: String,
     },
+    /// MuJoCo could not copy a loaded model (out of memory).
+    #[error("MuJoCo could not copy the model (out of memory)")]
+    ModelCopy,
     /// A model file whose XML could not be read for the files it includes.
     #[error("model {}: its XML could not be read for the files it includes: {message}", path.display())]
     ModelXml {

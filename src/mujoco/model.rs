@@ -29,7 +29,8 @@ impl std::fmt::Debug for Model {
 
 impl Drop for Model {
     fn drop(&mut self) {
-        // SAFETY: `ptr` came from mj_loadXML, is non-null and is freed exactly once here.
+        // SAFETY: `ptr` came from mj_loadXML or mj_copyModel, is non-null and is freed exactly
+        // once here.
         unsafe { ffi::mj_deleteModel(self.ptr) }
     }
 }
@@ -244,6 +245,31 @@ impl Model {
         // SAFETY: `ptr` is valid and `&mut self` gives exclusive access; no Data borrows the
         // model while it is mutably borrowed.
         unsafe { (*self.ptr).opt.disableflags |= ffi::mjDSBL_FRICTIONLOSS as i32 }
+    }
+
+    /// A copy of the model (MuJoCo's `mj_copyModel`): its own arrays, to change apart from this
+    /// one; `None` when MuJoCo cannot allocate it.
+    pub fn copied(&self) -> Option<Model> {
+        // SAFETY: `ptr` is valid; a null destination makes MuJoCo allocate the copy, which the
+        // new `Model` owns and frees once (its Drop).
+        let ptr = unsafe { ffi::mj_copyModel(std::ptr::null_mut(), self.ptr) };
+        (!ptr.is_null()).then_some(Model { ptr })
+    }
+
+    /// Every joint's friction scaled by `factor`: Coulomb (`dof_frictionloss`, N m) and viscous
+    /// (`dof_damping`, N m s/rad), nv entries each.
+    pub fn scale_friction(&mut self, factor: f64) {
+        let nv = self.nv();
+        // SAFETY: `ptr` is valid, `&mut self` gives exclusive access (no Data borrows the model
+        // meanwhile), and MuJoCo allocates both arrays with nv entries.
+        unsafe {
+            let m = &mut *self.ptr;
+            for a in [m.dof_frictionloss, m.dof_damping] {
+                for x in std::slice::from_raw_parts_mut(a, nv) {
+                    *x *= factor;
+                }
+            }
+        }
     }
 
     /// Id of a named object, or `None` when there is none of that kind and name.

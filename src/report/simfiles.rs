@@ -53,6 +53,7 @@ pub fn run_files() -> Vec<&'static str> {
     let mut all: Vec<&'static str> = FIG8_FILES.to_vec();
     all.extend(FIG6_FILES.iter().filter(|f| !FIG8_FILES.contains(f)));
     all.push(CURVE_FILE);
+    all.push(SERVO_RANGE_FILE);
     all
 }
 
@@ -79,6 +80,42 @@ pub fn write_curve(dir: &Path, joints: usize, trials: &[crate::validate::Trial])
         row
     });
     write_csv(&dir.join(CURVE_FILE), &header, rows)
+}
+
+/// The runs `sim --servo-range` adds beside its run's files.
+pub const SERVO_RANGE_FILE: &str = "servo_range.csv";
+
+/// servo_range.csv: the plan run at every servo of the range, one row each: the servo (gain
+/// factor, current lag in s, encoder counts per revolution, friction factor), the simulated
+/// peak |tau| / tau_lim per joint and whether the gate passed.
+pub fn write_servo_range(
+    dir: &Path,
+    joints: usize,
+    runs: &[(crate::sim::servo_range::Servo, Fig8Summary)],
+) -> Result<()> {
+    let mut header: Vec<String> = ["gain_scale", "current_lag_s", "encoder_counts"]
+        .map(String::from)
+        .to_vec();
+    header.push("friction_scale".into());
+    header.extend((1..=joints).map(|j| format!("peak_ratio_{j}")));
+    header.push("pass".into());
+    let rows = runs.iter().map(|(servo, summary)| {
+        let mut row = vec![
+            f(servo.gain_scale),
+            f(servo.current_lag),
+            servo.encoder_counts.to_string(),
+            f(servo.friction_scale),
+        ];
+        row.extend(
+            summary
+                .joints
+                .iter()
+                .map(|j| format!("{:.4}", j.peak_torque_ratio)),
+        );
+        row.push(summary.pass.to_string());
+        row
+    });
+    write_csv(&dir.join(SERVO_RANGE_FILE), &header, rows)
 }
 
 fn f(x: f64) -> String {

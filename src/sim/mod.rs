@@ -8,3 +8,4 @@ pub mod harness;
 pub mod observer;
 pub mod scenario;
 pub mod self_motion;
+pub mod servo_range;

@@ -26,6 +26,7 @@ mod redundancy;
 mod report;
 mod robot;
 mod robots;
+mod servo_range;
 mod sim;
 mod spatial;
 mod spatial_sim;

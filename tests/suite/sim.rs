@@ -365,16 +365,8 @@ fn the_optimal_plan_on_the_frame_passes_the_gate_at_the_default_margin() {
     // measured: 0.2831 m/s, simulated peaks 0.957 / 0.963 / 0.899 of tau_lim: the 10 % margin
     // covers what the servo adds to the faster, longer-saturated optimal motion too
     let (m, arm) = model();
-    let path = HandPath::from_file(&common::root().join("paths/frame.json")).unwrap();
-    let config = PlannerConfig {
-        method: redundant_plan::planner::Method::Optimal,
-        ..PlannerConfig::default()
-    };
-    let planned = plan(&arm, &path, &config, &Quiet).unwrap();
-    let p = planned
-        .plan_file(&config, &common::model_path(), &path)
-        .unwrap();
-    let (_, s) = fig8(&m, &SimArm::planar(&arm), &p, &HarnessConfig::default()).unwrap();
+    let p = common::frame_optimal_plan();
+    let (_, s) = fig8(&m, &SimArm::planar(&arm), p, &HarnessConfig::default()).unwrap();
     assert!(
         s.pass,
         "optimal plan at {} m/s: {:?}",

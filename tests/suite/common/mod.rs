@@ -162,6 +162,25 @@ fn line_plan(method: &str) -> PathBuf {
     file
 }
 
+/// The default plan of the default path, as `sim` without arguments makes it: optimal on
+/// paths/frame.json at the default settings (made once).
+#[allow(dead_code)]
+pub fn frame_optimal_plan() -> &'static redundant_plan::plan::Plan {
+    use redundant_plan::planner::{Method, PlannerConfig, Quiet};
+    static P: std::sync::OnceLock<redundant_plan::plan::Plan> = std::sync::OnceLock::new();
+    P.get_or_init(|| {
+        let (_, arm) = load();
+        let path =
+            redundant_plan::path::HandPath::from_file(&root().join("paths/frame.json")).unwrap();
+        let config = PlannerConfig {
+            method: Method::Optimal,
+            ..PlannerConfig::default()
+        };
+        let planned = redundant_plan::robot::table1::plan(&arm, &path, &config, &Quiet).unwrap();
+        planned.plan_file(&config, &model_path(), &path).unwrap()
+    })
+}
+
 /// The proposed plan of [`LINE_PATH`] (made once).
 pub fn short_plan() -> PathBuf {
     static P: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();

@@ -1,0 +1,210 @@
+//! A verdict over a range of servos: the harness's servo parameters are assumptions (a user's
+//! real servo is neither the default nor the ideal one), so a plan is run at every corner of a
+//! stated range around them (speed-loop gains, current-loop lag, encoder resolution, joint
+//! friction) and passes only when it passes at all of them. The runs are independent and run
+//! in parallel.
+
+use super::arm::SimArm;
+use super::config::HarnessConfig;
+use super::scenario::{fig8, Fig8Summary};
+use crate::error::{Error, Result};
+use crate::mujoco::Model;
+use crate::plan::Plan;
+use serde::Deserialize;
+use std::path::Path;
+
+/// The range a plan must pass over: each entry [low, high]; the corners take every
+/// combination of the ends. Defaults: gains x0.5 to x2, current lag 0.1 to 0.5 ms, encoders
+/// 2^13 to 2^17 counts per revolution, friction -20 % to +20 %.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ServoRange {
+    /// Factor on both velocity-loop gains (kp and ki, every joint) of the settings.
+    pub gain_scale: [f64; 2],
+    /// Current-loop time constant, s.
+    pub current_lag: [f64; 2],
+    /// Encoder counts per revolution.
+    pub encoder_counts: [u64; 2],
+    /// Factor on every joint's Coulomb and viscous friction in the model.
+    pub friction_scale: [f64; 2],
+}
+
+impl Default for ServoRange {
+    fn default() -> Self {
+        ServoRange {
+            gain_scale: [0.5, 2.0],
+            current_lag: [1e-4, 5e-4],
+            encoder_counts: [1 << 13, 1 << 17],
+            friction_scale: [0.8, 1.2],
+        }
+    }
+}
+
+/// One servo of the range: a value of each parameter.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Servo {
+    /// Factor on the velocity-loop gains.
+    pub gain_scale: f64,
+    /// Current-loop time constant, s.
+    pub current_lag: f64,
+    /// Encoder counts per revolution.
+    pub encoder_counts: u64,
+    /// Factor on the joints' friction.
+    pub friction_scale: f64,
+}
+
+impl std::fmt::Display for Servo {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "gains x{}, current lag {} ms, {} counts/rev, friction x{}",
+            self.gain_scale,
+            self.current_lag * 1e3,
+            self.encoder_counts,
+            self.friction_scale
+        )
+    }
+}
+
+/// The most a factor of the range may be (a gain or friction 100 times the model's is no servo
+/// of it any more).
+const MAX_SCALE: f64 = 100.0;
+
+impl ServoRange {
+    /// The range in a TOML file (missing keys take the defaults), checked.
+    pub fn from_file(path: &Path) -> Result<ServoRange> {
+        let text = std::fs::read_to_string(path).map_err(crate::error::io(path))?;
+        let range: ServoRange = toml::from_str(&text).map_err(|e| Error::File {
+            path: path.to_path_buf(),
+            reason: format!("servo range: {}", e.message().replace('\n', "; ")),
+        })?;
+        range.check().map_err(|e| Error::InFile {
+            path: path.to_path_buf(),
+            source: Box::new(e),
+        })?;
+        Ok(range)
+    }
+
+    /// Every end finite, low <= high; factors in (0, 100], lags in [0, 10 ms], encoders of
+    /// 16 to 2^30 counts per revolution.
+    pub fn check(&self) -> Result<()> {
+        let ordered = |[lo, hi]: [f64; 2], (min, max): (f64, f64)| {
+            // false for NaN
+            (lo <= hi && min <= lo && hi <= max, lo)
+        };
+        let [c0, c1] = self.encoder_counts.map(|c| c as f64);
+        let items = [
+            (
+                "gain_scale",
+                self.gain_scale,
+                (1e-3, MAX_SCALE),
+                "0.001 <= low <= high <= 100",
+            ),
+            (
+                "current_lag",
+                self.current_lag,
+                (0.0, 1e-2),
+                "0 <= low <= high <= 0.01 s",
+            ),
+            (
+                "encoder_counts",
+                [c0, c1],
+                (16.0, (1u64 << 30) as f64),
+                "16 <= low <= high <= 2^30",
+            ),
+            (
+                "friction_scale",
+                self.friction_scale,
+                (0.0, MAX_SCALE),
+                "0 <= low <= high <= 100",
+            ),
+        ];
+        let checks = items.map(|(name, ends, bounds, reason)| {
+            let (ok, lo) = ordered(ends, bounds);
+            (name, lo, ok, reason)
+        });
+        crate::error::check_settings(&checks)
+    }
+
+    /// The 16 corners of the range, in a fixed order (gains slowest, friction fastest).
+    pub fn corners(&self) -> Vec<Servo> {
+        let mut out = Vec::new();
+        for gain_scale in self.gain_scale {
+            for current_lag in self.current_lag {
+                for encoder_counts in self.encoder_counts {
+                    for friction_scale in self.friction_scale {
+                        out.push(Servo {
+                            gain_scale,
+                            current_lag,
+                            encoder_counts,
+                            friction_scale,
+                        });
+                    }
+                }
+            }
+        }
+        out
+    }
+}
+
+/// The harness settings and the model of `servo`, from the settings `config` (its gains filled
+/// in for `arm`) and the model.
+fn servo_of(
+    model: &Model,
+    arm: &SimArm,
+    config: &HarnessConfig,
+    servo: &Servo,
+) -> Result<(Model, HarnessConfig)> {
+    let mut c = config.for_arm(arm)?;
+    let scale = |g: &mut Option<Vec<f64>>| {
+        if let Some(g) = g {
+            g.iter_mut().for_each(|x| *x *= servo.gain_scale);
+        }
+    };
+    scale(&mut c.velocity_kp);
+    scale(&mut c.velocity_ki);
+    c.current_lag = servo.current_lag;
+    c.encoder_counts = servo.encoder_counts;
+    c.validate()?;
+    let mut m = model.copied().ok_or(Error::ModelCopy)?;
+    m.scale_friction(servo.friction_scale);
+    Ok((m, c))
+}
+
+/// `plan` run at every corner of `range` (in parallel), each with its summary, in the corners'
+/// order.
+pub fn run_range(
+    model: &Model,
+    arm: &SimArm,
+    plan: &Plan,
+    config: &HarnessConfig,
+    range: &ServoRange,
+) -> Result<Vec<(Servo, Fig8Summary)>> {
+    use rayon::prelude::*;
+    range.check()?;
+    range
+        .corners()
+        .par_iter()
+        .map(|servo| {
+            let (m, c) = servo_of(model, arm, config, servo)?;
+            let (_, summary) = fig8(&m, arm, plan, &c)?;
+            Ok((*servo, summary))
+        })
+        .collect()
+}
+
+/// The largest peak |tau| / tau_lim of a run over its joints, with the joint (0-based).
+pub fn peak(summary: &Fig8Summary) -> (usize, f64) {
+    summary
+        .joints
+        .iter()
+        .map(|j| j.peak_torque_ratio)
+        .enumerate()
+        .fold((0, f64::NEG_INFINITY), |a, b| if b.1 > a.1 { b } else { a })
+}
+
+/// The run of `runs` with the largest peak ([`peak`]); `None` when there is none.
+pub fn worst(runs: &[(Servo, Fig8Summary)]) -> Option<&(Servo, Fig8Summary)> {
+    runs.iter()
+        .max_by(|a, b| peak(&a.1).1.total_cmp(&peak(&b.1).1))
+}
