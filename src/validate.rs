@@ -15,6 +15,7 @@ use crate::sim::arm::SimArm;
 use crate::sim::config::HarnessConfig;
 use crate::sim::harness::Outcome;
 use crate::sim::scenario::{fig8, Fig8Summary};
+use crate::sim::servo_range::{peak, run_range, ServoRange};
 use serde::Serialize;
 use std::path::Path;
 
@@ -27,8 +28,12 @@ pub struct Trial {
     pub speed: Option<f64>,
     /// Simulated peak |tau| / tau_lim per joint (n).
     pub peak_torque_ratio: Option<Vec<f64>>,
-    /// Whether the simulated torques stayed within tau_lim.
+    /// Whether the simulated torques stayed within tau_lim (at the settings' servo and, with a
+    /// range, at every servo of it).
     pub pass: bool,
+    /// With a servo range: the largest simulated peak |tau| / tau_lim over its servos and
+    /// joints (None without a range, or without a plan).
+    pub servo_peak: Option<f64>,
 }
 
 /// The trials by margin, smallest first.
@@ -63,11 +68,20 @@ pub struct Validated {
     pub trials: Vec<Trial>,
 }
 
-/// A plan, its simulated run and the run's summary.
+/// A plan, its simulated run, the run's summary, and with a servo range the worst peak over it
+/// and whether every servo of it passed.
 struct Run {
     plan: Plan,
     outcome: Outcome,
     summary: Fig8Summary,
+    range: Option<(f64, bool)>,
+}
+
+impl Run {
+    /// The gate at the settings' servo and over the range.
+    fn pass(&self) -> bool {
+        self.summary.pass && self.range.is_none_or(|(_, all)| all)
+    }
 }
 
 /// What a margin search plans and simulates: the model (and its file, recorded in the plans),
@@ -87,6 +101,8 @@ pub struct Setup<'a> {
     pub base: &'a PlannerConfig,
     /// Harness settings.
     pub harness: &'a HarnessConfig,
+    /// A range of servos every trial must pass at too (None: the settings' servo alone).
+    pub servos: Option<&'a ServoRange>,
 }
 
 /// What every margin trial shares, and the trials so far.
@@ -112,7 +128,8 @@ impl Trials<'_> {
                     .map(|j| j.peak_torque_ratio)
                     .collect()
             }),
-            pass: r.as_ref().is_some_and(|x| x.summary.pass),
+            pass: r.as_ref().is_some_and(Run::pass),
+            servo_peak: r.as_ref().and_then(|x| x.range.map(|(p, _)| p)),
         };
         (self.progress)(&t);
         self.done.push(t);
@@ -127,6 +144,7 @@ impl Trials<'_> {
             path,
             base,
             harness,
+            servos,
         } = self.setup;
         let mut config = *base;
         config.search.margin = margin;
@@ -136,10 +154,19 @@ impl Trials<'_> {
             Err(e) => return Err(e),
         };
         let (outcome, summary) = fig8(model, &self.sim_arm, &p, harness)?;
+        let range = match servos {
+            Some(r) => {
+                let runs = run_range(model, &self.sim_arm, &p, harness, r)?;
+                let worst = runs.iter().map(|(_, s)| peak(s).1).fold(0.0, f64::max);
+                Some((worst, runs.iter().all(|(_, s)| s.pass)))
+            }
+            None => None,
+        };
         Ok(Some(Run {
             plan: p,
             outcome,
             summary,
+            range,
         }))
     }
 
@@ -174,7 +201,7 @@ pub fn validate(
         }
         match trials.at(margin) {
             Err(e) => error = Some(e),
-            Ok(Some(b)) if b.summary.pass => {
+            Ok(Some(b)) if b.pass() => {
                 keep(&mut best, b);
                 return Some(());
             }
@@ -203,7 +230,7 @@ pub fn validate(
     let m = setup.base.search.margin;
     if (range[0]..=range[1]).contains(&m) && !trials.tried(m) {
         // best effort: an error here leaves the passing plan already found
-        if let Some(b) = trials.at(m).unwrap_or(None).filter(|b| b.summary.pass) {
+        if let Some(b) = trials.at(m).unwrap_or(None).filter(Run::pass) {
             keep(&mut best, b);
         }
     }
@@ -211,6 +238,7 @@ pub fn validate(
         plan,
         outcome,
         summary,
+        ..
     } = best.ok_or(Error::Unvalidated {
         margin: hi,
         reason: "no plan passed".into(),
@@ -235,13 +263,20 @@ fn keep(best: &mut Option<Run>, b: Run) {
 
 /// Why the largest margin's run failed the gate (or that no motion is feasible there).
 fn why_not(run: Option<Run>) -> String {
-    let failed = run.as_ref().and_then(|b| Some((b, b.summary.failure?)));
-    match failed {
-        Some((b, f)) => format!(
+    let Some(b) = run else {
+        return "no motion is feasible there".into();
+    };
+    match (b.summary.failure, b.range) {
+        (Some(f), _) => format!(
             "its plan at {:.4} m/s drives joint {} to {:.4} N m at t = {:.3} s",
             b.plan.hand_speed, f.joint, f.torque_nm, f.time_s
         ),
-        None => "no motion is feasible there".into(),
+        (None, Some((worst, _))) => format!(
+            "its plan at {:.4} m/s exceeds tau_lim at a servo of the range (worst peak {worst:.3} \
+             tau_lim)",
+            b.plan.hand_speed
+        ),
+        (None, None) => "its plan passed".into(),
     }
 }
 

@@ -178,11 +178,7 @@ fn run(cli: &Cli) -> Result<ExitCode, Error> {
         None => HarnessConfig::default(),
     };
     // the range read before anything is planned, simulated or written
-    let range = match &cli.servo_range {
-        None => None,
-        Some(None) => Some(ServoRange::default()),
-        Some(Some(f)) => Some(ServoRange::from_file(f)?),
-    };
+    let range = ServoRange::chosen(cli.servo_range.as_ref().map(Option::as_deref))?;
     if cli.scenario == Scenario::Fig6 {
         if cli.plan.is_some() || cli.path.is_some() || range.is_some() {
             // fig6 holds the hand still: it plans nothing and runs no plan

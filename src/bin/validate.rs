@@ -10,10 +10,11 @@ use redundant_plan::report::simfiles::{run_files, write_fig8};
 use redundant_plan::robot::Robot;
 use redundant_plan::sim::arm::SimArm;
 use redundant_plan::sim::config::HarnessConfig;
-use redundant_plan::validate::{validate, Setup, Trial};
+use redundant_plan::sim::servo_range::ServoRange;
+use redundant_plan::validate::{validate, Setup, Trial, Validated};
 use redundant_plan::Error;
 use redundant_plan::Refusal;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 /// Plans at a margin, simulates, and bisects the margin to the fastest plan that passes the
@@ -49,6 +50,11 @@ struct Cli {
     /// time, and the validated speeds of proposed and optimal, into results/methods.md and .csv.
     #[arg(long)]
     methods: bool,
+    /// Every trial must also pass at the 16 corners of a range of servos (as `sim
+    /// --servo-range`: the range in a TOML file, or without FILE the built-in one); the speed
+    /// validated is the fastest that passes them all.
+    #[arg(long, value_name = "FILE", num_args = 0..=1, conflicts_with = "methods")]
+    servo_range: Option<Option<PathBuf>>,
 }
 
 /// `--methods`: every method on every path in paths/ made for the arm, with the pointwise bound
@@ -193,6 +199,7 @@ fn validated_rows(
                 path,
                 base: &base,
                 harness,
+                servos: None,
             };
             let v = validate(
                 &setup,
@@ -258,9 +265,11 @@ fn methods_of(cli: &Cli, model_file: &std::path::Path) -> Result<(), Error> {
 fn show_trial(bar: Option<&indicatif::ProgressBar>, t: &Trial) {
     let line = match (t.speed, &t.peak_torque_ratio) {
         (Some(v), Some(r)) => format!(
-            "margin {:.4}: {v:.4} m/s, simulated peak |tau|/tau_lim {}: {}",
+            "margin {:.4}: {v:.4} m/s, simulated peak |tau|/tau_lim {}{}: {}",
             t.margin,
             peaks(r),
+            t.servo_peak
+                .map_or(String::new(), |p| format!(", over the servo range {p:.3}")),
             gate(t)
         ),
         _ => format!("margin {:.4}: no plan", t.margin),
@@ -290,6 +299,7 @@ fn run(cli: &Cli) -> Result<(), Error> {
         Some(f) => HarnessConfig::from_file(f)?,
         None => HarnessConfig::default(),
     };
+    let servos = ServoRange::chosen(cli.servo_range.as_ref().map(Option::as_deref))?;
     let loaded = redundant_plan::robot::load(&model)?;
     // the harness settings judged for this arm before anything is planned
     let sim_arm = SimArm::from_model(&model, path.spec.frame)?;
@@ -304,6 +314,7 @@ fn run(cli: &Cli) -> Result<(), Error> {
     // every destination is checked now, not after the search, and none is an input
     let mut read = redundant_plan::plan::run_inputs(&cli.path, &model_file)?;
     read.extend(cli.config.clone());
+    read.extend(cli.servo_range.clone().flatten());
     let inputs: Vec<&std::path::Path> = read.iter().map(PathBuf::as_path).collect();
     let (out, dir) = destinations(&cli.output, &inputs)?;
     let setup = Setup {
@@ -313,6 +324,7 @@ fn run(cli: &Cli) -> Result<(), Error> {
         path: &path,
         base: &base,
         harness: &harness,
+        servos: servos.as_ref(),
     };
     let v = validate(&setup, range, cli.resolution, &show);
     if let Some(b) = &bar {
@@ -326,26 +338,39 @@ fn run(cli: &Cli) -> Result<(), Error> {
         |tmp| write_fig8(tmp, (&sim_arm, &v.plan), &v.outcome, &v.summary, &v.trials),
         || staged.commit(),
     )?;
+    print_validated(&v, &cli.output, &dir);
+    Ok(())
+}
+
+/// The validated plan's speed, margin and peaks (and over the servo range, when there is one),
+/// the margin curve, and where the files went.
+fn print_validated(v: &Validated, output: &Path, dir: &Path) {
     let r: Vec<f64> = v
         .summary
         .joints
         .iter()
         .map(|j| j.peak_torque_ratio)
         .collect();
+    // the validated margin's worst peak over the servo range
+    let over = v
+        .trials
+        .iter()
+        .find(|t| t.margin == v.plan.torque_margin)
+        .and_then(|t| t.servo_peak)
+        .map_or(String::new(), |p| format!(", over the servo range {p:.3}"));
     redundant_plan::say!(
-        "validated speed {:.4} m/s at margin {:.4}; simulated peak |tau|/tau_lim {}",
+        "validated speed {:.4} m/s at margin {:.4}; simulated peak |tau|/tau_lim {}{over}",
         v.plan.hand_speed,
         v.plan.torque_margin,
         peaks(&r)
     );
-    print_curve(&v);
+    print_curve(v);
     redundant_plan::say!(
         "{} margins tried (curve.csv); plan {}, results in {}",
         v.trials.len(),
-        cli.output.display(),
+        output.display(),
         dir.display()
     );
-    Ok(())
 }
 
 /// On a terminal, a bar over the margins the search will try (the default margin, both ends,

@@ -62,12 +62,17 @@ pub const CURVE_FILE: &str = "curve.csv";
 
 /// curve.csv: every margin `validate` tried, by margin: the planned speed (m/s, empty when no
 /// motion was feasible), the simulated peak |tau| / tau_lim per joint and whether the gate
-/// passed.
+/// passed (and with a servo range, the worst peak over it).
 pub fn write_curve(dir: &Path, joints: usize, trials: &[crate::validate::Trial]) -> Result<()> {
     let sorted = crate::validate::by_margin(trials);
     let mut header = vec!["margin".to_string(), "speed_m_per_s".to_string()];
     header.extend((1..=joints).map(|j| format!("peak_ratio_{j}")));
     header.push("pass".into());
+    // with a servo range, its worst peak per trial last
+    let range = trials.iter().any(|t| t.servo_peak.is_some());
+    if range {
+        header.push("servo_range_peak_ratio".into());
+    }
     let rows = sorted.iter().map(|t| {
         let peaks = match &t.peak_torque_ratio {
             Some(r) => r.iter().map(|x| format!("{x:.4}")).collect(),
@@ -77,6 +82,9 @@ pub fn write_curve(dir: &Path, joints: usize, trials: &[crate::validate::Trial])
         let mut row = vec![format!("{:.4}", t.margin), speed];
         row.extend(peaks);
         row.push(t.pass.to_string());
+        if range {
+            row.push(t.servo_peak.map_or(String::new(), |p| format!("{p:.4}")));
+        }
         row
     });
     write_csv(&dir.join(CURVE_FILE), &header, rows)

@@ -85,6 +85,16 @@ impl ServoRange {
         Ok(range)
     }
 
+    /// The range a `--servo-range [FILE]` option asks for: none without the option, the
+    /// built-in one without FILE, else FILE's.
+    pub fn chosen(option: Option<Option<&Path>>) -> Result<Option<ServoRange>> {
+        match option {
+            None => Ok(None),
+            Some(None) => Ok(Some(ServoRange::default())),
+            Some(Some(f)) => ServoRange::from_file(f).map(Some),
+        }
+    }
+
     /// Every end finite, low <= high; factors in (0, 100], lags in [0, 10 ms], encoders of
     /// 16 to 2^30 counts per revolution.
     pub fn check(&self) -> Result<()> {

@@ -1,15 +1,26 @@
 //! The validated speed: the plan found passes the harness gate, and a slightly smaller margin
-//! (a faster plan) does not; the margin curve written as curve.csv holds every trial.
+//! (a faster plan) does not, at the settings' servo and over a range of servos; the margin
+//! curve written as curve.csv holds every trial.
 
 use crate::common;
 
 use redundant_plan::path::HandPath;
-use redundant_plan::planner::PlannerConfig;
+use redundant_plan::planner::{PlannerConfig, Quiet};
 use redundant_plan::sim::config::HarnessConfig;
+use redundant_plan::sim::servo_range::{peak, run_range, ServoRange};
 use redundant_plan::validate::{validate, Setup, Validated};
 
 /// The margin search on the default path with the default planner and harness.
 fn validate_frame(range: [f64; 2], resolution: f64) -> redundant_plan::Result<Validated> {
+    validate_frame_over(range, resolution, None)
+}
+
+/// [`validate_frame`] with every trial judged over `servos` too.
+fn validate_frame_over(
+    range: [f64; 2],
+    resolution: f64,
+    servos: Option<&ServoRange>,
+) -> redundant_plan::Result<Validated> {
     let (model, arm) = common::load();
     let arm = redundant_plan::robot::table1::Table1(arm);
     let path = HandPath::from_file(&common::root().join("paths/frame.json")).unwrap();
@@ -20,8 +31,67 @@ fn validate_frame(range: [f64; 2], resolution: f64) -> redundant_plan::Result<Va
         path: &path,
         base: &PlannerConfig::default(),
         harness: &HarnessConfig::default(),
+        servos,
     };
     validate(&setup, range, resolution, &|_| {})
+}
+
+#[test]
+fn a_plan_validated_over_a_servo_range_passes_at_each_servo_and_a_faster_one_fails_one() {
+    // a range the default path can pass (the built-in one it cannot up to margin 0.3: gains
+    // x2 with 2^13 counts drive joint 1 to 1.83 tau_lim there); measured with optimal at margin
+    // resolution 0.005: 0.2377 m/s at margin 0.1875, peaks over the range up to 0.994; here the
+    // library's default method (proposed), as the other tests of this file
+    let servos = ServoRange {
+        gain_scale: [0.7, 1.4],
+        encoder_counts: [1 << 15, 1 << 17],
+        friction_scale: [0.9, 1.1],
+        ..ServoRange::default()
+    };
+    let resolution = 0.02;
+    let v = validate_frame_over([0.0, 0.3], resolution, Some(&servos)).unwrap();
+    let (model, arm) = common::load();
+    let arm = redundant_plan::sim::arm::SimArm::planar(&arm);
+    let config = HarnessConfig::default();
+    // the validated plan again, at every servo of the range
+    let runs = run_range(&model, &arm, &v.plan, &config, &servos).unwrap();
+    assert!(
+        runs.iter().all(|(_, s)| s.pass),
+        "{:?}",
+        runs.iter().map(|r| peak(&r.1)).collect::<Vec<_>>()
+    );
+    // the nearest smaller margin tried plans faster and fails at a servo of the range
+    let m = v.plan.torque_margin;
+    let below = v
+        .trials
+        .iter()
+        .filter(|t| t.margin < m)
+        .max_by(|a, b| a.margin.total_cmp(&b.margin))
+        .expect("a smaller margin was tried");
+    assert!(
+        !below.pass && m - below.margin <= resolution + 1e-12,
+        "{:?}",
+        v.trials
+    );
+    let mut faster = PlannerConfig::default();
+    faster.search.margin = below.margin;
+    let path = HandPath::from_file(&common::root().join("paths/frame.json")).unwrap();
+    let (_, table1) = common::load();
+    let planned = redundant_plan::robot::table1::plan(&table1, &path, &faster, &Quiet).unwrap();
+    let p = planned
+        .plan_file(&faster, &common::model_path(), &path)
+        .unwrap();
+    assert!(
+        p.hand_speed > v.plan.hand_speed,
+        "{} {}",
+        p.hand_speed,
+        v.plan.hand_speed
+    );
+    let runs = run_range(&model, &arm, &p, &config, &servos).unwrap();
+    assert!(
+        runs.iter().any(|(_, s)| !s.pass),
+        "the faster plan passed at every servo"
+    );
 }
 
 #[test]
