@@ -6,8 +6,8 @@
 use crate::common;
 use redundant_plan::sim::arm::SimArm;
 use redundant_plan::sim::config::HarnessConfig;
-use redundant_plan::sim::scenario::fig8;
-use redundant_plan::sim::servo_range::{peak, run_range, worst, ServoRange};
+use redundant_plan::sim::scenario::{fig8, Fig8Summary};
+use redundant_plan::sim::servo_range::{peak, run_range, worst, Servo, ServoRange};
 
 #[test]
 fn a_copied_model_takes_the_friction_factor_and_the_original_keeps_its_own() {
@@ -32,23 +32,30 @@ fn a_copied_model_takes_the_friction_factor_and_the_original_keeps_its_own() {
     );
 }
 
+/// The default plan run at every servo of `range` with the default settings.
+fn runs_of(range: &ServoRange) -> Vec<(Servo, Fig8Summary)> {
+    let (m, arm) = common::load();
+    let plan = common::frame_optimal_plan();
+    let config = HarnessConfig::default();
+    run_range(&m, &SimArm::planar(&arm), plan, &config, range).unwrap()
+}
+
 #[test]
 fn a_range_shrunk_to_the_settings_servo_reproduces_the_nominal_run_at_every_corner() {
     let (m, arm) = common::load();
-    let sim_arm = SimArm::planar(&arm);
-    let plan = common::frame_optimal_plan();
     let config = HarnessConfig::default();
-    let (_, nominal) = fig8(&m, &sim_arm, plan, &config).unwrap();
+    let plan = common::frame_optimal_plan();
+    let (_, nominal) = fig8(&m, &SimArm::planar(&arm), plan, &config).unwrap();
     let range = ServoRange {
         gain_scale: [1.0, 1.0],
         current_lag: [config.current_lag; 2],
         encoder_counts: [config.encoder_counts; 2],
         friction_scale: [1.0, 1.0],
     };
-    let runs = run_range(&m, &sim_arm, plan, &config, &range).unwrap();
+    let runs = runs_of(&range);
     assert_eq!(runs.len(), 16);
     for (servo, s) in &runs {
-        let peaks = |x: &redundant_plan::sim::scenario::Fig8Summary| {
+        let peaks = |x: &Fig8Summary| {
             x.joints
                 .iter()
                 .map(|j| j.peak_torque_ratio)
@@ -64,11 +71,8 @@ fn the_default_range_on_the_default_plan_is_judged_run_by_run() {
     // measured at 4865fef: 15 of 16 corners exceed tau_lim; friction x1.2 raises joint 3's peak
     // to 1.08 - 1.12 (its Coulomb friction is a large share of its limit), 2^13 counts with
     // gains x2 joint 1's to 2.37
-    let (m, arm) = common::load();
-    let sim_arm = SimArm::planar(&arm);
-    let plan = common::frame_optimal_plan();
     let range = ServoRange::default();
-    let runs = run_range(&m, &sim_arm, plan, &HarnessConfig::default(), &range).unwrap();
+    let runs = runs_of(&range);
     let corners = range.corners();
     assert_eq!(runs.iter().map(|r| r.0).collect::<Vec<_>>(), corners);
     // each run's verdict is its own peaks against tau_lim

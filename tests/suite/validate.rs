@@ -36,6 +36,24 @@ fn validate_frame_over(
     validate(&setup, range, resolution, &|_| {})
 }
 
+/// The trial at the nearest margin below the validated one, asserted failed and within
+/// `resolution` of it (the bisection ends next to a failing margin).
+fn failed_below(v: &Validated, resolution: f64) -> &redundant_plan::validate::Trial {
+    let m = v.plan.torque_margin;
+    let below = v
+        .trials
+        .iter()
+        .filter(|t| t.margin < m)
+        .max_by(|a, b| a.margin.total_cmp(&b.margin))
+        .expect("a smaller margin was tried");
+    assert!(
+        !below.pass && m - below.margin <= resolution + 1e-12,
+        "{:?}",
+        v.trials
+    );
+    below
+}
+
 #[test]
 fn a_plan_validated_over_a_servo_range_passes_at_each_servo_and_a_faster_one_fails_one() {
     // a range the default path can pass (the built-in one it cannot up to margin 0.3: gains
@@ -61,18 +79,7 @@ fn a_plan_validated_over_a_servo_range_passes_at_each_servo_and_a_faster_one_fai
         runs.iter().map(|r| peak(&r.1)).collect::<Vec<_>>()
     );
     // the nearest smaller margin tried plans faster and fails at a servo of the range
-    let m = v.plan.torque_margin;
-    let below = v
-        .trials
-        .iter()
-        .filter(|t| t.margin < m)
-        .max_by(|a, b| a.margin.total_cmp(&b.margin))
-        .expect("a smaller margin was tried");
-    assert!(
-        !below.pass && m - below.margin <= resolution + 1e-12,
-        "{:?}",
-        v.trials
-    );
+    let below = failed_below(&v, resolution);
     let mut faster = PlannerConfig::default();
     faster.search.margin = below.margin;
     let path = HandPath::from_file(&common::root().join("paths/frame.json")).unwrap();
@@ -100,19 +107,8 @@ fn validated_plan_passes_and_a_slightly_faster_one_does_not() {
     let v = validate_frame([0.0, 0.3], resolution).unwrap();
     assert!(v.summary.pass, "{:?}", v.summary.joints);
     assert!(v.summary.joints.iter().all(|j| j.peak_torque_ratio <= 1.0));
-    let m = v.plan.torque_margin;
     // the bisection ended next to a failing margin: the nearest smaller one tried failed
-    let below = v
-        .trials
-        .iter()
-        .filter(|t| t.margin < m)
-        .max_by(|a, b| a.margin.total_cmp(&b.margin))
-        .expect("a smaller margin was tried");
-    assert!(
-        !below.pass && m - below.margin <= resolution + 1e-12,
-        "{:?}",
-        v.trials
-    );
+    let below = failed_below(&v, resolution);
     assert!(
         below.speed.unwrap_or(0.0) > v.plan.hand_speed * 0.99,
         "the failing plan is (about) as fast or faster"

@@ -2,6 +2,24 @@
 
 use super::{case, judged, Case, M};
 
+/// `sim` of the plan with the servo range r.toml (`files`: what the run's folder holds).
+const fn range_case(
+    name: &'static str,
+    files: &'static [(&'static str, &'static str)],
+    message: &'static str,
+) -> Case {
+    const ARGS: [&str; 7] = [
+        "plan.json",
+        "--model",
+        M,
+        "--out",
+        "run",
+        "--servo-range",
+        "r.toml",
+    ];
+    case(name, "sim", &ARGS, files, message)
+}
+
 /// The cases of this part.
 pub fn cases() -> Vec<Case> {
     vec![
@@ -58,51 +76,17 @@ pub fn cases() -> Vec<Case> {
             "invalid setting velocity_ki = 1e300: 0 to 1e7 N m/rad",
         ),
         // sim
-        case(
+        range_case(
             "sim: servo range low above high",
-            "sim",
-            &[
-                "plan.json",
-                "--model",
-                M,
-                "--out",
-                "run",
-                "--servo-range",
-                "r.toml",
-            ],
             &[("r.toml", "gain_scale = [2.0, 0.5]\n")],
             "invalid setting gain_scale = 2: 0.001 <= low <= high <= 100",
         ),
-        case(
+        range_case(
             "sim: servo range unknown key",
-            "sim",
-            &[
-                "plan.json",
-                "--model",
-                M,
-                "--out",
-                "run",
-                "--servo-range",
-                "r.toml",
-            ],
             &[("r.toml", "gains = [1.0, 2.0]\n")],
             "servo range: unknown field `gains`",
         ),
-        case(
-            "sim: servo range missing",
-            "sim",
-            &[
-                "plan.json",
-                "--model",
-                M,
-                "--out",
-                "run",
-                "--servo-range",
-                "r.toml",
-            ],
-            &[],
-            "r.toml: No such file",
-        ),
+        range_case("sim: servo range missing", &[], "r.toml: No such file"),
         case(
             "sim: plan missing",
             "sim",
