@@ -15,7 +15,7 @@ use crate::sim::arm::SimArm;
 use crate::sim::config::HarnessConfig;
 use crate::sim::harness::Outcome;
 use crate::sim::scenario::{fig8, Fig8Summary};
-use crate::sim::servo_range::{peak, run_range, ServoRange};
+use crate::sim::servo_range::{peak, run_range, worst, ServoRange};
 use serde::Serialize;
 use std::path::Path;
 
@@ -32,7 +32,8 @@ pub struct Trial {
     /// range, at every servo of it).
     pub pass: bool,
     /// With a servo range: the largest simulated peak |tau| / tau_lim over its servos and
-    /// joints (None without a range, or without a plan).
+    /// joints (None without a range, without a plan, or where the settings' servo failed: the
+    /// range is not run there).
     pub servo_peak: Option<f64>,
 }
 
@@ -154,13 +155,14 @@ impl Trials<'_> {
             Err(e) => return Err(e),
         };
         let (outcome, summary) = fig8(model, &self.sim_arm, &p, harness)?;
+        // the range only where the settings' servo passes (a failure there decides the trial)
         let range = match servos {
-            Some(r) => {
+            Some(r) if summary.pass => {
                 let runs = run_range(model, &self.sim_arm, &p, harness, r)?;
-                let worst = runs.iter().map(|(_, s)| peak(s).1).fold(0.0, f64::max);
-                Some((worst, runs.iter().all(|(_, s)| s.pass)))
+                let top = worst(&runs).map_or(0.0, |(_, s)| peak(s).1);
+                Some((top, runs.iter().all(|(_, s)| s.pass)))
             }
-            None => None,
+            _ => None,
         };
         Ok(Some(Run {
             plan: p,
@@ -276,6 +278,7 @@ fn why_not(run: Option<Run>) -> String {
              tau_lim)",
             b.plan.hand_speed
         ),
+        // a run with no failure and no range passed: no reason to give
         (None, None) => "its plan passed".into(),
     }
 }

@@ -12,7 +12,7 @@ use redundant_plan::report::simfiles::{run_files, write_fig6, write_fig8, write_
 use redundant_plan::sim::arm::SimArm;
 use redundant_plan::sim::config::HarnessConfig;
 use redundant_plan::sim::scenario::{fig6, fig8, Fig6Scenario, Fig8Summary, OverLimit};
-use redundant_plan::sim::servo_range::{peak, run_range, worst, Servo, ServoRange};
+use redundant_plan::sim::servo_range::{check_settings, peak, run_range, worst, Servo, ServoRange};
 use redundant_plan::Error;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -60,7 +60,8 @@ struct Cli {
     /// parallel): the range in a TOML file (keys gain_scale, current_lag, encoder_counts,
     /// friction_scale, each [low, high]), or without FILE the built-in one (gains x0.5 to x2,
     /// current lag 0.1 to 0.5 ms, 2^13 to 2^17 counts/rev, friction -20 % to +20 %). Exit 1
-    /// unless every run passes; servo_range.csv in the results folder.
+    /// unless every run passes; servo_range.csv in the results folder. Give FILE as
+    /// --servo-range=FILE, or the option after the plan (a FILE after it is read as the range).
     #[arg(long, value_name = "FILE", num_args = 0..=1)]
     servo_range: Option<Option<PathBuf>>,
 }
@@ -213,7 +214,8 @@ fn run(cli: &Cli) -> Result<ExitCode, Error> {
             // the harness settings judged for the arm before a path is sought or planned
             let judge = |m: &Model| {
                 let arm = SimArm::from_model(m, None)?;
-                config.for_arm_from(&arm, cli.config.as_deref()).map(|_| ())
+                let c = config.for_arm_from(&arm, cli.config.as_deref())?;
+                range.map_or(Ok(()), |r| check_settings(&r, &arm, &c))
             };
             let ((path_file, path), (model_file, model)) = what_to_plan(cli, &judge)?;
             let plan = plan_default((&model, &model_file), (&path_file, &path), out)?;
@@ -228,6 +230,9 @@ fn run(cli: &Cli) -> Result<ExitCode, Error> {
     };
     let arm = SimArm::from_model(&model, plan.path.frame)?;
     let config = config.for_arm_from(&arm, cli.config.as_deref())?;
+    if let Some(r) = &range {
+        check_settings(r, &arm, &config)?;
+    }
     consistent(&plan, &model, &model_file).map_err(|e| Error::InFile {
         path: plan_file.clone(),
         source: Box::new(e),
@@ -262,8 +267,16 @@ fn simulate(
     print_fig8(plan, &summary, &dir);
     let nominal = gate(&arm.torque_limit, summary.failure);
     match range {
-        Some(_) if nominal == ExitCode::SUCCESS => Ok(range_verdict(&runs)),
-        _ => Ok(nominal),
+        // the worst servo reported whatever the settings' run gave; exit 0 only when both pass
+        Some(_) => {
+            let over = range_verdict(&runs);
+            Ok(if nominal == ExitCode::SUCCESS {
+                over
+            } else {
+                nominal
+            })
+        }
+        None => Ok(nominal),
     }
 }
 

@@ -10,7 +10,7 @@ use redundant_plan::report::simfiles::{run_files, write_fig8};
 use redundant_plan::robot::Robot;
 use redundant_plan::sim::arm::SimArm;
 use redundant_plan::sim::config::HarnessConfig;
-use redundant_plan::sim::servo_range::ServoRange;
+use redundant_plan::sim::servo_range::{check_settings, ServoRange};
 use redundant_plan::validate::{validate, Setup, Trial, Validated};
 use redundant_plan::Error;
 use redundant_plan::Refusal;
@@ -52,7 +52,8 @@ struct Cli {
     methods: bool,
     /// Every trial must also pass at the 16 corners of a range of servos (as `sim
     /// --servo-range`: the range in a TOML file, or without FILE the built-in one); the speed
-    /// validated is the fastest that passes them all.
+    /// validated is the fastest that passes them all. Give FILE as --servo-range=FILE, or the
+    /// option after the path.
     #[arg(long, value_name = "FILE", num_args = 0..=1, conflicts_with = "methods")]
     servo_range: Option<Option<PathBuf>>,
 }
@@ -304,6 +305,9 @@ fn run(cli: &Cli) -> Result<(), Error> {
     // the harness settings judged for this arm before anything is planned
     let sim_arm = SimArm::from_model(&model, path.spec.frame)?;
     let harness = harness.for_arm_from(&sim_arm, cli.config.as_deref())?;
+    if let Some(r) = &servos {
+        check_settings(r, &sim_arm, &harness)?;
+    }
     let range = [cli.margins[0], cli.margins[1]];
     let bar = margin_bar(range, cli.resolution);
     let show = |t: &Trial| show_trial(bar.as_ref(), t);

@@ -48,6 +48,15 @@ pub enum Error {
         /// MuJoCo's error text.
         message: String,
     },
+    /// A harness setting leaves its range at a servo of the servo range (a gain scaled past its
+    /// largest value).
+    #[error("at the servo range's {servo}: {source}")]
+    ServoRangeSetting {
+        /// The servo of the range.
+        servo: String,
+        /// The setting refused there.
+        source: Box<Error>,
+    },
     /// MuJoCo could not copy a loaded model (out of memory).
     #[error("MuJoCo could not copy the model (out of memory)")]
     ModelCopy,

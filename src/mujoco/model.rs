@@ -6,15 +6,16 @@ use crate::error::{Error, Result};
 use std::ffi::{c_char, CStr, CString};
 use std::path::Path;
 
-/// A compiled MuJoCo model (`mjModel`), read-only after loading.
+/// A compiled MuJoCo model (`mjModel`): read-only once shared; changed only through `&mut self`
+/// (`disable_frictionloss`, `scale_friction`) while no `Data` borrows it.
 pub struct Model {
     pub(super) ptr: *mut ffi::mjModel,
 }
 
-// SAFETY: an mjModel is never mutated after loading through this wrapper, and MuJoCo reads it
+// SAFETY: an mjModel is mutated only through `&mut self` (exclusive access), and MuJoCo reads it
 // concurrently from several mjData without synchronisation by design.
 unsafe impl Send for Model {}
-// SAFETY: see `Send`: shared access is read-only.
+// SAFETY: see `Send`: shared access (`&self`) is read-only.
 unsafe impl Sync for Model {}
 
 impl std::fmt::Debug for Model {

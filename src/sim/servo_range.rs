@@ -1,8 +1,8 @@
 //! A verdict over a range of servos: the harness's servo parameters are assumptions (a user's
 //! real servo is neither the default nor the ideal one), so a plan is run at every corner of a
-//! stated range around them (speed-loop gains, current-loop lag, encoder resolution, joint
-//! friction) and passes only when it passes at all of them. The runs are independent and run
-//! in parallel.
+//! stated range (the speed-loop gains and the joints' friction as factors on the settings' and
+//! the model's, the current-loop lag and the encoder resolution as values) and passes only when
+//! it passes at all of them. The runs are independent and run in parallel.
 
 use super::arm::SimArm;
 use super::config::HarnessConfig;
@@ -74,9 +74,13 @@ impl ServoRange {
     /// The range in a TOML file (missing keys take the defaults), checked.
     pub fn from_file(path: &Path) -> Result<ServoRange> {
         let text = std::fs::read_to_string(path).map_err(crate::error::io(path))?;
-        let range: ServoRange = toml::from_str(&text).map_err(|e| Error::File {
-            path: path.to_path_buf(),
-            reason: format!("servo range: {}", e.message().replace('\n', "; ")),
+        let range: ServoRange = toml::from_str(&text).map_err(|e| {
+            // one line: "TOML parse error at line L, column C: what"
+            let at = e.to_string().lines().next().unwrap_or_default().to_string();
+            Error::File {
+                path: path.to_path_buf(),
+                reason: format!("servo range: {at}: {}", e.message().replace('\n', "; ")),
+            }
         })?;
         range.check().map_err(|e| Error::InFile {
             path: path.to_path_buf(),
@@ -98,9 +102,10 @@ impl ServoRange {
     /// Every end finite, low <= high; factors in (0, 100], lags in [0, 10 ms], encoders of
     /// 16 to 2^30 counts per revolution.
     pub fn check(&self) -> Result<()> {
+        // (whether min <= lo <= hi <= max, false for NaN; the end that breaks it, else lo)
         let ordered = |[lo, hi]: [f64; 2], (min, max): (f64, f64)| {
-            // false for NaN
-            (lo <= hi && min <= lo && hi <= max, lo)
+            let lo_ok = min <= lo && lo <= max;
+            (lo_ok && lo <= hi && hi <= max, if lo_ok { hi } else { lo })
         };
         let [c0, c1] = self.encoder_counts.map(|c| c as f64);
         let items = [
@@ -130,8 +135,8 @@ impl ServoRange {
             ),
         ];
         let checks = items.map(|(name, ends, bounds, reason)| {
-            let (ok, lo) = ordered(ends, bounds);
-            (name, lo, ok, reason)
+            let (ok, end) = ordered(ends, bounds);
+            (name, end, ok, reason)
         });
         crate::error::check_settings(&checks)
     }
@@ -157,14 +162,23 @@ impl ServoRange {
     }
 }
 
-/// The harness settings and the model of `servo`, from the settings `config` (its gains filled
-/// in for `arm`) and the model.
-fn servo_of(
-    model: &Model,
-    arm: &SimArm,
-    config: &HarnessConfig,
-    servo: &Servo,
-) -> Result<(Model, HarnessConfig)> {
+/// Whether the settings `config` (its gains filled in for `arm`) stay in their ranges at every
+/// servo of `range` (a gain scaled past its largest value is refused naming the servo), so that
+/// a run refuses them before anything is planned or simulated.
+pub fn check_settings(range: &ServoRange, arm: &SimArm, config: &HarnessConfig) -> Result<()> {
+    range.check()?;
+    for servo in range.corners() {
+        settings_of(arm, config, &servo).map_err(|e| Error::ServoRangeSetting {
+            servo: servo.to_string(),
+            source: Box::new(e),
+        })?;
+    }
+    Ok(())
+}
+
+/// The harness settings of `servo`, from the settings `config` (its gains filled in for
+/// `arm`), checked.
+fn settings_of(arm: &SimArm, config: &HarnessConfig, servo: &Servo) -> Result<HarnessConfig> {
     let mut c = config.for_arm(arm)?;
     let scale = |g: &mut Option<Vec<f64>>| {
         if let Some(g) = g {
@@ -176,6 +190,18 @@ fn servo_of(
     c.current_lag = servo.current_lag;
     c.encoder_counts = servo.encoder_counts;
     c.validate()?;
+    Ok(c)
+}
+
+/// The harness settings and the model of `servo`, from the settings `config` (its gains filled
+/// in for `arm`) and the model.
+fn servo_of(
+    model: &Model,
+    arm: &SimArm,
+    config: &HarnessConfig,
+    servo: &Servo,
+) -> Result<(Model, HarnessConfig)> {
+    let c = settings_of(arm, config, servo)?;
     let mut m = model.copied().ok_or(Error::ModelCopy)?;
     m.scale_friction(servo.friction_scale);
     Ok((m, c))
@@ -191,7 +217,7 @@ pub fn run_range(
     range: &ServoRange,
 ) -> Result<Vec<(Servo, Fig8Summary)>> {
     use rayon::prelude::*;
-    range.check()?;
+    check_settings(range, arm, config)?;
     range
         .corners()
         .par_iter()

@@ -14,17 +14,17 @@ fn a_copied_model_takes_the_friction_factor_and_the_original_keeps_its_own() {
     let (m, _) = common::load();
     let mut copy = m.copied().expect("MuJoCo copies the model");
     copy.scale_friction(1.2);
-    for (a, b) in m.dof_frictionloss().iter().zip(copy.dof_frictionloss()) {
-        assert!(
-            (b - 1.2 * a).abs() <= 1e-12 * a.abs().max(1.0),
-            "{a} -> {b}"
-        );
-    }
-    for (a, b) in m.dof_damping().iter().zip(copy.dof_damping()) {
-        assert!(
-            (b - 1.2 * a).abs() <= 1e-12 * a.abs().max(1.0),
-            "{a} -> {b}"
-        );
+    let pairs = [
+        (m.dof_frictionloss(), copy.dof_frictionloss()),
+        (m.dof_damping(), copy.dof_damping()),
+    ];
+    for (original, scaled) in pairs {
+        for (a, b) in original.iter().zip(scaled) {
+            assert!(
+                (b - 1.2 * a).abs() <= 1e-12 * a.abs().max(1.0),
+                "{a} -> {b}"
+            );
+        }
     }
     assert!(
         m.dof_frictionloss().iter().any(|&f| f > 0.0),
@@ -75,10 +75,11 @@ fn the_default_range_on_the_default_plan_is_judged_run_by_run() {
     let runs = runs_of(&range);
     let corners = range.corners();
     assert_eq!(runs.iter().map(|r| r.0).collect::<Vec<_>>(), corners);
-    // each run's verdict is its own peaks against tau_lim
-    for (servo, s) in &runs {
-        assert_eq!(s.pass, peak(s).1 <= 1.0, "{servo}: {:?}", s.joints);
-    }
+    // the plan passes at the settings' servo (sim's test of the default) but not over the range
+    assert!(
+        runs.iter().any(|(_, s)| !s.pass),
+        "every servo of the range passed"
+    );
     // more friction, all else equal, never lowers the friction-bound joint 3's peak
     for pair in runs.chunks(2) {
         let [(lo, a), (hi, b)] = pair else {
@@ -96,44 +97,58 @@ fn the_default_range_on_the_default_plan_is_judged_run_by_run() {
     assert!(runs.iter().all(|(_, s)| peak(s).1 <= peak(w).1));
 }
 
-#[test]
-fn sim_with_a_range_writes_its_runs_and_exits_as_they_pass() {
+/// `sim` of the short plan into `out` in a scratch folder holding r.toml with `range` (no
+/// `--servo-range` when None): the run and servo_range.csv's rows (None when not written).
+fn sim_over(range: Option<&str>) -> (common::Run, Option<Vec<String>>) {
     let plan = common::short_plan();
     let dir = tempfile::tempdir().unwrap();
-    let range = dir.path().join("r.toml");
-    // the settings' own servo at every corner, and one just like it with 10 % more friction
-    std::fs::write(
-        &range,
-        "gain_scale = [1.0, 1.0]\nfriction_scale = [1.0, 1.1]\n",
-    )
-    .unwrap();
     let model = common::model_path();
-    let args = |out: &str| {
-        vec![
-            plan.to_str().unwrap().to_string(),
-            "--model".into(),
-            model.to_str().unwrap().into(),
-            "--out".into(),
-            out.into(),
-            "--servo-range".into(),
-            range.to_str().unwrap().into(),
-        ]
-    };
-    let a = args("run");
-    let r = common::run_bin(
-        "sim",
-        &a.iter().map(String::as_str).collect::<Vec<_>>(),
-        dir.path(),
-    );
-    let csv = std::fs::read_to_string(dir.path().join("run/servo_range.csv")).unwrap();
-    let rows: Vec<&str> = csv.lines().skip(1).collect();
-    assert_eq!(rows.len(), 16, "{csv}");
-    let failed = rows.iter().filter(|l| l.ends_with(",false")).count();
-    assert_eq!(
-        r.code,
-        Some(if failed == 0 { 0 } else { 1 }),
+    let mut args = vec![
+        plan.to_str().unwrap().to_string(),
+        "--model".into(),
+        model.to_str().unwrap().into(),
+        "--out".into(),
+        "run".into(),
+    ];
+    if let Some(text) = range {
+        std::fs::write(dir.path().join("r.toml"), text).unwrap();
+        args.push("--servo-range=r.toml".into());
+    }
+    let a: Vec<&str> = args.iter().map(String::as_str).collect();
+    let r = common::run_bin("sim", &a, dir.path());
+    let csv = std::fs::read_to_string(dir.path().join("run/servo_range.csv")).ok();
+    (
+        r,
+        csv.map(|t| t.lines().skip(1).map(String::from).collect()),
+    )
+}
+
+#[test]
+fn sim_with_a_range_writes_its_runs_and_exits_as_they_pass() {
+    // the settings' own servo at all 16 corners: the verdict is the settings' run's
+    let (r, rows) = sim_over(Some(
+        "gain_scale = [1.0, 1.0]\ncurrent_lag = [2e-4, 2e-4]\nencoder_counts = [131072, 131072]\n\
+         friction_scale = [1.0, 1.0]\n",
+    ));
+    let rows = rows.expect("servo_range.csv written");
+    assert_eq!(rows.len(), 16);
+    assert!(rows.iter().all(|l| l.ends_with(",true")), "{rows:?}");
+    assert_eq!(r.code, Some(0), "{}", r.stderr);
+    assert!(
+        r.stdout.contains("PASS over the servo range"),
         "{}",
-        r.stderr
+        r.stdout
     );
+    // doubled gains with 2^13 counts fail somewhere, and the exit says so
+    let (r, rows) = sim_over(Some(
+        "gain_scale = [1.0, 2.0]\nencoder_counts = [8192, 131072]\n",
+    ));
+    let rows = rows.expect("servo_range.csv written");
+    assert!(rows.iter().any(|l| l.ends_with(",false")), "{rows:?}");
+    assert_eq!(r.code, Some(1), "{}", r.stderr);
     assert!(r.stdout.contains("servo range: worst peak"), "{}", r.stdout);
+    // without the option, no servo_range.csv
+    let (r, rows) = sim_over(None);
+    assert_eq!(r.code, Some(0), "{}", r.stderr);
+    assert!(rows.is_none());
 }

@@ -79,14 +79,50 @@ pub fn cases() -> Vec<Case> {
         range_case(
             "sim: servo range low above high",
             &[("r.toml", "gain_scale = [2.0, 0.5]\n")],
-            "invalid setting gain_scale = 2: 0.001 <= low <= high <= 100",
+            "invalid setting gain_scale = 0.5: 0.001 <= low <= high <= 100",
         ),
         range_case(
             "sim: servo range unknown key",
             &[("r.toml", "gains = [1.0, 2.0]\n")],
-            "servo range: unknown field `gains`",
+            "unknown field `gains`, expected one of `gain_scale`",
         ),
         range_case("sim: servo range missing", &[], "r.toml: No such file"),
+        range_case(
+            "sim: servo range high end out of bounds",
+            &[("r.toml", "gain_scale = [1.0, 200.0]\n")],
+            "invalid setting gain_scale = 200: 0.001 <= low <= high <= 100",
+        ),
+        case(
+            "sim: servo range doubles a gain past its largest",
+            "sim",
+            &[
+                "plan.json",
+                "--model",
+                M,
+                "--config",
+                "k.toml",
+                "--out",
+                "run",
+                "--servo-range",
+            ],
+            &[("k.toml", "velocity_kp = [6e4, 6e4, 6e4]\n")],
+            "at the servo range's gains x2, current lag 0.1 ms, 8192 counts/rev, friction x0.8: \
+             invalid setting velocity_kp = 120000",
+        ),
+        case(
+            "sim: servo range refused before planning",
+            "sim",
+            &["--model", M, "--servo-range=r.toml"],
+            &[("r.toml", "gain_scale = [0.0, 1.0]\n")],
+            "invalid setting gain_scale = 0: 0.001 <= low <= high <= 100",
+        ),
+        case(
+            "validate: servo range low above high",
+            "validate",
+            &["line.json", "--model", M, "--servo-range=r.toml"],
+            &[("r.toml", "friction_scale = [1.2, 0.8]\n")],
+            "invalid setting friction_scale = 0.8: 0 <= low <= high <= 100",
+        ),
         case(
             "sim: plan missing",
             "sim",
