@@ -8,7 +8,7 @@ use redundant_plan::path::HandPath;
 use redundant_plan::plan::Plan;
 use redundant_plan::planner::{self, PlannerConfig};
 use redundant_plan::report::progress::SpeedProgress;
-use redundant_plan::report::simfiles::{run_files, write_fig6, write_fig8, write_servo_range};
+use redundant_plan::report::simfiles::{run_files, write_fig6, write_fig8};
 use redundant_plan::sim::arm::SimArm;
 use redundant_plan::sim::config::HarnessConfig;
 use redundant_plan::sim::scenario::{fig6, fig8, Fig6Scenario, Fig8Summary, OverLimit};
@@ -257,13 +257,7 @@ fn simulate(
         }
         None => Vec::new(),
     };
-    let dir = out_dir.write(|tmp| {
-        write_fig8(tmp, (arm, plan), &out, &summary, &[])?;
-        match range {
-            Some(_) => write_servo_range(tmp, arm.joints(), &runs),
-            None => Ok(()),
-        }
-    })?;
+    let dir = out_dir.write(|tmp| write_fig8(tmp, (arm, plan), &out, &summary, (&[], &runs)))?;
     print_fig8(plan, &summary, &dir);
     let nominal = gate(&arm.torque_limit, summary.failure);
     match range {

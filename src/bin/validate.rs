@@ -339,7 +339,10 @@ fn run(cli: &Cli) -> Result<(), Error> {
     // step: a failure before them leaves neither, an interrupt waits for both
     let staged = out.stage(v.plan.to_json()?.as_bytes())?;
     let dir = dir.write_then(
-        |tmp| write_fig8(tmp, (&sim_arm, &v.plan), &v.outcome, &v.summary, &v.trials),
+        |tmp| {
+            let files = (&sim_arm, &v.plan);
+            write_fig8(tmp, files, &v.outcome, &v.summary, (&v.trials, &[]))
+        },
         || staged.commit(),
     )?;
     print_validated(&v, &cli.output, &dir);

@@ -1,5 +1,7 @@
 //! report.html: the one page of a results folder, to open or attach to a review. A pass/fail
-//! banner naming the worst joint, the per-joint table (the numbers of summary.json), the run's
+//! banner naming the worst joint (or, where the settings' servo passes and a servo of a range
+//! does not, the worst of the range), the per-joint table (the numbers of summary.json), the
+//! servos of a range with their peaks, the run's
 //! facts (path, method, speed, margin, model and its SHA-256, servo settings), the figures
 //! inline (SVG: the page needs no network and no script) and links to every file beside it.
 //! Rendered by askama from `templates/report.html`.
@@ -7,6 +9,7 @@
 use crate::error::{io, Error, Result};
 use crate::plan::Plan;
 use crate::sim::scenario::{Fig6Summary, Fig8Summary};
+use crate::sim::servo_range::{peak, worst, Servo};
 use crate::validate::Trial;
 use askama::Template;
 use std::path::Path;
@@ -62,7 +65,10 @@ struct Page<'a> {
     joints: Vec<Row>,
     hand: Vec<Fact>,
     trial_joints: Vec<usize>,
+    trial_range: bool,
     trials: Vec<Row>,
+    servo_joints: Vec<usize>,
+    servos: Vec<Row>,
     facts: Vec<Fact>,
     figures: Vec<Figure>,
     files: Vec<String>,
@@ -239,8 +245,9 @@ fn hand_facts(summary: &Fig8Summary) -> Vec<Fact> {
     ]
 }
 
-/// The rows of the margins `validate` tried, by margin.
-fn trial_rows(trials: &[Trial], joints: usize) -> Vec<Row> {
+/// The rows of the margins `validate` tried, by margin (with `range`, the worst peak over the
+/// servo range last).
+fn trial_rows(trials: &[Trial], joints: usize, range: bool) -> Vec<Row> {
     crate::validate::by_margin(trials)
         .iter()
         .map(|t| {
@@ -252,12 +259,48 @@ fn trial_rows(trials: &[Trial], joints: usize) -> Vec<Row> {
                 Some(r) => cells.extend(r.iter().map(|x| format!("{x:.4}"))),
                 None => cells.extend(vec![String::new(); joints]),
             }
+            if range {
+                cells.push(t.servo_peak.map_or(String::new(), |p| format!("{p:.4}")));
+            }
             Row {
                 flagged: !t.pass,
                 cells,
             }
         })
         .collect()
+}
+
+/// The rows of the servos of a range a plan was run at: the servo, then the peak
+/// |tau| / tau_lim per joint.
+fn servo_rows(servos: &[(Servo, Fig8Summary)]) -> Vec<Row> {
+    servos
+        .iter()
+        .map(|(servo, s)| {
+            let mut cells = vec![servo.to_string()];
+            cells.extend(
+                s.joints
+                    .iter()
+                    .map(|j| format!("{:.4}", j.peak_torque_ratio)),
+            );
+            Row {
+                flagged: !s.pass,
+                cells,
+            }
+        })
+        .collect()
+}
+
+/// The banner over a servo range where the settings' servo passed and some servo of the range
+/// did not: how many fail, the worst and the joint it drives furthest.
+fn range_banner(servos: &[(Servo, Fig8Summary)]) -> Option<String> {
+    let failed = servos.iter().filter(|(_, s)| !s.pass).count();
+    let (servo, s) = worst(servos).filter(|_| failed > 0)?;
+    let (j, r) = peak(s);
+    Some(format!(
+        "FAIL over the servo range: {failed} of {} servos exceed τ_lim; the worst, {servo}, drives joint {} to {r:.4} of it",
+        servos.len(),
+        j + 1
+    ))
 }
 
 /// How far the validated plan's speed lies below the speed planned at the smallest margin
@@ -277,7 +320,7 @@ pub fn write_fig8_page(
     dir: &Path,
     plan: &Plan,
     summary: &Fig8Summary,
-    trials: &[Trial],
+    (trials, servos): (&[Trial], &[(Servo, Fig8Summary)]),
 ) -> Result<()> {
     let ratios: Vec<f64> = summary.joints.iter().map(|j| j.peak_torque_ratio).collect();
     let times: Vec<f64> = summary.joints.iter().map(|j| j.peak_time_s).collect();
@@ -306,19 +349,30 @@ pub fn write_fig8_page(
         )?,
         figure(dir, "hand.svg", "the hand's path, planned and simulated")?,
     ];
+    let n = summary.joints.len();
+    // the settings' servo first; where it passes, the range's verdict
+    let over = range_banner(servos).filter(|_| summary.pass);
+    let trial_range = trials.iter().any(|t| t.servo_peak.is_some());
     let page = Page {
         title: &title,
-        pass: summary.pass,
-        banner: banner(&ratios, Some(&times), summary.pass),
+        pass: summary.pass && over.is_none(),
+        banner: over.unwrap_or_else(|| banner(&ratios, Some(&times), summary.pass)),
         joint_header: JOINT_HEADER.to_vec(),
         joints: joint_rows(summary),
         hand: hand_facts(summary),
         trial_joints: if trials.is_empty() {
             vec![]
         } else {
-            (1..=summary.joints.len()).collect()
+            (1..=n).collect()
         },
-        trials: trial_rows(trials, summary.joints.len()),
+        trial_range,
+        trials: trial_rows(trials, n, trial_range),
+        servo_joints: if servos.is_empty() {
+            vec![]
+        } else {
+            (1..=n).collect()
+        },
+        servos: servo_rows(servos),
         facts,
         figures,
         files: folder_files(dir)?,
@@ -352,7 +406,10 @@ pub fn write_fig6_page(dir: &Path, summary: &Fig6Summary) -> Result<()> {
             relative("Ra estimate: RMS error / range", "ra_rms_rel", summary.ra_rms_rel),
         ],
         trial_joints: vec![],
+        trial_range: false,
         trials: vec![],
+        servo_joints: vec![],
+        servos: vec![],
         facts,
         figures: vec![figure(
             dir,

@@ -7,6 +7,7 @@ use crate::plan::Plan;
 use crate::sim::arm::SimArm;
 use crate::sim::harness::Outcome;
 use crate::sim::scenario::{Fig6Reference, Fig6Summary, Fig8Summary};
+use crate::sim::servo_range::Servo;
 use std::path::Path;
 
 /// Writes a CSV file from a header and rows of numbers (shortest round-trip formatting).
@@ -96,11 +97,7 @@ pub const SERVO_RANGE_FILE: &str = "servo_range.csv";
 /// servo_range.csv: the plan run at every servo of the range, one row each: the servo (gain
 /// factor, current lag in s, encoder counts per revolution, friction factor), the simulated
 /// peak |tau| / tau_lim per joint and whether the gate passed.
-pub fn write_servo_range(
-    dir: &Path,
-    joints: usize,
-    runs: &[(crate::sim::servo_range::Servo, Fig8Summary)],
-) -> Result<()> {
+pub fn write_servo_range(dir: &Path, joints: usize, runs: &[(Servo, Fig8Summary)]) -> Result<()> {
     let mut header: Vec<String> = ["gain_scale", "current_lag_s", "encoder_counts"]
         .map(String::from)
         .to_vec();
@@ -131,13 +128,14 @@ fn f(x: f64) -> String {
 }
 
 /// fig8.csv, hand.csv, summary.json, fig8.svg and hand.svg of a plan run, with the margins
-/// `validate` tried (none from `sim`) curve.csv, and last report.html over all of them.
+/// `validate` tried (none from `sim`) curve.csv, with the servos of a range it was run at (none
+/// without `--servo-range`) servo_range.csv, and last report.html over all of them.
 pub fn write_fig8(
     dir: &Path,
     (arm, plan): (&SimArm, &Plan),
     out: &Outcome,
     summary: &Fig8Summary,
-    trials: &[crate::validate::Trial],
+    (trials, servos): (&[crate::validate::Trial], &[(Servo, Fig8Summary)]),
 ) -> Result<()> {
     fig8_csv(dir, plan, out, summary.config.smoother_half_window)?;
     hand_csv(dir, arm, plan, out)?;
@@ -147,7 +145,10 @@ pub fn write_fig8(
     if !trials.is_empty() {
         write_curve(dir, arm.joints(), trials)?;
     }
-    super::page::write_fig8_page(dir, plan, summary, trials)
+    if !servos.is_empty() {
+        write_servo_range(dir, arm.joints(), servos)?;
+    }
+    super::page::write_fig8_page(dir, plan, summary, (trials, servos))
 }
 
 /// The phase of sample k as written in the plan file ("ramp_in", "path", "ramp_out").

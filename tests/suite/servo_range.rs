@@ -97,9 +97,18 @@ fn the_default_range_on_the_default_plan_is_judged_run_by_run() {
     assert!(runs.iter().all(|(_, s)| peak(s).1 <= peak(w).1));
 }
 
-/// `sim` of the short plan into `out` in a scratch folder holding r.toml with `range` (no
-/// `--servo-range` when None): the run and servo_range.csv's rows (None when not written).
-fn sim_over(range: Option<&str>) -> (common::Run, Option<Vec<String>>) {
+/// What `sim` of the short plan gave: its run, servo_range.csv's rows (None when not written),
+/// report.html's banner class and its servo table's rows.
+struct Over {
+    run: common::Run,
+    rows: Option<Vec<String>>,
+    banner: String,
+    servos: usize,
+}
+
+/// `sim` of the short plan into `run` in a scratch folder holding r.toml with `range` (no
+/// `--servo-range` when None).
+fn sim_over(range: Option<&str>) -> Over {
     let plan = common::short_plan();
     let dir = tempfile::tempdir().unwrap();
     let model = common::model_path();
@@ -117,38 +126,57 @@ fn sim_over(range: Option<&str>) -> (common::Run, Option<Vec<String>>) {
     let a: Vec<&str> = args.iter().map(String::as_str).collect();
     let r = common::run_bin("sim", &a, dir.path());
     let csv = std::fs::read_to_string(dir.path().join("run/servo_range.csv")).ok();
-    (
-        r,
-        csv.map(|t| t.lines().skip(1).map(String::from).collect()),
-    )
+    let page = common::page::read(&dir.path().join("run"));
+    Over {
+        run: r,
+        rows: csv.map(|t| t.lines().skip(1).map(String::from).collect()),
+        banner: common::page::class(&page, "#banner"),
+        servos: common::page::rows(&page, "servos").len(),
+    }
 }
 
 #[test]
 fn sim_with_a_range_writes_its_runs_and_exits_as_they_pass() {
     // the settings' own servo at all 16 corners: the verdict is the settings' run's
-    let (r, rows) = sim_over(Some(
+    let o = sim_over(Some(
         "gain_scale = [1.0, 1.0]\ncurrent_lag = [2e-4, 2e-4]\nencoder_counts = [131072, 131072]\n\
          friction_scale = [1.0, 1.0]\n",
     ));
-    let rows = rows.expect("servo_range.csv written");
+    let rows = o.rows.expect("servo_range.csv written");
     assert_eq!(rows.len(), 16);
     assert!(rows.iter().all(|l| l.ends_with(",true")), "{rows:?}");
-    assert_eq!(r.code, Some(0), "{}", r.stderr);
+    assert_eq!(o.run.code, Some(0), "{}", o.run.stderr);
     assert!(
-        r.stdout.contains("PASS over the servo range"),
+        o.run.stdout.contains("PASS over the servo range"),
         "{}",
-        r.stdout
+        o.run.stdout
     );
-    // doubled gains with 2^13 counts fail somewhere, and the exit says so
-    let (r, rows) = sim_over(Some(
+    assert!(
+        o.banner.contains("pass") && o.servos == 16,
+        "{} {}",
+        o.banner,
+        o.servos
+    );
+    // doubled gains with 2^13 counts fail somewhere: the exit and the page say so
+    let o = sim_over(Some(
         "gain_scale = [1.0, 2.0]\nencoder_counts = [8192, 131072]\n",
     ));
-    let rows = rows.expect("servo_range.csv written");
+    let rows = o.rows.expect("servo_range.csv written");
     assert!(rows.iter().any(|l| l.ends_with(",false")), "{rows:?}");
-    assert_eq!(r.code, Some(1), "{}", r.stderr);
-    assert!(r.stdout.contains("servo range: worst peak"), "{}", r.stdout);
-    // without the option, no servo_range.csv
-    let (r, rows) = sim_over(None);
-    assert_eq!(r.code, Some(0), "{}", r.stderr);
-    assert!(rows.is_none());
+    assert_eq!(o.run.code, Some(1), "{}", o.run.stderr);
+    assert!(
+        o.run.stdout.contains("servo range: worst peak"),
+        "{}",
+        o.run.stdout
+    );
+    assert!(
+        o.banner.contains("fail") && o.servos == 16,
+        "{} {}",
+        o.banner,
+        o.servos
+    );
+    // without the option, no servo_range.csv and no servo table
+    let o = sim_over(None);
+    assert_eq!(o.run.code, Some(0), "{}", o.run.stderr);
+    assert!(o.rows.is_none() && o.servos == 0);
 }

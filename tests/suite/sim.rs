@@ -203,7 +203,7 @@ fn same_plan_and_config_give_byte_identical_files() {
     for d in &dirs {
         std::fs::create_dir_all(d).unwrap();
         let (out, s) = fig8(&m, &SimArm::planar(&arm), p, &HarnessConfig::default()).unwrap();
-        write_fig8(d, (&SimArm::planar(&arm), p), &out, &s, &[]).unwrap();
+        write_fig8(d, (&SimArm::planar(&arm), p), &out, &s, (&[], &[])).unwrap();
     }
     for f in FIG8_FILES {
         let a = std::fs::read(dirs[0].join(f)).unwrap();

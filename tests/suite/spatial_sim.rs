@@ -94,7 +94,7 @@ fn the_iiwa_path_plan_passes_the_gate_at_the_default_margin_with_the_hand_on_the
     // the results folder: 7 joints' columns, the hand in the work frame with z
     let dir = std::env::temp_dir().join(format!("rp-iiwa-sim-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    redundant_plan::report::simfiles::write_fig8(&dir, (&arm, plan), &out, &s, &[]).unwrap();
+    redundant_plan::report::simfiles::write_fig8(&dir, (&arm, plan), &out, &s, (&[], &[])).unwrap();
     let fig8_csv = std::fs::read_to_string(dir.join("fig8.csv")).unwrap();
     assert!(fig8_csv.lines().next().unwrap().contains("tau7_Nm"));
     let hand = std::fs::read_to_string(dir.join("hand.csv")).unwrap();

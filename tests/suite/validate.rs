@@ -120,8 +120,14 @@ fn validated_plan_passes_and_a_slightly_faster_one_does_not() {
     let (_, arm) = common::load();
     let arm = redundant_plan::sim::arm::SimArm::planar(&arm);
     let files = (&arm, &v.plan);
-    redundant_plan::report::simfiles::write_fig8(&dir, files, &v.outcome, &v.summary, &v.trials)
-        .unwrap();
+    redundant_plan::report::simfiles::write_fig8(
+        &dir,
+        files,
+        &v.outcome,
+        &v.summary,
+        (&v.trials, &[]),
+    )
+    .unwrap();
     let text = std::fs::read_to_string(dir.join("curve.csv")).unwrap();
     let p = common::page::read(&dir);
     common::page::links_resolve(&p, &dir);
