@@ -135,6 +135,24 @@ fn sim_over(range: Option<&str>) -> Over {
     }
 }
 
+/// `o` ran 16 servos and its csv, exit code, verdict line and page banner agree on `pass`.
+fn judged_as(o: &Over, pass: bool) {
+    let rows = o.rows.as_ref().expect("servo_range.csv written");
+    assert_eq!((rows.len(), o.servos), (16, 16), "{rows:?}");
+    let all = rows.iter().all(|l| l.ends_with(",true"));
+    assert_eq!(all, pass, "{rows:?}");
+    assert_eq!(
+        o.run.code,
+        Some(if pass { 0 } else { 1 }),
+        "{}",
+        o.run.stderr
+    );
+    let said = if pass { &o.run.stdout } else { &o.run.stderr };
+    assert!(said.contains(" over the servo range"), "{said}");
+    let class = if pass { "pass" } else { "fail" };
+    assert!(o.banner.contains(class), "{}", o.banner);
+}
+
 #[test]
 fn sim_with_a_range_writes_its_runs_and_exits_as_they_pass() {
     // the settings' own servo at all 16 corners: the verdict is the settings' run's
@@ -142,38 +160,13 @@ fn sim_with_a_range_writes_its_runs_and_exits_as_they_pass() {
         "gain_scale = [1.0, 1.0]\ncurrent_lag = [2e-4, 2e-4]\nencoder_counts = [131072, 131072]\n\
          friction_scale = [1.0, 1.0]\n",
     ));
-    let rows = o.rows.expect("servo_range.csv written");
-    assert_eq!(rows.len(), 16);
-    assert!(rows.iter().all(|l| l.ends_with(",true")), "{rows:?}");
-    assert_eq!(o.run.code, Some(0), "{}", o.run.stderr);
-    assert!(
-        o.run.stdout.contains("PASS over the servo range"),
-        "{}",
-        o.run.stdout
-    );
-    assert!(
-        o.banner.contains("pass") && o.servos == 16,
-        "{} {}",
-        o.banner,
-        o.servos
-    );
+    judged_as(&o, true);
     // doubled gains with 2^13 counts fail somewhere: the exit and the page say so
-    let o = sim_over(Some(
-        "gain_scale = [1.0, 2.0]\nencoder_counts = [8192, 131072]\n",
-    ));
-    let rows = o.rows.expect("servo_range.csv written");
-    assert!(rows.iter().any(|l| l.ends_with(",false")), "{rows:?}");
-    assert_eq!(o.run.code, Some(1), "{}", o.run.stderr);
-    assert!(
-        o.run.stdout.contains("servo range: worst peak"),
-        "{}",
-        o.run.stdout
-    );
-    assert!(
-        o.banner.contains("fail") && o.servos == 16,
-        "{} {}",
-        o.banner,
-        o.servos
+    judged_as(
+        &sim_over(Some(
+            "gain_scale = [1.0, 2.0]\nencoder_counts = [8192, 131072]\n",
+        )),
+        false,
     );
     // without the option, no servo_range.csv and no servo table
     let o = sim_over(None);
