@@ -15,7 +15,7 @@ use crate::sim::arm::SimArm;
 use crate::sim::config::HarnessConfig;
 use crate::sim::harness::Outcome;
 use crate::sim::scenario::{fig8, Fig8Summary};
-use crate::sim::servo_range::{peak, run_range, worst, ServoRange};
+use crate::sim::servo_range::{run_range, verdict, ServoRange};
 use serde::Serialize;
 use std::path::Path;
 
@@ -158,9 +158,8 @@ impl Trials<'_> {
         // the range only where the settings' servo passes (a failure there decides the trial)
         let range = match servos {
             Some(r) if summary.pass => {
-                let runs = run_range(model, &self.sim_arm, &p, harness, r)?;
-                let top = worst(&runs).map_or(0.0, |(_, s)| peak(s).1);
-                Some((top, runs.iter().all(|(_, s)| s.pass)))
+                let v = verdict(&run_range(model, &self.sim_arm, &p, harness, r)?);
+                Some((v.worst.map_or(0.0, |w| w.2), v.pass()))
             }
             _ => None,
         };

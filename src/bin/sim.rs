@@ -12,7 +12,7 @@ use redundant_plan::report::simfiles::{run_files, write_fig6, write_fig8};
 use redundant_plan::sim::arm::SimArm;
 use redundant_plan::sim::config::HarnessConfig;
 use redundant_plan::sim::scenario::{fig6, fig8, Fig6Scenario, Fig8Summary, OverLimit};
-use redundant_plan::sim::servo_range::{check_settings, peak, run_range, worst, Servo, ServoRange};
+use redundant_plan::sim::servo_range::{check_settings, run_range, verdict, Servo, ServoRange};
 use redundant_plan::Error;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -277,22 +277,20 @@ fn simulate(
 /// The verdict over the servo range: how many of its runs pass, the worst one (its joint, its
 /// peak and its servo); exit 1 unless every run passes.
 fn range_verdict(runs: &[(Servo, Fig8Summary)]) -> ExitCode {
-    let passed = runs.iter().filter(|(_, s)| s.pass).count();
-    if let Some((servo, s)) = worst(runs) {
-        let (j, ratio) = peak(s);
+    let v = verdict(runs);
+    if let Some((servo, j, ratio)) = v.worst {
         redundant_plan::say!(
             "servo range: worst peak |tau|/tau_lim {ratio:.3} on joint {} at {servo}",
             j + 1
         );
     }
-    if passed == runs.len() {
-        redundant_plan::say!("PASS over the servo range: all {} servos", runs.len());
+    if v.pass() {
+        redundant_plan::say!("PASS over the servo range: all {} servos", v.total);
         ExitCode::SUCCESS
     } else {
         eprintln!(
             "FAIL over the servo range: {} of {} servos exceed tau_lim (servo_range.csv)",
-            runs.len() - passed,
-            runs.len()
+            v.failed, v.total
         );
         ExitCode::from(1)
     }

@@ -9,7 +9,7 @@
 use crate::error::{io, Error, Result};
 use crate::plan::Plan;
 use crate::sim::scenario::{Fig6Summary, Fig8Summary};
-use crate::sim::servo_range::{peak, worst, Servo};
+use crate::sim::servo_range::{verdict, Servo};
 use crate::validate::Trial;
 use askama::Template;
 use std::path::Path;
@@ -293,12 +293,12 @@ fn servo_rows(servos: &[(Servo, Fig8Summary)]) -> Vec<Row> {
 /// The banner over a servo range where the settings' servo passed and some servo of the range
 /// did not: how many fail, the worst and the joint it drives furthest.
 fn range_banner(servos: &[(Servo, Fig8Summary)]) -> Option<String> {
-    let failed = servos.iter().filter(|(_, s)| !s.pass).count();
-    let (servo, s) = worst(servos).filter(|_| failed > 0)?;
-    let (j, r) = peak(s);
+    let v = verdict(servos);
+    let (servo, j, r) = v.worst.filter(|_| !v.pass())?;
     Some(format!(
-        "FAIL over the servo range: {failed} of {} servos exceed τ_lim; the worst, {servo}, drives joint {} to {r:.4} of it",
-        servos.len(),
+        "FAIL over the servo range: {} of {} servos exceed τ_lim; the worst, {servo}, drives joint {} to {r:.4} of it",
+        v.failed,
+        v.total,
         j + 1
     ))
 }

@@ -98,10 +98,14 @@ pub const SERVO_RANGE_FILE: &str = "servo_range.csv";
 /// factor, current lag in s, encoder counts per revolution, friction factor), the simulated
 /// peak |tau| / tau_lim per joint and whether the gate passed.
 pub fn write_servo_range(dir: &Path, joints: usize, runs: &[(Servo, Fig8Summary)]) -> Result<()> {
-    let mut header: Vec<String> = ["gain_scale", "current_lag_s", "encoder_counts"]
-        .map(String::from)
-        .to_vec();
-    header.push("friction_scale".into());
+    let mut header: Vec<String> = [
+        "gain_scale",
+        "current_lag_s",
+        "encoder_counts",
+        "friction_scale",
+    ]
+    .map(String::from)
+    .to_vec();
     header.extend((1..=joints).map(|j| format!("peak_ratio_{j}")));
     header.push("pass".into());
     let rows = runs.iter().map(|(servo, summary)| {

@@ -168,18 +168,19 @@ impl ServoRange {
 pub fn check_settings(range: &ServoRange, arm: &SimArm, config: &HarnessConfig) -> Result<()> {
     range.check()?;
     for servo in range.corners() {
-        settings_of(arm, config, &servo).map_err(|e| Error::ServoRangeSetting {
-            servo: servo.to_string(),
-            source: Box::new(e),
-        })?;
+        settings_of(arm, config, &servo)?;
     }
     Ok(())
 }
 
 /// The harness settings of `servo`, from the settings `config` (its gains filled in for
-/// `arm`), checked.
+/// `arm`), checked (a setting out of its range refused naming the servo).
 fn settings_of(arm: &SimArm, config: &HarnessConfig, servo: &Servo) -> Result<HarnessConfig> {
-    let mut c = config.for_arm(arm)?;
+    let named = |e| Error::ServoRangeSetting {
+        servo: servo.to_string(),
+        source: Box::new(e),
+    };
+    let mut c = config.for_arm(arm).map_err(named)?;
     let scale = |g: &mut Option<Vec<f64>>| {
         if let Some(g) = g {
             g.iter_mut().for_each(|x| *x *= servo.gain_scale);
@@ -189,7 +190,7 @@ fn settings_of(arm: &SimArm, config: &HarnessConfig, servo: &Servo) -> Result<Ha
     scale(&mut c.velocity_ki);
     c.current_lag = servo.current_lag;
     c.encoder_counts = servo.encoder_counts;
-    c.validate()?;
+    c.validate().map_err(named)?;
     Ok(c)
 }
 
@@ -217,7 +218,8 @@ pub fn run_range(
     range: &ServoRange,
 ) -> Result<Vec<(Servo, Fig8Summary)>> {
     use rayon::prelude::*;
-    check_settings(range, arm, config)?;
+    // each servo's settings are checked as it is set up
+    range.check()?;
     range
         .corners()
         .par_iter()
@@ -243,4 +245,35 @@ pub fn peak(summary: &Fig8Summary) -> (usize, f64) {
 pub fn worst(runs: &[(Servo, Fig8Summary)]) -> Option<&(Servo, Fig8Summary)> {
     runs.iter()
         .max_by(|a, b| peak(&a.1).1.total_cmp(&peak(&b.1).1))
+}
+
+/// What the runs over a range say: how many of them exceed tau_lim, of how many, and the worst
+/// one (its servo, the joint it drives furthest, 0-based, and that joint's peak |tau| / tau_lim).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Verdict {
+    /// Runs over tau_lim.
+    pub failed: usize,
+    /// Runs.
+    pub total: usize,
+    /// The run with the largest peak: servo, joint, peak; `None` without runs.
+    pub worst: Option<(Servo, usize, f64)>,
+}
+
+impl Verdict {
+    /// Whether every run passed.
+    pub fn pass(&self) -> bool {
+        self.failed == 0
+    }
+}
+
+/// The [`Verdict`] of `runs`.
+pub fn verdict(runs: &[(Servo, Fig8Summary)]) -> Verdict {
+    Verdict {
+        failed: runs.iter().filter(|(_, s)| !s.pass).count(),
+        total: runs.len(),
+        worst: worst(runs).map(|(servo, s)| {
+            let (j, r) = peak(s);
+            (*servo, j, r)
+        }),
+    }
 }
