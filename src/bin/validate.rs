@@ -56,6 +56,21 @@ struct Cli {
     /// option after the path.
     #[arg(long, value_name = "FILE", num_args = 0..=1, conflicts_with = "methods")]
     servo_range: Option<Option<PathBuf>>,
+    /// Hand acceleration of the trapezoidal ramps in and out, m/s^2 (halved when needed), as
+    /// `plan --ramp-acceleration`: every plan tried uses it.
+    #[arg(long, default_value_t = PlannerConfig::default().search.ramp.acceleration)]
+    ramp_acceleration: f64,
+}
+
+/// The planner settings every plan of this run uses: `method` at the defaults, with the
+/// command line's ramp acceleration (m/s^2).
+fn planner(cli: &Cli, method: Method) -> PlannerConfig {
+    let mut config = PlannerConfig {
+        method,
+        ..PlannerConfig::default()
+    };
+    config.search.ramp.acceleration = cli.ramp_acceleration;
+    config
 }
 
 /// `--methods`: every method on every path in paths/ made for the arm, with the pointwise bound
@@ -94,7 +109,7 @@ fn methods_table(
             continue;
         }
         let (bound, mut here) = bound_row(arm, &path);
-        here.extend(method_rows(model_file, arm, &path));
+        here.extend(method_rows(cli, model_file, arm, &path));
         here.extend(validated_rows(
             cli,
             (model, model_file),
@@ -137,7 +152,12 @@ fn bound_row(arm: &dyn Robot, path: &HandPath) -> (f64, Vec<MethodRow>) {
 }
 
 /// Each method's checked speed on the path (proposed with manual and automatic sections).
-fn method_rows(model_file: &std::path::Path, arm: &dyn Robot, path: &HandPath) -> Vec<MethodRow> {
+fn method_rows(
+    cli: &Cli,
+    model_file: &std::path::Path,
+    arm: &dyn Robot,
+    path: &HandPath,
+) -> Vec<MethodRow> {
     use redundant_plan::planner::SectionMode;
     let variants = [
         ("proposed", Method::Proposed, SectionMode::Manual),
@@ -158,9 +178,8 @@ fn method_rows(model_file: &std::path::Path, arm: &dyn Robot, path: &HandPath) -
         .into_iter()
         .map(|(label, method, sections)| {
             let config = PlannerConfig {
-                method,
                 sections,
-                ..PlannerConfig::default()
+                ..planner(cli, method)
             };
             let t0 = std::time::Instant::now();
             let speed = arm
@@ -189,10 +208,7 @@ fn validated_rows(
         .into_iter()
         .map(|method| {
             let t0 = std::time::Instant::now();
-            let base = PlannerConfig {
-                method,
-                ..PlannerConfig::default()
-            };
+            let base = planner(cli, method);
             let setup = Setup {
                 model,
                 arm,
@@ -259,6 +275,7 @@ fn methods_of(cli: &Cli, model_file: &std::path::Path) -> Result<(), Error> {
     let sim_arm = SimArm::from_model(&model, None)?;
     let harness = harness.for_arm_from(&sim_arm, cli.config.as_deref())?;
     let loaded = redundant_plan::robot::load(&model)?;
+    redundant_plan::planner::check_config(&planner(cli, Method::Optimal))?;
     methods_table(cli, (&model, model_file), loaded.as_ref(), &harness)
 }
 
@@ -311,10 +328,8 @@ fn run(cli: &Cli) -> Result<(), Error> {
     let range = [cli.margins[0], cli.margins[1]];
     let bar = margin_bar(range, cli.resolution);
     let show = |t: &Trial| show_trial(bar.as_ref(), t);
-    let base = PlannerConfig {
-        method: cli.method,
-        ..PlannerConfig::default()
-    };
+    let base = planner(cli, cli.method);
+    redundant_plan::planner::check_config(&base)?;
     // every destination is checked now, not after the search, and none is an input
     let mut read = redundant_plan::plan::run_inputs(&cli.path, &model_file)?;
     read.extend(cli.config.clone());

@@ -253,6 +253,8 @@ fn sets_and_convergence_run_on_the_iiwa() {
         path.to_str().unwrap(),
         "--bins",
         "8",
+        "--ramp-acceleration",
+        "8",
         "--sets",
         "--convergence",
         "-o",

@@ -140,11 +140,11 @@ fn a_four_joint_arm_with_a_task_of_its_own_plans_and_passes_the_check() {
     assert_eq!(robot.chain.dof(), 4);
     let path = HandPath::from_spec(serde_json::from_str(CORNER).unwrap()).unwrap();
     for method in [Method::Optimal, Method::Ra0] {
-        let config = PlannerConfig {
+        let config = common::steep_ramps(PlannerConfig {
             method,
             bins: 16,
             ..PlannerConfig::default()
-        };
+        });
         let (plan, report) = checked_plan_chain(&robot, &path, &config, &file, &Quiet).unwrap();
         assert_eq!(plan.joints(), 4);
         assert!(plan.hand_speed > 0.05, "{}", plan.hand_speed);
@@ -258,11 +258,11 @@ fn the_ur5e_urdf_plans_the_speed_of_its_mjcf_and_needs_its_sidecar() {
         "start": [0.07, -0.06], "heading_deg": 0.0,
         "segments": [{"line": 0.02}, {"arc": {"radius": 0.01, "angle_deg": 90}}, {"line": 0.02}]}"#;
     let path = HandPath::from_json(spec, "corner").unwrap();
-    let config = PlannerConfig {
+    let config = common::steep_ramps(PlannerConfig {
         method: Method::Optimal,
         bins: 16,
         ..PlannerConfig::default()
-    };
+    });
     let speeds: Vec<f64> = both_ur5e()
         .iter()
         .zip(["models/ur5e.xml", "models/ur5e.urdf"])

@@ -158,11 +158,11 @@ fn iiwa_plans_pass_the_mujoco_check_and_a_perturbed_one_fails() {
     let file = common::root().join("models/iiwa14.xml");
     let mut speeds = Vec::new();
     for method in [Method::Optimal, Method::Ra0] {
-        let config = PlannerConfig {
+        let config = common::steep_ramps(PlannerConfig {
             method,
             bins: 16,
             ..PlannerConfig::default()
-        };
+        });
         let (plan, report) = checked_plan_chain(&robot, &path, &config, &file, &Quiet).unwrap();
         assert_eq!(plan.joints(), 7);
         assert!(
@@ -251,10 +251,10 @@ fn the_paper_methods_plan_the_iiwa_and_pass_the_mujoco_check() {
     // samples every 4 ms (the default 1 ms takes 4x as long; the check holds at any dt);
     // measured: 0.3856 m/s for each method and for ra0, as at 1 ms
     let coarse = |method| {
-        let mut c = PlannerConfig {
+        let mut c = common::steep_ramps(PlannerConfig {
             method,
             ..PlannerConfig::default()
-        };
+        });
         c.search.dt = 4e-3;
         c
     };
@@ -344,11 +344,11 @@ fn a_defect_inside_a_1_mm_corner_still_fails_the_mujoco_check() {
     let path = HandPath::from_json(&spec.to_string(), "short tight path").unwrap();
     let (_, robot, _) = setup();
     let file = common::root().join("models/iiwa14.xml");
-    let config = PlannerConfig {
+    let config = common::steep_ramps(PlannerConfig {
         method: redundant_plan::planner::Method::Optimal,
         bins: 16,
         ..PlannerConfig::default()
-    };
+    });
     let (plan, _) = checked_plan_chain(&robot, &path, &config, &file, &Quiet).unwrap();
     // a sample in the middle of the arc (0.02 m to 0.02 + 1.57 mm)
     let k = (0..plan.len())

@@ -291,6 +291,10 @@ fn validate_methods_tables_every_method_on_the_iiwas_paths_and_skips_the_others(
         "0.15",
         "--resolution",
         "0.05",
+        // steep ramps: the corner is 26 mm long, the default ramps would be 90 % of its
+        // samples
+        "--ramp-acceleration",
+        "8",
     ];
     let run = common::run_bin("validate", &args, work);
     assert_eq!(run.code, Some(0), "{}\n{}", run.stdout, run.stderr);

@@ -124,6 +124,20 @@ pub fn cases() -> Vec<Case> {
             "invalid setting friction_scale = 0.8: 0 <= low <= high <= 100",
         ),
         case(
+            "validate: ramp acceleration too small",
+            "validate",
+            &["line.json", "--model", M, "--ramp-acceleration", "1e-300"],
+            &[],
+            "invalid setting ramp acceleration = 1e-300: 0.01 to 1000 m/s^2",
+        ),
+        case(
+            "validate --methods: ramp acceleration too small",
+            "validate",
+            &["--methods", "--model", M, "--ramp-acceleration", "1e-300"],
+            &[],
+            "invalid setting ramp acceleration = 1e-300: 0.01 to 1000 m/s^2",
+        ),
+        case(
             "sim: plan missing",
             "sim",
             &["nope.json", "--model", M, "--out", "run"],

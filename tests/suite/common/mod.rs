@@ -72,6 +72,15 @@ pub fn checked_speed(
     })
 }
 
+/// `config` with ramps of 8 m/s^2 (the default 2 m/s^2 makes the ramps most of a short
+/// corner's samples): for tests of what a plan of a corner shows, not of the defaults.
+pub fn steep_ramps(
+    mut config: redundant_plan::planner::PlannerConfig,
+) -> redundant_plan::planner::PlannerConfig {
+    config.search.ramp.acceleration = 8.0;
+    config
+}
+
 /// What a binary printed and how it exited.
 #[derive(Debug)]
 pub struct Run {
