@@ -6,6 +6,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
+# a build from clean (CI's) gains nothing from incremental compilation and spends time saving
+# its state: without it the test build takes 4:49 of CPU instead of 6:16 (measured from clean)
+export CARGO_INCREMENTAL=0
 cargo fmt --all -- --check
 cargo clippy --all-targets -- -D warnings
 cargo test
