@@ -282,8 +282,9 @@ fn why_not(run: Option<Run>) -> String {
     }
 }
 
-/// The margin range and resolution are usable: resolution > 0, margins in [0, 1), lo < hi.
-fn check_range(range: [f64; 2], resolution: f64) -> Result<()> {
+/// The margin range and resolution are usable: resolution > 0, margins in [0, 1), lo < hi
+/// (an [`Error::Setting`] naming the first that is not).
+pub fn check_range(range: [f64; 2], resolution: f64) -> Result<()> {
     if !(resolution > 0.0 && resolution.is_finite()) {
         return Err(Error::Setting {
             name: "margin resolution",

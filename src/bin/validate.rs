@@ -275,7 +275,9 @@ fn methods_of(cli: &Cli, model_file: &std::path::Path) -> Result<(), Error> {
     let sim_arm = SimArm::from_model(&model, None)?;
     let harness = harness.for_arm_from(&sim_arm, cli.config.as_deref())?;
     let loaded = redundant_plan::robot::load(&model)?;
+    // the settings every row shares, judged before the first row is planned
     redundant_plan::planner::check_config(&planner(cli, Method::Optimal))?;
+    redundant_plan::validate::check_range([cli.margins[0], cli.margins[1]], cli.resolution)?;
     methods_table(cli, (&model, model_file), loaded.as_ref(), &harness)
 }
 

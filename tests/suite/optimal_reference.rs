@@ -64,12 +64,27 @@ const TOLERANCE: f64 = 0.005;
 /// Fractions of the admissible Ra interval [F, G] stepped from each state.
 const FRACTIONS: [f64; 5] = [0.0, 0.25, 0.5, 0.75, 1.0];
 
-/// A corner of the frame: 6 mm, a 5 mm arc through 90 degrees, 6 mm.
+/// A corner of the frame: 6 mm, a 5 mm arc through 90 degrees, 6 mm (with REFERENCE_LEAD set,
+/// that many metres before and after the arc instead).
+///
+/// The 6 mm leads make optimal's ramp-in 0.5 m/s^2 (the arm reconfigures while it speeds up):
+/// 149 of the program's 190 samples, most of its 100 s. With 30 mm leads the ramps stay at
+/// 4 m/s^2 and the program runs in 16 s, but it finds a motion at 0.2998 m/s where optimal
+/// plans 0.2866 at 64 bins and 0.2852 at 128 and 256 (margin 0.1: 4.4 % below a real motion,
+/// the viable sets' shortfall that issue 25 is about, measured with `REFERENCE_LEAD=0.03
+/// REFERENCE_BISECT=1`); so the test keeps the 6 mm corner and that finding is left to the
+/// sets' work.
 fn corner() -> HandPath {
-    let spec = r#"{"name": "corner", "start": [0.25, -0.03], "heading_deg": 0.0,
-        "segments": [{"line": 0.006}, {"arc": {"radius": 0.005, "angle_deg": 90}},
-                     {"line": 0.006}]}"#;
-    HandPath::from_json(spec, "corner").unwrap()
+    let lead: f64 = std::env::var("REFERENCE_LEAD")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(0.006);
+    let spec = format!(
+        r#"{{"name": "corner", "start": [0.25, -0.03], "heading_deg": 0.0,
+        "segments": [{{"line": {lead}}}, {{"arc": {{"radius": 0.005, "angle_deg": 90}}}},
+                     {{"line": {lead}}}]}}"#
+    );
+    HandPath::from_json(&spec, "corner").unwrap()
 }
 
 /// The settings both sides plan with: a coarse sample period (the program is slow).

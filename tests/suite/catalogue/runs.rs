@@ -138,6 +138,13 @@ pub fn cases() -> Vec<Case> {
             "invalid setting ramp acceleration = 1e-300: 0.01 to 1000 m/s^2",
         ),
         case(
+            "validate --methods: margins out of order",
+            "validate",
+            &["--methods", "--model", M, "--margins", "0.15", "0.15"],
+            &[],
+            "invalid setting margins = 0.15: the first (smallest) margin must be below the second",
+        ),
+        case(
             "sim: plan missing",
             "sim",
             &["nope.json", "--model", M, "--out", "run"],
