@@ -328,10 +328,10 @@ fn run(cli: &Cli) -> Result<(), Error> {
         check_settings(r, &sim_arm, &harness)?;
     }
     let range = [cli.margins[0], cli.margins[1]];
-    let bar = margin_bar(range, cli.resolution);
-    let show = |t: &Trial| show_trial(bar.as_ref(), t);
     let base = planner(cli, cli.method);
     redundant_plan::planner::check_config(&base)?;
+    let bar = margin_bar(range, cli.resolution);
+    let show = |t: &Trial| show_trial(bar.as_ref(), t);
     // every destination is checked now, not after the search, and none is an input
     let mut read = redundant_plan::plan::run_inputs(&cli.path, &model_file)?;
     read.extend(cli.config.clone());

@@ -68,17 +68,15 @@ const FRACTIONS: [f64; 5] = [0.0, 0.25, 0.5, 0.75, 1.0];
 /// that many metres before and after the arc instead).
 ///
 /// The 6 mm leads make optimal's ramp-in 0.5 m/s^2 (the arm reconfigures while it speeds up):
-/// 149 of the program's 190 samples, most of its 100 s. With 30 mm leads the ramps stay at
-/// 4 m/s^2 and the program runs in 16 s, but it finds a motion at 0.2998 m/s where optimal
-/// plans 0.2866 at 64 bins and 0.2852 at 128 and 256 (margin 0.1: 4.4 % below a real motion,
-/// the viable sets' shortfall that issue 25 is about, measured with `REFERENCE_LEAD=0.03
-/// REFERENCE_BISECT=1`); so the test keeps the 6 mm corner and that finding is left to the
-/// sets' work.
+/// 149 of the program's 190 samples, most of its 110 s. With 30 mm leads the ramps stay at
+/// 4 m/s^2 and the program runs in 16 s, but optimal falls short of it at margin 0.1
+/// (`REFERENCE_LEAD=0.03 REFERENCE_BISECT=1`, with REFERENCE_DT=0.001 for the default sample
+/// period): at 4 ms samples the program finds a motion at 0.2998 m/s where optimal plans
+/// 0.2866 (64 bins) and 0.2852 (128 and 256), 4.4 % below; at 1 ms it finds 0.3155 m/s where
+/// optimal plans 0.3088, 2.1 % below. That is the viable sets' shortfall issue 25 is about, so
+/// the test keeps the 6 mm corner (where it holds) until the sets are mended.
 fn corner() -> HandPath {
-    let lead: f64 = std::env::var("REFERENCE_LEAD")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(0.006);
+    let lead = setting("REFERENCE_LEAD", 0.006);
     let spec = format!(
         r#"{{"name": "corner", "start": [0.25, -0.03], "heading_deg": 0.0,
         "segments": [{{"line": {lead}}}, {{"arc": {{"radius": 0.005, "angle_deg": 90}}}},
@@ -87,14 +85,25 @@ fn corner() -> HandPath {
     HandPath::from_json(&spec, "corner").unwrap()
 }
 
-/// The settings both sides plan with: a coarse sample period (the program is slow).
+/// The value of environment variable `name` (a number; a value that does not parse stops the
+/// test, so that no measurement is made on another corner than the one asked for), else
+/// `default`.
+fn setting(name: &str, default: f64) -> f64 {
+    std::env::var(name).map_or(default, |v| {
+        v.parse()
+            .unwrap_or_else(|_| panic!("{name} = {v:?} is not a number"))
+    })
+}
+
+/// The settings both sides plan with: a coarse sample period, 4 ms (the program is slow; with
+/// REFERENCE_DT set, that period in seconds).
 fn config(margin: f64) -> PlannerConfig {
     let mut c = PlannerConfig {
         method: Method::Optimal,
         ..PlannerConfig::default()
     };
     c.search.margin = margin;
-    c.search.dt = 0.004;
+    c.search.dt = setting("REFERENCE_DT", 0.004);
     c.search.ramp = RampConfig {
         acceleration: 4.0,
         ..RampConfig::default()

@@ -158,11 +158,11 @@ fn iiwa_plans_pass_the_mujoco_check_and_a_perturbed_one_fails() {
     let file = common::root().join("models/iiwa14.xml");
     let mut speeds = Vec::new();
     for method in [Method::Optimal, Method::Ra0] {
-        let config = common::steep_ramps(PlannerConfig {
+        let config = PlannerConfig {
             method,
             bins: 16,
             ..PlannerConfig::default()
-        });
+        };
         let (plan, report) = checked_plan_chain(&robot, &path, &config, &file, &Quiet).unwrap();
         assert_eq!(plan.joints(), 7);
         assert!(
@@ -251,10 +251,10 @@ fn the_paper_methods_plan_the_iiwa_and_pass_the_mujoco_check() {
     // samples every 4 ms (the default 1 ms takes 4x as long; the check holds at any dt);
     // measured: 0.3856 m/s for each method and for ra0, as at 1 ms
     let coarse = |method| {
-        let mut c = common::steep_ramps(PlannerConfig {
+        let mut c = PlannerConfig {
             method,
             ..PlannerConfig::default()
-        });
+        };
         c.search.dt = 4e-3;
         c
     };

@@ -304,8 +304,8 @@ fn validate_methods_tables_every_method_on_the_iiwas_paths_and_skips_the_others(
         run.stderr
     );
     // every row the corner's, planned (no error), at most the pointwise bound within its Rx
-    // grid's error (a maximum over Rx every 2 degrees: on this corner optimal's 0.3961 m/s
-    // lies 0.02 % above the bound's 0.3960)
+    // grid's error (a maximum over Rx every 2 degrees: on this corner optimal's 0.3961 m/s,
+    // with either ramps, lies 0.02 % above the bound's 0.3960)
     let mut rows = csv::Reader::from_path(work.join("results/methods.csv")).unwrap();
     let mut methods = Vec::new();
     for row in rows.records() {
