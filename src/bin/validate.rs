@@ -62,6 +62,11 @@ struct Cli {
     ramp_acceleration: f64,
 }
 
+/// The margin range searched, [smallest, largest] (clap gives exactly two).
+fn margins(cli: &Cli) -> [f64; 2] {
+    [cli.margins[0], cli.margins[1]]
+}
+
 /// The planner settings every plan of this run uses: `method` at the defaults, with the
 /// command line's ramp acceleration (m/s^2).
 fn planner(cli: &Cli, method: Method) -> PlannerConfig {
@@ -218,12 +223,7 @@ fn validated_rows(
                 harness,
                 servos: None,
             };
-            let v = validate(
-                &setup,
-                [cli.margins[0], cli.margins[1]],
-                cli.resolution,
-                &|_| {},
-            );
+            let v = validate(&setup, margins(cli), cli.resolution, &|_| {});
             let (label, speed) = match v {
                 Ok(v) => (
                     format!(
@@ -277,7 +277,7 @@ fn methods_of(cli: &Cli, model_file: &std::path::Path) -> Result<(), Error> {
     let loaded = redundant_plan::robot::load(&model)?;
     // the settings every row shares, judged before the first row is planned
     redundant_plan::planner::check_config(&planner(cli, Method::Optimal))?;
-    redundant_plan::validate::check_range([cli.margins[0], cli.margins[1]], cli.resolution)?;
+    redundant_plan::validate::check_range(margins(cli), cli.resolution)?;
     methods_table(cli, (&model, model_file), loaded.as_ref(), &harness)
 }
 
@@ -327,7 +327,7 @@ fn run(cli: &Cli) -> Result<(), Error> {
     if let Some(r) = &servos {
         check_settings(r, &sim_arm, &harness)?;
     }
-    let range = [cli.margins[0], cli.margins[1]];
+    let range = margins(cli);
     let base = planner(cli, cli.method);
     redundant_plan::planner::check_config(&base)?;
     let bar = margin_bar(range, cli.resolution);

@@ -68,8 +68,8 @@ fn a_plan_validated_over_a_servo_range_passes_at_each_servo_and_a_faster_one_fai
     };
     let resolution = 0.02;
     let v = validate_frame_over([0.0, 0.3], resolution, Some(&servos)).unwrap();
-    let (model, arm) = common::load();
-    let arm = redundant_plan::sim::arm::SimArm::planar(&arm);
+    let (model, table1) = common::load();
+    let arm = redundant_plan::sim::arm::SimArm::planar(&table1);
     let config = HarnessConfig::default();
     // the validated plan again, at every servo of the range
     let runs = run_range(&model, &arm, &v.plan, &config, &servos).unwrap();
@@ -83,7 +83,6 @@ fn a_plan_validated_over_a_servo_range_passes_at_each_servo_and_a_faster_one_fai
     let mut faster = PlannerConfig::default();
     faster.search.margin = below.margin;
     let path = HandPath::from_file(&common::root().join("paths/frame.json")).unwrap();
-    let (_, table1) = common::load();
     let planned = redundant_plan::robot::table1::plan(&table1, &path, &faster, &Quiet).unwrap();
     let p = planned
         .plan_file(&faster, &common::model_path(), &path)
