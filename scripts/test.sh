@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
-# The test suite as CI runs it: installs what the build needs, checks formatting and lints,
-# then runs every test (test profile built with optimisation, see Cargo.toml): they are one
-# binary (tests/suite/main.rs; the library and the binaries keep no unit tests, so they are
-# built once), so that one pool of test threads keeps both cores busy.
+# The test suite as CI runs it: installs what the build needs, checks formatting, builds the
+# tests, checks the lints, then runs every test (test profile built with optimisation, see
+# Cargo.toml): they are one binary (tests/suite/main.rs; the library and the binaries keep no
+# unit tests, so they are built once), so that one pool of test threads keeps both cores busy.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -10,5 +10,8 @@ bash scripts/setup.sh
 # its state: without it the test build takes 4:49 of CPU instead of 6:16 (measured from clean)
 export CARGO_INCREMENTAL=0
 cargo fmt --all -- --check
-cargo clippy --all-targets -- -D warnings
+# the lints after the test build, in its profile: clippy then reuses its build scripts and
+# proc-macros (38 s instead of 70 s from clean, measured on a clean clone)
+cargo test --no-run
+cargo clippy --all-targets --profile test -- -D warnings
 cargo test
