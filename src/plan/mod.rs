@@ -2,6 +2,7 @@
 //! writes and the simulator reads. Arrays are per sample, sample k at t = k dt.
 
 pub mod check;
+pub mod smoothness;
 
 use crate::error::{Error, Result};
 use crate::output::OutFile;

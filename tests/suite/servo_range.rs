@@ -37,7 +37,7 @@ fn runs_of(range: &ServoRange) -> Vec<(Servo, Fig8Summary)> {
     let (m, arm) = common::load();
     let plan = common::frame_optimal_plan();
     let config = HarnessConfig::default();
-    run_range(&m, &SimArm::planar(&arm), plan, &config, range).unwrap()
+    run_range(&m, &SimArm::planar(&arm), &plan, &config, range).unwrap()
 }
 
 #[test]
@@ -45,7 +45,7 @@ fn a_range_shrunk_to_the_settings_servo_reproduces_the_nominal_run_at_every_corn
     let (m, arm) = common::load();
     let config = HarnessConfig::default();
     let plan = common::frame_optimal_plan();
-    let (_, nominal) = fig8(&m, &SimArm::planar(&arm), plan, &config).unwrap();
+    let (_, nominal) = fig8(&m, &SimArm::planar(&arm), &plan, &config).unwrap();
     let range = ServoRange {
         gain_scale: [1.0, 1.0],
         current_lag: [config.current_lag; 2],

@@ -361,17 +361,42 @@ fn offline_smoother_is_exact_on_quadratics_and_has_no_lag() {
 }
 
 #[test]
-fn the_optimal_plan_on_the_frame_passes_the_gate_at_the_default_margin() {
-    // measured: 0.2831 m/s, simulated peaks 0.957 / 0.963 / 0.899 of tau_lim: the 10 % margin
-    // covers what the servo adds to the faster, longer-saturated optimal motion too
+fn the_default_plan_of_every_shipped_path_passes_the_gate_and_does_not_chatter() {
+    // measured (peak |tau|/tau_lim; the largest torque change between two samples away from
+    // the hand's acceleration jumps): frame 0.2831 m/s, 0.966, 1.51; frame3 0.2365 m/s, 0.980,
+    // 1.35; freeform 0.2726 m/s, 0.979, 1.35. The 10 % margin covers what the servo adds. The
+    // changes away from jumps are switches of Ra between its extremes near the corners, where
+    // the sets are thin; on the straight stretches the motion holds Ra: the beam's roomiest
+    // motion alone changed the torque by over 0.2 tau_lim at 79 samples on the frame, this one
+    // at 58 (none of them on the first 40 mm of the path)
     let (m, arm) = model();
-    let p = common::frame_optimal_plan();
-    let (_, s) = fig8(&m, &SimArm::planar(&arm), p, &HarnessConfig::default()).unwrap();
-    assert!(
-        s.pass,
-        "optimal plan at {} m/s: {:?}",
-        p.hand_speed, s.joints
-    );
+    for name in ["frame", "frame3", "freeform"] {
+        let p = common::shipped_optimal_plan(name);
+        let (_, s) = fig8(&m, &SimArm::planar(&arm), &p, &HarnessConfig::default()).unwrap();
+        assert!(
+            s.pass,
+            "{name}: optimal plan at {} m/s: {:?}",
+            p.hand_speed, s.joints
+        );
+        // the first straight stretch (every shipped path starts with a line of 30 mm or more):
+        // the torque changes smoothly (measured at most 0.164 tau_lim, 0.44 for the roomiest
+        // motion alone)
+        let straight = (1..p.len())
+            .filter(|&k| p.s[k] > 0.002 && p.s[k] < 0.025)
+            .map(|k| torque_change(&p, k, &arm.torque_limit))
+            .fold(0.0f64, f64::max);
+        assert!(straight < 0.2, "{name}: {straight}");
+        // the check reports the largest change away from the jumps, the stretch's among them
+        let steps = common::check(&p).unwrap().torque_steps.unwrap();
+        assert!(steps.away.ratio >= straight, "{name}: {steps:?}");
+    }
+}
+
+/// max_i |tau_k,i - tau_k-1,i| / tau_lim_i.
+fn torque_change(p: &Plan, k: usize, limit: &[f64]) -> f64 {
+    (0..limit.len())
+        .map(|i| (p.tau[k][i] - p.tau[k - 1][i]).abs() / limit[i])
+        .fold(0.0, f64::max)
 }
 
 #[test]

@@ -1,6 +1,6 @@
 //! The harness on the KUKA iiwa (7 joints, a pose task): the hand as the harness measures it
-//! agrees with MuJoCo's site; the shipped path's plan (16 bins) passes the torque gate at the default margin with
-//! the hand on the path; the gate fails when the servo gains make the loop chatter; an arm
+//! agrees with MuJoCo's site; the shipped path's default plan passes the torque gate at the
+//! default margin with the hand on the path and its torques do not chatter; the gate fails when the servo gains make the loop chatter; an arm
 //! without servo gains is refused by name; the results folder has n joints' columns.
 
 use crate::common;
@@ -24,9 +24,8 @@ fn setup() -> (Model, SimArm, HandPath) {
     (model, arm, path)
 }
 
-/// The shipped iiwa path planned by optimal at the default margin (0.1) with 16 bins: the
-/// same 0.3305 m/s as the default 64 bins (measured: 29 s against 84 s, release), to keep CI
-/// within its budget.
+/// The shipped iiwa path planned as `plan paths/iiwa_frame.json` plans it: optimal at the
+/// defaults (64 bins, margin 0.1).
 fn default_plan() -> &'static Plan {
     static P: OnceLock<Plan> = OnceLock::new();
     P.get_or_init(|| {
@@ -37,7 +36,6 @@ fn default_plan() -> &'static Plan {
         // the command line's default method (the library's is the paper's own)
         let config = PlannerConfig {
             method: Method::Optimal,
-            bins: 16,
             ..PlannerConfig::default()
         };
         let file = root.join("models/iiwa14.xml");
@@ -79,6 +77,23 @@ fn the_iiwa_path_plan_passes_the_gate_at_the_default_margin_with_the_hand_on_the
     let (out, s) = fig8(&model, &arm, plan, &HarnessConfig::default()).unwrap();
     assert!(s.pass, "{:?}", s.failure);
     assert_eq!(s.joints.len(), 7);
+    // measured 0.356 tau_lim at 0.3305 m/s (ra0 at the same speed 0.24; the roomiest motion
+    // through the same sets, whose Ra switched between its extremes, failed at 1.067)
+    let peak = s
+        .joints
+        .iter()
+        .map(|j| j.peak_torque_ratio)
+        .fold(0.0, f64::max);
+    assert!(peak < 0.5, "peak {peak} of tau_lim");
+    // Ra held where the sets allow: the planned torque changes by at most 0.107 tau_lim between
+    // two samples away from the hand's acceleration jumps, 0.181 at them (measured; 1.795 for
+    // the roomiest motion)
+    let file = common::root().join("models/iiwa14.xml");
+    let steps = redundant_plan::plan::check::check(plan, &file, None)
+        .unwrap()
+        .torque_steps
+        .unwrap();
+    assert!(steps.away.ratio < 0.2, "{steps:?}");
     // measured 0.25 mm and 0.45 % RMS at 0.3305 m/s (kp = 200 M_jj)
     assert!(s.max_hand_deviation_mm < 0.5, "{}", s.max_hand_deviation_mm);
     assert!(

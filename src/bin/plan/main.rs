@@ -235,6 +235,17 @@ fn print_summary(plan: &Plan, secs: f64, r: &CheckReport, out: &std::path::Path)
         ratio(&r.interval_torque_ratio)
     );
     redundant_plan::say!("  peak |qd|/limit per joint: {}", ratio(&r.velocity_ratio));
+    if let Some(steps) = &r.torque_steps {
+        let (a, j) = (steps.away, steps.at_jumps);
+        redundant_plan::say!(
+            "  largest torque change between samples: {:.3} tau_lim away from the hand's \
+             acceleration jumps (joint {} at s = {:.4} m), {:.3} at them",
+            a.ratio,
+            a.joint,
+            a.s,
+            j.ratio
+        );
+    }
     redundant_plan::say!(
         "  {} samples ({:.3} s with ramps) written to {}",
         plan.len(),

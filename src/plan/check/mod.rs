@@ -14,6 +14,7 @@
 
 mod interval;
 
+use super::smoothness::{torque_steps, TorqueSteps};
 use super::{Phase, Plan};
 use crate::error::{Error, Result};
 use crate::mujoco::{Data, Model, ObjType};
@@ -85,6 +86,10 @@ pub struct CheckReport {
     pub interval_torque_ratio: Vec<f64>,
     /// Peak |qd| / qd_lim per joint (n).
     pub velocity_ratio: Vec<f64>,
+    /// The largest changes of planned torque between two samples, relative to the full
+    /// torque limits, at the hand's acceleration jumps and away from them; `None` where the
+    /// limits are not judged.
+    pub torque_steps: Option<TorqueSteps>,
 }
 
 fn fail(what: &'static str, plan: &Plan, k: usize, detail: String) -> Error {
@@ -212,6 +217,11 @@ fn run(
     let n = model.nv();
     plan.require_joints(n)?;
     let joints = Joints::of(&model, plan.torque_margin, limits)?;
+    let full_limits = if limits {
+        Some(numeric(&model, "torque_limit", n)?)
+    } else {
+        None
+    };
     let site = model
         .name2id(ObjType::Site, "hand")
         .ok_or_else(|| Error::ModelField {
@@ -257,6 +267,9 @@ fn run(
             c.interval(k)?;
         }
     }
+    c.r.torque_steps = full_limits
+        .map(|lim| torque_steps(plan, &lim))
+        .transpose()?;
     Ok(c.r)
 }
 

@@ -1,9 +1,12 @@
 //! The motion extracted forwards from rest with the full stepper, the viable sets aiming it: a
-//! beam search over a few Ra per sample (aimed inside the next sample's viable interval),
-//! keeping the states with the most room inside their own sets, and a depth-first search with
-//! backtracking where the beam empties — the sets are an approximation on a grid and may
-//! promise more than the stepper grants. The last interval is solved to end exactly at rest
-//! (Rv = 0).
+//! beam search over a few Ra per sample (aimed inside the next sample's viable interval, the Ra
+//! of the interval before held where it lands inside), keeping the states with the most room
+//! inside their own sets and, among those with nearly as much room, the smoothest motion (the
+//! least sum of ((Ra_k - Ra_k-1) dt)^2): Ra is held where the sets allow it and switches
+//! between its extremes only where the room needs it, so the torques do not chatter. A
+//! depth-first search with backtracking takes over where the beam empties — the sets are an
+//! approximation on a grid and may promise more than the stepper grants. The last interval is
+//! solved to end exactly at rest (Rv = 0).
 
 use super::grid::{bin_position, bin_rx, lookup, Viability};
 use crate::arm::Elbow;
@@ -22,6 +25,12 @@ const BEAM: usize = 48;
 const RV_SLOTS: usize = 3;
 /// Where inside the next viable interval the candidates aim, as fractions from its low end.
 const AIMS: [f64; 5] = [0.5, 0.25, 0.75, 0.1, 0.9];
+/// The share of the most room in a cell of the beam (branch, Rx bin, Rv slot) a child needs to
+/// be kept there for a smoother motion (least cost) than the roomiest one's. Measured on the
+/// default plans of the five shipped paths (`plan P`, then `sim` of it): at 0.8 every one passes
+/// the gate (iiwa_frame at 0.356 tau_lim against 1.067 for the roomiest child alone); at 0.5
+/// the UR5e's motion is extracted only 1 mm/s lower, at 0.3 the frame fails (1.010).
+const ROOM_KEPT: f64 = 0.8;
 
 /// Start states at rest (Rv = 0) with their branch (the index into `Elbow::BOTH`): per bin
 /// whose viable interval at the first sample holds Rv = 0, ordered by the room it leaves to
@@ -44,13 +53,15 @@ fn starts(v: &Viability) -> Vec<(usize, State)> {
 }
 
 /// The Ra to try from `node`: the AIMS inside the next viable interval at the Rx it reaches,
-/// the natural motion (Ra = 0) when it lands inside, and the admissible extremes G_tau and
-/// F_tau (where the set is thin, only they reach it). None when the next set is empty there.
+/// the natural motion (Ra = 0) and the Ra `held` from the interval before when they land
+/// inside, and the admissible extremes G_tau and F_tau (where the set is thin, only they reach
+/// it). None when the next set is empty there.
 fn candidates<A: ArmModel>(
     st: &Stepper<A>,
     v: &Viability,
     e: usize,
     node: &Node<A::Point>,
+    held: Option<f64>,
 ) -> Vec<Choice> {
     let dt = st.track.dt;
     let r = node.point.state_derivative(0.0);
@@ -66,9 +77,13 @@ fn candidates<A: ArmModel>(
         .iter()
         .map(|f| Choice::Value(ra(target.lo + f * width)))
         .collect();
-    let natural = node.x.rv + dt * r[1];
-    if (target.lo..=target.hi).contains(&natural) {
+    // Rv' at Ra held over the interval, by (10)
+    let lands = |ra: f64| (target.lo..=target.hi).contains(&(node.x.rv + dt * (r[1] + ra)));
+    if lands(0.0) {
         out.push(Choice::Value(0.0));
+    }
+    if let Some(ra) = held.filter(|&ra| ra != 0.0 && lands(ra)) {
+        out.push(Choice::Value(ra));
     }
     out.extend([Choice::Fraction(1.0), Choice::Fraction(0.0)]);
     out
@@ -93,19 +108,19 @@ struct Extracted<P> {
 }
 
 /// One state of the beam: its branch (index into `Elbow::BOTH`), its node, the state of the
-/// previous sample it came from (index into the previous layer) and the Ra it came with.
+/// previous sample it came from (index into the previous layer), the Ra it came with and the
+/// cost of its motion from rest: sum ((Ra_k - Ra_k-1) dt)^2, (rad/s)^2.
 #[derive(Debug, Clone, Copy)]
 struct Kept<P> {
     e: usize,
     node: Node<P>,
     parent: usize,
     ra: f64,
+    cost: f64,
 }
 
-/// A child with its placement ([`placement`]).
+/// A child with its room and slot ([`placement`]).
 type Placed<P> = ((f64, i64), Kept<P>);
-/// The best child per (branch, Rx bin, Rv slot), with its room.
-type Best<P> = std::collections::BTreeMap<(usize, i64, i64), (f64, Kept<P>)>;
 
 /// Where `node` lies in its own viable interval: how far inside (rad/s; -inf outside the set),
 /// the beam keeping the states with the most room, which the sets' approximation errs least
@@ -144,7 +159,7 @@ fn next_layer<A: ArmModel>(
                 to_rest(st, node).into_iter().collect()
             } else {
                 // the candidates of one node share the predictor's configurations
-                let choices = candidates(st, v, kept.e, node);
+                let choices = candidates(st, v, kept.e, node, Some(kept.ra));
                 let predicted = (!choices.is_empty()).then(|| st.predicted(node)).flatten();
                 predicted.map_or_else(Vec::new, |p| {
                     choices
@@ -153,32 +168,58 @@ fn next_layer<A: ArmModel>(
                         .collect()
                 })
             };
+            let dt = st.track.dt;
             steps.into_iter().map(move |s| {
+                // cost + ((Ra - Ra_before) dt)^2: the Rv a change of Ra moves by in one interval
                 let child = Kept {
                     e: kept.e,
                     node: s.next,
                     parent,
                     ra: s.ra,
+                    cost: kept.cost + ((s.ra - kept.ra) * dt).powi(2),
                 };
                 (placement(v, kept.e, &s.next), child)
             })
         })
         .collect();
-    let mut best: Best<A::Point> = Default::default();
-    for ((r, slot), c) in children {
+    kept_per_cell(v, children)
+}
+
+/// Of a layer's children, one per (branch, Rx bin, Rv slot): among those with at least
+/// ROOM_KEPT of the most room there, the smoothest motion (least cost); then the [`BEAM`] with
+/// the most room.
+fn kept_per_cell<P: Copy>(v: &Viability, children: Vec<Placed<P>>) -> Vec<Kept<P>> {
+    use std::collections::BTreeMap;
+    let key = |slot: i64, c: &Kept<P>| {
         let bin = bin_position(c.node.x.rx, v.sets[c.node.k][c.e].len()).floor() as i64;
-        let key = (c.e, bin, slot);
-        if best.get(&key).is_none_or(|(b, _)| r > *b) {
-            best.insert(key, (r, c));
+        (c.e, bin, slot)
+    };
+    let mut most: BTreeMap<(usize, i64, i64), f64> = BTreeMap::new();
+    for ((room, slot), c) in &children {
+        let m = most.entry(key(*slot, c)).or_insert(f64::NEG_INFINITY);
+        *m = m.max(*room);
+    }
+    let mut best: BTreeMap<(usize, i64, i64), (f64, Kept<P>)> = BTreeMap::new();
+    for ((room, slot), c) in children {
+        let k = key(slot, &c);
+        let m = most[&k];
+        // room >= ROOM_KEPT m (m > 0), room >= (2 - ROOM_KEPT) m below (m <= 0)
+        let floor = m - (1.0 - ROOM_KEPT) * m.abs();
+        if room < floor {
+            continue;
+        }
+        if best.get(&k).is_none_or(|(_, b)| c.cost < b.cost) {
+            best.insert(k, (room, c));
         }
     }
-    let mut out: Vec<(f64, Kept<A::Point>)> = best.into_values().collect();
+    let mut out: Vec<(f64, Kept<P>)> = best.into_values().collect();
     out.sort_by(|a, b| b.0.total_cmp(&a.0));
     out.into_iter().take(BEAM).map(|(_, c)| c).collect()
 }
 
-/// The beam search forwards from the rest starts to the end at rest; `None` when the beam
-/// empties (no kept state has a step into the next set).
+/// The beam search forwards from the rest starts to the end at rest, the smoothest motion kept
+/// at the last sample; `None` when the beam empties (no kept state has a step into the next
+/// set).
 fn search<A: ArmModel>(
     steppers: &[Stepper<A>; 2],
     v: &Viability,
@@ -196,6 +237,7 @@ fn search<A: ArmModel>(
                 node,
                 parent: 0,
                 ra: 0.0,
+                cost: 0.0,
             })
         })
         .take(BEAM)
@@ -211,9 +253,10 @@ fn search<A: ArmModel>(
         }
         layers.push(next);
     }
-    // back from the end: the first state kept at the last sample
-    let mut at = 0;
-    let e = layers.last()?.first()?.e;
+    // back from the end: the smoothest motion kept at the last sample
+    let last = layers.last()?;
+    let mut at = (0..last.len()).min_by(|&a, &b| last[a].cost.total_cmp(&last[b].cost))?;
+    let e = last[at].e;
     let mut nodes = Vec::with_capacity(n + 1);
     let mut ras = Vec::with_capacity(n);
     for layer in layers.iter().rev() {
@@ -250,7 +293,7 @@ fn depth_first<A: ArmModel>(
     // per depth: the node, its candidates and the next one to try
     let first = st.node(0, start)?;
     let mut stack: Vec<(Node<A::Point>, Vec<Choice>, usize)> =
-        vec![(first, candidates(st, v, e, &first), 0)];
+        vec![(first, candidates(st, v, e, &first, None), 0)];
     let mut ras: Vec<f64> = Vec::with_capacity(n);
     let (mut deepest, mut jump) = (0, 1);
     while let Some((node, cands, next)) = stack.last_mut() {
@@ -280,7 +323,7 @@ fn depth_first<A: ArmModel>(
         let child = step.next;
         // before the last interval one candidate: it is solved to end at rest
         let child_cands = match child.k + 1 {
-            k if k < n => candidates(st, v, e, &child),
+            k if k < n => candidates(st, v, e, &child, Some(step.ra)),
             k if k == n => vec![Choice::Value(0.0)],
             _ => Vec::new(),
         };

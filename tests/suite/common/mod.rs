@@ -47,29 +47,42 @@ pub fn load() -> (Model, Arm) {
     Arm::from_file(&model_path()).expect("models/arm3.xml loads")
 }
 
-/// Plans `path` with `config`, checks the plan independently, and returns its hand speed, m/s.
-pub fn checked_speed(
+/// Plans `path` with `config` on the Table I arm and checks the plan independently: the plan
+/// file. The suite is one binary: tests asking for the same plan (the frame's optimal at the
+/// defaults is asked for by several) share one planning.
+pub fn checked_plan(
     path: &redundant_plan::path::HandPath,
     config: &redundant_plan::planner::PlannerConfig,
-) -> f64 {
+) -> std::sync::Arc<redundant_plan::plan::Plan> {
+    use redundant_plan::plan::Plan;
     use std::sync::{Arc, Mutex, OnceLock};
-    // the suite is one binary: tests asking for the same plan (the frame's optimal at the
-    // defaults is asked for by several) share one planning
-    static SPEEDS: Mutex<BTreeMap<String, Arc<OnceLock<f64>>>> = Mutex::new(BTreeMap::new());
+    type Plans = BTreeMap<String, Arc<OnceLock<Arc<Plan>>>>;
+    static PLANS: Mutex<Plans> = Mutex::new(BTreeMap::new());
     let key = format!("{:?} {config:?}", path.spec);
-    let cell = SPEEDS
+    let cell = PLANS
         .lock()
         .unwrap_or_else(std::sync::PoisonError::into_inner)
         .entry(key)
         .or_default()
         .clone();
-    *cell.get_or_init(|| {
+    cell.get_or_init(|| {
         let (_, arm) = load();
         let quiet = &redundant_plan::planner::Quiet;
         let planned = redundant_plan::robot::table1::plan(&arm, path, config, quiet).unwrap();
-        redundant_plan::robot::table1::checked_plan(&planned, config, &model_path(), path).unwrap();
-        planned.speed
+        let (plan, _) =
+            redundant_plan::robot::table1::checked_plan(&planned, config, &model_path(), path)
+                .unwrap();
+        Arc::new(plan)
     })
+    .clone()
+}
+
+/// [`checked_plan`]'s hand speed, m/s.
+pub fn checked_speed(
+    path: &redundant_plan::path::HandPath,
+    config: &redundant_plan::planner::PlannerConfig,
+) -> f64 {
+    checked_plan(path, config).hand_speed
 }
 
 /// `config` with ramps of 8 m/s^2 (the default 2 m/s^2 makes the ramps most of a short
@@ -171,23 +184,25 @@ fn line_plan(method: &str) -> PathBuf {
     file
 }
 
-/// The default plan of the default path, as `sim` without arguments makes it: optimal on
-/// paths/frame.json at the default settings (made once).
+/// The default plan of a shipped path of the Table I arm (`paths/{name}.json`), as `plan` and
+/// `sim` without options make it: optimal at the default settings, checked (made once).
 #[allow(dead_code)]
-pub fn frame_optimal_plan() -> &'static redundant_plan::plan::Plan {
-    use redundant_plan::planner::{Method, PlannerConfig, Quiet};
-    static P: std::sync::OnceLock<redundant_plan::plan::Plan> = std::sync::OnceLock::new();
-    P.get_or_init(|| {
-        let (_, arm) = load();
-        let path =
-            redundant_plan::path::HandPath::from_file(&root().join("paths/frame.json")).unwrap();
-        let config = PlannerConfig {
-            method: Method::Optimal,
-            ..PlannerConfig::default()
-        };
-        let planned = redundant_plan::robot::table1::plan(&arm, &path, &config, &Quiet).unwrap();
-        planned.plan_file(&config, &model_path(), &path).unwrap()
-    })
+pub fn shipped_optimal_plan(name: &str) -> std::sync::Arc<redundant_plan::plan::Plan> {
+    use redundant_plan::planner::{Method, PlannerConfig};
+    let path =
+        redundant_plan::path::HandPath::from_file(&root().join(format!("paths/{name}.json")))
+            .unwrap();
+    let config = PlannerConfig {
+        method: Method::Optimal,
+        ..PlannerConfig::default()
+    };
+    checked_plan(&path, &config)
+}
+
+/// The default plan of the default path, as `sim` without arguments makes it.
+#[allow(dead_code)]
+pub fn frame_optimal_plan() -> std::sync::Arc<redundant_plan::plan::Plan> {
+    shipped_optimal_plan("frame")
 }
 
 /// The proposed plan of [`LINE_PATH`] (made once).
