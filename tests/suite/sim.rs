@@ -1,7 +1,7 @@
 //! The simulation-in-the-loop harness: the planner's dynamics agree with MuJoCo along a real
-//! plan, the torque gate passes the default plan (and the optimal one) and can fail, fig6
-//! estimates follow their references, the observer's accuracy on a known trajectory,
-//! determinism, and the CLI.
+//! plan, the torque gate passes the paper's plan and the optimal plan of every shipped path
+//! (which does not chatter on the straight) and can fail, fig6 estimates follow their
+//! references, the observer's accuracy on a known trajectory, determinism, and the CLI.
 
 use crate::common;
 
