@@ -361,7 +361,7 @@ fn offline_smoother_is_exact_on_quadratics_and_has_no_lag() {
 }
 
 #[test]
-fn the_default_plan_of_every_shipped_path_passes_the_gate_and_does_not_chatter() {
+fn the_default_plan_of_every_shipped_table1_path_passes_the_gate_and_holds_ra_on_the_straight() {
     // measured (peak |tau|/tau_lim; the largest torque change between two samples away from
     // the hand's acceleration jumps): frame 0.2831 m/s, 0.966, 1.51; frame3 0.2365 m/s, 0.980,
     // 1.35; freeform 0.2726 m/s, 0.979, 1.35. The 10 % margin covers what the servo adds. The
@@ -388,7 +388,26 @@ fn the_default_plan_of_every_shipped_path_passes_the_gate_and_does_not_chatter()
         assert!(straight < 0.2, "{name}: {straight}");
         // the check reports the largest change away from the jumps, the stretch's among them
         let steps = common::check(&p).unwrap().torque_steps.unwrap();
-        assert!(steps.away.ratio >= straight, "{name}: {steps:?}");
+        let away = steps.away.unwrap();
+        assert!(away.ratio >= straight, "{name}: {steps:?}");
+        // and it lies two samples or more from every jump of the hand's acceleration: the
+        // path's curvature jumps and ends, where the hand starts and stops moving
+        let path = HandPath::from_spec(p.path.clone()).unwrap();
+        let k = (1..p.len()).find(|&k| p.s[k] == away.s && p.s[k] != p.s[k - 1]);
+        let k = k.expect("the largest change is where the hand moves");
+        let moving = |k: usize| p.s[k] != p.s[k - 1];
+        // the first interval that moves and the first at rest after the last that moves
+        let start = (1..p.len()).find(|&k| moving(k)).unwrap();
+        let stop = (1..p.len()).rev().find(|&k| moving(k)).unwrap() + 1;
+        let mut edges = vec![start, stop];
+        for j in path.curvature_jumps().into_iter().chain([0.0, path.length]) {
+            // the first sample at or beyond the jump
+            edges.extend((1..p.len()).find(|&i| p.s[i] >= j && p.s[i - 1] <= j));
+        }
+        assert!(
+            edges.iter().all(|&e| k.abs_diff(e) >= 2),
+            "{name}: {away:?} (sample {k}) next to a jump at {edges:?}"
+        );
     }
 }
 

@@ -78,7 +78,8 @@ fn the_iiwa_path_plan_passes_the_gate_at_the_default_margin_with_the_hand_on_the
     assert!(s.pass, "{:?}", s.failure);
     assert_eq!(s.joints.len(), 7);
     // measured 0.356 tau_lim at 0.3305 m/s (ra0 at the same speed 0.24; the roomiest motion
-    // through the same sets, whose Ra switched between its extremes, failed at 1.067)
+    // through the same sets, whose Ra switched between its extremes, failed at 1.067); the
+    // issue's target, ra0's peak + 0.1 tau_lim, is not met by 0.016
     let peak = s
         .joints
         .iter()
@@ -93,7 +94,7 @@ fn the_iiwa_path_plan_passes_the_gate_at_the_default_margin_with_the_hand_on_the
         .unwrap()
         .torque_steps
         .unwrap();
-    assert!(steps.away.ratio < 0.2, "{steps:?}");
+    assert!(steps.away.unwrap().ratio < 0.2, "{steps:?}");
     // measured 0.25 mm and 0.45 % RMS at 0.3305 m/s (kp = 200 M_jj)
     assert!(s.max_hand_deviation_mm < 0.5, "{}", s.max_hand_deviation_mm);
     assert!(

@@ -236,14 +236,18 @@ fn print_summary(plan: &Plan, secs: f64, r: &CheckReport, out: &std::path::Path)
     );
     redundant_plan::say!("  peak |qd|/limit per joint: {}", ratio(&r.velocity_ratio));
     if let Some(steps) = &r.torque_steps {
-        let (a, j) = (steps.away, steps.at_jumps);
+        let away = steps.away.map_or("none".into(), |a| {
+            format!(
+                "{:.3} tau_lim (joint {} at s = {:.4} m)",
+                a.ratio, a.joint, a.s
+            )
+        });
+        let at = steps
+            .at_jumps
+            .map_or("none".into(), |a| format!("{:.3}", a.ratio));
         redundant_plan::say!(
-            "  largest torque change between samples: {:.3} tau_lim away from the hand's \
-             acceleration jumps (joint {} at s = {:.4} m), {:.3} at them",
-            a.ratio,
-            a.joint,
-            a.s,
-            j.ratio
+            "  largest torque change between samples: {away} away from the hand's acceleration \
+             jumps, {at} at them"
         );
     }
     redundant_plan::say!(

@@ -267,9 +267,7 @@ fn run(
             c.interval(k)?;
         }
     }
-    c.r.torque_steps = full_limits
-        .map(|lim| torque_steps(plan, &lim))
-        .transpose()?;
+    c.r.torque_steps = full_limits.map(|lim| torque_steps(plan, &c.jumps, &lim));
     Ok(c.r)
 }
 

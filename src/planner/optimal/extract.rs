@@ -27,9 +27,10 @@ const RV_SLOTS: usize = 3;
 const AIMS: [f64; 5] = [0.5, 0.25, 0.75, 0.1, 0.9];
 /// The share of the most room in a cell of the beam (branch, Rx bin, Rv slot) a child needs to
 /// be kept there for a smoother motion (least cost) than the roomiest one's. Measured on the
-/// default plans of the five shipped paths (`plan P`, then `sim` of it): at 0.8 every one passes
-/// the gate (iiwa_frame at 0.356 tau_lim against 1.067 for the roomiest child alone); at 0.5
-/// the UR5e's motion is extracted only 1 mm/s lower, at 0.3 the frame fails (1.010).
+/// default plans of frame, frame3, freeform, iiwa_frame and ur5e_frame (`plan P`, then `sim`
+/// of it): at 0.8 every one passes the gate (iiwa_frame at 0.356 tau_lim against 1.067 for the
+/// roomiest child alone; iiwa_tight's 1 mm corners fail either way, 1.123 against 1.193); at
+/// 0.5 the UR5e's motion is extracted only 1 mm/s lower, at 0.3 the frame fails (1.010).
 const ROOM_KEPT: f64 = 0.8;
 
 /// Start states at rest (Rv = 0) with their branch (the index into `Elbow::BOTH`): per bin
@@ -141,8 +142,8 @@ fn placement<P>(v: &Viability, e: usize, node: &Node<P>) -> (f64, i64) {
 }
 
 /// The children of one layer of the beam: every candidate step of every state (the last
-/// interval solved to end at rest), at most one per Rx bin and branch (the most room), the
-/// [`BEAM`] with the most room.
+/// interval solved to end at rest), at most one per branch, Rx bin and Rv slot (the least cost
+/// among those with ROOM_KEPT of the most room there), the [`BEAM`] with the most room.
 fn next_layer<A: ArmModel>(
     steppers: &[Stepper<A>; 2],
     v: &Viability,
@@ -203,12 +204,14 @@ fn kept_per_cell<P: Copy>(v: &Viability, children: Vec<Placed<P>>) -> Vec<Kept<P
     for ((room, slot), c) in children {
         let k = key(slot, &c);
         let m = most[&k];
-        // room >= ROOM_KEPT m (m > 0), room >= (2 - ROOM_KEPT) m below (m <= 0)
-        let floor = m - (1.0 - ROOM_KEPT) * m.abs();
+        // room >= ROOM_KEPT m where the cell has room (m > 0), else the most room itself
+        let floor = if m > 0.0 { ROOM_KEPT * m } else { m };
         if room < floor {
             continue;
         }
-        if best.get(&k).is_none_or(|(_, b)| c.cost < b.cost) {
+        // the least cost, the more room between equal costs
+        let better = |(r, b): &(f64, Kept<P>)| c.cost < b.cost || (c.cost == b.cost && room > *r);
+        if best.get(&k).is_none_or(better) {
             best.insert(k, (room, c));
         }
     }
