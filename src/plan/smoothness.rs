@@ -58,10 +58,13 @@ fn jump_in(plan: &Plan, jumps: &[f64], k: usize) -> bool {
 /// m) and torque limits `limit` (n, N m; the full limits, not the planning ones).
 pub fn torque_steps(plan: &Plan, jumps: &[f64], limit: &[f64]) -> TorqueSteps {
     let n = plan.len();
+    // per interval (k - 1, k), k >= 1, whether it holds a jump (index 0 unused)
+    let jump: Vec<bool> = (0..n).map(|k| k >= 1 && jump_in(plan, jumps, k)).collect();
     let mut steps = TorqueSteps::default();
     for k in 1..n {
-        let near =
-            (k.saturating_sub(1).max(1)..=(k + 1).min(n - 1)).any(|j| jump_in(plan, jumps, j));
+        let near = jump[k.saturating_sub(1).max(1)..=(k + 1).min(n - 1)]
+            .iter()
+            .any(|&j| j);
         for (i, lim) in limit.iter().enumerate() {
             let step = TorqueStep {
                 // |tau_k,i - tau_k-1,i| / tau_lim_i

@@ -195,14 +195,17 @@ fn kept_per_cell<P: Copy>(v: &Viability, children: Vec<Placed<P>>) -> Vec<Kept<P
         let bin = bin_position(c.node.x.rx, v.sets[c.node.k][c.e].len()).floor() as i64;
         (c.e, bin, slot)
     };
+    let keyed: Vec<_> = children
+        .into_iter()
+        .map(|((room, slot), c)| (key(slot, &c), room, c))
+        .collect();
     let mut most: BTreeMap<(usize, i64, i64), f64> = BTreeMap::new();
-    for ((room, slot), c) in &children {
-        let m = most.entry(key(*slot, c)).or_insert(f64::NEG_INFINITY);
+    for (k, room, _) in &keyed {
+        let m = most.entry(*k).or_insert(f64::NEG_INFINITY);
         *m = m.max(*room);
     }
     let mut best: BTreeMap<(usize, i64, i64), (f64, Kept<P>)> = BTreeMap::new();
-    for ((room, slot), c) in children {
-        let k = key(slot, &c);
+    for (k, room, c) in keyed {
         let m = most[&k];
         // room >= ROOM_KEPT m where the cell has room (m > 0), else the most room itself
         let floor = if m > 0.0 { ROOM_KEPT * m } else { m };
