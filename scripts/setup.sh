@@ -2,9 +2,10 @@
 # Installs the Debian packages the build needs when they are missing:
 #   libmujoco-dev  MuJoCo 2.2.2 headers and library (bound with bindgen in build.rs)
 #   libclang-dev   libclang, which bindgen loads to read the headers
+#   python3-venv   the Python package's virtual environment (scripts/python.sh)
 set -euo pipefail
 need=()
-for pkg in libmujoco-dev libclang-dev; do
+for pkg in libmujoco-dev libclang-dev python3-venv; do
   dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q "install ok installed" || need+=("$pkg")
 done
 [ ${#need[@]} -eq 0 ] && exit 0

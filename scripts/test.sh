@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The test suite as CI runs it: installs what the build needs, checks formatting, builds the
-# tests, checks the lints, then runs every test (test profile built with optimisation, see
+# tests, checks the lints (the Python package's crate too), then runs every test (test profile built with optimisation, see
 # Cargo.toml): they are one binary (tests/suite/main.rs; the library and the binaries keep no
 # unit tests, so they are built once), so that one pool of test threads keeps both cores busy.
 set -euo pipefail
@@ -13,5 +13,7 @@ cargo fmt --all -- --check
 # the lints after the test build, in its profile: clippy then reuses its build scripts and
 # proc-macros (38 s instead of 70 s from clean, measured on a clean clone)
 cargo test --no-run
-cargo clippy --all-targets --profile test -- -D warnings
+cargo clippy --workspace --all-targets --profile test -- -D warnings
 cargo test
+# the Python package: pytest on the module built beside the tests' build
+bash scripts/python.sh test

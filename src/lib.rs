@@ -7,6 +7,7 @@
 //! orientation. Other arms with one redundant DOF declare their task, Sigma and start
 //! configuration in their model (`multibody::robot`; docs/arms.md).
 
+pub mod api;
 pub mod arm;
 pub mod cad;
 pub mod error;
@@ -24,7 +25,13 @@ pub mod sim;
 pub mod staging;
 pub mod validate;
 
+pub use api::{checked_plan, read_path, simulate, Simulated};
 pub use error::{exit_code, Error, Refusal, Result};
+pub use path::HandPath;
+pub use plan::Plan;
+pub use planner::{Method, PlannerConfig, Progress, Quiet};
+pub use robot::Robot;
+pub use sim::config::HarnessConfig;
 
 /// `println!` for the commands' report on stdout, where a closed stdout (a pager quit early,
 /// `| head`) is not an error: the line is dropped and the command goes on to its own exit code

@@ -321,6 +321,9 @@ pub enum Error {
         /// Why.
         why: Refusal,
     },
+    /// The caller asked planning to stop ([`crate::planner::Progress::cancelled`]).
+    #[error("interrupted: planning stopped at the caller's request")]
+    Interrupted,
     /// A planner or plan setting is out of range.
     #[error("invalid setting {name} = {}: {reason}", shown(*value))]
     Setting {

@@ -14,6 +14,11 @@ pub trait Progress: Sync {
     /// Called during the work on one speed, every [`ALONG_EVERY`] samples: the stage and the
     /// arc length it has reached, s (m; below 0 and past the path's length on the ramps).
     fn along(&self, _sd: f64, _stage: Stage, _s: f64) {}
+    /// Whether the caller asked planning to stop (a Python caller's Ctrl-C): checked before
+    /// each speed is tried, so planning stops within one speed's work.
+    fn cancelled(&self) -> bool {
+        false
+    }
 }
 
 /// What the work on one speed is doing, for [`Progress::along`].

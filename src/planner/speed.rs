@@ -82,10 +82,17 @@ pub fn fastest_speed<T>(
         stop: Stop::NothingTried,
     };
     let found = fastest(schedule, resolution, &mut |sd| {
+        // once cancelled, no speed is tried: the schedule runs out at once
+        if progress.cancelled() {
+            return None;
+        }
         let r = attempt(sd);
         progress.outcome(sd, r.is_ok(), r.as_ref().err());
         r.map_err(|f| last = f).ok()
     });
+    if progress.cancelled() {
+        return Err(Error::Interrupted);
+    }
     found.map_err(|speed| Error::Infeasible {
         speed,
         s: last.s,

@@ -167,6 +167,9 @@ impl Progress for SetsProgress<'_> {
             self.0.outcome(sd, found, failure);
         }
     }
+    fn cancelled(&self) -> bool {
+        self.0.cancelled()
+    }
 }
 
 /// Speed factor of the steps up from a feasible probe.
@@ -206,6 +209,9 @@ pub fn optimal<A: ArmModel>(
     let (top, sets) = fastest_speed(&schedule, config.resolution, &sets_progress, &mut try_at)?;
     let mut sets = Ok(sets);
     for i in 0..=EXTRACTION_STEPS {
+        if progress.cancelled() {
+            return Err(crate::Error::Interrupted);
+        }
         let sd = top - i as f64 * config.resolution;
         if i > 0 {
             stats.speeds += 1;
@@ -267,6 +273,9 @@ pub fn extracted_below<A: ArmModel>(
     let floor = (EXTRACTION_FLOOR * failed).max(config.lowest_speed);
     let (mut bad, mut sd) = (failed, failed * SHRINK);
     let (mut good, mut found) = loop {
+        if progress.cancelled() {
+            return Err(crate::Error::Interrupted);
+        }
         match attempt(sd) {
             Ok(g) => break (sd, g),
             Err(f) if sd * SHRINK < floor => {
@@ -281,6 +290,9 @@ pub fn extracted_below<A: ArmModel>(
     };
     // bisection between the fastest extracted and the slowest failed speed
     while bad - good > config.resolution {
+        if progress.cancelled() {
+            return Err(crate::Error::Interrupted);
+        }
         let mid = 0.5 * (good + bad);
         match attempt(mid) {
             Ok(g) => (good, found) = (mid, g),

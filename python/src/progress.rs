@@ -1,0 +1,68 @@
+//! The planner's progress reported to a Python callable, and Ctrl-C: long calls run without the
+//! GIL and take it back for a moment at each speed tried, to call the callback and look for a
+//! pending signal; either raising stops planning at the next speed.
+
+use pyo3::prelude::*;
+use redundant_plan::planner::Failure;
+use redundant_plan::Progress;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Mutex;
+
+/// Progress to `callback(event, speed)` (event "trying", "found" or "failed"; speed m/s).
+pub struct PyProgress {
+    callback: Option<Py<PyAny>>,
+    stopped: AtomicBool,
+    raised: Mutex<Option<PyErr>>,
+}
+
+impl PyProgress {
+    /// Progress to `callback` (none: signals only).
+    pub fn new(callback: Option<Py<PyAny>>) -> PyProgress {
+        PyProgress {
+            callback,
+            stopped: AtomicBool::new(false),
+            raised: Mutex::new(None),
+        }
+    }
+
+    /// The exception that stopped planning (the callback's, or `KeyboardInterrupt`), if any.
+    pub fn raised(&self) -> Option<PyErr> {
+        self.raised
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner)
+            .take()
+    }
+
+    /// Calls the callback with the GIL held, after looking for a signal; a raise stops.
+    fn event(&self, event: &str, sd: f64) {
+        if self.stopped.load(Ordering::Relaxed) {
+            return;
+        }
+        let outcome = Python::attach(|py| -> PyResult<()> {
+            py.check_signals()?;
+            if let Some(cb) = &self.callback {
+                cb.call1(py, (event, sd))?;
+            }
+            Ok(())
+        });
+        if let Err(e) = outcome {
+            *self
+                .raised
+                .lock()
+                .unwrap_or_else(std::sync::PoisonError::into_inner) = Some(e);
+            self.stopped.store(true, Ordering::Relaxed);
+        }
+    }
+}
+
+impl Progress for PyProgress {
+    fn speed(&self, sd: f64, _edge_states: usize) {
+        self.event("trying", sd);
+    }
+    fn outcome(&self, sd: f64, found: bool, _failure: Option<&Failure>) {
+        self.event(if found { "found" } else { "failed" }, sd);
+    }
+    fn cancelled(&self) -> bool {
+        self.stopped.load(Ordering::Relaxed)
+    }
+}
