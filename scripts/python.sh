@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The Python package (python/: PyO3, built by maturin) in the project's virtual environment
-# .venv (maturin, numpy and pytest from PyPI; made with Debian's python3-venv, which
+# .venv (numpy and pytest, and maturin to install, from PyPI; made with Debian's python3-venv, which
 # scripts/setup.sh installs):
 #   bash scripts/python.sh install   pip install ./python into .venv (a release build)
 #   bash scripts/python.sh test      the module built in the test profile beside cargo test's
@@ -17,8 +17,10 @@ bash scripts/setup.sh
 if [ ! -x .venv/bin/python ]; then
   /usr/bin/env python3 -m venv .venv
 fi
-.venv/bin/python -m pip install --quiet --disable-pip-version-check \
-  "maturin>=1.7,<2" "numpy>=2" "pytest>=7"
+# the tests build the module with cargo: maturin only to install
+tools=("numpy>=2" "pytest>=7")
+[ "$mode" = install ] && tools+=("maturin>=1.7,<2")
+.venv/bin/python -m pip install --quiet --disable-pip-version-check "${tools[@]}"
 if [ "$mode" = install ]; then
   .venv/bin/python -m pip install --quiet --disable-pip-version-check ./python
   .venv/bin/python -c "import redundant_plan; print('installed', redundant_plan.__file__)"

@@ -26,6 +26,7 @@ use crate::sim::arm::SimArm;
 use crate::sim::config::HarnessConfig;
 use crate::sim::harness::Outcome;
 use crate::sim::scenario::{fig8, Fig8Summary};
+use crate::validate::{Setup, Trial};
 use std::path::{Path, PathBuf};
 
 /// The hand path in `file`: a JSON spec, G-code or DXF (by its extension, as `plan` reads it);
@@ -95,5 +96,61 @@ pub fn simulate(plan: &Plan, model_file: &Path, config: &HarnessConfig) -> Resul
         arm,
         outcome,
         summary,
+    })
+}
+
+/// The fastest plan the harness's servo holds ([`validate`]): the plan, its run, and every
+/// margin tried.
+#[derive(Debug)]
+pub struct ValidatedPlan {
+    /// The fastest plan that passed the gate.
+    pub plan: Plan,
+    /// Its run in the harness.
+    pub run: Simulated,
+    /// Every trial (margin, speed m/s, peaks |tau|/tau_lim, verdict), in the order tried.
+    pub trials: Vec<Trial>,
+}
+
+/// Where a margin search reports: each trial's planning (and whose
+/// [`Progress::cancelled`] stops the search), and each finished trial.
+pub type SearchProgress<'a> = (&'a dyn Progress, &'a dyn Fn(&Trial));
+
+/// The margin search `validate` makes: plans `path` with `base` at margins in `margins` (the
+/// fraction of tau_lim held back, [lo, hi]) bisected to `resolution`, each plan simulated
+/// with `harness`, for the smallest margin whose plan passes the gate; on the arm of
+/// `model_file` (`None`: the path's own). Each trial's planning reports to `progress` (its
+/// [`Progress::cancelled`] stops the search), each finished trial to `on_trial`.
+pub fn validate(
+    path: &HandPath,
+    model_file: Option<&Path>,
+    (base, harness): (&PlannerConfig, &HarnessConfig),
+    (margins, resolution): ([f64; 2], f64),
+    (progress, on_trial): SearchProgress<'_>,
+) -> Result<ValidatedPlan> {
+    let file = path.model_file(model_file);
+    let model = Model::from_xml(&file)?;
+    let robot = crate::robot::load(&model)?;
+    let arm = SimArm::from_model(&model, path.spec.frame)?;
+    let harness = harness.for_arm(&arm)?;
+    check_config(base)?;
+    let setup = Setup {
+        model: &model,
+        arm: robot.as_ref(),
+        model_file: &file,
+        path,
+        base,
+        harness: &harness,
+        servos: None,
+        planning: progress,
+    };
+    let v = crate::validate::validate(&setup, margins, resolution, on_trial)?;
+    Ok(ValidatedPlan {
+        plan: v.plan,
+        run: Simulated {
+            arm,
+            outcome: v.outcome,
+            summary: v.summary,
+        },
+        trials: v.trials,
     })
 }

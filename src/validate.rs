@@ -9,7 +9,7 @@ use crate::path::HandPath;
 use crate::plan::Plan;
 use crate::planner::speed::{fastest, Schedule};
 use crate::planner::PlannerConfig;
-use crate::planner::Quiet;
+use crate::planner::Progress;
 use crate::robot::Robot;
 use crate::sim::arm::SimArm;
 use crate::sim::config::HarnessConfig;
@@ -104,6 +104,9 @@ pub struct Setup<'a> {
     pub harness: &'a HarnessConfig,
     /// A range of servos every trial must pass at too (None: the settings' servo alone).
     pub servos: Option<&'a ServoRange>,
+    /// Where each trial's planning reports the speeds it tries; its
+    /// [`Progress::cancelled`] stops the search ([`Error::Interrupted`]).
+    pub planning: &'a dyn Progress,
 }
 
 /// What every margin trial shares, and the trials so far.
@@ -146,10 +149,11 @@ impl Trials<'_> {
             base,
             harness,
             servos,
+            planning,
         } = self.setup;
         let mut config = *base;
         config.search.margin = margin;
-        let p = match arm.checked_plan(path, &config, model_file, &Quiet) {
+        let p = match arm.checked_plan(path, &config, model_file, planning) {
             Ok((p, _)) => p,
             Err(Error::Infeasible { .. }) => return Ok(None),
             Err(e) => return Err(e),
@@ -221,6 +225,9 @@ pub fn validate(
     if let Some(e) = error {
         return Err(e);
     }
+    if setup.planning.cancelled() {
+        return Err(Error::Interrupted);
+    }
     if found.is_err() {
         return Err(Error::Unvalidated {
             margin: hi,
@@ -233,6 +240,9 @@ pub fn validate(
         // best effort: an error here leaves the passing plan already found
         if let Some(b) = trials.at(m).unwrap_or(None).filter(Run::pass) {
             keep(&mut best, b);
+        }
+        if setup.planning.cancelled() {
+            return Err(Error::Interrupted);
         }
     }
     let Run {

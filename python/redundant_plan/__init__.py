@@ -11,7 +11,7 @@ independently against MuJoCo, and run it in the MuJoCo harness.
 Units are SI (m, s, rad, N m); every per-sample table is a float64 numpy array with one row
 per sample."""
 
-from ._native import Path, Plan, Robot, Run, plan, simulate
+from ._native import Path, Plan, Robot, Run, Validated, plan, simulate, validate
 from .errors import (
     CheckError,
     InfeasibleError,
@@ -29,8 +29,10 @@ __all__ = [
     "Plan",
     "Robot",
     "Run",
+    "Validated",
     "plan",
     "simulate",
+    "validate",
     "RedundantPlanError",
     "InputError",
     "ModelError",

@@ -10,7 +10,7 @@ import numpy.typing as npt
 Array1 = npt.NDArray[np.float64]
 Array2 = npt.NDArray[np.float64]
 FilePath = str | PathLike[str]
-Progress = Callable[[Literal["trying", "found", "failed"], float], object]
+Progress = Callable[[Literal["trying", "found", "failed", "trial"], float], object]
 
 class Robot:
     @staticmethod
@@ -94,6 +94,15 @@ class Run:
     def tau(self) -> Array2: ...
     def report(self, folder: FilePath) -> str: ...
 
+class Validated:
+    @property
+    def plan(self) -> Plan: ...
+    @property
+    def run(self) -> Run: ...
+    @property
+    def trials(self) -> list[dict[str, Any]]: ...
+    def curve(self) -> tuple[Array1, Array1, list[bool]]: ...
+
 def plan(
     path: Path,
     robot: Robot | None = None,
@@ -107,3 +116,13 @@ def plan(
 def simulate(
     plan: Plan, *, model: FilePath | None = None, config: FilePath | None = None
 ) -> Run: ...
+def validate(
+    path: Path,
+    robot: Robot | None = None,
+    *,
+    method: Literal["optimal", "proposed", "previous", "ra0"] = "optimal",
+    margins: tuple[float, float] = (0.0, 0.3),
+    resolution: float = 0.005,
+    config: FilePath | None = None,
+    progress: Callable[[str, float], object] | None = None,
+) -> Validated: ...

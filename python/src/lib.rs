@@ -18,7 +18,9 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<plan::Path>()?;
     m.add_class::<plan::Plan>()?;
     m.add_class::<sim::Run>()?;
+    m.add_class::<sim::Validated>()?;
     m.add_function(wrap_pyfunction!(plan::plan, m)?)?;
     m.add_function(wrap_pyfunction!(sim::simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(sim::validate, m)?)?;
     Ok(())
 }

@@ -15,7 +15,7 @@ use std::path::{Path as FsPath, PathBuf};
 /// An arm with one redundant DOF, read from its model (MJCF, or URDF with its sidecar).
 #[pyclass(module = "redundant_plan", frozen)]
 pub struct Robot {
-    file: PathBuf,
+    pub(crate) file: PathBuf,
     joints: usize,
     task: String,
 }
@@ -109,7 +109,7 @@ impl Path {
 }
 
 /// The method of a name ("optimal", "proposed", "previous", "ra0").
-fn method_of(name: &str) -> PyResult<Method> {
+pub(crate) fn method_of(name: &str) -> PyResult<Method> {
     let all = [
         Method::Optimal,
         Method::Proposed,
@@ -133,6 +133,15 @@ pub struct Plan {
 }
 
 impl Plan {
+    /// A plan just made (its check's report, when one was made).
+    pub(crate) fn planned(inner: redundant_plan::Plan, report: Option<CheckReport>) -> Plan {
+        Plan {
+            inner,
+            file: None,
+            report,
+        }
+    }
+
     /// The model file the plan was made for (`given`, else found from its file, else from the
     /// working folder).
     pub(crate) fn model_file(&self, py: Python<'_>, given: Option<&FsPath>) -> PyResult<PathBuf> {
@@ -309,9 +318,5 @@ pub fn plan(
         return Err(raised);
     }
     let (inner, report) = planned.py_err(py)?;
-    Ok(Plan {
-        inner,
-        file: None,
-        report: Some(report),
-    })
+    Ok(Plan::planned(inner, Some(report)))
 }

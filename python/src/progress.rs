@@ -33,6 +33,11 @@ impl PyProgress {
             .take()
     }
 
+    /// Reports a finished margin trial (event "trial", its margin).
+    pub fn trial(&self, margin: f64) {
+        self.event("trial", margin);
+    }
+
     /// Calls the callback with the GIL held, after looking for a signal; a raise stops.
     fn event(&self, event: &str, sd: f64) {
         if self.stopped.load(Ordering::Relaxed) {

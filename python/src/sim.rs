@@ -4,9 +4,10 @@
 use crate::arrays::{column, dict, table};
 use crate::errors::IntoPy;
 use crate::plan::Plan;
+use crate::progress::PyProgress;
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
-use redundant_plan::{HarnessConfig, Simulated};
+use redundant_plan::{HarnessConfig, PlannerConfig, Simulated};
 use std::path::PathBuf;
 
 /// One run of a plan in the harness.
@@ -116,5 +117,107 @@ pub fn simulate(
     Ok(Run {
         run,
         plan: plan.inner.clone(),
+    })
+}
+
+/// The fastest plan the harness's servo holds, and the margin search that found it.
+#[pyclass(module = "redundant_plan", frozen)]
+pub struct Validated {
+    plan: Py<Plan>,
+    run: Py<Run>,
+    trials: Vec<redundant_plan::validate::Trial>,
+}
+
+#[pymethods]
+impl Validated {
+    /// The fastest plan that passed the gate.
+    #[getter]
+    fn plan(&self, py: Python<'_>) -> Py<Plan> {
+        self.plan.clone_ref(py)
+    }
+    /// Its run in the harness.
+    #[getter]
+    fn run(&self, py: Python<'_>) -> Py<Run> {
+        self.run.clone_ref(py)
+    }
+    /// Every trial in the order tried: dicts of margin, speed (m/s, None where nothing was
+    /// feasible), peak_torque_ratio (per joint) and pass.
+    #[getter]
+    fn trials<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        dict(py, &self.trials)
+    }
+    /// The margin curve, by margin: (margins, speeds m/s (NaN where none was feasible),
+    /// passed) as three arrays.
+    #[allow(clippy::type_complexity)]
+    fn curve<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> (
+        Bound<'py, PyArray1<f64>>,
+        Bound<'py, PyArray1<f64>>,
+        Vec<bool>,
+    ) {
+        let sorted = redundant_plan::validate::by_margin(&self.trials);
+        let margins: Vec<f64> = sorted.iter().map(|t| t.margin).collect();
+        let speeds: Vec<f64> = sorted.iter().map(|t| t.speed.unwrap_or(f64::NAN)).collect();
+        let passed = sorted.iter().map(|t| t.pass).collect();
+        (column(py, &margins), column(py, &speeds), passed)
+    }
+}
+
+/// The fastest speed the simulated servo holds, as `validate` finds it: plans `path` with
+/// `method` at margins in [margins[0], margins[1]] bisected to `resolution`, simulating each
+/// plan (harness settings in TOML file `config`, default the built-in ones), for the smallest
+/// margin whose plan passes the gate. Runs without the GIL; `progress(event, value)` gets the
+/// planner's events (speed m/s) and ("trial", margin) after each trial; Ctrl-C or a raise in it
+/// stops the search.
+#[pyfunction]
+#[pyo3(signature = (path, robot=None, *, method="optimal", margins=(0.0, 0.3), resolution=0.005, config=None, progress=None))]
+#[allow(clippy::too_many_arguments)]
+pub fn validate(
+    py: Python<'_>,
+    path: &crate::plan::Path,
+    robot: Option<&crate::plan::Robot>,
+    method: &str,
+    margins: (f64, f64),
+    resolution: f64,
+    config: Option<PathBuf>,
+    progress: Option<Py<PyAny>>,
+) -> PyResult<Validated> {
+    let base = PlannerConfig {
+        method: crate::plan::method_of(method)?,
+        ..PlannerConfig::default()
+    };
+    let harness = match &config {
+        Some(f) => HarnessConfig::from_file(f).py_err(py)?,
+        None => HarnessConfig::default(),
+    };
+    let model = robot.map(|r| r.file.clone());
+    let watch = PyProgress::new(progress);
+    let on_trial = |t: &redundant_plan::validate::Trial| watch.trial(t.margin);
+    let found = py.detach(|| {
+        redundant_plan::validate(
+            &path.inner,
+            model.as_deref(),
+            (&base, &harness),
+            ([margins.0, margins.1], resolution),
+            (&watch, &on_trial),
+        )
+    });
+    if let Some(raised) = watch.raised() {
+        return Err(raised);
+    }
+    let v = found.py_err(py)?;
+    let plan = Plan::planned(v.plan.clone(), None);
+    Ok(Validated {
+        plan: Py::new(py, plan)?,
+        run: Py::new(
+            py,
+            Run {
+                run: v.run,
+                plan: v.plan,
+            },
+        )?,
+        trials: v.trials,
     })
 }

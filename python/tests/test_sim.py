@@ -1,6 +1,8 @@
 """Simulating a plan from Python: the gate's verdict, the recorded arrays and the report folder
 `sim` writes."""
 
+import json
+
 import numpy as np
 
 import redundant_plan as rp
@@ -27,3 +29,27 @@ def test_a_faster_plan_than_the_servo_holds_fails_the_gate():
     run = rp.simulate(plan)
     assert not run.passed
     assert run.failure["joint"] in {1, 2, 3} and run.peaks.max() > 1.0
+
+
+def corner(line=0.006):
+    """A corner of the frame: `line` m, a 5 mm arc through 90 degrees, `line` m (the Table I
+    arm)."""
+    return rp.Path.from_json(json.dumps({
+        "name": "corner", "start": [0.25, -0.03], "heading_deg": 0.0,
+        "segments": [{"line": line}, {"arc": {"radius": 0.005, "angle_deg": 90}}, {"line": line}],
+    }))
+
+
+def test_validate_finds_the_smallest_passing_margin_and_its_curve():
+    trials = []
+    v = rp.validate(corner(), margins=(0.0, 0.2), resolution=0.1,
+                    progress=lambda e, x: e == "trial" and trials.append(x))
+    assert v.run.passed and v.plan.method == "optimal"
+    margins, speeds, passed = v.curve()
+    assert list(margins) == sorted(trials) and len(v.trials) == len(trials)
+    # the plan validated is the fastest passing trial; every faster trial failed
+    best = max(s for s, p in zip(speeds, passed) if p)
+    assert v.plan.hand_speed == best
+    assert all(not p for s, p in zip(speeds, passed) if s > best)
+    # the largest margin is tried first, and plans no faster than the smallest
+    assert trials[0] == 0.2 and speeds[-1] <= speeds[0] + 1e-3

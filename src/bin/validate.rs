@@ -222,6 +222,7 @@ fn validated_rows(
                 base: &base,
                 harness,
                 servos: None,
+                planning: &redundant_plan::planner::Quiet,
             };
             let v = validate(&setup, margins(cli), cli.resolution, &|_| {});
             let (label, speed) = match v {
@@ -346,6 +347,7 @@ fn run(cli: &Cli) -> Result<(), Error> {
         base: &base,
         harness: &harness,
         servos: servos.as_ref(),
+        planning: &redundant_plan::planner::Quiet,
     };
     let v = validate(&setup, range, cli.resolution, &show);
     if let Some(b) = &bar {

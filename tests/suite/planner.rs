@@ -411,3 +411,44 @@ fn settings_out_of_range_are_errors_before_any_planning() {
         assert!(err.contains(want), "{err}");
     }
 }
+
+/// Cancels after `after` speeds were tried, counting them.
+struct CancelAfter {
+    after: usize,
+    tried: std::sync::atomic::AtomicUsize,
+}
+
+impl redundant_plan::Progress for CancelAfter {
+    fn speed(&self, _sd: f64, _edge_states: usize) {
+        self.tried
+            .fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    }
+    fn cancelled(&self) -> bool {
+        self.tried.load(std::sync::atomic::Ordering::Relaxed) >= self.after
+    }
+}
+
+#[test]
+fn a_cancelled_progress_stops_every_method_at_the_next_speed() {
+    // through the library's front door, as the Python package calls it
+    let path = redundant_plan::read_path(&common::root().join("paths/frame.json"), None).unwrap();
+    for method in [Method::Optimal, Method::Proposed, Method::Ra0] {
+        let progress = CancelAfter {
+            after: 1,
+            tried: 0.into(),
+        };
+        let config = PlannerConfig {
+            method,
+            ..PlannerConfig::default()
+        };
+        let model = common::root().join("models/arm3.xml");
+        let r = redundant_plan::checked_plan(&path, Some(&model), &config, &progress);
+        assert!(
+            matches!(r, Err(redundant_plan::Error::Interrupted)),
+            "{method:?}: {:?}",
+            r.map(|(p, _)| p.hand_speed)
+        );
+        // the first speed only: none after the cancel
+        assert_eq!(progress.tried.into_inner(), 1, "{method:?}");
+    }
+}

@@ -32,6 +32,7 @@ fn validate_frame_over(
         base: &PlannerConfig::default(),
         harness: &HarnessConfig::default(),
         servos,
+        planning: &redundant_plan::Quiet,
     };
     validate(&setup, range, resolution, &|_| {})
 }
