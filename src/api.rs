@@ -3,12 +3,13 @@
 //! below depends on it.
 //!
 //! ```no_run
-//! use redundant_plan::{checked_plan, read_path, simulate, HarnessConfig, PlannerConfig, Quiet};
+//! use redundant_plan::{checked_plan, read_path, simulate, HarnessConfig, Method, PlannerConfig, Quiet};
 //! use std::path::Path;
 //!
 //! let path = read_path(Path::new("paths/frame.json"), None)?;
-//! // the path's own model (models/arm3.xml), the default method (optimal) and margin (0.1)
-//! let (plan, report) = checked_plan(&path, None, &PlannerConfig::default(), &Quiet)?;
+//! // the path's own model (models/arm3.xml), the command line's method and margin (0.1)
+//! let config = PlannerConfig { method: Method::Optimal, ..PlannerConfig::default() };
+//! let (plan, report) = checked_plan(&path, None, &config, &Quiet)?;
 //! println!("{:.4} m/s, peak |tau|/limit {:?}", plan.hand_speed, report.torque_ratio);
 //! let run = simulate(&plan, &plan.locate_model(Path::new("plan.json"), None)?, &HarnessConfig::default())?;
 //! assert!(run.summary.pass);
@@ -99,7 +100,7 @@ pub fn simulate(plan: &Plan, model_file: &Path, config: &HarnessConfig) -> Resul
     })
 }
 
-/// The fastest plan the harness's servo holds ([`validate`]): the plan, its run, and every
+/// The fastest plan the harness's servo holds ([`validate_path`]): the plan, its run, and every
 /// margin tried.
 #[derive(Debug)]
 pub struct ValidatedPlan {
@@ -120,7 +121,7 @@ pub type SearchProgress<'a> = (&'a dyn Progress, &'a dyn Fn(&Trial));
 /// with `harness`, for the smallest margin whose plan passes the gate; on the arm of
 /// `model_file` (`None`: the path's own). Each trial's planning reports to `progress` (its
 /// [`Progress::cancelled`] stops the search), each finished trial to `on_trial`.
-pub fn validate(
+pub fn validate_path(
     path: &HandPath,
     model_file: Option<&Path>,
     (base, harness): (&PlannerConfig, &HarnessConfig),

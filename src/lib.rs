@@ -25,7 +25,7 @@ pub mod sim;
 pub mod staging;
 pub mod validate;
 
-pub use api::{checked_plan, read_path, simulate, validate, Simulated, ValidatedPlan};
+pub use api::{checked_plan, read_path, simulate, validate_path, Simulated, ValidatedPlan};
 pub use error::{exit_code, Error, Refusal, Result};
 pub use path::HandPath;
 pub use plan::Plan;

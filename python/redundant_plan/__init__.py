@@ -17,11 +17,14 @@ from .errors import (
     InfeasibleError,
     InputError,
     ModelError,
-    OutputError,
+    FileError,
     PathError,
     PlanFileError,
+    PlanningError,
     RedundantPlanError,
     SettingError,
+    SimulationError,
+    UnvalidatedError,
 )
 
 __all__ = [
@@ -41,5 +44,8 @@ __all__ = [
     "PlanFileError",
     "InfeasibleError",
     "CheckError",
-    "OutputError",
+    "FileError",
+    "UnvalidatedError",
+    "PlanningError",
+    "SimulationError",
 ]

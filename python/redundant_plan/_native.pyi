@@ -2,6 +2,7 @@
 
 from collections.abc import Callable
 from os import PathLike
+from pathlib import Path as FsPath
 from typing import Any, Literal
 
 import numpy as np
@@ -16,7 +17,7 @@ class Robot:
     @staticmethod
     def from_file(file: FilePath) -> Robot: ...
     @property
-    def file(self) -> str: ...
+    def file(self) -> FsPath: ...
     @property
     def joints(self) -> int: ...
     @property
@@ -28,12 +29,30 @@ class Path:
     def from_file(file: FilePath, fillet: float | None = None) -> Path: ...
     @staticmethod
     def from_json(text: str) -> Path: ...
+    @staticmethod
+    def from_pieces(
+        pieces: list[
+            tuple[Literal["line"], tuple[float, float], tuple[float, float]]
+            | tuple[
+                Literal["arc"],
+                tuple[float, float],
+                tuple[float, float],
+                tuple[float, float],
+                bool,
+            ]
+        ],
+        *,
+        name: str = "path",
+        fillet: float | None = None,
+        model: str | None = None,
+        frame: tuple[tuple[float, float, float], tuple[float, float, float]] | None = None,
+    ) -> Path: ...
     @property
     def name(self) -> str | None: ...
     @property
     def length(self) -> float: ...
     @property
-    def model(self) -> str: ...
+    def model(self) -> FsPath: ...
 
 class Plan:
     @staticmethod
@@ -43,6 +62,8 @@ class Plan:
     def check(self, model: FilePath | None = None) -> dict[str, Any]: ...
     @property
     def planned_check(self) -> dict[str, Any] | None: ...
+    @property
+    def binding(self) -> tuple[Literal["torque", "velocity"], int, float] | None: ...
     @property
     def hand_speed(self) -> float: ...
     @property
@@ -92,7 +113,7 @@ class Run:
     def qd(self) -> Array2: ...
     @property
     def tau(self) -> Array2: ...
-    def report(self, folder: FilePath) -> str: ...
+    def report(self, folder: FilePath) -> FsPath: ...
 
 class Validated:
     @property

@@ -17,8 +17,17 @@ class RedundantPlanError(Exception):
         self.message = message
         self.kind = kind
         self.file = file
+        self.fields = dict(fields)
         for name, value in fields.items():
             setattr(self, name, value)
+
+    def __reduce__(self):
+        # picklable (an error raised in a worker process reaches the parent whole)
+        return (_rebuild, (type(self), self.message, self.kind, self.file, self.fields))
+
+
+def _rebuild(cls, message, kind, file, fields):
+    return cls(message, kind=kind, file=file, **fields)
 
 
 class InputError(RedundantPlanError, ValueError):
@@ -49,13 +58,17 @@ class InfeasibleError(RedundantPlanError):
     """No motion keeps the limits at any speed down to ``speed`` (m/s).
 
     ``s`` (m) is where the deepest attempt stopped, ``stop`` why, ``limit`` what bound there
-    ("torque", "velocity", "workspace" or None) and ``joints`` the joints it names (from 1)."""
+    ("torque", "velocity", "workspace" or None: optimal's empty viable set names none) and
+    ``joints`` the joints it names (from 1): for a torque limit ``lower_joint`` sets the lower
+    bound of the admissible Ra, ``upper_joint`` the upper one."""
 
     speed: float
     s: float
     stop: str
     limit: str | None
     joints: list[int]
+    lower_joint: int | None
+    upper_joint: int | None
 
 
 class CheckError(RedundantPlanError):
@@ -67,5 +80,18 @@ class CheckError(RedundantPlanError):
     detail: str
 
 
-class OutputError(RedundantPlanError, OSError):
-    """A file cannot be read or written as asked (nothing was written)."""
+class FileError(RedundantPlanError, OSError):
+    """A file cannot be read or written as asked (nothing was written): ``file``, ``reason``."""
+
+
+class UnvalidatedError(RedundantPlanError):
+    """No plan passes the harness's torque gate at margins up to ``margin``: ``reason``."""
+
+
+class PlanningError(RedundantPlanError):
+    """The arm's kinematics failed where the planner needed them (a singular configuration,
+    inverse kinematics that did not converge, a value that is not finite)."""
+
+
+class SimulationError(RedundantPlanError):
+    """MuJoCo warned during a run (``warning``, at ``t`` s)."""

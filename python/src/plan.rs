@@ -1,13 +1,15 @@
 //! `Robot`, `Path`, `Plan` and `plan()`: the arm of a model file, a hand path, planning with
 //! the independent check, and the plan's samples as numpy arrays.
 
-use crate::arrays::{column, dict, table};
+use crate::arrays::{dict, Cached};
 use crate::errors::IntoPy;
 use crate::progress::PyProgress;
-use numpy::{PyArray1, PyArray2};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
+use redundant_plan::arm::Vec2;
+use redundant_plan::cad::Piece;
 use redundant_plan::output::OutFile;
+use redundant_plan::path::{PathSpec, WorkFrame};
 use redundant_plan::robot::CheckReport;
 use redundant_plan::{HandPath, Method, PlannerConfig};
 use std::path::{Path as FsPath, PathBuf};
@@ -87,6 +89,38 @@ impl Path {
         let inner = HandPath::from_json(text, "the path").py_err(py)?;
         Ok(Path { inner })
     }
+    /// The path through `pieces`, given in the path plane (m) in order (each may run either
+    /// way; loose ends are refused): ("line", (x0, y0), (x1, y1)) or ("arc", (x0, y0), (x1, y1),
+    /// (cx, cy), ccw) with ccw True for counter-clockwise. As a drawing: `fillet` (m) rounds
+    /// square corners; `model` (a model file) and `frame` ((origin x, y, z m), (roll, pitch,
+    /// yaw degrees)) say which arm and where, as a JSON spec's fields do.
+    #[staticmethod]
+    #[pyo3(signature = (pieces, *, name="path", fillet=None, model=None, frame=None))]
+    fn from_pieces(
+        py: Python<'_>,
+        pieces: Vec<Bound<'_, PyAny>>,
+        name: &str,
+        fillet: Option<f64>,
+        model: Option<String>,
+        frame: Option<([f64; 3], [f64; 3])>,
+    ) -> PyResult<Path> {
+        let pieces = pieces
+            .iter()
+            .enumerate()
+            .map(|(i, p)| piece_of(i, p))
+            .collect::<PyResult<Vec<Piece>>>()?;
+        let joined = redundant_plan::cad::join::join(pieces).py_err(py)?;
+        let what = "pieces given in Python";
+        let (path, _) =
+            redundant_plan::cad::path_of_pieces(joined, name, what, fillet).py_err(py)?;
+        let spec = PathSpec {
+            model,
+            frame: frame.map(|(origin, rpy_deg)| WorkFrame { origin, rpy_deg }),
+            ..path.spec
+        };
+        let inner = HandPath::from_spec(spec).py_err(py)?;
+        Ok(Path { inner })
+    }
     /// The path's name (None when its file gives none).
     #[getter]
     fn name(&self) -> Option<String> {
@@ -108,28 +142,71 @@ impl Path {
     }
 }
 
-/// The method of a name ("optimal", "proposed", "previous", "ra0").
-pub(crate) fn method_of(name: &str) -> PyResult<Method> {
-    let all = [
-        Method::Optimal,
-        Method::Proposed,
-        Method::Previous,
-        Method::Ra0,
-    ];
-    all.into_iter().find(|m| m.name() == name).ok_or_else(|| {
+/// A point in the path plane as Python gives it, (x, y) m.
+type XY = (f64, f64);
+/// An arc as Python gives it: ("arc", start, end, centre, counter-clockwise).
+type ArcTuple = (String, XY, XY, XY, bool);
+
+/// Piece `i` (from 0) of `Path.from_pieces`: a line or an arc tuple (m).
+fn piece_of(i: usize, p: &Bound<'_, PyAny>) -> PyResult<Piece> {
+    let v = |x: XY| Vec2::new(x.0, x.1);
+    let bad = || {
         PyValueError::new_err(format!(
-            "method {name:?}: expected one of optimal, proposed, previous, ra0"
+            "piece {i} (from 0): expected (\"line\", (x0, y0), (x1, y1)) or (\"arc\", (x0, y0), \
+             (x1, y1), (cx, cy), ccw), got {p}"
         ))
-    })
+    };
+    let kind: String = p.get_item(0).and_then(|k| k.extract()).map_err(|_| bad())?;
+    match kind.as_str() {
+        "line" => {
+            let (_, a, b): (String, XY, XY) = p.extract().map_err(|_| bad())?;
+            Ok(Piece::Line { a: v(a), b: v(b) })
+        }
+        "arc" => {
+            let (_, a, b, c, ccw): ArcTuple = p.extract().map_err(|_| bad())?;
+            Ok(Piece::arc(v(a), v(b), v(c), ccw))
+        }
+        _ => Err(bad()),
+    }
+}
+
+/// The method of a name ("optimal", "proposed", "previous", "ra0", as `plan --method`), else
+/// SettingError naming the accepted ones.
+pub(crate) fn method_of(py: Python<'_>, name: &str) -> PyResult<Method> {
+    use clap::ValueEnum;
+    let all = Method::value_variants();
+    all.iter()
+        .copied()
+        .find(|m| m.name() == name)
+        .ok_or_else(|| {
+            let names: Vec<&str> = all.iter().map(|m| m.name()).collect();
+            crate::errors::setting(py, "method", name, &names.join(", "))
+        })
 }
 
 /// A planned motion: every sample's state, and the check made when it was planned.
 #[pyclass(module = "redundant_plan", frozen)]
 pub struct Plan {
     pub(crate) inner: redundant_plan::Plan,
-    /// Where it was read from or saved to (its model is looked for from there).
+    /// Where it was read from (its model is looked for from there; else from the working
+    /// folder).
     pub(crate) file: Option<PathBuf>,
     report: Option<CheckReport>,
+    arrays: PlanArrays,
+}
+
+/// A plan's arrays, each made on first access.
+#[derive(Default)]
+struct PlanArrays {
+    t: Cached,
+    s: Cached,
+    q: Cached,
+    qd: Cached,
+    qdd: Cached,
+    tau: Cached,
+    rx: Cached,
+    rv: Cached,
+    ra: Cached,
 }
 
 impl Plan {
@@ -139,6 +216,7 @@ impl Plan {
             inner,
             file: None,
             report,
+            arrays: PlanArrays::default(),
         }
     }
 
@@ -163,6 +241,7 @@ impl Plan {
             inner,
             file: Some(file),
             report: None,
+            arrays: PlanArrays::default(),
         })
     }
     /// Writes the plan to `file` as `plan` writes it (byte for byte), whole or not at all.
@@ -184,10 +263,32 @@ impl Plan {
             .py_err(py)?;
         dict(py, &report)
     }
-    /// The check made when planning (a dict; None for a plan read from a file).
+    /// The check made when planning (a dict; None for a plan read from a file or found by
+    /// `validate`).
     #[getter]
     fn planned_check<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyAny>>> {
         self.report.as_ref().map(|r| dict(py, r)).transpose()
+    }
+    /// What binds the plan, from the check made when planning: (limit "torque" or
+    /// "velocity", joint from 1, peak |tau|/(tau_lim (1 - margin)) or |qd|/qd_lim over the
+    /// samples and intervals); None for a plan read from a file.
+    #[getter]
+    fn binding(&self) -> Option<(&'static str, usize, f64)> {
+        let r = self.report.as_ref()?;
+        let peak = |ratios: &[f64]| {
+            ratios
+                .iter()
+                .enumerate()
+                .fold((0, f64::MIN), |b, (j, &x)| if x > b.1 { (j, x) } else { b })
+        };
+        let torque = peak(&r.interval_torque_ratio);
+        let velocity = peak(&r.velocity_ratio);
+        let (limit, (j, ratio)) = if velocity.1 > torque.1 {
+            ("velocity", velocity)
+        } else {
+            ("torque", torque)
+        };
+        Some((limit, j + 1, ratio))
     }
     /// Constant hand speed of the path phase, m/s.
     #[getter]
@@ -216,13 +317,13 @@ impl Plan {
     }
     /// Time of each sample (samples), s.
     #[getter]
-    fn t<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        column(py, &self.inner.t)
+    fn t<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.arrays.t.column(py, &self.inner.t)
     }
     /// Arc length of each sample (samples), m (below 0 and past L on the ramps).
     #[getter]
-    fn s<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        column(py, &self.inner.s)
+    fn s<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.arrays.s.column(py, &self.inner.s)
     }
     /// Phase of each sample: "ramp_in", "path" or "ramp_out".
     #[getter]
@@ -237,38 +338,38 @@ impl Plan {
     }
     /// Joint angles (samples x n), rad.
     #[getter]
-    fn q<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        table(py, &self.inner.q)
+    fn q<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.arrays.q.table(py, &self.inner.q)
     }
     /// Joint velocities (samples x n), rad/s.
     #[getter]
-    fn qd<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        table(py, &self.inner.qd)
+    fn qd<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.arrays.qd.table(py, &self.inner.qd)
     }
     /// Joint accelerations (samples x n), rad/s^2.
     #[getter]
-    fn qdd<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        table(py, &self.inner.qdd)
+    fn qdd<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.arrays.qdd.table(py, &self.inner.qdd)
     }
     /// Planned joint torques (samples x n), N m.
     #[getter]
-    fn tau<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        table(py, &self.inner.tau)
+    fn tau<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.arrays.tau.table(py, &self.inner.tau)
     }
     /// Redundant pose Rx (samples), rad.
     #[getter]
-    fn rx<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        column(py, &self.inner.rx)
+    fn rx<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.arrays.rx.column(py, &self.inner.rx)
     }
     /// Redundant velocity Rv (samples), rad/s.
     #[getter]
-    fn rv<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        column(py, &self.inner.rv)
+    fn rv<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.arrays.rv.column(py, &self.inner.rv)
     }
     /// Redundant acceleration Ra held over each interval (samples), rad/s^2.
     #[getter]
-    fn ra<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        column(py, &self.inner.ra)
+    fn ra<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.arrays.ra.column(py, &self.inner.ra)
     }
     fn __len__(&self) -> usize {
         self.inner.len()
@@ -304,7 +405,7 @@ pub fn plan(
     progress: Option<Py<PyAny>>,
 ) -> PyResult<Plan> {
     let mut config = PlannerConfig {
-        method: method_of(method)?,
+        method: method_of(py, method)?,
         bins,
         ..PlannerConfig::default()
     };

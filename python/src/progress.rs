@@ -40,15 +40,26 @@ impl PyProgress {
 
     /// Calls the callback with the GIL held, after looking for a signal; a raise stops.
     fn event(&self, event: &str, sd: f64) {
+        self.attached(|py| match &self.callback {
+            Some(cb) => cb.call1(py, (event, sd)).map(drop),
+            None => Ok(()),
+        });
+    }
+
+    /// Looks for a signal alone (a pending Ctrl-C stops).
+    fn event_signals_only(&self) {
+        self.attached(|_| Ok(()));
+    }
+
+    /// Runs `then` with the GIL held after looking for a signal, unless stopped already; the
+    /// first raise (the signal's or `then`'s) stops.
+    fn attached(&self, then: impl FnOnce(Python<'_>) -> PyResult<()>) {
         if self.stopped.load(Ordering::Relaxed) {
             return;
         }
         let outcome = Python::attach(|py| -> PyResult<()> {
             py.check_signals()?;
-            if let Some(cb) = &self.callback {
-                cb.call1(py, (event, sd))?;
-            }
-            Ok(())
+            then(py)
         });
         if let Err(e) = outcome {
             *self
@@ -68,6 +79,8 @@ impl Progress for PyProgress {
         self.event(if found { "found" } else { "failed" }, sd);
     }
     fn cancelled(&self) -> bool {
+        // a Ctrl-C since the last event stops before the next speed, not after it
+        self.event_signals_only();
         self.stopped.load(Ordering::Relaxed)
     }
 }

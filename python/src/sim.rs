@@ -1,11 +1,11 @@
 //! `simulate()` and `Run`: a plan in the MuJoCo harness (1 ms speed-mode servos, friction,
 //! observers), its measures, the gate's verdict and the recorded ticks as numpy arrays.
 
-use crate::arrays::{column, dict, table};
+use crate::arrays::{column, dict, Cached};
 use crate::errors::IntoPy;
 use crate::plan::Plan;
 use crate::progress::PyProgress;
-use numpy::{PyArray1, PyArray2};
+use numpy::PyArray1;
 use pyo3::prelude::*;
 use redundant_plan::{HarnessConfig, PlannerConfig, Simulated};
 use std::path::PathBuf;
@@ -15,6 +15,18 @@ use std::path::PathBuf;
 pub struct Run {
     run: Simulated,
     plan: redundant_plan::Plan,
+    arrays: [Cached; 4],
+}
+
+impl Run {
+    /// The run of `plan`.
+    fn of(run: Simulated, plan: redundant_plan::Plan) -> Run {
+        Run {
+            run,
+            plan,
+            arrays: Default::default(),
+        }
+    }
 }
 
 #[pymethods]
@@ -53,23 +65,23 @@ impl Run {
     }
     /// Tick times (ticks), s.
     #[getter]
-    fn t<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        column(py, &self.run.outcome.record.t)
+    fn t<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.arrays[0].column(py, &self.run.outcome.record.t)
     }
     /// Simulated joint angles (ticks x n), rad.
     #[getter]
-    fn q<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        table(py, &self.run.outcome.record.q)
+    fn q<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.arrays[1].table(py, &self.run.outcome.record.q)
     }
     /// Simulated joint velocities (ticks x n), rad/s.
     #[getter]
-    fn qd<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        table(py, &self.run.outcome.record.qd)
+    fn qd<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.arrays[2].table(py, &self.run.outcome.record.qd)
     }
     /// Mean motor torque over each tick (ticks x n), N m.
     #[getter]
-    fn tau<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        table(py, &self.run.outcome.record.tau)
+    fn tau<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.arrays[3].table(py, &self.run.outcome.record.tau)
     }
     /// Writes the folder `sim` writes (report.html, fig8.csv/.svg, hand.csv/.svg,
     /// summary.json) at `folder`, whole or not at all; the folder.
@@ -114,10 +126,7 @@ pub fn simulate(
     let run = py
         .detach(|| redundant_plan::simulate(&plan.inner, &file, &settings))
         .py_err(py)?;
-    Ok(Run {
-        run,
-        plan: plan.inner.clone(),
-    })
+    Ok(Run::of(run, plan.inner.clone()))
 }
 
 /// The fastest plan the harness's servo holds, and the margin search that found it.
@@ -185,7 +194,7 @@ pub fn validate(
     progress: Option<Py<PyAny>>,
 ) -> PyResult<Validated> {
     let base = PlannerConfig {
-        method: crate::plan::method_of(method)?,
+        method: crate::plan::method_of(py, method)?,
         ..PlannerConfig::default()
     };
     let harness = match &config {
@@ -196,7 +205,7 @@ pub fn validate(
     let watch = PyProgress::new(progress);
     let on_trial = |t: &redundant_plan::validate::Trial| watch.trial(t.margin);
     let found = py.detach(|| {
-        redundant_plan::validate(
+        redundant_plan::validate_path(
             &path.inner,
             model.as_deref(),
             (&base, &harness),
@@ -211,13 +220,7 @@ pub fn validate(
     let plan = Plan::planned(v.plan.clone(), None);
     Ok(Validated {
         plan: Py::new(py, plan)?,
-        run: Py::new(
-            py,
-            Run {
-                run: v.run,
-                plan: v.plan,
-            },
-        )?,
+        run: Py::new(py, Run::of(v.run, v.plan))?,
         trials: v.trials,
     })
 }

@@ -2,6 +2,10 @@
 progress callback (Ctrl-C among them) stops planning at once."""
 
 import json
+import os
+import pickle
+import signal
+import time
 
 import pytest
 
@@ -34,15 +38,32 @@ def test_a_bad_model_is_a_model_error(tmp_path):
         rp.Robot.from_file(tmp_path / "missing.xml")
 
 
-def test_an_infeasible_speed_says_where_and_what_bound():
-    # a 1 mm corner at 99 % margin: nothing moves along it within 1 % of the torque limits
+def tight_corner():
+    """A 1 mm corner of the Table I arm (2 mm leads, a 0.5 mm arc through 90 degrees)."""
     spec = {"name": "tight", "start": [0.25, -0.002], "heading_deg": 0.0,
             "segments": [{"line": 0.002}, {"arc": {"radius": 0.0005, "angle_deg": 90}}, {"line": 0.002}]}
+    return rp.Path.from_json(json.dumps(spec))
+
+
+def test_an_infeasible_speed_says_where_and_what_bound():
+    # at 99 % margin nothing moves along the corner within 1 % of the torque limits
     with pytest.raises(rp.InfeasibleError) as e:
-        rp.plan(rp.Path.from_json(json.dumps(spec)), margin=0.99)
+        rp.plan(tight_corner(), margin=0.99)
     err = e.value
-    assert err.kind == "Infeasible" and err.speed < 0.01 and isinstance(err.stop, str)
-    assert err.limit in {None, "torque", "velocity", "workspace"}
+    assert err.kind == "Infeasible" and err.speed < 0.01
+    assert -0.5 < err.s < 0.5 and err.stop
+    # optimal's empty viable set names no limit (the paper's methods name the torque bound where
+    # one binds: tests/suite/diagnostics.rs)
+    assert "viable set" in err.stop
+    assert err.limit is None and err.joints == [] and err.lower_joint is None
+
+
+def test_an_error_survives_pickling():
+    with pytest.raises(rp.InfeasibleError) as e:
+        rp.plan(tight_corner(), method="ra0", margin=0.99)
+    back = pickle.loads(pickle.dumps(e.value))
+    assert type(back) is rp.InfeasibleError and str(back) == str(e.value)
+    assert (back.kind, back.speed, back.joints) == (e.value.kind, e.value.speed, e.value.joints)
 
 
 def test_a_file_that_is_not_json_is_an_input_error():
@@ -55,8 +76,9 @@ def test_a_setting_out_of_range_is_named():
     with pytest.raises(rp.SettingError) as e:
         rp.plan(rp.Path.from_file("paths/frame.json"), bins=0)
     assert e.value.name == "bins"
-    with pytest.raises(ValueError):
+    with pytest.raises(rp.SettingError) as e:
         rp.plan(rp.Path.from_file("paths/frame.json"), method="fastest")
+    assert (e.value.name, e.value.value) == ("method", "fastest") and "optimal" in e.value.reason
 
 
 def test_an_edited_plan_is_refused(tmp_path):
@@ -72,18 +94,34 @@ def test_an_edited_plan_is_refused(tmp_path):
 def test_a_plan_is_not_saved_over_a_folder(tmp_path):
     plan = rp.plan(rp.Path.from_file("paths/frame.json"), method="ra0")
     (tmp_path / "plan.json").mkdir()
-    with pytest.raises(rp.OutputError):
+    with pytest.raises(rp.FileError):
         plan.save(tmp_path / "plan.json")
 
 
-def test_a_raise_in_the_progress_callback_stops_planning():
-    seen = []
+def test_a_raise_in_the_progress_callback_is_raised_from_the_call():
+    class Stop(Exception):
+        pass
 
     def stop(event, speed):
-        seen.append(event)
-        raise KeyboardInterrupt
+        raise Stop(event)
 
-    with pytest.raises(KeyboardInterrupt):
+    with pytest.raises(Stop, match="trying"):
         rp.plan(rp.Path.from_file("paths/frame.json"), progress=stop)
-    # stopped at the first speed's report: nothing was tried after it
-    assert seen == ["trying"]
+
+
+def test_ctrl_c_stops_planning_after_the_speed_it_came_in():
+    # the UR5e's path takes about a minute to plan in the test build, its first speed a few
+    # seconds: a SIGINT during that speed stops the search when the speed's work ends
+    events = []
+
+    def interrupt(event, speed):
+        events.append(event)
+        if len(events) == 1:
+            os.kill(os.getpid(), signal.SIGINT)
+
+    t0 = time.monotonic()
+    with pytest.raises(KeyboardInterrupt):
+        rp.plan(rp.Path.from_file("paths/ur5e_frame.json"), progress=interrupt)
+    # not the whole search (a generous bound: one speed's work, not a race)
+    assert time.monotonic() - t0 < 30
+    assert events == ["trying"]

@@ -66,6 +66,21 @@ def test_the_arrays_have_one_row_per_sample_in_si_units(frame_plan):
     assert np.allclose(frame_plan.q.sum(axis=1), frame_plan.rx)
 
 
+def test_the_arrays_are_made_once_and_read_only(frame_plan):
+    # a loop over plan.q[k] copies nothing: every access is the same array
+    assert frame_plan.q is frame_plan.q and frame_plan.t is frame_plan.t
+    with pytest.raises(ValueError):
+        frame_plan.tau[0, 0] = 1.0
+
+
+def test_the_binding_limit_is_a_torque_at_its_planning_bound(frame_plan):
+    limit, joint, ratio = frame_plan.binding
+    assert limit == "torque" and joint in {1, 2, 3}
+    assert ratio == pytest.approx(max(frame_plan.planned_check["interval_torque_ratio"]))
+    # between the samples the check allows the intervals 0.1 % over the bound (tol::INTERVAL)
+    assert 0.99 < ratio <= 1.001
+
+
 def test_the_check_at_planning_and_again_agree_and_bind_a_joint(frame_plan):
     planned = frame_plan.planned_check
     again = frame_plan.check()
@@ -95,3 +110,28 @@ def test_progress_reports_every_speed_tried():
     found = [v for e, v in events if e == "found"]
     assert max(found) == pytest.approx(plan.hand_speed, abs=1e-12)
     assert {e for e, _ in events} == {"trying", "found", "failed"}
+
+
+def test_a_path_from_pieces_is_the_json_spec_it_draws():
+    # the frame's first corner drawn as pieces: 6 mm, a 5 mm arc through 90 degrees, 6 mm
+    pieces = [
+        ("line", (0.25, -0.03), (0.256, -0.03)),
+        ("arc", (0.256, -0.03), (0.261, -0.025), (0.256, -0.025), True),
+        ("line", (0.261, -0.025), (0.261, -0.019)),
+    ]
+    path = rp.Path.from_pieces(pieces, name="corner")
+    assert path.name == "corner" and path.model == Path("models/arm3.xml")
+    assert path.length == pytest.approx(0.012 + 0.005 * np.pi / 2, rel=1e-9)
+    # loose pieces are refused by the drawing's rules, malformed ones by their index
+    with pytest.raises(rp.PathError):
+        rp.Path.from_pieces([pieces[0], pieces[2]])
+    with pytest.raises(ValueError, match="piece 1"):
+        rp.Path.from_pieces([pieces[0], ("spline", (0, 0))])
+    # a square corner needs the fillet, as a drawing's does
+    square = [("line", (0.25, -0.03), (0.26, -0.03)), ("line", (0.26, -0.03), (0.26, -0.02))]
+    with pytest.raises(rp.PathError):
+        rp.Path.from_pieces(square)
+    rounded = rp.Path.from_pieces(square, fillet=0.002)
+    assert rounded.length < 0.02
+    iiwa = rp.Path.from_pieces(pieces, model="models/iiwa14.xml", frame=((0.55, 0.0, 0.25), (0.0, 0.0, 0.0)))
+    assert iiwa.model == Path("models/iiwa14.xml")

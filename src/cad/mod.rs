@@ -70,6 +70,27 @@ pub fn read_path(file: &Path, fillet_radius: Option<f64>) -> Result<(HandPath, I
         Format::GCode => (gcode::read(file).map_err(in_file)?, "G-code"),
         _ => (dxf::read(file).map_err(in_file)?, "DXF"),
     };
+    let name = file
+        .file_stem()
+        .map_or("path".into(), |s| s.to_string_lossy().into_owned());
+    let what = format!("{kind} pieces read from {}", file.display());
+    // a radius out of range is the option's error, anything else the file's
+    path_of_pieces(pieces, &name, &what, fillet_radius).map_err(|e| match e {
+        e @ Error::Setting { .. } => e,
+        e => in_file(e),
+    })
+}
+
+/// The path through `pieces` (in the path plane, m; in order, as a drawing's are once
+/// joined) named `name` and described as "<count> <what>"; with `fillet_radius` (m), the
+/// square corners rounded by arcs of that radius first (and said so in the description). What
+/// the CAD readers build from a drawing, and the Python package from pieces given to it.
+pub fn path_of_pieces(
+    pieces: Vec<Piece>,
+    name: &str,
+    what: &str,
+    fillet_radius: Option<f64>,
+) -> Result<(HandPath, Imported)> {
     let (pieces, rounded) = match fillet_radius {
         Some(r) if !(r.is_finite() && r > 0.0) => {
             return Err(Error::Setting {
@@ -79,19 +100,12 @@ pub fn read_path(file: &Path, fillet_radius: Option<f64>) -> Result<(HandPath, I
             })
         }
         Some(r) => {
-            let (p, done) = fillet(&pieces, r).map_err(in_file)?;
+            let (p, done) = fillet(&pieces, r)?;
             (p, Some(done))
         }
         None => (pieces, None),
     };
-    let name = file
-        .file_stem()
-        .map_or("path".into(), |s| s.to_string_lossy().into_owned());
-    let mut description = format!(
-        "{} {kind} pieces read from {}",
-        pieces.len(),
-        file.display()
-    );
+    let mut description = format!("{} {what}", pieces.len());
     if let Some(r) = rounded {
         description += &format!(
             ", {} corners rounded by {} m (departing up to {:.3e} m from the drawing)",
@@ -100,9 +114,9 @@ pub fn read_path(file: &Path, fillet_radius: Option<f64>) -> Result<(HandPath, I
             r.departure
         );
     }
-    let spec = spec(&pieces, &name, description).map_err(in_file)?;
-    let path = HandPath::from_spec(spec).map_err(in_file)?;
-    let off = follows_drawing(&path, &pieces).map_err(in_file)?;
+    let spec = spec(&pieces, name, description)?;
+    let path = HandPath::from_spec(spec)?;
+    let off = follows_drawing(&path, &pieces)?;
     Ok((path, Imported { rounded, off }))
 }
 
