@@ -144,6 +144,7 @@ def validate(
     method: Literal["optimal", "proposed", "previous", "ra0"] = "optimal",
     margins: tuple[float, float] = (0.0, 0.3),
     resolution: float = 0.005,
+    ramp_acceleration: float = 2.0,
     config: FilePath | None = None,
     progress: Callable[[str, float], object] | None = None,
 ) -> Validated: ...

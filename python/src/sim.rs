@@ -177,11 +177,11 @@ impl Validated {
 /// The fastest speed the simulated servo holds, as `validate` finds it: plans `path` with
 /// `method` at margins in [margins[0], margins[1]] bisected to `resolution`, simulating each
 /// plan (harness settings in TOML file `config`, default the built-in ones), for the smallest
-/// margin whose plan passes the gate. Runs without the GIL; `progress(event, value)` gets the
+/// margin whose plan passes the gate; every plan with ramps at `ramp_acceleration` (m/s^2). Runs without the GIL; `progress(event, value)` gets the
 /// planner's events (speed m/s) and ("trial", margin) after each trial; Ctrl-C or a raise in it
 /// stops the search.
 #[pyfunction]
-#[pyo3(signature = (path, robot=None, *, method="optimal", margins=(0.0, 0.3), resolution=0.005, config=None, progress=None))]
+#[pyo3(signature = (path, robot=None, *, method="optimal", margins=(0.0, 0.3), resolution=0.005, ramp_acceleration=2.0, config=None, progress=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn validate(
     py: Python<'_>,
@@ -190,13 +190,15 @@ pub fn validate(
     method: &str,
     margins: (f64, f64),
     resolution: f64,
+    ramp_acceleration: f64,
     config: Option<PathBuf>,
     progress: Option<Py<PyAny>>,
 ) -> PyResult<Validated> {
-    let base = PlannerConfig {
+    let mut base = PlannerConfig {
         method: crate::plan::method_of(py, method)?,
         ..PlannerConfig::default()
     };
+    base.search.ramp.acceleration = ramp_acceleration;
     let harness = match &config {
         Some(f) => HarnessConfig::from_file(f).py_err(py)?,
         None => HarnessConfig::default(),

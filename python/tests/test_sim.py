@@ -42,7 +42,8 @@ def corner(line=0.006):
 
 def test_validate_finds_the_smallest_passing_margin_and_its_curve():
     trials = []
-    v = rp.validate(corner(), margins=(0.0, 0.2), resolution=0.1,
+    # steep ramps: the default 2 m/s^2 would be most of the corner's samples
+    v = rp.validate(corner(), margins=(0.0, 0.2), resolution=0.05, ramp_acceleration=8.0,
                     progress=lambda e, x: e == "trial" and trials.append(x))
     assert v.run.passed and v.plan.method == "optimal"
     margins, speeds, passed = v.curve()
