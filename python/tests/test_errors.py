@@ -45,11 +45,17 @@ def tight_corner():
     return rp.Path.from_json(json.dumps(spec))
 
 
-def test_an_infeasible_speed_says_where_and_what_bound():
-    # at 99 % margin nothing moves along the corner within 1 % of the torque limits
+@pytest.fixture(scope="module")
+def infeasible():
+    """The error of planning the tight corner at 99 % margin: nothing moves along it within 1 %
+    of the torque limits."""
     with pytest.raises(rp.InfeasibleError) as e:
         rp.plan(tight_corner(), margin=0.99)
-    err = e.value
+    return e.value
+
+
+def test_an_infeasible_speed_says_where_and_what_bound(infeasible):
+    err = infeasible
     assert err.kind == "Infeasible" and err.speed < 0.01
     assert -0.5 < err.s < 0.5 and err.stop
     # optimal's empty viable set names no limit (the paper's methods name the torque bound where
@@ -58,12 +64,11 @@ def test_an_infeasible_speed_says_where_and_what_bound():
     assert err.limit is None and err.joints == [] and err.lower_joint is None
 
 
-def test_an_error_survives_pickling():
-    with pytest.raises(rp.InfeasibleError) as e:
-        rp.plan(tight_corner(), method="ra0", margin=0.99)
-    back = pickle.loads(pickle.dumps(e.value))
-    assert type(back) is rp.InfeasibleError and str(back) == str(e.value)
-    assert (back.kind, back.speed, back.joints) == (e.value.kind, e.value.speed, e.value.joints)
+def test_an_error_survives_pickling(infeasible):
+    back = pickle.loads(pickle.dumps(infeasible))
+    assert type(back) is rp.InfeasibleError and str(back) == str(infeasible)
+    assert (back.kind, back.speed, back.s, back.fields) == (
+        infeasible.kind, infeasible.speed, infeasible.s, infeasible.fields)
 
 
 def test_a_file_that_is_not_json_is_an_input_error():
@@ -81,21 +86,19 @@ def test_a_setting_out_of_range_is_named():
     assert (e.value.name, e.value.value) == ("method", "fastest") and "optimal" in e.value.reason
 
 
-def test_an_edited_plan_is_refused(tmp_path):
-    plan = rp.plan(rp.Path.from_file("paths/frame.json"), method="ra0")
-    text = plan.to_json().replace('"method":"ra0"', '"method":"optimal"', 1)
-    assert text != plan.to_json()
+def test_an_edited_plan_is_refused(frame_plan, tmp_path):
+    text = frame_plan.to_json().replace('"method":"optimal"', '"method":"ra0"', 1)
+    assert text != frame_plan.to_json()
     file = tmp_path / "edited.json"
     file.write_text(text)
     with pytest.raises(rp.PlanFileError):
         rp.Plan.load(file)
 
 
-def test_a_plan_is_not_saved_over_a_folder(tmp_path):
-    plan = rp.plan(rp.Path.from_file("paths/frame.json"), method="ra0")
+def test_a_plan_is_not_saved_over_a_folder(frame_plan, tmp_path):
     (tmp_path / "plan.json").mkdir()
     with pytest.raises(rp.FileError):
-        plan.save(tmp_path / "plan.json")
+        frame_plan.save(tmp_path / "plan.json")
 
 
 def test_a_raise_in_the_progress_callback_is_raised_from_the_call():
@@ -119,9 +122,15 @@ def test_ctrl_c_stops_planning_after_the_speed_it_came_in():
         if len(events) == 1:
             os.kill(os.getpid(), signal.SIGINT)
 
+    # Python's own SIGINT handler, whatever the test runner inherited (a background job's shell
+    # ignores SIGINT, and Python then installs no handler)
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
     t0 = time.monotonic()
-    with pytest.raises(KeyboardInterrupt):
-        rp.plan(rp.Path.from_file("paths/ur5e_frame.json"), progress=interrupt)
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            rp.plan(rp.Path.from_file("paths/ur5e_frame.json"), progress=interrupt)
+    finally:
+        signal.signal(signal.SIGINT, previous)
     # not the whole search (a generous bound: one speed's work, not a race)
     assert time.monotonic() - t0 < 30
     assert events == ["trying"]
