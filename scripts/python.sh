@@ -29,6 +29,9 @@ fi
 # `maturin develop --profile test` would build a test harness, not the module: cargo builds
 # the module in the test profile (cargo test's artifacts reused) and it is put beside the
 # package's Python files, ahead of any installed copy on the path
+# the CLI binaries the tests compare with, in the same profile (a `cargo build` leaves
+# unoptimised ones at the same place)
+cargo build --quiet --bins --profile test
 cargo build --quiet -p redundant-plan-python --profile test
 cp target/debug/lib_native.so python/redundant_plan/_native.abi3.so
 PYTHONPATH=python .venv/bin/python -m pytest -q -p no:cacheprovider python/tests

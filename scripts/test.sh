@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The test suite as CI runs it: installs what the build needs, checks formatting, builds the
-# tests with the lints checked (the Python package's crate too), then runs every test (test
+# tests, checks the lints (the Python package's crate too), then runs every test (test
 # profile built with optimisation, see Cargo.toml): they are one binary (tests/suite/main.rs; the library and the binaries keep no
 # unit tests, so they are built once), so that one pool of test threads keeps both cores busy.
 set -euo pipefail
@@ -10,12 +10,12 @@ bash scripts/setup.sh
 # its state: without it the test build takes 4:49 of CPU instead of 6:16 (measured from clean)
 export CARGO_INCREMENTAL=0
 cargo fmt --all -- --check
-# the lints in the build itself: clippy-driver compiles the workspace's crates (the lints and
-# the warnings denied), so they are not compiled a second time for `cargo clippy
-# --all-targets -- -D warnings` (the same lints; 1 min 7 s of CI on a clean clone)
-RUSTC_WORKSPACE_WRAPPER="$(rustup which clippy-driver 2>/dev/null || command -v clippy-driver)"
-export RUSTC_WORKSPACE_WRAPPER RUSTFLAGS="-D warnings"
-cargo test --no-run --all-targets
+# the lints after the test build, in its profile: clippy then reuses its build scripts and
+# proc-macros (38 s instead of 70 s from clean, measured on a clean clone). Not clippy-driver as
+# the build's own compiler (one compilation less): it builds without MIR optimisation and
+# without the debug checks of raw-pointer dereferences, which the MuJoCo binding's FFI wants.
+cargo test --no-run
+cargo clippy --workspace --all-targets --profile test -- -D warnings
 cargo test
-# the Python package: pytest on the module built beside the tests' build (linted the same way)
+# the Python package: pytest on the module built beside the tests' build
 bash scripts/python.sh test

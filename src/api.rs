@@ -3,7 +3,8 @@
 //! below depends on it.
 //!
 //! ```no_run
-//! use redundant_plan::{checked_plan, read_path, simulate, HarnessConfig, Method, PlannerConfig, Quiet};
+//! use redundant_plan::{checked_plan, read_path, simulate};
+//! use redundant_plan::{HarnessConfig, Method, PlannerConfig, Quiet};
 //! use std::path::Path;
 //!
 //! let path = read_path(Path::new("paths/frame.json"), None)?;
@@ -11,7 +12,8 @@
 //! let config = PlannerConfig { method: Method::Optimal, ..PlannerConfig::default() };
 //! let (plan, report) = checked_plan(&path, None, &config, &Quiet)?;
 //! println!("{:.4} m/s, peak |tau|/limit {:?}", plan.hand_speed, report.torque_ratio);
-//! let run = simulate(&plan, &plan.locate_model(Path::new("plan.json"), None)?, &HarnessConfig::default())?;
+//! let model = plan.locate_model(Path::new("plan.json"), None)?;
+//! let run = simulate(&plan, &model, &HarnessConfig::default())?;
 //! assert!(run.summary.pass);
 //! # Ok::<(), redundant_plan::Error>(())
 //! ```

@@ -42,14 +42,21 @@ fn frozen<T>(array: Bound<'_, T>) -> PyResult<Py<PyAny>> {
 }
 
 impl Cached {
+    /// The array `make` makes, made read-only on first access and the same after.
+    fn get<'py, T>(
+        &self,
+        py: Python<'py>,
+        make: impl FnOnce() -> PyResult<Bound<'py, T>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let made = self.0.get_or_try_init(py, || frozen(make()?))?;
+        Ok(made.bind(py).clone())
+    }
     /// The 2-D array of `rows` (samples x n), made once.
     pub fn table<'py>(&self, py: Python<'py>, rows: &[Vec<f64>]) -> PyResult<Bound<'py, PyAny>> {
-        let made = self.0.get_or_try_init(py, || frozen(table(py, rows)?))?;
-        Ok(made.bind(py).clone())
+        self.get(py, || table(py, rows))
     }
     /// The 1-D array of `values` (samples), made once.
     pub fn column<'py>(&self, py: Python<'py>, values: &[f64]) -> PyResult<Bound<'py, PyAny>> {
-        let made = self.0.get_or_try_init(py, || frozen(column(py, values)))?;
-        Ok(made.bind(py).clone())
+        self.get(py, || Ok(column(py, values)))
     }
 }

@@ -72,35 +72,44 @@ fn binding_of(stop: &Stop) -> (Option<&'static str>, Option<usize>, Option<usize
     }
 }
 
+/// Puts each `key => value` into the keyword arguments `kw` (in a function returning
+/// `PyResult`).
+macro_rules! put {
+    ($kw:expr; $($k:literal => $v:expr),* $(,)?) => {{ $($kw.set_item($k, $v)?;)* }};
+}
+
+/// A path as text.
+fn shown(p: &std::path::Path) -> String {
+    p.display().to_string()
+}
+
 /// Every field of the variant, as keyword arguments of its exception (files as text, causes
-/// as their messages).
+/// as their messages): the inputs' variants here, the others in [`work_fields`].
+/// ([`class_and_kind`] is the exhaustive match that a new variant must be added to.)
 fn fields(e: &Error, kw: &Bound<'_, PyDict>) -> PyResult<()> {
-    macro_rules! put {
-        ($($k:literal => $v:expr),* $(,)?) => {{ $(kw.set_item($k, $v)?;)* }};
-    }
-    let shown = |p: &std::path::Path| p.display().to_string();
     match e {
         Error::InFile { path, source } => {
             fields(source, kw)?;
-            put!("file" => shown(path));
+            put!(kw; "file" => shown(path));
         }
-        Error::Io { path, source } => put!("file" => shown(path), "reason" => source.to_string()),
-        Error::File { path, reason } => put!("file" => shown(path), "reason" => reason),
-        Error::Output { path, why } => put!("file" => shown(path), "reason" => why.to_string()),
+        Error::Io { path, source } => {
+            put!(kw; "file" => shown(path), "reason" => source.to_string())
+        }
+        Error::File { path, reason } => put!(kw; "file" => shown(path), "reason" => reason),
+        Error::Output { path, why } => put!(kw; "file" => shown(path), "reason" => why.to_string()),
         Error::Template { path, source } => {
-            put!("file" => shown(path), "reason" => source.to_string())
+            put!(kw; "file" => shown(path), "reason" => source.to_string())
         }
-        Error::Json { what, source } => put!("what" => what, "reason" => source.to_string()),
-        Error::NotAnObject { what, at } => put!("what" => what, "at" => at),
-        Error::Plan { what, reason } => put!("what" => what, "reason" => reason),
+        Error::Json { what, source } => put!(kw; "what" => what, "reason" => source.to_string()),
+        Error::NotAnObject { what, at } => put!(kw; "what" => what, "at" => at),
+        Error::Plan { what, reason } => put!(kw; "what" => what, "reason" => reason),
         Error::ModelLoad { path, message } | Error::ModelXml { path, message } => {
-            put!("file" => shown(path), "reason" => message)
+            put!(kw; "file" => shown(path), "reason" => message)
         }
-        Error::ModelCopy | Error::Interrupted => {}
         Error::NoModelFile { path, looked, what } => {
-            put!("file" => shown(path), "looked" => shown(looked), "what" => what)
+            put!(kw; "file" => shown(path), "looked" => shown(looked), "what" => what)
         }
-        Error::ModelNotFound { file, looked } => put!(
+        Error::ModelNotFound { file, looked } => put!(kw;
             "file" => file,
             "looked" => looked.iter().map(|p| shown(p)).collect::<Vec<_>>(),
         ),
@@ -109,73 +118,106 @@ fn fields(e: &Error, kw: &Bound<'_, PyDict>) -> PyResult<()> {
             sidecar,
             reason,
         } => {
-            put!("file" => shown(urdf), "sidecar" => shown(sidecar), "reason" => reason)
+            put!(kw; "file" => shown(urdf), "sidecar" => shown(sidecar), "reason" => reason)
         }
-        Error::Urdf { urdf, reason } => put!("file" => shown(urdf), "reason" => reason),
-        Error::ModelField { field, reason } => put!("field" => field, "reason" => reason),
-        Error::ServoGainsMissing { joints } => put!("joints" => joints),
-        Error::RedundancyDegree { task_rows, joints } => {
-            put!("task_rows" => task_rows, "joint_count" => joints)
-        }
-        Error::ChainJoints { joints, lo, hi } => {
-            put!("joint_count" => joints, "lo" => lo, "hi" => hi)
-        }
-        Error::UnsupportedSigma { sigma } => put!("sigma" => sigma.to_vec()),
+        Error::Urdf { urdf, reason } => put!(kw; "file" => shown(urdf), "reason" => reason),
+        Error::ModelField { field, reason } => put!(kw; "field" => field, "reason" => reason),
         Error::PathSegment {
             number,
             count,
             reason,
         } => {
-            put!("segment" => number, "count" => count, "reason" => reason)
+            put!(kw; "segment" => number, "count" => count, "reason" => reason)
         }
-        Error::Path { reason } => put!("reason" => reason),
+        Error::Path { reason } => put!(kw; "reason" => reason),
         Error::Unreachable { s, x, y, reason } => {
-            put!("s" => s, "point" => (x, y), "reason" => reason)
+            put!(kw; "s" => s, "point" => (x, y), "reason" => reason)
         }
         Error::NoPathForModel { model, folder } => {
-            put!("file" => shown(model), "folder" => shown(folder))
+            put!(kw; "file" => shown(model), "folder" => shown(folder))
         }
-        Error::Cad(problem) => put!("reason" => problem.to_string()),
+        Error::Cad(problem) => put!(kw; "reason" => problem.to_string()),
+        other => work_fields(other, kw)?,
+    }
+    Ok(())
+}
+
+/// [`fields`] of the variants of planning, checking, simulating and settings.
+fn work_fields(e: &Error, kw: &Bound<'_, PyDict>) -> PyResult<()> {
+    match e {
+        Error::ServoGainsMissing { joints } => put!(kw; "joint_count" => joints),
+        Error::RedundancyDegree { task_rows, joints } => {
+            put!(kw; "task_rows" => task_rows, "joint_count" => joints)
+        }
+        Error::ChainJoints { joints, lo, hi } => {
+            put!(kw; "joint_count" => joints, "lo" => lo, "hi" => hi)
+        }
+        Error::UnsupportedSigma { sigma } => put!(kw; "sigma" => sigma.to_vec()),
         Error::Setting {
             name,
             value,
             reason,
-        } => put!("name" => name, "value" => value, "reason" => reason),
+        } => {
+            put!(kw; "name" => name, "value" => value, "reason" => reason)
+        }
         Error::Length {
             what,
             expected,
             got,
         } => {
-            put!("name" => what, "expected" => expected, "got" => got)
+            put!(kw; "name" => what, "expected" => expected, "got" => got)
         }
         Error::ServoRangeSetting { servo, source } => {
-            put!("servo" => servo, "reason" => source.to_string())
+            put!(kw; "name" => "servo range", "value" => servo, "reason" => source.to_string())
         }
         Error::Infeasible { speed, s, stop } => {
             let (limit, lower, upper) = binding_of(stop);
             let joints: Vec<usize> = [lower, upper].into_iter().flatten().collect();
-            put!("speed" => speed, "s" => s, "stop" => stop.to_string(), "limit" => limit,
+            put!(kw; "speed" => speed, "s" => s, "stop" => stop.to_string(), "limit" => limit,
                  "joints" => joints, "lower_joint" => lower, "upper_joint" => upper);
         }
-        Error::Unvalidated { margin, reason } => put!("margin" => margin, "reason" => reason),
+        Error::Unvalidated { margin, reason } => put!(kw; "margin" => margin, "reason" => reason),
         Error::Check { what, k, t, detail } => {
-            put!("what" => what, "sample" => k, "t" => t, "detail" => detail)
+            put!(kw; "what" => what, "sample" => k, "t" => t, "detail" => detail)
         }
-        Error::Singular { q, sigma_min } => put!("q" => q, "sigma_min" => sigma_min),
-        Error::SigmaSingular { q, sigma_u } => put!("q" => q, "sigma_u" => sigma_u),
-        Error::OffBranch { s, rx } => put!("s" => s, "rx" => rx),
+        Error::Singular { q, sigma_min } => put!(kw; "q" => q, "sigma_min" => sigma_min),
+        Error::SigmaSingular { q, sigma_u } => put!(kw; "q" => q, "sigma_u" => sigma_u),
+        Error::OffBranch { s, rx } => put!(kw; "s" => s, "rx" => rx),
         Error::IkNotConverged {
             iterations,
             residual,
         } => {
-            put!("iterations" => iterations, "residual" => residual)
+            put!(kw; "iterations" => iterations, "residual" => residual)
         }
-        Error::NonFinite { what, value } => put!("what" => what, "value" => value),
+        Error::NonFinite { what, value } => put!(kw; "what" => what, "value" => value),
         Error::SimWarning { kind, time, info } => {
-            put!("warning" => kind, "t" => time, "info" => info)
+            put!(kw; "warning" => kind, "t" => time, "info" => info)
         }
+        // the inputs' variants ([`fields`]) and those without fields
+        _ => {}
     }
     Ok(())
+}
+
+/// The exception `class` of `redundant_plan.errors` with `message`, `kind` and the keyword
+/// arguments `fill` puts (or the error that stopped making it).
+fn raised(
+    py: Python<'_>,
+    (class, kind): (&str, &str),
+    message: String,
+    fill: impl FnOnce(&Bound<'_, PyDict>) -> PyResult<()>,
+) -> PyErr {
+    let made = || -> PyResult<Bound<'_, PyAny>> {
+        let class = py.import("redundant_plan.errors")?.getattr(class)?;
+        let kw = PyDict::new(py);
+        kw.set_item("kind", kind)?;
+        fill(&kw)?;
+        class.call((message,), Some(&kw))
+    };
+    match made() {
+        Ok(value) => PyErr::from_value(value),
+        Err(failed) => failed,
+    }
 }
 
 /// `e` as its Python exception (Ctrl-C as `KeyboardInterrupt`).
@@ -183,39 +225,26 @@ pub fn to_py(py: Python<'_>, e: Error) -> PyErr {
     if matches!(e, Error::Interrupted) {
         return PyKeyboardInterrupt::new_err(e.to_string());
     }
-    let made = || -> PyResult<Bound<'_, PyAny>> {
-        let (class, kind) = class_and_kind(&e);
-        let class = py.import("redundant_plan.errors")?.getattr(class)?;
-        let kw = PyDict::new(py);
-        kw.set_item("kind", kind)?;
-        fields(&e, &kw)?;
-        class.call((e.to_string(),), Some(&kw))
-    };
-    match made() {
-        Ok(value) => PyErr::from_value(value),
-        Err(failed) => failed,
-    }
+    raised(py, class_and_kind(&e), e.to_string(), |kw| fields(&e, kw))
 }
 
 /// SettingError for a value the Python API refuses itself: setting `name` = `value`, which
 /// must be one of `accepted`.
 pub fn setting(py: Python<'_>, name: &str, value: &str, accepted: &str) -> PyErr {
     let message = format!("invalid setting {name} = {value:?}: one of {accepted}");
-    let made = || -> PyResult<Bound<'_, PyAny>> {
-        let class = py
-            .import("redundant_plan.errors")?
-            .getattr("SettingError")?;
-        let kw = PyDict::new(py);
-        kw.set_item("kind", "Setting")?;
-        kw.set_item("name", name)?;
-        kw.set_item("value", value)?;
-        kw.set_item("reason", format!("one of {accepted}"))?;
-        class.call((message,), Some(&kw))
-    };
-    match made() {
-        Ok(value) => PyErr::from_value(value),
-        Err(failed) => failed,
-    }
+    raised(py, ("SettingError", "Setting"), message, |kw| {
+        put!(kw; "name" => name, "value" => value, "reason" => format!("one of {accepted}"));
+        Ok(())
+    })
+}
+
+/// PathError for piece `index` (from 0) of `Path.from_pieces`, which is not a line or an
+/// arc as the API takes them.
+pub fn bad_piece(py: Python<'_>, index: usize, message: String) -> PyErr {
+    raised(py, ("PathError", "Piece"), message, |kw| {
+        put!(kw; "piece" => index);
+        Ok(())
+    })
 }
 
 /// `Result<T, Error>` into `PyResult<T>`.

@@ -4,7 +4,6 @@
 use crate::arrays::{dict, Cached};
 use crate::errors::IntoPy;
 use crate::progress::PyProgress;
-use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use redundant_plan::arm::Vec2;
 use redundant_plan::cad::Piece;
@@ -101,20 +100,20 @@ impl Path {
         pieces: Vec<Bound<'_, PyAny>>,
         name: &str,
         fillet: Option<f64>,
-        model: Option<String>,
+        model: Option<PathBuf>,
         frame: Option<([f64; 3], [f64; 3])>,
     ) -> PyResult<Path> {
         let pieces = pieces
             .iter()
             .enumerate()
-            .map(|(i, p)| piece_of(i, p))
+            .map(|(i, p)| piece_of(py, i, p))
             .collect::<PyResult<Vec<Piece>>>()?;
         let joined = redundant_plan::cad::join::join(pieces).py_err(py)?;
         let what = "pieces given in Python";
         let (path, _) =
             redundant_plan::cad::path_of_pieces(joined, name, what, fillet).py_err(py)?;
         let spec = PathSpec {
-            model,
+            model: model.map(|m| m.display().to_string()),
             frame: frame.map(|(origin, rpy_deg)| WorkFrame { origin, rpy_deg }),
             ..path.spec
         };
@@ -148,13 +147,17 @@ type XY = (f64, f64);
 type ArcTuple = (String, XY, XY, XY, bool);
 
 /// Piece `i` (from 0) of `Path.from_pieces`: a line or an arc tuple (m).
-fn piece_of(i: usize, p: &Bound<'_, PyAny>) -> PyResult<Piece> {
+fn piece_of(py: Python<'_>, i: usize, p: &Bound<'_, PyAny>) -> PyResult<Piece> {
     let v = |x: XY| Vec2::new(x.0, x.1);
     let bad = || {
-        PyValueError::new_err(format!(
+        crate::errors::bad_piece(
+            py,
+            i,
+            format!(
             "piece {i} (from 0): expected (\"line\", (x0, y0), (x1, y1)) or (\"arc\", (x0, y0), \
              (x1, y1), (cx, cy), ccw), got {p}"
-        ))
+        ),
+        )
     };
     let kind: String = p.get_item(0).and_then(|k| k.extract()).map_err(|_| bad())?;
     match kind.as_str() {
@@ -271,7 +274,7 @@ impl Plan {
     }
     /// What binds the plan, from the check made when planning: (limit "torque" or
     /// "velocity", joint from 1, peak |tau|/(tau_lim (1 - margin)) or |qd|/qd_lim over the
-    /// samples and intervals); None for a plan read from a file.
+    /// samples and intervals); None for a plan read from a file or found by `validate`.
     #[getter]
     fn binding(&self) -> Option<(&'static str, usize, f64)> {
         let r = self.report.as_ref()?;
@@ -392,7 +395,10 @@ impl Plan {
 /// (event "trying", "found", "failed"; speed m/s), and Ctrl-C or a raise in it stops
 /// planning at the next speed. InfeasibleError when no speed is feasible.
 #[pyfunction]
-#[pyo3(signature = (path, robot=None, *, method="optimal", margin=0.1, bins=64, ramp_acceleration=2.0, progress=None))]
+#[pyo3(signature = (
+    path, robot=None, *, method="optimal", margin=0.1, bins=64, ramp_acceleration=2.0,
+    progress=None
+))]
 #[allow(clippy::too_many_arguments)]
 pub fn plan(
     py: Python<'_>,

@@ -15,7 +15,16 @@ use std::path::PathBuf;
 pub struct Run {
     run: Simulated,
     plan: redundant_plan::Plan,
-    arrays: [Cached; 4],
+    arrays: RunArrays,
+}
+
+/// A run's recorded arrays, each made on first access.
+#[derive(Default)]
+struct RunArrays {
+    t: Cached,
+    q: Cached,
+    qd: Cached,
+    tau: Cached,
 }
 
 impl Run {
@@ -66,22 +75,22 @@ impl Run {
     /// Tick times (ticks), s.
     #[getter]
     fn t<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        self.arrays[0].column(py, &self.run.outcome.record.t)
+        self.arrays.t.column(py, &self.run.outcome.record.t)
     }
     /// Simulated joint angles (ticks x n), rad.
     #[getter]
     fn q<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        self.arrays[1].table(py, &self.run.outcome.record.q)
+        self.arrays.q.table(py, &self.run.outcome.record.q)
     }
     /// Simulated joint velocities (ticks x n), rad/s.
     #[getter]
     fn qd<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        self.arrays[2].table(py, &self.run.outcome.record.qd)
+        self.arrays.qd.table(py, &self.run.outcome.record.qd)
     }
     /// Mean motor torque over each tick (ticks x n), N m.
     #[getter]
     fn tau<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        self.arrays[3].table(py, &self.run.outcome.record.tau)
+        self.arrays.tau.table(py, &self.run.outcome.record.tau)
     }
     /// Writes the folder `sim` writes (report.html, fig8.csv/.svg, hand.csv/.svg,
     /// summary.json) at `folder`, whole or not at all; the folder.
@@ -155,8 +164,8 @@ impl Validated {
     fn trials<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         dict(py, &self.trials)
     }
-    /// The margin curve, by margin: (margins, speeds m/s (NaN where none was feasible),
-    /// passed) as three arrays.
+    /// The margin curve, by margin: margins and speeds (m/s, NaN where nothing was feasible)
+    /// as arrays, and whether each passed the gate (a list).
     #[allow(clippy::type_complexity)]
     fn curve<'py>(
         &self,
@@ -177,11 +186,15 @@ impl Validated {
 /// The fastest speed the simulated servo holds, as `validate` finds it: plans `path` with
 /// `method` at margins in [margins[0], margins[1]] bisected to `resolution`, simulating each
 /// plan (harness settings in TOML file `config`, default the built-in ones), for the smallest
-/// margin whose plan passes the gate; every plan with ramps at `ramp_acceleration` (m/s^2). Runs without the GIL; `progress(event, value)` gets the
+/// margin whose plan passes the gate; every plan with ramps at `ramp_acceleration`
+/// (m/s^2). Runs without the GIL; `progress(event, value)` gets the
 /// planner's events (speed m/s) and ("trial", margin) after each trial; Ctrl-C or a raise in it
 /// stops the search.
 #[pyfunction]
-#[pyo3(signature = (path, robot=None, *, method="optimal", margins=(0.0, 0.3), resolution=0.005, ramp_acceleration=2.0, config=None, progress=None))]
+#[pyo3(signature = (
+    path, robot=None, *, method="optimal", margins=(0.0, 0.3), resolution=0.005,
+    ramp_acceleration=2.0, config=None, progress=None
+))]
 #[allow(clippy::too_many_arguments)]
 pub fn validate(
     py: Python<'_>,

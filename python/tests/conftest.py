@@ -12,10 +12,13 @@ import redundant_plan as rp
 ROOT = Path(__file__).resolve().parents[2]
 
 
-@pytest.fixture(autouse=True)
-def in_root(monkeypatch):
-    """Every test runs in the repository's root."""
-    monkeypatch.chdir(ROOT)
+@pytest.fixture(scope="session", autouse=True)
+def in_root():
+    """Every test and fixture runs in the repository's root."""
+    here = os.getcwd()
+    os.chdir(ROOT)
+    yield
+    os.chdir(here)
 
 
 @pytest.fixture
@@ -35,5 +38,4 @@ def cli():
 @pytest.fixture(scope="session")
 def frame_plan():
     """The default plan of the default path (optimal, margin 0.1, 64 bins), made once."""
-    os.chdir(ROOT)
     return rp.plan(rp.Path.from_file("paths/frame.json"))

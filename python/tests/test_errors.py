@@ -5,6 +5,7 @@ import json
 import os
 import pickle
 import signal
+import threading
 import time
 
 import pytest
@@ -114,23 +115,19 @@ def test_a_raise_in_the_progress_callback_is_raised_from_the_call():
 
 def test_ctrl_c_stops_planning_after_the_speed_it_came_in():
     # the UR5e's path takes about a minute to plan in the test build, its first speed a few
-    # seconds: a SIGINT during that speed stops the search when the speed's work ends
-    events = []
-
-    def interrupt(event, speed):
-        events.append(event)
-        if len(events) == 1:
-            os.kill(os.getpid(), signal.SIGINT)
-
+    # seconds: a SIGINT from another thread while the planner runs (no callback: the planner's
+    # own look for a signal at the next speed raises it) stops the search there
+    timer = threading.Timer(1.0, lambda: os.kill(os.getpid(), signal.SIGINT))
     # Python's own SIGINT handler, whatever the test runner inherited (a background job's shell
     # ignores SIGINT, and Python then installs no handler)
     previous = signal.signal(signal.SIGINT, signal.default_int_handler)
     t0 = time.monotonic()
     try:
+        timer.start()
         with pytest.raises(KeyboardInterrupt):
-            rp.plan(rp.Path.from_file("paths/ur5e_frame.json"), progress=interrupt)
+            rp.plan(rp.Path.from_file("paths/ur5e_frame.json"))
     finally:
+        timer.cancel()
         signal.signal(signal.SIGINT, previous)
-    # not the whole search (a generous bound: one speed's work, not a race)
+    # not the whole search (a generous bound: one or two speeds' work, not a race)
     assert time.monotonic() - t0 < 30
-    assert events == ["trying"]

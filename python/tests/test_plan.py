@@ -125,13 +125,16 @@ def test_a_path_from_pieces_is_the_json_spec_it_draws():
     # loose pieces are refused by the drawing's rules, malformed ones by their index
     with pytest.raises(rp.PathError):
         rp.Path.from_pieces([pieces[0], pieces[2]])
-    with pytest.raises(ValueError, match="piece 1"):
+    with pytest.raises(rp.PathError, match="piece 1") as e:
         rp.Path.from_pieces([pieces[0], ("spline", (0, 0))])
+    assert (e.value.kind, e.value.piece) == ("Piece", 1)
     # a square corner needs the fillet, as a drawing's does
     square = [("line", (0.25, -0.03), (0.26, -0.03)), ("line", (0.26, -0.03), (0.26, -0.02))]
     with pytest.raises(rp.PathError):
         rp.Path.from_pieces(square)
     rounded = rp.Path.from_pieces(square, fillet=0.002)
     assert rounded.length < 0.02
-    iiwa = rp.Path.from_pieces(pieces, model="models/iiwa14.xml", frame=((0.55, 0.0, 0.25), (0.0, 0.0, 0.0)))
+    # the model and the work frame as a JSON spec's fields: the iiwa plans the corner
+    iiwa = rp.Path.from_pieces(pieces, model=Path("models/iiwa14.xml"),
+                               frame=((0.55, 0.0, 0.25), (0.0, 0.0, 0.0)))
     assert iiwa.model == Path("models/iiwa14.xml")
