@@ -115,6 +115,14 @@ impl Run {
     }
 }
 
+/// The harness settings of TOML file `config`, else the built-in ones.
+fn harness_of(py: Python<'_>, config: Option<&std::path::Path>) -> PyResult<HarnessConfig> {
+    config.map_or_else(
+        || Ok(HarnessConfig::default()),
+        |f| HarnessConfig::from_file(f).py_err(py),
+    )
+}
+
 /// Runs `plan` in the MuJoCo harness, as `sim` does: on `model` (default: the model the plan
 /// was made for) with the harness settings in TOML file `config` (default: the built-in ones
 /// and the arm's own servo gains). A plan inconsistent with the model is refused (CheckError);
@@ -128,10 +136,7 @@ pub fn simulate(
     config: Option<PathBuf>,
 ) -> PyResult<Run> {
     let file = plan.model_file(py, model.as_deref())?;
-    let settings = match &config {
-        Some(f) => HarnessConfig::from_file(f).py_err(py)?,
-        None => HarnessConfig::default(),
-    };
+    let settings = harness_of(py, config.as_deref())?;
     let run = py
         .detach(|| redundant_plan::simulate(&plan.inner, &file, &settings))
         .py_err(py)?;
@@ -212,10 +217,7 @@ pub fn validate(
         ..PlannerConfig::default()
     };
     base.search.ramp.acceleration = ramp_acceleration;
-    let harness = match &config {
-        Some(f) => HarnessConfig::from_file(f).py_err(py)?,
-        None => HarnessConfig::default(),
-    };
+    let harness = harness_of(py, config.as_deref())?;
     let model = robot.map(|r| r.file.clone());
     let watch = PyProgress::new(progress);
     let on_trial = |t: &redundant_plan::validate::Trial| watch.trial(t.margin);
